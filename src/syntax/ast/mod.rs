@@ -1,0 +1,49 @@
+//! The spanned AST of every capel file kind, one file per concept.
+//!
+//! Built only by [`crate::syntax::parse`], printed only by [`crate::syntax::print`].
+
+mod domain;
+mod formula;
+mod model;
+mod scenario;
+
+pub use domain::{ActionDecl, Domain, PredicateDecl};
+pub use formula::{Atom, Conjunction, Ident, Literal, Term};
+pub use model::{DefaultRule, DeicticRef, LearnedAction, Model, ModelHeader, Outcome, OutcomeEffect, Rule};
+pub use scenario::{
+    Block, CollectPlan, Config, JointBound, JointSetting, Lock, ModelInstance, ObjectDecl, PoseSetting,
+    Scenario, Task,
+};
+
+use super::span::Spanned;
+
+/// One parsed file: which kind it is follows from its first keyword.
+#[derive(Clone, Debug, PartialEq)]
+pub enum File {
+    Domain(Domain),
+    Model(Model),
+    Scenario(Scenario),
+}
+
+impl File {
+    /// `domain`, `model` or `scenario`: the keyword that opens the file.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            File::Domain(_) => "domain",
+            File::Model(_) => "model",
+            File::Scenario(_) => "scenario",
+        }
+    }
+
+    /// The name the file gives itself, e.g. `furniture`.
+    pub fn name(&self) -> &Ident {
+        match self {
+            File::Domain(d) => &d.name,
+            File::Model(m) => &m.name,
+            File::Scenario(s) => &s.name,
+        }
+    }
+}
+
+/// A `Spanned` list, for sections whose position matters in diagnostics.
+pub type SpannedVec<T> = Spanned<Vec<T>>;

@@ -1,0 +1,161 @@
+//! A model: learned (or hand-written) actions, each with its NID rule set.
+//!
+//! ```text
+//! (model box-handle :domain furniture :strategy capel-simul :k 9 :seed 3 :loss 412.07
+//!   (action c3 :direction (0.12 0.24 0.96) :experiences 57
+//!     (rule
+//!       :action (c3 ?x)
+//!       :deictic ((?y (and (plane ?y) (jointClosed ?y))))
+//!       :context (and (handle ?x) (jointOpen ?x))
+//!       :outcomes ((0.59 (and (jointOpen ?y) (not (jointClosed ?y))))
+//!                  (0.4 (and))
+//!                  (0.01 noise)))
+//!     (default :outcomes ((0.97 (and)) (0.03 noise)))))
+//! ```
+
+use super::formula::{Atom, Conjunction, Ident, Literal, Term};
+use crate::syntax::real::Real;
+use crate::syntax::span::{Loc, Spanned};
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Model {
+    pub name: Ident,
+    pub header: ModelHeader,
+    pub actions: Vec<LearnedAction>,
+    pub loc: Loc,
+}
+
+/// The `:key value` pairs after the model's name, printed in this field order.
+/// Only `:domain` is required.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ModelHeader {
+    pub domain: Ident,
+    /// The experience file the model was learned from.
+    pub data: Option<Spanned<String>>,
+    /// `capel-simul`, `act-eff`, `eff-act`, `action-only`, `effect-only`, `random`, or
+    /// `rules` for a model learned without clustering.
+    pub strategy: Option<Ident>,
+    pub k: Option<Spanned<u64>>,
+    pub seed: Option<Spanned<u64>>,
+    pub iterations: Option<Spanned<u64>>,
+    pub alpha: Option<Spanned<Real>>,
+    pub beta: Option<Spanned<Real>>,
+    pub p_min: Option<Spanned<Real>>,
+    /// Which multi-effect penalty was used (`specialise` or `printed`).
+    pub eff: Option<Ident>,
+    /// The total loss of Eq. 2 and its terms.
+    pub loss: Option<Spanned<Real>>,
+    pub loss_action: Option<Spanned<Real>>,
+    pub loss_likelihood: Option<Spanned<Real>>,
+    pub loss_penalty: Option<Spanned<Real>>,
+    pub loss_eff: Option<Spanned<Real>>,
+}
+
+/// `(action c3 :direction (x y z) :experiences 57 RULE... DEFAULT)`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LearnedAction {
+    pub name: Ident,
+    /// The domain action template this action instantiates, when it is not itself a
+    /// domain action (`:template push`); defaults to the domain's only template.
+    pub template: Option<Ident>,
+    /// The learned centroid: a unit vector in the grasped object's frame.
+    pub direction: Option<Spanned<[Real; 3]>>,
+    /// How many experiences the action's cluster holds.
+    pub experiences: Option<Spanned<u64>>,
+    pub rules: Vec<Rule>,
+    pub default: Option<DefaultRule>,
+    pub loc: Loc,
+}
+
+/// One NID rule.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Rule {
+    /// An optional name, `(rule open-handle :action ...)`.
+    pub name: Option<Ident>,
+    /// `(c3 ?x)`: the action symbol and its argument variables.
+    pub action: Atom,
+    /// Deictic references, each binding a new variable to the unique object that
+    /// satisfies its restriction.
+    pub deictic: Vec<DeicticRef>,
+    pub context: Conjunction,
+    /// The outcomes, the noise outcome (if any) among them.
+    pub outcomes: Vec<Outcome>,
+    pub loc: Loc,
+}
+
+/// `(?y (and (plane ?y) (jointClosed ?y)))`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DeicticRef {
+    pub var: Ident,
+    pub restriction: Conjunction,
+    pub loc: Loc,
+}
+
+/// `(0.59 (and (jointOpen ?y) (not (jointClosed ?y))))`: a probability and the literals
+/// that change (`(and)` is the no-change outcome).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Outcome {
+    pub probability: Spanned<Real>,
+    pub effect: OutcomeEffect,
+    pub loc: Loc,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum OutcomeEffect {
+    Changes(Conjunction),
+    Noise,
+}
+
+/// `(default :outcomes ((0.97 (and)) (0.03 noise)))`: the rule for examples that no
+/// rule, or more than one, covers. It predicts no change or noise.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DefaultRule {
+    pub outcomes: Vec<Outcome>,
+    pub loc: Loc,
+}
+
+impl Rule {
+    /// The number of literals in context and deictic restrictions (the PEN term).
+    pub fn literal_count(&self) -> usize {
+        self.context.literals.len()
+            + self.deictic.iter().map(|d| d.restriction.literals.len()).sum::<usize>()
+    }
+
+    /// All outcome literals that change, outcome by outcome (noise excluded).
+    pub fn changes(&self) -> impl Iterator<Item = &[Literal]> {
+        self.outcomes.iter().filter_map(|o| match &o.effect {
+            OutcomeEffect::Changes(c) => Some(c.literals.as_slice()),
+            OutcomeEffect::Noise => None,
+        })
+    }
+}
+
+impl Outcome {
+    pub fn new(probability: f64, effect: OutcomeEffect) -> Self {
+        Outcome { probability: Spanned::unspanned(Real(probability)), effect, loc: Loc::default() }
+    }
+
+    pub fn is_noise(&self) -> bool {
+        matches!(self.effect, OutcomeEffect::Noise)
+    }
+}
+
+impl Rule {
+    /// The rule's variables in binding order: action arguments, then deictic references.
+    pub fn bound_variables(&self) -> Vec<&str> {
+        let mut vars: Vec<&str> = Vec::new();
+        for arg in &self.action.args {
+            if let Term::Var(v) = arg {
+                if !vars.contains(&v.node.as_str()) {
+                    vars.push(&v.node);
+                }
+            }
+        }
+        for d in &self.deictic {
+            if !vars.contains(&d.var.node.as_str()) {
+                vars.push(&d.var.node);
+            }
+        }
+        vars
+    }
+}

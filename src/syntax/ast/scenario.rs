@@ -1,0 +1,171 @@
+//! A scenario: the URDF models in the scene, which link/joint is which object, how joint
+//! positions map to predicates, the mechanisms (locks, blocking), named configurations,
+//! the data-collection plan and the planning tasks.
+//!
+//! ```text
+//! (scenario box-handle :domain furniture
+//!   (:models (cabinet "../../urdf/cabinet_handle.urdf" :at (0.0 0.0 0.0)))
+//!   (:objects
+//!     (o2 plane :model cabinet :link door :joint door_hinge :closed-below 0.05 :open-above 0.3)
+//!     (o3 handle :model cabinet :link handle :joint handle_joint :graspable
+//!         :closed-above -0.1 :open-below -0.4))
+//!   (:locks (lock o2 :while (jointClosed o3)))
+//!   (:configs (config locked :joints ((o2 0.0) (o3 0.0))))
+//!   (:collect :experiences 500 :noise-deg 10.0 :seed 1)
+//!   (:tasks (task open-door :from locked :goal (jointOpen o2) :max-actions 5)))
+//! ```
+//!
+//! URDF paths are relative to the scenario file.
+
+use super::formula::{Conjunction, Ident};
+use crate::syntax::real::Real;
+use crate::syntax::span::{Loc, Spanned};
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scenario {
+    pub name: Ident,
+    pub domain: Ident,
+    pub models: Vec<ModelInstance>,
+    pub objects: Vec<ObjectDecl>,
+    pub locks: Vec<Lock>,
+    pub blocks: Vec<Block>,
+    pub configs: Vec<Config>,
+    pub collect: Option<CollectPlan>,
+    pub tasks: Vec<Task>,
+    pub loc: Loc,
+}
+
+/// `(cabinet "urdf/cabinet_handle.urdf" :at (x y z) :yaw-deg 0.0)`: one URDF robot
+/// placed in the world (metres, degrees about +Z).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ModelInstance {
+    pub name: Ident,
+    pub urdf: Spanned<String>,
+    pub at: Spanned<[Real; 3]>,
+    pub yaw_deg: Spanned<Real>,
+    /// A free body (the box) rather than an articulation rooted in the world.
+    pub free: bool,
+    pub loc: Loc,
+}
+
+/// A bound on a joint position: `:open-above 0.3` is `Above(0.3)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum JointBound {
+    Above(Real),
+    Below(Real),
+}
+
+impl JointBound {
+    pub fn holds(self, q: f64) -> bool {
+        match self {
+            JointBound::Above(x) => q > x.get(),
+            JointBound::Below(x) => q < x.get(),
+        }
+    }
+}
+
+/// `(o3 handle :model cabinet :link handle :joint handle_joint ...)`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ObjectDecl {
+    pub name: Ident,
+    /// The object's type, a domain type such as `handle`.
+    pub ty: Ident,
+    pub model: Ident,
+    pub link: Ident,
+    /// The joint whose position gives `jointOpen` / `jointClosed`.
+    pub joint: Option<Ident>,
+    pub closed: Option<Spanned<JointBound>>,
+    pub open: Option<Spanned<JointBound>>,
+    /// Whether the robot may grasp it during data collection and planning.
+    pub graspable: bool,
+    /// Binding friction (latches): resistance per newton of force across the joint axis.
+    pub binding: Option<Spanned<Real>>,
+    pub loc: Loc,
+}
+
+/// `(lock o2 :while (jointClosed o3))`: the joint of `object` is held fixed while the
+/// condition holds.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Lock {
+    pub object: Ident,
+    pub condition: Conjunction,
+    pub loc: Loc,
+}
+
+/// `(block o4 :blocks o2 :region ((x0 y0 z0) (x1 y1 z1)))`: `blocker` is `blocking` and
+/// `blocked` is `blocked` while the blocker's centre lies in the world-frame box `region`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Block {
+    pub blocker: Ident,
+    pub blocked: Ident,
+    pub region: Spanned<[[Real; 3]; 2]>,
+    pub loc: Loc,
+}
+
+/// `(config locked-blocked :joints ((o2 0.0) (o3 0.0)) :poses ((o4 (0.45 0.0 0.15))))`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Config {
+    pub name: Ident,
+    pub joints: Vec<JointSetting>,
+    pub poses: Vec<PoseSetting>,
+    pub loc: Loc,
+}
+
+/// A joint position for one object, `(o3 -0.5)`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct JointSetting {
+    pub object: Ident,
+    pub position: Spanned<Real>,
+    pub loc: Loc,
+}
+
+/// A world position for a free object, `(o4 (0.45 0.0 0.15))`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PoseSetting {
+    pub object: Ident,
+    pub at: Spanned<[Real; 3]>,
+    pub loc: Loc,
+}
+
+/// `(:collect :experiences 500 :noise-deg 10.0 :force-limit 40.0 ...)`; unset fields
+/// take the defaults of [`CollectPlan::default`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct CollectPlan {
+    pub experiences: Option<Spanned<u64>>,
+    pub seed: Option<Spanned<u64>>,
+    /// Standard deviation of the direction noise, degrees.
+    pub noise_deg: Option<Spanned<Real>>,
+    /// Newtons.
+    pub force_limit: Option<Spanned<Real>>,
+    /// Force ramp, newtons per second.
+    pub force_rate: Option<Spanned<Real>>,
+    /// Seconds.
+    pub time_limit: Option<Spanned<Real>>,
+    /// The speed that counts as moving, metres per second.
+    pub min_speed: Option<Spanned<Real>>,
+    pub loc: Loc,
+}
+
+/// `(task open-door :from locked :goal (and (jointOpen o2)) :max-actions 5)`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Task {
+    pub name: Ident,
+    pub from: Ident,
+    pub goal: Conjunction,
+    pub max_actions: Spanned<u64>,
+    pub loc: Loc,
+}
+
+impl Scenario {
+    pub fn object(&self, name: &str) -> Option<&ObjectDecl> {
+        self.objects.iter().find(|o| o.name.node == name)
+    }
+
+    pub fn config(&self, name: &str) -> Option<&Config> {
+        self.configs.iter().find(|c| c.name.node == name)
+    }
+
+    pub fn task(&self, name: &str) -> Option<&Task> {
+        self.tasks.iter().find(|t| t.name.node == name)
+    }
+}
