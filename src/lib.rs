@@ -8,3 +8,5 @@ pub mod check;
 pub mod experience;
 pub mod io;
 pub mod syntax;
+pub mod logic;
+pub mod rules;

@@ -1,0 +1,21 @@
+//! The relational core: interned symbols, ground atoms, closed-world states, lifted
+//! literals, substitutions and matching. It hands [`crate::rules`] integer-only data, so
+//! no string work happens while rules are scored or learned.
+
+mod atom;
+mod error;
+mod example;
+mod literal;
+mod matching;
+mod state;
+mod substitution;
+mod symbols;
+
+pub use atom::{parse_ground_atom, GroundAtom, MAX_ARITY};
+pub use error::LogicError;
+pub use example::Example;
+pub use literal::{Arg, Lit};
+pub use matching::{bind, holds_all, outcome_explains, resolve_reference};
+pub use state::State;
+pub use substitution::Substitution;
+pub use symbols::{ActionId, ObjId, PredId, Symbols};

@@ -1,0 +1,68 @@
+//! Closed-world relational states: the sorted set of true ground atoms; every atom not
+//! listed is false.
+
+use super::atom::GroundAtom;
+use super::symbols::ObjId;
+
+#[derive(Clone, Debug, Default, PartialEq, Eq, Hash)]
+pub struct State {
+    atoms: Vec<GroundAtom>,
+}
+
+impl State {
+    pub fn new(mut atoms: Vec<GroundAtom>) -> Self {
+        atoms.sort_unstable();
+        atoms.dedup();
+        State { atoms }
+    }
+
+    pub fn holds(&self, atom: GroundAtom) -> bool {
+        self.atoms.binary_search(&atom).is_ok()
+    }
+
+    pub fn atoms(&self) -> &[GroundAtom] {
+        &self.atoms
+    }
+
+    pub fn len(&self) -> usize {
+        self.atoms.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.atoms.is_empty()
+    }
+
+    /// Every object some true atom mentions, sorted.
+    pub fn objects(&self) -> Vec<ObjId> {
+        let mut objs: Vec<ObjId> = self.atoms.iter().flat_map(|a| a.args()).collect();
+        objs.sort_unstable();
+        objs.dedup();
+        objs
+    }
+
+    /// The state after deleting `del` and adding `add` (deletions first).
+    pub fn apply(&self, add: &[GroundAtom], del: &[GroundAtom]) -> State {
+        let mut atoms: Vec<GroundAtom> =
+            self.atoms.iter().copied().filter(|a| !del.contains(a)).collect();
+        atoms.extend_from_slice(add);
+        State::new(atoms)
+    }
+
+    /// Atoms true here but not in `other` (both sorted, so a linear merge).
+    pub fn minus(&self, other: &State) -> Vec<GroundAtom> {
+        let mut out = Vec::new();
+        let (mut i, mut j) = (0, 0);
+        while i < self.atoms.len() {
+            if j >= other.atoms.len() || self.atoms[i] < other.atoms[j] {
+                out.push(self.atoms[i]);
+                i += 1;
+            } else if self.atoms[i] == other.atoms[j] {
+                i += 1;
+                j += 1;
+            } else {
+                j += 1;
+            }
+        }
+        out
+    }
+}

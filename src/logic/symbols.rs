@@ -1,0 +1,159 @@
+//! Interned symbols: predicates (object types are unary predicates), objects and action
+//! symbols become small integers once, when a domain or an experience is read.
+
+use std::collections::HashMap;
+
+use super::atom::MAX_ARITY;
+use super::error::LogicError;
+use crate::syntax::ast::Domain;
+
+/// Symbols are stored in 15 bits inside packed atoms and literals.
+pub(crate) const MAX_SYMBOLS: usize = 0x7FFE;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct PredId(pub u16);
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct ObjId(pub u16);
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct ActionId(pub u16);
+
+#[derive(Clone, Debug)]
+struct Named {
+    name: String,
+    arity: usize,
+}
+
+/// The symbol table of one learning problem.
+#[derive(Clone, Debug, Default)]
+pub struct Symbols {
+    preds: Vec<Named>,
+    pred_index: HashMap<String, PredId>,
+    objects: Vec<String>,
+    object_index: HashMap<String, ObjId>,
+    actions: Vec<Named>,
+    action_index: HashMap<String, ActionId>,
+}
+
+impl Symbols {
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Types (unary), predicates and action templates of a domain, in declaration order.
+    pub fn from_domain(domain: &Domain) -> Result<Self, LogicError> {
+        let mut symbols = Symbols::new();
+        for t in &domain.types {
+            symbols.add_predicate(&t.node, 1)?;
+        }
+        for p in &domain.predicates {
+            symbols.add_predicate(&p.name.node, p.arity())?;
+        }
+        for a in &domain.actions {
+            symbols.add_action(&a.name.node, a.arity())?;
+        }
+        Ok(symbols)
+    }
+
+    /// Declares a predicate (idempotent when the arity agrees).
+    pub fn add_predicate(&mut self, name: &str, arity: usize) -> Result<PredId, LogicError> {
+        if let Some(&id) = self.pred_index.get(name) {
+            let expected = self.preds[id.0 as usize].arity;
+            if expected != arity {
+                return Err(LogicError::Arity { name: name.to_string(), expected, found: arity });
+            }
+            return Ok(id);
+        }
+        if arity > MAX_ARITY {
+            return Err(LogicError::ArityLimit { name: name.to_string(), arity, max: MAX_ARITY });
+        }
+        if self.preds.len() >= MAX_SYMBOLS {
+            return Err(LogicError::TooMany { what: "predicates", max: MAX_SYMBOLS });
+        }
+        let id = PredId(self.preds.len() as u16);
+        self.preds.push(Named { name: name.to_string(), arity });
+        self.pred_index.insert(name.to_string(), id);
+        Ok(id)
+    }
+
+    /// Declares an action symbol (idempotent when the arity agrees).
+    pub fn add_action(&mut self, name: &str, arity: usize) -> Result<ActionId, LogicError> {
+        if let Some(&id) = self.action_index.get(name) {
+            let expected = self.actions[id.0 as usize].arity;
+            if expected != arity {
+                return Err(LogicError::Arity { name: name.to_string(), expected, found: arity });
+            }
+            return Ok(id);
+        }
+        if arity > MAX_ARITY {
+            return Err(LogicError::ArityLimit { name: name.to_string(), arity, max: MAX_ARITY });
+        }
+        if self.actions.len() >= MAX_SYMBOLS {
+            return Err(LogicError::TooMany { what: "actions", max: MAX_SYMBOLS });
+        }
+        let id = ActionId(self.actions.len() as u16);
+        self.actions.push(Named { name: name.to_string(), arity });
+        self.action_index.insert(name.to_string(), id);
+        Ok(id)
+    }
+
+    /// The object named `name`, interned on first use.
+    pub fn intern_object(&mut self, name: &str) -> Result<ObjId, LogicError> {
+        if let Some(&id) = self.object_index.get(name) {
+            return Ok(id);
+        }
+        if self.objects.len() >= MAX_SYMBOLS {
+            return Err(LogicError::TooMany { what: "objects", max: MAX_SYMBOLS });
+        }
+        let id = ObjId(self.objects.len() as u16);
+        self.objects.push(name.to_string());
+        self.object_index.insert(name.to_string(), id);
+        Ok(id)
+    }
+
+    pub fn predicate(&self, name: &str) -> Option<PredId> {
+        self.pred_index.get(name).copied()
+    }
+
+    pub fn action(&self, name: &str) -> Option<ActionId> {
+        self.action_index.get(name).copied()
+    }
+
+    pub fn object(&self, name: &str) -> Option<ObjId> {
+        self.object_index.get(name).copied()
+    }
+
+    pub fn predicate_name(&self, p: PredId) -> &str {
+        self.preds.get(p.0 as usize).map_or("?", |n| n.name.as_str())
+    }
+
+    pub fn arity(&self, p: PredId) -> usize {
+        self.preds.get(p.0 as usize).map_or(0, |n| n.arity)
+    }
+
+    pub fn action_name(&self, a: ActionId) -> &str {
+        self.actions.get(a.0 as usize).map_or("?", |n| n.name.as_str())
+    }
+
+    pub fn action_arity(&self, a: ActionId) -> usize {
+        self.actions.get(a.0 as usize).map_or(0, |n| n.arity)
+    }
+
+    pub fn object_name(&self, o: ObjId) -> &str {
+        self.objects.get(o.0 as usize).map_or("?", String::as_str)
+    }
+
+    /// Every predicate with its arity, in declaration order.
+    pub fn predicates(&self) -> impl Iterator<Item = (PredId, usize)> + '_ {
+        self.preds.iter().enumerate().map(|(i, n)| (PredId(i as u16), n.arity))
+    }
+
+    pub fn actions(&self) -> impl Iterator<Item = (ActionId, usize)> + '_ {
+        self.actions.iter().enumerate().map(|(i, n)| (ActionId(i as u16), n.arity))
+    }
+
+    pub fn object_count(&self) -> usize {
+        self.objects.len()
+    }
+}

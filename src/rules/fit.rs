@@ -1,0 +1,182 @@
+//! Outcome probabilities: maximise the concave weighted log-likelihood
+//! `sum_e w_e log(sum_{o covers e} p_o + p_noise * p_min)` over the simplex.
+//! Closed form when no example is covered by two outcomes; EM otherwise.
+
+/// Outcomes of one rule are tracked as bits of a `u64`.
+pub const MAX_OUTCOMES: usize = 64;
+
+const EM_MAX_ITERATIONS: usize = 2000;
+const EM_TOLERANCE: f64 = 1e-12;
+
+/// The examples a rule covers, grouped by which of its outcomes explain them (bit `j`:
+/// outcome `j`); the noise outcome explains every example.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pattern {
+    pub mask: u64,
+    pub weight: f64,
+}
+
+/// The weighted log-likelihood of `patterns` under outcome probabilities `probs` and
+/// noise probability `noise`.
+pub fn mixture_log_likelihood(patterns: &[Pattern], probs: &[f64], noise: f64, p_min: f64) -> f64 {
+    let mut ll = 0.0;
+    for pat in patterns {
+        if pat.weight <= 0.0 {
+            continue;
+        }
+        ll += pat.weight * pattern_probability(pat.mask, probs, noise, p_min).ln();
+    }
+    ll
+}
+
+#[inline]
+fn pattern_probability(mask: u64, probs: &[f64], noise: f64, p_min: f64) -> f64 {
+    let mut p = noise * p_min;
+    let mut m = mask;
+    while m != 0 {
+        let j = m.trailing_zeros() as usize;
+        p += probs.get(j).copied().unwrap_or(0.0);
+        m &= m - 1;
+    }
+    p
+}
+
+/// The maximum-likelihood probabilities of `k` outcomes and the noise outcome.
+/// With no weight at all, everything goes to noise.
+pub fn fit_mixture(patterns: &[Pattern], k: usize, p_min: f64) -> (Vec<f64>, f64) {
+    let k = k.min(MAX_OUTCOMES);
+    let total: f64 = patterns.iter().map(|p| p.weight.max(0.0)).sum();
+    if total <= 0.0 {
+        return (vec![0.0; k], 1.0);
+    }
+    let overlapping = patterns.iter().any(|p| p.weight > 0.0 && p.mask.count_ones() > 1);
+    if !overlapping {
+        if let Some(fit) = closed_form(patterns, k, p_min, total) {
+            return fit;
+        }
+    }
+    em(patterns, k, p_min, total)
+}
+
+/// Lagrange conditions with disjoint outcomes: `p_noise = W_0 / (W (1 - k' p_min))` and
+/// `p_j = W_j / W - p_noise p_min`, where `k'` counts outcomes with weight.
+fn closed_form(patterns: &[Pattern], k: usize, p_min: f64, total: f64) -> Option<(Vec<f64>, f64)> {
+    let mut w = vec![0.0; k];
+    let mut w0 = 0.0;
+    for pat in patterns.iter().filter(|p| p.weight > 0.0) {
+        if pat.mask == 0 {
+            w0 += pat.weight;
+        } else {
+            w[pat.mask.trailing_zeros() as usize] += pat.weight;
+        }
+    }
+    let used = w.iter().filter(|&&x| x > 0.0).count() as f64;
+    let denom = 1.0 - used * p_min;
+    if denom <= 0.0 {
+        return None;
+    }
+    let noise = w0 / (total * denom);
+    let mut probs = Vec::with_capacity(k);
+    for &wj in &w {
+        let p = if wj > 0.0 { wj / total - noise * p_min } else { 0.0 };
+        if p < 0.0 {
+            return None;
+        }
+        probs.push(p);
+    }
+    Some((probs, noise))
+}
+
+/// Expectation-maximisation for mixture weights: monotone, and the objective is concave,
+/// so it converges to the global maximum.
+fn em(patterns: &[Pattern], k: usize, p_min: f64, total: f64) -> (Vec<f64>, f64) {
+    let live: Vec<Pattern> = patterns.iter().copied().filter(|p| p.weight > 0.0).collect();
+    // Start from each example's weight split evenly over the outcomes that explain it.
+    let mut probs = vec![0.0; k];
+    let mut noise = 0.0;
+    for pat in &live {
+        let n = pat.mask.count_ones();
+        if n == 0 {
+            noise += pat.weight;
+            continue;
+        }
+        let share = pat.weight / n as f64;
+        let mut m = pat.mask;
+        while m != 0 {
+            probs[m.trailing_zeros() as usize] += share;
+            m &= m - 1;
+        }
+    }
+    for p in probs.iter_mut() {
+        *p /= total;
+    }
+    noise /= total;
+    let mut next = vec![0.0; k];
+    for _ in 0..EM_MAX_ITERATIONS {
+        next.iter_mut().for_each(|x| *x = 0.0);
+        let mut next_noise = 0.0;
+        for pat in &live {
+            let z = pattern_probability(pat.mask, &probs, noise, p_min);
+            if z <= 0.0 {
+                continue;
+            }
+            let r = pat.weight / z;
+            let mut m = pat.mask;
+            while m != 0 {
+                let j = m.trailing_zeros() as usize;
+                next[j] += r * probs[j];
+                m &= m - 1;
+            }
+            next_noise += r * noise * p_min;
+        }
+        let sum: f64 = next.iter().sum::<f64>() + next_noise;
+        if sum <= 0.0 {
+            break;
+        }
+        let mut change: f64 = 0.0;
+        for j in 0..k {
+            let v = next[j] / sum;
+            change = change.max((v - probs[j]).abs());
+            probs[j] = v;
+        }
+        let v = next_noise / sum;
+        change = change.max((v - noise).abs());
+        noise = v;
+        if change < EM_TOLERANCE {
+            break;
+        }
+    }
+    (probs, noise)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn pat(mask: u64, weight: f64) -> Pattern {
+        Pattern { mask, weight }
+    }
+
+    #[test]
+    fn closed_form_is_the_weighted_fraction() {
+        let (p, n) = fit_mixture(&[pat(1, 3.0), pat(2, 1.0)], 2, 1e-6);
+        assert!((p[0] - 0.75).abs() < 1e-9 && (p[1] - 0.25).abs() < 1e-9 && n == 0.0);
+    }
+
+    #[test]
+    fn closed_form_agrees_with_em() {
+        let pats = [pat(1, 5.0), pat(2, 2.0), pat(0, 1.0)];
+        let (pc, nc) = fit_mixture(&pats, 2, 0.01);
+        let (pe, ne) = em(&pats, 2, 0.01, 8.0);
+        assert!((pc[0] - pe[0]).abs() < 1e-6 && (pc[1] - pe[1]).abs() < 1e-6 && (nc - ne).abs() < 1e-6);
+        let sum = pc.iter().sum::<f64>() + nc;
+        assert!((sum - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn overlap_gives_mass_to_the_shared_outcome() {
+        // Outcome 0 explains everything; outcome 1 only a subset: all mass to 0.
+        let (p, n) = fit_mixture(&[pat(0b11, 4.0), pat(0b01, 4.0)], 2, 1e-6);
+        assert!(p[0] > 0.999 && p[1] < 1e-3 && n < 1e-6, "{p:?} {n}");
+    }
+}

@@ -1,0 +1,137 @@
+//! ExplainExamples (Pasula et al. 2007, Sec. 5.2): a rule built from one example (its
+//! action arguments, deictic references to the other objects that changed, and every
+//! literal over those variables as context), then trimmed greedily against the default
+//! rule alone.
+
+use crate::logic::{resolve_reference, Example, Lit, ObjId};
+
+use super::search::Cand;
+use super::workspace::{tuples, Workspace};
+
+/// References and context of the most specific rule that covers `ex`.
+pub(crate) fn most_specific(
+    ex: &Example,
+    preds: &[(crate::logic::PredId, usize)],
+    max_refs: usize,
+) -> (Vec<Vec<Lit>>, Vec<Lit>) {
+    let mut sub: Vec<ObjId> = ex.args.clone();
+    let mut changed: Vec<ObjId> = ex.added.iter().chain(&ex.removed).flat_map(|a| a.args()).collect();
+    changed.sort_unstable();
+    changed.dedup();
+    let mut refs: Vec<Vec<Lit>> = Vec::new();
+    for o in changed {
+        if refs.len() >= max_refs || sub.contains(&o) {
+            continue;
+        }
+        let new_var = sub.len();
+        sub.push(o);
+        let mut pos = Vec::new();
+        let mut neg = Vec::new();
+        for &(p, arity) in preds {
+            for t in tuples(new_var + 1, arity) {
+                if !t.contains(&(new_var as u8)) {
+                    continue;
+                }
+                let l = Lit::vars(p, &t);
+                if l.holds(&ex.before, &sub) {
+                    pos.push(l);
+                } else {
+                    neg.push(l.negated());
+                }
+            }
+        }
+        sub.pop();
+        let mut restriction = pos;
+        if restriction.is_empty() || resolve_reference(&restriction, ex, &mut sub) != Some(o) {
+            restriction.extend(neg);
+            if resolve_reference(&restriction, ex, &mut sub) != Some(o) {
+                continue;
+            }
+        }
+        restriction.sort_unstable();
+        refs.push(restriction);
+        sub.push(o);
+    }
+    let in_refs = |l: Lit| refs.iter().any(|r| r.contains(&l) || r.contains(&l.negated()));
+    let mut context = Vec::new();
+    for &(p, arity) in preds {
+        for t in tuples(sub.len(), arity) {
+            let l = Lit::vars(p, &t);
+            if in_refs(l) {
+                continue;
+            }
+            context.push(if l.holds(&ex.before, &sub) { l } else { l.negated() });
+        }
+    }
+    context.sort_unstable();
+    (refs, context)
+}
+
+/// The score of `{rule, default}`: the rule on what it covers, the default on the rest.
+fn alone(ws: &mut Workspace<'_>, c: &Cand) -> f64 {
+    let (_, dll) = ws.default_fit(&c.cov);
+    c.fit.ll + dll - ws.params.alpha * c.literal_count() as f64
+}
+
+/// Drops context literals, then restriction literals, one at a time while the score of
+/// `{rule, default}` improves (best drop first; ties drop negative literals first).
+pub(crate) fn trim(ws: &mut Workspace<'_>, refs: Vec<Vec<Lit>>, context: Vec<Lit>) -> Option<Cand> {
+    let mut cur = Cand::build(ws, refs, context)?;
+    let mut score = alone(ws, &cur);
+    loop {
+        let mut best: Option<(f64, (bool, Lit), Cand)> = None;
+        // Context drops: coverage without literal j via prefix and suffix intersections.
+        let t = cur.t;
+        let bits: Vec<_> = cur.context.iter().map(|&l| ws.lit_bits(t, l)).collect();
+        let n = cur.context.len();
+        let mut suffix = vec![ws.table(t).valid.clone(); n + 1];
+        for j in (0..n).rev() {
+            let mut s = suffix[j + 1].clone();
+            s.and_with(&bits[j]);
+            suffix[j] = s;
+        }
+        let mut prefix = ws.table(t).valid.clone();
+        for j in 0..n {
+            let mut cov = prefix.clone();
+            cov.and_with(&suffix[j + 1]);
+            let lit = cur.context[j];
+            let mut ctx = cur.context.clone();
+            ctx.remove(j);
+            let fit = ws.fit(t, &cov);
+            let cand = Cand { t, refs: cur.refs.clone(), context: ctx, cov, fit };
+            let s = alone(ws, &cand);
+            let key = (lit.positive(), lit);
+            if s > score + 1e-12 && best.as_ref().is_none_or(|b| s > b.0 + 1e-12 || (s > b.0 - 1e-12 && key < b.1)) {
+                best = Some((s, key, cand));
+            }
+            prefix.and_with(&bits[j]);
+        }
+        if best.is_none() {
+            for r in 0..cur.refs.len() {
+                for j in 0..cur.refs[r].len() {
+                    if cur.refs[r].len() == 1 {
+                        continue;
+                    }
+                    let lit = cur.refs[r][j];
+                    let mut refs = cur.refs.clone();
+                    refs[r].remove(j);
+                    let Some(cand) = Cand::build(ws, refs, cur.context.clone()) else { continue };
+                    let s = alone(ws, &cand);
+                    let key = (lit.positive(), lit);
+                    if s > score + 1e-12
+                        && best.as_ref().is_none_or(|b| s > b.0 + 1e-12 || (s > b.0 - 1e-12 && key < b.1))
+                    {
+                        best = Some((s, key, cand));
+                    }
+                }
+            }
+        }
+        match best {
+            Some((s, _, cand)) => {
+                cur = cand;
+                score = s;
+            }
+            None => return Some(cur),
+        }
+    }
+}

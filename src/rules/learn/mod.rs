@@ -1,0 +1,134 @@
+//! Learning a rule set from weighted examples: the greedy search of Pasula, Zettlemoyer &
+//! Kaelbling (2007) over rule sets, with outcome induction by ADD and REMOVE. Hands a
+//! [`RuleSet`] (and its score and search trace) to the printer or to CAPEL.
+
+mod bits;
+mod explain;
+mod outcomes;
+mod search;
+mod workspace;
+
+use crate::logic::{ActionId, Example, ObjId, Symbols};
+
+use super::rule::Rule;
+use super::rule_set::RuleSet;
+use super::score::{Score, ScoreParams, DEFAULT_ALPHA, DEFAULT_P_MIN};
+
+pub use outcomes::lifted_change;
+
+/// Learner settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LearnParams {
+    /// Weight of the literal-count penalty.
+    pub alpha: f64,
+    /// Probability the noise outcome gives any successor state.
+    pub p_min: f64,
+    /// Orders the examples ExplainExamples visits (which decides ties).
+    pub seed: u64,
+    /// At most this many deictic references per rule.
+    pub max_refs: usize,
+    /// At most this many accepted search steps.
+    pub max_steps: usize,
+}
+
+impl Default for LearnParams {
+    fn default() -> Self {
+        LearnParams { alpha: DEFAULT_ALPHA, p_min: DEFAULT_P_MIN, seed: 0, max_refs: 2, max_steps: 200 }
+    }
+}
+
+impl LearnParams {
+    pub fn score_params(&self) -> ScoreParams {
+        ScoreParams { alpha: self.alpha, p_min: self.p_min }
+    }
+}
+
+/// The search operators.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Operator {
+    ExplainExamples,
+    DropRules,
+    DropLits,
+    DropRefs,
+    AddLits,
+    AddRefs,
+    SplitOnLits,
+}
+
+/// What the learner found.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LearnReport {
+    pub rule_set: RuleSet,
+    pub score: Score,
+    /// The operator and the score after every accepted step, starting after the first.
+    pub trace: Vec<(Operator, f64)>,
+    /// The score of the default rule alone.
+    pub initial_score: f64,
+}
+
+/// Learns the rule set of `action` from `examples` (examples of other actions are
+/// ignored) with per-example `weights` (`weights[i]` for `examples[i]`; missing weights
+/// count as 1). Deterministic for a given seed.
+pub fn learn_rule_set(
+    examples: &[&Example],
+    weights: &[f64],
+    action: ActionId,
+    symbols: &Symbols,
+    params: &LearnParams,
+) -> LearnReport {
+    let mut exs = Vec::new();
+    let mut w = Vec::new();
+    let arity = symbols.action_arity(action);
+    for (i, ex) in examples.iter().enumerate() {
+        if ex.action == action && ex.args.len() == arity {
+            exs.push(*ex);
+            w.push(weights.get(i).copied().unwrap_or(1.0).max(0.0));
+        }
+    }
+    let preds: Vec<_> = symbols.predicates().collect();
+    let mut ws = workspace::Workspace::new(exs, w, arity, preds, params.score_params());
+    let initial_score = search::score_of(&ws, &[]);
+    let found = search::run(&mut ws, params.seed, params.max_refs, params.max_steps);
+    let mut rules = Vec::with_capacity(found.rules.len());
+    let mut covered = bits::Bits::zeros(ws.n());
+    let mut ll = 0.0;
+    let mut lits = 0;
+    for c in &found.rules {
+        covered.or_with(&c.cov);
+        ll += c.fit.ll;
+        lits += c.literal_count();
+        let mut rule = Rule::new(action, arity, c.refs.clone(), c.context.clone());
+        rule.outcomes = c.fit.outcomes.clone();
+        rule.noise = c.fit.noise;
+        rules.push(rule);
+    }
+    let (default, dll) = ws.default_fit(&covered);
+    let score = Score::new(ll + dll, lits, params.alpha);
+    LearnReport { rule_set: RuleSet { action, rules, default }, score, trace: found.trace, initial_score }
+}
+
+/// Outcome induction for one rule over the examples it covers (`(example, substitution,
+/// weight)`): replaces the rule's outcomes and probabilities. CAPEL uses this to refit a
+/// rule after adding or removing an example.
+pub fn induce_outcomes(rule: &mut Rule, covered: &[(&Example, &[ObjId], f64)], params: &ScoreParams) {
+    let fit = outcomes::induce_rows(covered, params);
+    rule.outcomes = fit.outcomes;
+    rule.noise = fit.noise;
+}
+
+/// The weighted log-likelihood `rule` would reach on `covered` after outcome induction.
+pub fn induced_log_likelihood(covered: &[(&Example, &[ObjId], f64)], params: &ScoreParams) -> f64 {
+    outcomes::induce_rows(covered, params).ll
+}
+
+/// The most specific rule covering `ex` (untrimmed), with outcomes induced from `ex`
+/// alone: CAPEL's "add a new rule" edit.
+pub fn explain_example(ex: &Example, symbols: &Symbols, params: &LearnParams) -> Rule {
+    let preds: Vec<_> = symbols.predicates().collect();
+    let (refs, context) = explain::most_specific(ex, &preds, params.max_refs);
+    let mut rule = Rule::new(ex.action, ex.args.len(), refs, context);
+    if let Some(sub) = rule.bind(ex) {
+        induce_outcomes(&mut rule, &[(ex, sub.objects(), 1.0)], &params.score_params());
+    }
+    rule
+}

@@ -1,0 +1,206 @@
+//! Outcome induction (Pasula et al. 2007, Sec. 5.1): one outcome per distinct observed
+//! change, then greedy ADD (a new outcome joining two compatible ones) and REMOVE,
+//! scored by the fitted log-likelihood minus `alpha` per outcome literal.
+
+use std::collections::BTreeMap;
+
+use crate::logic::{outcome_explains, Example, Lit, ObjId};
+use crate::rules::fit::{fit_mixture, mixture_log_likelihood, Pattern, MAX_OUTCOMES};
+use crate::rules::outcome::Outcome;
+use crate::rules::score::ScoreParams;
+
+use super::bits::Bits;
+use super::workspace::Workspace;
+
+/// Outcome search runs only while a rule has at most this many outcomes.
+const MAX_SEARCH_OUTCOMES: usize = 12;
+const EPS: f64 = 1e-9;
+
+/// The outcomes of one candidate rule, fitted to the examples it covers.
+#[derive(Clone, Debug)]
+pub(crate) struct Fit {
+    pub outcomes: Vec<Outcome>,
+    pub noise: f64,
+    /// The weighted log-likelihood of the covered examples.
+    pub ll: f64,
+}
+
+/// A covered example: its weight and the group (distinct lifted change) it belongs to.
+struct Row<'e> {
+    ex: &'e Example,
+    sub: &'e [ObjId],
+    weight: f64,
+    group: Option<usize>,
+}
+
+/// The change of `ex` in terms of `sub`'s variables, sorted; `None` when it touches an
+/// object `sub` does not bind (then only noise explains it).
+pub fn lifted_change(ex: &Example, sub: &[ObjId]) -> Option<Vec<Lit>> {
+    let mut out = Vec::with_capacity(ex.added.len() + ex.removed.len());
+    for &a in &ex.added {
+        out.push(Lit::lift(a, true, sub)?);
+    }
+    for &a in &ex.removed {
+        out.push(Lit::lift(a, false, sub)?);
+    }
+    out.sort_unstable();
+    Some(out)
+}
+
+pub(crate) fn induce(ws: &Workspace<'_>, t: usize, cov: &Bits) -> Fit {
+    let table = ws.table(t);
+    let mut rows = Vec::new();
+    for i in cov.iter() {
+        if ws.w[i] <= 0.0 {
+            continue;
+        }
+        rows.push((ws.exs[i], table.sub(i), ws.w[i]));
+    }
+    induce_rows(&rows, &ws.params)
+}
+
+/// Outcome induction over covered examples `(example, substitution, weight)`.
+pub(crate) fn induce_rows(covered: &[(&Example, &[ObjId], f64)], params: &ScoreParams) -> Fit {
+    // Distinct lifted changes, heaviest first (ties by literal order), at most 64.
+    let mut weights: BTreeMap<Vec<Lit>, f64> = BTreeMap::new();
+    let mut lifted = Vec::with_capacity(covered.len());
+    for &(ex, sub, w) in covered {
+        let l = lifted_change(ex, sub);
+        if let Some(l) = &l {
+            *weights.entry(l.clone()).or_insert(0.0) += w;
+        }
+        lifted.push(l);
+    }
+    let mut keys: Vec<(Vec<Lit>, f64)> = weights.into_iter().collect();
+    keys.sort_by(|a, b| b.1.total_cmp(&a.1).then_with(|| a.0.cmp(&b.0)));
+    keys.truncate(MAX_OUTCOMES);
+    let mut outcomes: Vec<Vec<Lit>> = keys.into_iter().map(|(k, _)| k).collect();
+    let group_of: BTreeMap<&Vec<Lit>, usize> = outcomes.iter().enumerate().map(|(j, k)| (k, j)).collect();
+    let rows: Vec<Row<'_>> = covered
+        .iter()
+        .zip(&lifted)
+        .map(|(&(ex, sub, weight), l)| Row { ex, sub, weight, group: l.as_ref().and_then(|l| group_of.get(l).copied()) })
+        .collect();
+    drop(group_of);
+
+    let mut masks: Vec<u64> = vec![0; rows.len()];
+    for j in 0..outcomes.len() {
+        let col = column(&rows, &outcomes, j);
+        for (m, c) in masks.iter_mut().zip(col) {
+            if c {
+                *m |= 1 << j;
+            }
+        }
+    }
+    let mut active: u64 = if outcomes.len() >= 64 { !0 } else { (1u64 << outcomes.len()) - 1 };
+    let (mut probs, mut noise, mut score) = evaluate(&rows, &masks, active, &outcomes, params);
+
+    if outcomes.len() <= MAX_SEARCH_OUTCOMES && outcomes.len() >= 2 {
+        loop {
+            let mut best: Option<(f64, Move)> = None;
+            let act: Vec<usize> = (0..outcomes.len()).filter(|&j| active >> j & 1 == 1).collect();
+            for &j in &act {
+                let (_, _, s) = evaluate(&rows, &masks, active & !(1 << j), &outcomes, params);
+                if s > score + EPS && best.as_ref().is_none_or(|b| s > b.0) {
+                    best = Some((s, Move::Remove(j)));
+                }
+            }
+            if outcomes.len() < MAX_SEARCH_OUTCOMES {
+                for (ai, &a) in act.iter().enumerate() {
+                    for &b in &act[ai + 1..] {
+                        if !Outcome::compatible(&outcomes[a], &outcomes[b]) {
+                            continue;
+                        }
+                        let mut union: Vec<Lit> = outcomes[a].iter().chain(&outcomes[b]).copied().collect();
+                        union.sort_unstable();
+                        union.dedup();
+                        if outcomes.contains(&union) {
+                            continue;
+                        }
+                        let j = outcomes.len();
+                        outcomes.push(union);
+                        let col = column(&rows, &outcomes, j);
+                        let trial: Vec<u64> =
+                            masks.iter().zip(&col).map(|(&m, &c)| if c { m | 1 << j } else { m }).collect();
+                        let (_, _, s) = evaluate(&rows, &trial, active | 1 << j, &outcomes, params);
+                        let union = outcomes.pop().unwrap_or_default();
+                        if s > score + EPS && best.as_ref().is_none_or(|b| s > b.0) {
+                            best = Some((s, Move::Add(union, col)));
+                        }
+                    }
+                }
+            }
+            match best {
+                None => break,
+                Some((_, Move::Remove(j))) => active &= !(1 << j),
+                Some((_, Move::Add(union, col))) => {
+                    let j = outcomes.len();
+                    outcomes.push(union);
+                    for (m, c) in masks.iter_mut().zip(col) {
+                        if c {
+                            *m |= 1 << j;
+                        }
+                    }
+                    active |= 1 << j;
+                }
+            }
+            (probs, noise, score) = evaluate(&rows, &masks, active, &outcomes, params);
+        }
+    }
+
+    let patterns = patterns(&rows, &masks, active);
+    let ll = mixture_log_likelihood(&patterns, &probs, noise, params.p_min);
+    let mut out: Vec<Outcome> = outcomes
+        .into_iter()
+        .enumerate()
+        .filter(|&(j, _)| active >> j & 1 == 1 && probs[j] > 0.0)
+        .map(|(j, c)| Outcome { changes: c, probability: probs[j] })
+        .collect();
+    out.sort_by(|a, b| a.changes.cmp(&b.changes));
+    Fit { outcomes: out, noise, ll }
+}
+
+enum Move {
+    Remove(usize),
+    Add(Vec<Lit>, Vec<bool>),
+}
+
+/// Which rows outcome `j` explains. Only rows whose own change is part of outcome `j`
+/// can be explained by it, which the group test decides without touching the states.
+fn column(rows: &[Row<'_>], outcomes: &[Vec<Lit>], j: usize) -> Vec<bool> {
+    let o = &outcomes[j];
+    let candidate: Vec<bool> =
+        outcomes.iter().map(|g| g.iter().all(|l| o.binary_search(l).is_ok())).collect();
+    rows.iter()
+        .map(|r| match r.group {
+            Some(g) if g == j => true,
+            Some(g) if candidate.get(g).copied().unwrap_or(false) => outcome_explains(o, r.ex, r.sub),
+            Some(_) => false,
+            // Not liftable, or a change dropped by the 64-outcome cap.
+            None => outcome_explains(o, r.ex, r.sub),
+        })
+        .collect()
+}
+
+fn patterns(rows: &[Row<'_>], masks: &[u64], active: u64) -> Vec<Pattern> {
+    let mut agg: BTreeMap<u64, f64> = BTreeMap::new();
+    for (r, &m) in rows.iter().zip(masks) {
+        *agg.entry(m & active).or_insert(0.0) += r.weight;
+    }
+    agg.into_iter().map(|(mask, weight)| Pattern { mask, weight }).collect()
+}
+
+fn evaluate(
+    rows: &[Row<'_>],
+    masks: &[u64],
+    active: u64,
+    outcomes: &[Vec<Lit>],
+    params: &ScoreParams,
+) -> (Vec<f64>, f64, f64) {
+    let pats = patterns(rows, masks, active);
+    let (probs, noise) = fit_mixture(&pats, outcomes.len(), params.p_min);
+    let ll = mixture_log_likelihood(&pats, &probs, noise, params.p_min);
+    let lits: usize =
+        outcomes.iter().enumerate().filter(|&(j, _)| active >> j & 1 == 1).map(|(_, o)| o.len()).sum();
+    (probs, noise, ll - params.alpha * lits as f64)
+}

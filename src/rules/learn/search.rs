@@ -1,0 +1,266 @@
+//! The greedy rule-set search (Pasula et al. 2007, Sec. 5.2): from the default rule,
+//! apply the best of ExplainExamples, DropRules, DropLits, DropRefs, AddLits, AddRefs and
+//! SplitOnLits while the score improves. A new rule replaces every rule that covers one
+//! of its examples, so rules cover disjoint training examples.
+
+use std::collections::{HashMap, HashSet};
+use std::rc::Rc;
+
+use rand::seq::SliceRandom;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+use crate::logic::Lit;
+
+use super::bits::Bits;
+use super::explain::{most_specific, trim};
+use super::outcomes::Fit;
+use super::workspace::Workspace;
+use super::Operator;
+
+/// A candidate rule: references, context, what it covers and its fitted outcomes.
+#[derive(Clone, Debug)]
+pub(crate) struct Cand {
+    pub t: usize,
+    pub refs: Vec<Vec<Lit>>,
+    pub context: Vec<Lit>,
+    pub cov: Bits,
+    pub fit: Rc<Fit>,
+}
+
+impl Cand {
+    /// `None` when the rule covers nothing.
+    pub fn build(ws: &mut Workspace<'_>, refs: Vec<Vec<Lit>>, context: Vec<Lit>) -> Option<Cand> {
+        let t = ws.table_of(&refs);
+        let cov = ws.coverage(t, &context);
+        Cand::with_cov(ws, t, refs, context, cov)
+    }
+
+    fn with_cov(ws: &mut Workspace<'_>, t: usize, refs: Vec<Vec<Lit>>, context: Vec<Lit>, cov: Bits) -> Option<Cand> {
+        if cov.is_empty() {
+            return None;
+        }
+        let fit = ws.fit(t, &cov);
+        Some(Cand { t, refs, context, cov, fit })
+    }
+
+    pub fn literal_count(&self) -> usize {
+        self.context.len() + self.refs.iter().map(Vec::len).sum::<usize>()
+    }
+
+    fn nvars(&self, ws: &Workspace<'_>) -> usize {
+        ws.arity + self.refs.len()
+    }
+
+    fn key(&self) -> (Vec<Vec<Lit>>, Vec<Lit>) {
+        (self.refs.clone(), self.context.clone())
+    }
+}
+
+/// The score of a rule set given as candidates with disjoint coverage.
+pub(crate) fn score_of(ws: &Workspace<'_>, rules: &[&Cand]) -> f64 {
+    let mut covered = Bits::zeros(ws.n());
+    let mut ll = 0.0;
+    let mut lits = 0;
+    for r in rules {
+        covered.or_with(&r.cov);
+        ll += r.fit.ll;
+        lits += r.literal_count();
+    }
+    let (_, dll) = ws.default_fit(&covered);
+    ll + dll - ws.params.alpha * lits as f64
+}
+
+pub(crate) struct Search {
+    pub rules: Vec<Cand>,
+    pub trace: Vec<(Operator, f64)>,
+}
+
+struct Best {
+    score: f64,
+    op: Operator,
+    rules: Vec<Cand>,
+}
+
+pub(crate) fn run(ws: &mut Workspace<'_>, seed: u64, max_refs: usize, max_steps: usize) -> Search {
+    let mut order: Vec<usize> = (0..ws.n()).collect();
+    order.shuffle(&mut ChaCha8Rng::seed_from_u64(seed));
+    let mut explained: HashMap<(Vec<Vec<Lit>>, Vec<Lit>), Option<Cand>> = HashMap::new();
+    let mut explain_key: Vec<Option<(Vec<Vec<Lit>>, Vec<Lit>)>> = vec![None; ws.n()];
+
+    let mut rules: Vec<Cand> = Vec::new();
+    let mut score = score_of(ws, &[]);
+    let mut trace = Vec::new();
+    for _ in 0..max_steps {
+        let mut best: Option<Best> = None;
+        let consider = |ws: &Workspace<'_>, op: Operator, remove: &[usize], add: Vec<Cand>, best: &mut Option<Best>| {
+            let mut kept: Vec<&Cand> = Vec::with_capacity(rules.len() + add.len());
+            for (i, r) in rules.iter().enumerate() {
+                if remove.contains(&i) || add.iter().any(|a| a.cov.intersects(&r.cov)) {
+                    continue;
+                }
+                kept.push(r);
+            }
+            kept.extend(add.iter());
+            let s = score_of(ws, &kept);
+            if s > score + 1e-9 && best.as_ref().is_none_or(|b| s > b.score + 1e-12) {
+                *best = Some(Best { score: s, op, rules: kept.into_iter().cloned().collect() });
+            }
+        };
+
+        // ExplainExamples: examples with an effect that only the default rule predicts.
+        let mut covered = Bits::zeros(ws.n());
+        for r in &rules {
+            covered.or_with(&r.cov);
+        }
+        let mut seen: HashSet<(Vec<Vec<Lit>>, Vec<Lit>)> = HashSet::new();
+        for &i in &order {
+            if covered.get(i) || ws.void.get(i) || ws.w[i] <= 0.0 {
+                continue;
+            }
+            let key = match &explain_key[i] {
+                Some(k) => k.clone(),
+                None => {
+                    let k = most_specific(ws.exs[i], &ws.preds, max_refs);
+                    explain_key[i] = Some(k.clone());
+                    k
+                }
+            };
+            if !seen.insert(key.clone()) {
+                continue;
+            }
+            let cand = match explained.get(&key) {
+                Some(c) => c.clone(),
+                None => {
+                    let c = trim(ws, key.0.clone(), key.1.clone());
+                    explained.insert(key, c.clone());
+                    c
+                }
+            };
+            if let Some(c) = cand {
+                consider(ws, Operator::ExplainExamples, &[], vec![c], &mut best);
+            }
+        }
+
+        for ri in 0..rules.len() {
+            let rule = rules[ri].clone();
+            consider(ws, Operator::DropRules, &[ri], vec![], &mut best);
+
+            // DropLits: context literals, then restriction literals.
+            for j in 0..rule.context.len() {
+                let mut ctx = rule.context.clone();
+                ctx.remove(j);
+                if let Some(c) = Cand::build(ws, rule.refs.clone(), ctx) {
+                    consider(ws, Operator::DropLits, &[ri], vec![c], &mut best);
+                }
+            }
+            for r in 0..rule.refs.len() {
+                for j in 0..rule.refs[r].len() {
+                    if rule.refs[r].len() == 1 {
+                        continue;
+                    }
+                    let mut refs = rule.refs.clone();
+                    refs[r].remove(j);
+                    if let Some(c) = Cand::build(ws, refs, rule.context.clone()) {
+                        consider(ws, Operator::DropLits, &[ri], vec![c], &mut best);
+                    }
+                }
+            }
+
+            // DropRefs.
+            for r in 0..rule.refs.len() {
+                if let Some((refs, ctx)) = drop_ref(ws.arity, &rule.refs, &rule.context, r) {
+                    if let Some(c) = Cand::build(ws, refs, ctx) {
+                        consider(ws, Operator::DropRefs, &[ri], vec![c], &mut best);
+                    }
+                }
+            }
+
+            // AddLits and SplitOnLits over atoms the rule does not mention yet.
+            let nvars = rule.nvars(ws);
+            let universe = ws.universe(nvars);
+            for &atom in universe.iter() {
+                let used = rule.context.iter().chain(rule.refs.iter().flatten()).any(|l| l.atom() == atom);
+                if used {
+                    continue;
+                }
+                let pos_bits = ws.lit_bits(rule.t, atom);
+                let mut pos_cov = rule.cov.clone();
+                pos_cov.and_with(&pos_bits);
+                let mut neg_cov = rule.cov.clone();
+                neg_cov.and_not_with(&pos_bits);
+                if pos_cov.is_empty() || neg_cov.is_empty() {
+                    continue; // Adding either sign keeps or empties the coverage.
+                }
+                let with = |lit: Lit| {
+                    let mut c = rule.context.clone();
+                    c.push(lit);
+                    c.sort_unstable();
+                    c
+                };
+                let pos = Cand::with_cov(ws, rule.t, rule.refs.clone(), with(atom), pos_cov);
+                let neg = Cand::with_cov(ws, rule.t, rule.refs.clone(), with(atom.negated()), neg_cov);
+                if let (Some(p), Some(n)) = (pos, neg) {
+                    consider(ws, Operator::AddLits, &[ri], vec![p.clone()], &mut best);
+                    consider(ws, Operator::AddLits, &[ri], vec![n.clone()], &mut best);
+                    consider(ws, Operator::SplitOnLits, &[ri], vec![p, n], &mut best);
+                }
+            }
+
+            // AddRefs: a new variable restricted by one positive literal.
+            if rule.refs.len() < max_refs {
+                let new_var = nvars as u8;
+                let universe = ws.universe(nvars + 1);
+                for &atom in universe.iter() {
+                    if !atom.mentions_var(new_var) {
+                        continue;
+                    }
+                    let mut refs = rule.refs.clone();
+                    refs.push(vec![atom]);
+                    let t = ws.table_of(&refs);
+                    let mut cov = rule.cov.clone();
+                    cov.and_with(&ws.table(t).valid);
+                    if let Some(c) = Cand::with_cov(ws, t, refs, rule.context.clone(), cov) {
+                        consider(ws, Operator::AddRefs, &[ri], vec![c], &mut best);
+                    }
+                }
+            }
+        }
+
+        match best {
+            Some(b) => {
+                rules = b.rules;
+                // Keep a canonical order so results do not depend on operator order.
+                rules.sort_by_key(|c| c.key());
+                score = b.score;
+                trace.push((b.op, b.score));
+            }
+            None => break,
+        }
+    }
+    Search { rules, trace }
+}
+
+/// The references and context without reference `r`: literals that mention its
+/// variable go, later variables shift down. `None` when a later restriction empties.
+fn drop_ref(arity: usize, refs: &[Vec<Lit>], context: &[Lit], r: usize) -> Option<(Vec<Vec<Lit>>, Vec<Lit>)> {
+    let var = (arity + r) as u8;
+    let shift = |l: Lit| l.map_vars(|v| if v > var { v - 1 } else { v });
+    let keep = |lits: &[Lit]| -> Vec<Lit> {
+        let mut out: Vec<Lit> = lits.iter().filter(|l| !l.mentions_var(var)).map(|&l| shift(l)).collect();
+        out.sort_unstable();
+        out
+    };
+    let mut new_refs = Vec::with_capacity(refs.len() - 1);
+    for (i, restriction) in refs.iter().enumerate() {
+        if i == r {
+            continue;
+        }
+        let kept = keep(restriction);
+        if kept.is_empty() {
+            return None;
+        }
+        new_refs.push(kept);
+    }
+    Some((new_refs, keep(context)))
+}

@@ -1,0 +1,228 @@
+//! The learner's evaluation engine for one action's weighted examples: binding tables
+//! per list of deictic references, literal truth as bit sets over the examples, and
+//! outcome fits cached by coverage. Scoring a candidate rule is then mostly bit-set ANDs.
+
+use std::collections::HashMap;
+use std::rc::Rc;
+
+use crate::logic::{resolve_reference, Example, Lit, ObjId, PredId};
+use crate::rules::score::ScoreParams;
+use crate::rules::DefaultRule;
+
+use super::bits::Bits;
+use super::outcomes::{induce, Fit};
+
+/// The substitutions of one list of deictic references in every example.
+pub(crate) struct Table {
+    pub nvars: usize,
+    subs: Vec<ObjId>,
+    /// Examples where every reference picks out exactly one object.
+    pub valid: Bits,
+}
+
+impl Table {
+    #[inline]
+    pub fn sub(&self, i: usize) -> &[ObjId] {
+        &self.subs[i * self.nvars..(i + 1) * self.nvars]
+    }
+}
+
+pub(crate) struct Workspace<'a> {
+    pub exs: Vec<&'a Example>,
+    pub w: Vec<f64>,
+    pub arity: usize,
+    pub preds: Vec<(PredId, usize)>,
+    pub params: ScoreParams,
+    pub void: Bits,
+    tables: Vec<Table>,
+    table_index: HashMap<Vec<Vec<Lit>>, usize>,
+    lit_bits: HashMap<(usize, Lit), Rc<Bits>>,
+    fits: HashMap<(usize, Bits), Rc<Fit>>,
+    universes: HashMap<usize, Rc<Vec<Lit>>>,
+}
+
+impl<'a> Workspace<'a> {
+    pub fn new(
+        exs: Vec<&'a Example>,
+        w: Vec<f64>,
+        arity: usize,
+        preds: Vec<(PredId, usize)>,
+        params: ScoreParams,
+    ) -> Self {
+        let n = exs.len();
+        let mut void = Bits::zeros(n);
+        for (i, ex) in exs.iter().enumerate() {
+            if ex.is_void() {
+                void.set(i);
+            }
+        }
+        Workspace {
+            exs,
+            w,
+            arity,
+            preds,
+            params,
+            void,
+            tables: Vec::new(),
+            table_index: HashMap::new(),
+            lit_bits: HashMap::new(),
+            fits: HashMap::new(),
+            universes: HashMap::new(),
+        }
+    }
+
+    pub fn n(&self) -> usize {
+        self.exs.len()
+    }
+
+    pub fn table(&self, t: usize) -> &Table {
+        &self.tables[t]
+    }
+
+    /// The binding table of `refs`, built from the table of its prefix.
+    pub fn table_of(&mut self, refs: &[Vec<Lit>]) -> usize {
+        if let Some(&t) = self.table_index.get(refs) {
+            return t;
+        }
+        let n = self.n();
+        let table = match refs.split_last() {
+            None => {
+                let mut valid = Bits::zeros(n);
+                let mut subs = Vec::with_capacity(n * self.arity);
+                for (i, ex) in self.exs.iter().enumerate() {
+                    if ex.args.len() == self.arity {
+                        valid.set(i);
+                        subs.extend_from_slice(&ex.args);
+                    } else {
+                        subs.extend(std::iter::repeat_n(ObjId(0), self.arity));
+                    }
+                }
+                Table { nvars: self.arity, subs, valid }
+            }
+            Some((last, prefix)) => {
+                let p = self.table_of(prefix);
+                let parent = &self.tables[p];
+                let nvars = parent.nvars + 1;
+                let mut valid = Bits::zeros(n);
+                let mut subs = Vec::with_capacity(n * nvars);
+                let mut sub = Vec::with_capacity(nvars);
+                for i in 0..n {
+                    sub.clear();
+                    sub.extend_from_slice(parent.sub(i));
+                    let found =
+                        if parent.valid.get(i) { resolve_reference(last, self.exs[i], &mut sub) } else { None };
+                    match found {
+                        Some(o) => {
+                            valid.set(i);
+                            sub.push(o);
+                        }
+                        None => sub.push(ObjId(0)),
+                    }
+                    subs.extend_from_slice(&sub);
+                }
+                Table { nvars, subs, valid }
+            }
+        };
+        let t = self.tables.len();
+        self.tables.push(table);
+        self.table_index.insert(refs.to_vec(), t);
+        t
+    }
+
+    /// The examples (valid in table `t`) where `lit` holds in the before-state.
+    pub fn lit_bits(&mut self, t: usize, lit: Lit) -> Rc<Bits> {
+        if let Some(b) = self.lit_bits.get(&(t, lit)) {
+            return b.clone();
+        }
+        let bits = if !lit.positive() {
+            let mut b = self.tables[t].valid.clone();
+            b.and_not_with(&self.lit_bits(t, lit.atom()));
+            b
+        } else {
+            let table = &self.tables[t];
+            let mut b = Bits::zeros(self.exs.len());
+            for i in table.valid.iter() {
+                if lit.holds(&self.exs[i].before, table.sub(i)) {
+                    b.set(i);
+                }
+            }
+            b
+        };
+        let rc = Rc::new(bits);
+        self.lit_bits.insert((t, lit), rc.clone());
+        rc
+    }
+
+    /// The examples a rule with references `t` and this context covers.
+    pub fn coverage(&mut self, t: usize, context: &[Lit]) -> Bits {
+        let mut cov = self.tables[t].valid.clone();
+        for &l in context {
+            let b = self.lit_bits(t, l);
+            cov.and_with(&b);
+        }
+        cov
+    }
+
+    /// The outcomes induced for (and fitted to) the examples in `cov`.
+    pub fn fit(&mut self, t: usize, cov: &Bits) -> Rc<Fit> {
+        if let Some(f) = self.fits.get(&(t, cov.clone())) {
+            return f.clone();
+        }
+        let fit = Rc::new(induce(self, t, cov));
+        self.fits.insert((t, cov.clone()), fit.clone());
+        fit
+    }
+
+    /// The default rule fitted to the examples outside `covered`, and its log-likelihood.
+    pub fn default_fit(&self, covered: &Bits) -> (DefaultRule, f64) {
+        let (mut void, mut changed) = (0.0, 0.0);
+        let mut rest = Bits::ones(self.n());
+        rest.and_not_with(covered);
+        for i in rest.iter() {
+            if self.void.get(i) {
+                void += self.w[i];
+            } else {
+                changed += self.w[i];
+            }
+        }
+        let d = DefaultRule::fit(void, changed, self.params.p_min);
+        let ll = d.log_likelihood(void, changed, self.params.p_min);
+        (d, ll)
+    }
+
+    /// Every positive atom over `nvars` distinct variables, in a fixed order.
+    pub fn universe(&mut self, nvars: usize) -> Rc<Vec<Lit>> {
+        if let Some(u) = self.universes.get(&nvars) {
+            return u.clone();
+        }
+        let mut out = Vec::new();
+        for &(p, arity) in &self.preds {
+            for tuple in tuples(nvars, arity) {
+                out.push(Lit::vars(p, &tuple));
+            }
+        }
+        out.sort_unstable();
+        let rc = Rc::new(out);
+        self.universes.insert(nvars, rc.clone());
+        rc
+    }
+}
+
+/// All `arity`-tuples of distinct variables below `nvars`.
+pub(crate) fn tuples(nvars: usize, arity: usize) -> Vec<Vec<u8>> {
+    let mut out = vec![Vec::new()];
+    for _ in 0..arity {
+        let mut next = Vec::new();
+        for t in &out {
+            for v in 0..nvars as u8 {
+                if !t.contains(&v) {
+                    let mut t2 = t.clone();
+                    t2.push(v);
+                    next.push(t2);
+                }
+            }
+        }
+        out = next;
+    }
+    out
+}

@@ -1,0 +1,20 @@
+//! NID rules (Pasula, Zettlemoyer & Kaelbling 2007): rules, outcomes, rule sets with the
+//! default rule, unique coverage, the noisy likelihood and the penalised score; [`learn`]
+//! is the greedy rule-set learner. Rule sets convert to and from the model AST.
+
+mod convert;
+mod error;
+mod fit;
+pub mod learn;
+mod outcome;
+mod rule;
+mod rule_set;
+mod score;
+
+pub use convert::var_name;
+pub use error::RuleError;
+pub use fit::{fit_mixture, mixture_log_likelihood, Pattern, MAX_OUTCOMES};
+pub use outcome::Outcome;
+pub use rule::Rule;
+pub use rule_set::{Coverage, DefaultRule, RuleSet};
+pub use score::{Score, ScoreParams, DEFAULT_ALPHA, DEFAULT_P_MIN};

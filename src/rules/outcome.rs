@@ -1,0 +1,28 @@
+//! An outcome: the literals a rule's action makes true (or false), with its probability.
+
+use crate::logic::{outcome_explains, Example, Lit, ObjId};
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Outcome {
+    /// Sorted, distinct, non-contradictory literals; empty for "no change".
+    pub changes: Vec<Lit>,
+    pub probability: f64,
+}
+
+impl Outcome {
+    pub fn new(mut changes: Vec<Lit>, probability: f64) -> Self {
+        changes.sort_unstable();
+        changes.dedup();
+        Outcome { changes, probability }
+    }
+
+    /// Whether this outcome turns the example's before-state into its after-state.
+    pub fn explains(&self, ex: &Example, sub: &[ObjId]) -> bool {
+        outcome_explains(&self.changes, ex, sub)
+    }
+
+    /// No literal appears with both signs in the union of two outcomes.
+    pub fn compatible(a: &[Lit], b: &[Lit]) -> bool {
+        a.iter().all(|l| !b.contains(&l.negated()))
+    }
+}

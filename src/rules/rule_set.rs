@@ -1,0 +1,141 @@
+//! A rule set for one action symbol: its rules and the default rule, which takes every
+//! example that no rule, or more than one, covers (unique coverage).
+
+use crate::logic::{ActionId, Example, Substitution};
+
+use super::rule::Rule;
+use super::score::{Score, ScoreParams};
+
+/// The default rule predicts no change (`no_change`) or noise (`noise`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DefaultRule {
+    pub no_change: f64,
+    pub noise: f64,
+}
+
+impl Default for DefaultRule {
+    fn default() -> Self {
+        DefaultRule { no_change: 1.0, noise: 0.0 }
+    }
+}
+
+impl DefaultRule {
+    pub fn likelihood(&self, ex: &Example, p_min: f64) -> f64 {
+        let no_change = if ex.is_void() { self.no_change } else { 0.0 };
+        no_change + self.noise * p_min
+    }
+
+    /// The maximum-likelihood fit to `void` weight of unchanged examples and `changed`
+    /// weight of the others: `p = (W_v (1 - m) - W_c m) / ((1 - m) W)`, clamped.
+    pub fn fit(void: f64, changed: f64, p_min: f64) -> Self {
+        let total = void + changed;
+        if total <= 0.0 || p_min >= 1.0 {
+            return DefaultRule::default();
+        }
+        let p = ((void * (1.0 - p_min) - changed * p_min) / ((1.0 - p_min) * total)).clamp(0.0, 1.0);
+        DefaultRule { no_change: p, noise: 1.0 - p }
+    }
+
+    /// The weighted log-likelihood of a fit to `void` and `changed` weights.
+    pub fn log_likelihood(&self, void: f64, changed: f64, p_min: f64) -> f64 {
+        let mut ll = 0.0;
+        if void > 0.0 {
+            ll += void * (self.no_change + self.noise * p_min).ln();
+        }
+        if changed > 0.0 {
+            ll += changed * (self.noise * p_min).ln();
+        }
+        ll
+    }
+}
+
+/// Which rule predicts an example.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Coverage {
+    /// Exactly one rule covers it, under this substitution.
+    Rule { index: usize, sub: Substitution },
+    /// No rule or several cover it.
+    Default,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct RuleSet {
+    pub action: ActionId,
+    pub rules: Vec<Rule>,
+    pub default: DefaultRule,
+}
+
+impl RuleSet {
+    /// Only the default rule.
+    pub fn new(action: ActionId) -> Self {
+        RuleSet { action, rules: Vec::new(), default: DefaultRule::default() }
+    }
+
+    /// The rule that uniquely covers `ex`, or the default rule.
+    pub fn coverage(&self, ex: &Example) -> Coverage {
+        let mut found = None;
+        for (index, rule) in self.rules.iter().enumerate() {
+            if let Some(sub) = rule.bind(ex) {
+                if found.is_some() {
+                    return Coverage::Default;
+                }
+                found = Some(Coverage::Rule { index, sub });
+            }
+        }
+        found.unwrap_or(Coverage::Default)
+    }
+
+    /// `P(s' | s, a)` under the covering rule (or the default rule).
+    pub fn likelihood(&self, ex: &Example, p_min: f64) -> f64 {
+        match self.coverage(ex) {
+            Coverage::Rule { index, sub } => self.rules[index].likelihood(ex, sub.objects(), p_min),
+            Coverage::Default => self.default.likelihood(ex, p_min),
+        }
+    }
+
+    /// One example's (unweighted) contribution to the log-likelihood.
+    pub fn log_likelihood(&self, ex: &Example, p_min: f64) -> f64 {
+        self.likelihood(ex, p_min).ln()
+    }
+
+    /// The PEN term: literals in every context and deictic restriction.
+    pub fn literal_count(&self) -> usize {
+        self.rules.iter().map(Rule::literal_count).sum()
+    }
+
+    /// The score on weighted examples (`weights[i]` for `examples[i]`; examples of other
+    /// actions are skipped).
+    pub fn score(&self, examples: &[&Example], weights: &[f64], params: &ScoreParams) -> Score {
+        let mut ll = 0.0;
+        for (ex, &w) in examples.iter().zip(weights) {
+            if ex.action != self.action || w <= 0.0 {
+                continue;
+            }
+            ll += w * self.log_likelihood(ex, params.p_min);
+        }
+        Score::new(ll, self.literal_count(), params.alpha)
+    }
+
+    /// Refits every probability (rules and default) to weighted examples under unique
+    /// coverage, keeping the outcomes.
+    pub fn refit(&mut self, examples: &[&Example], weights: &[f64], p_min: f64) {
+        let mut covered: Vec<Vec<(&Example, Substitution, f64)>> = vec![Vec::new(); self.rules.len()];
+        let (mut void, mut changed) = (0.0, 0.0);
+        for (ex, &w) in examples.iter().zip(weights) {
+            if ex.action != self.action {
+                continue;
+            }
+            match self.coverage(ex) {
+                Coverage::Rule { index, sub } => covered[index].push((ex, sub, w)),
+                Coverage::Default if ex.is_void() => void += w,
+                Coverage::Default => changed += w,
+            }
+        }
+        for (rule, cov) in self.rules.iter_mut().zip(&covered) {
+            let items: Vec<(&Example, &[crate::logic::ObjId], f64)> =
+                cov.iter().map(|(e, s, w)| (*e, s.objects(), *w)).collect();
+            rule.refit(&items, p_min);
+        }
+        self.default = DefaultRule::fit(void, changed, p_min);
+    }
+}
