@@ -9,6 +9,7 @@
 
 use super::formula::Ident;
 use crate::syntax::span::Loc;
+use super::Comments;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Domain {
@@ -19,6 +20,8 @@ pub struct Domain {
     /// Relational action symbols with their parameters (`push ?o`). Learned actions
     /// `c1..cK` take the signature of the template they were learned for.
     pub actions: Vec<ActionDecl>,
+    /// Whole-line `;` comments written just before it, kept by the printer.
+    pub comments: Comments,
     pub loc: Loc,
 }
 
@@ -27,6 +30,8 @@ pub struct Domain {
 pub struct PredicateDecl {
     pub name: Ident,
     pub params: Vec<Ident>,
+    /// Whole-line `;` comments written just before it, kept by the printer.
+    pub comments: Comments,
     pub loc: Loc,
 }
 
@@ -41,6 +46,8 @@ impl PredicateDecl {
 pub struct ActionDecl {
     pub name: Ident,
     pub params: Vec<Ident>,
+    /// Whole-line `;` comments written just before it, kept by the printer.
+    pub comments: Comments,
     pub loc: Loc,
 }
 

@@ -17,6 +17,17 @@ pub use scenario::{
 
 use super::span::Spanned;
 
+/// Whole-line comments (without the leading `;` and one space) attached to the item that
+/// follows them.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Comments(pub Vec<String>);
+
+impl Comments {
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+}
+
 /// One parsed file: which kind it is follows from its first keyword.
 #[derive(Clone, Debug, PartialEq)]
 pub enum File {

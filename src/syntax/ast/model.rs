@@ -16,12 +16,15 @@
 use super::formula::{Atom, Conjunction, Ident, Literal, Term};
 use crate::syntax::real::Real;
 use crate::syntax::span::{Loc, Spanned};
+use super::Comments;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Model {
     pub name: Ident,
     pub header: ModelHeader,
     pub actions: Vec<LearnedAction>,
+    /// Whole-line `;` comments written just before it, kept by the printer.
+    pub comments: Comments,
     pub loc: Loc,
 }
 
@@ -64,6 +67,8 @@ pub struct LearnedAction {
     pub experiences: Option<Spanned<u64>>,
     pub rules: Vec<Rule>,
     pub default: Option<DefaultRule>,
+    /// Whole-line `;` comments written just before it, kept by the printer.
+    pub comments: Comments,
     pub loc: Loc,
 }
 
@@ -80,6 +85,8 @@ pub struct Rule {
     pub context: Conjunction,
     /// The outcomes, the noise outcome (if any) among them.
     pub outcomes: Vec<Outcome>,
+    /// Whole-line `;` comments written just before it, kept by the printer.
+    pub comments: Comments,
     pub loc: Loc,
 }
 

@@ -20,6 +20,7 @@
 use super::formula::{Conjunction, Ident};
 use crate::syntax::real::Real;
 use crate::syntax::span::{Loc, Spanned};
+use super::Comments;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Scenario {
@@ -32,6 +33,8 @@ pub struct Scenario {
     pub configs: Vec<Config>,
     pub collect: Option<CollectPlan>,
     pub tasks: Vec<Task>,
+    /// Whole-line `;` comments written just before it, kept by the printer.
+    pub comments: Comments,
     pub loc: Loc,
 }
 
@@ -45,6 +48,8 @@ pub struct ModelInstance {
     pub yaw_deg: Spanned<Real>,
     /// A free body (the box) rather than an articulation rooted in the world.
     pub free: bool,
+    /// Whole-line `;` comments written just before it, kept by the printer.
+    pub comments: Comments,
     pub loc: Loc,
 }
 
@@ -80,6 +85,8 @@ pub struct ObjectDecl {
     pub graspable: bool,
     /// Binding friction (latches): resistance per newton of force across the joint axis.
     pub binding: Option<Spanned<Real>>,
+    /// Whole-line `;` comments written just before it, kept by the printer.
+    pub comments: Comments,
     pub loc: Loc,
 }
 
@@ -89,6 +96,8 @@ pub struct ObjectDecl {
 pub struct Lock {
     pub object: Ident,
     pub condition: Conjunction,
+    /// Whole-line `;` comments written just before it, kept by the printer.
+    pub comments: Comments,
     pub loc: Loc,
 }
 
@@ -99,6 +108,8 @@ pub struct Block {
     pub blocker: Ident,
     pub blocked: Ident,
     pub region: Spanned<[[Real; 3]; 2]>,
+    /// Whole-line `;` comments written just before it, kept by the printer.
+    pub comments: Comments,
     pub loc: Loc,
 }
 
@@ -108,6 +119,8 @@ pub struct Config {
     pub name: Ident,
     pub joints: Vec<JointSetting>,
     pub poses: Vec<PoseSetting>,
+    /// Whole-line `;` comments written just before it, kept by the printer.
+    pub comments: Comments,
     pub loc: Loc,
 }
 
@@ -143,6 +156,8 @@ pub struct CollectPlan {
     pub time_limit: Option<Spanned<Real>>,
     /// The speed that counts as moving, metres per second.
     pub min_speed: Option<Spanned<Real>>,
+    /// Whole-line `;` comments written just before it, kept by the printer.
+    pub comments: Comments,
     pub loc: Loc,
 }
 
@@ -153,6 +168,8 @@ pub struct Task {
     pub from: Ident,
     pub goal: Conjunction,
     pub max_actions: Spanned<u64>,
+    /// Whole-line `;` comments written just before it, kept by the printer.
+    pub comments: Comments,
     pub loc: Loc,
 }
 
