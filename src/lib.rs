@@ -1,10 +1,12 @@
 //! capel: coupled learning of action parameters and relational forward models.
 //!
-//! The pipeline runs one way: text ([`syntax`]) -> checked domain ([`check`]) ->
-//! simulated experience ([`sim`], [`experience`]) -> clustering and rule learning
-//! ([`cluster`], [`rules`]) -> printed models, plans ([`plan`]) and evaluation ([`eval`]).
+//! The pipeline runs one way: text ([`syntax`]) -> checked domain ([`check`], [`load`]) ->
+//! simulated experience (`sim`, [`experience`]) -> clustering and rule learning
+//! (`cluster`, `rules`) -> printed models, plans (`plan`) and evaluation (`eval`).
 
 pub mod check;
+pub mod commands;
 pub mod experience;
 pub mod io;
+pub mod load;
 pub mod syntax;

@@ -1,12 +1,22 @@
 //! The capel language: text -> spanned AST -> text.
 //!
-//! Step one, [`parse`]: pest pairs from `grammar/capel.pest` become the AST of [`ast`]
-//! (nothing else touches pest). Step two, [`print`]: the canonical printer, which reparses
-//! its own output as a soundness check. Errors become miette diagnostics ([`diagnostics`]).
+//! Step one, [`parse_file`]: pest pairs from `grammar/capel.pest` become the AST of
+//! [`ast`] (nothing else touches pest). Step two, [`print_file`]: the canonical printer,
+//! which reparses its own output as a soundness check. Errors are [`Diagnostics`].
 
 pub mod ast;
-mod span;
+mod diagnostics;
+mod parse;
 mod real;
+mod span;
 
+pub use diagnostics::{source, Diagnostics, Problem, Source};
+pub use parse::{parse_domain, parse_file, parse_formula, parse_model, parse_scenario, DEFAULT_MAX_ACTIONS};
 pub use real::{round_distribution, Real, DECIMALS};
 pub use span::{Loc, Span, Spanned};
+mod print;
+
+pub use print::{
+    atom as print_atom, canonical, canonical_model, conj as print_conjunction, literal as print_literal, natural_cmp,
+    print_checked, print_file, print_model, term as print_term,
+};

@@ -1,0 +1,246 @@
+//! Scenario checks: object types, URDF files, links and joints, mechanisms, configurations
+//! and tasks against the scenario's own names.
+
+use std::collections::HashMap;
+use std::path::Path;
+
+use super::{closest, list, Checker};
+use crate::syntax::ast::{Domain, Ident, ObjectDecl, Scenario};
+use crate::syntax::Problem;
+
+/// The link and joint names of one URDF file (`None` when it could not be read).
+struct UrdfNames {
+    links: Vec<String>,
+    /// Joint name -> the link it moves.
+    joints: Vec<(String, String)>,
+}
+
+impl Checker {
+    pub(super) fn scenario(&mut self, s: &Scenario, d: &Domain, path: &Path) {
+        let base = path.parent().unwrap_or(Path::new("."));
+        self.unique("model", s.models.iter().map(|m| &m.name));
+        self.unique("object", s.objects.iter().map(|o| &o.name));
+        self.unique("config", s.configs.iter().map(|c| &c.name));
+        self.unique("task", s.tasks.iter().map(|t| &t.name));
+
+        let mut urdfs: HashMap<&str, Option<UrdfNames>> = HashMap::new();
+        for m in &s.models {
+            let file = base.join(&m.urdf.node);
+            let names = if !file.is_file() {
+                self.report(
+                    Problem::error("capel::check::urdf-missing", format!("URDF file `{}` not found", m.urdf.node), m.urdf.span)
+                        .label(format!("looked for {}", file.display()))
+                        .help("URDF paths are relative to the scenario file's directory"),
+                );
+                None
+            } else {
+                match urdf_rs::read_file(&file) {
+                    Ok(robot) => Some(UrdfNames {
+                        links: robot.links.iter().map(|l| l.name.clone()).collect(),
+                        joints: robot.joints.iter().map(|j| (j.name.clone(), j.child.link.clone())).collect(),
+                    }),
+                    Err(e) => {
+                        self.report(
+                            Problem::error("capel::check::urdf", format!("URDF file `{}` does not parse: {e}", m.urdf.node), m.urdf.span)
+                                .label("invalid URDF")
+                                .help("check the file with `check_urdf` (Debian package liburdfdom-tools)"),
+                        );
+                        None
+                    }
+                }
+            };
+            urdfs.insert(m.name.node.as_str(), names);
+        }
+
+        let types: Vec<&str> = d.types.iter().map(|t| t.node.as_str()).collect();
+        let model_names: Vec<&str> = s.models.iter().map(|m| m.name.node.as_str()).collect();
+        for o in &s.objects {
+            if !types.contains(&o.ty.node.as_str()) {
+                let help = match closest(&o.ty.node, &types) {
+                    Some(t) => format!("did you mean `{t}`? Domain `{}` has types {}", d.name.node, list(&types)),
+                    None => format!("domain `{}` has types {}", d.name.node, list(&types)),
+                };
+                self.report(
+                    Problem::error("capel::check::undeclared-type", format!("type `{}` is not declared", o.ty.node), o.ty.span)
+                        .label("not a type of the domain")
+                        .help(help),
+                );
+            }
+            match urdfs.get(o.model.node.as_str()) {
+                None if !o.model.node.is_empty() => self.report(
+                    Problem::error("capel::check::unknown-model", format!("model `{}` is not in `(:models ...)`", o.model.node), o.model.span)
+                        .label("unknown model")
+                        .help(format!("the scenario's models are {}", list(&model_names))),
+                ),
+                Some(Some(names)) => self.urdf_binding(o, names),
+                _ => {}
+            }
+            if o.joint.is_none() {
+                for b in [&o.closed, &o.open].into_iter().flatten() {
+                    self.report(
+                        Problem::error("capel::check::threshold", format!("object `{}` has a threshold but no joint", o.name.node), b.span)
+                            .label("threshold of which joint?")
+                            .help("add `:joint NAME`, or remove the threshold"),
+                    );
+                }
+            }
+        }
+
+        let objects: Vec<&str> = s.objects.iter().map(|o| o.name.node.as_str()).collect();
+        let object = |name: &str| s.objects.iter().find(|o| o.name.node == name);
+        for l in &s.locks {
+            match object(&l.object.node) {
+                None => self.unknown_object(&l.object, &objects),
+                Some(o) if o.joint.is_none() => self.no_joint(&l.object, "a lock holds a joint"),
+                Some(_) => {}
+            }
+            self.ground_formula(&l.condition, d, &objects, "lock condition");
+        }
+        for b in &s.blocks {
+            for name in [&b.blocker, &b.blocked] {
+                if object(&name.node).is_none() {
+                    self.unknown_object(name, &objects);
+                }
+            }
+            let [lo, hi] = b.region.node;
+            if (0..3).any(|i| lo[i].get() > hi[i].get()) {
+                self.report(
+                    Problem::error("capel::check::region", "the region's first corner is not below its second", b.region.span)
+                        .label("empty region")
+                        .help("write the corner with the smaller x, y and z first"),
+                );
+            }
+        }
+        for c in &s.configs {
+            for j in &c.joints {
+                match object(&j.object.node) {
+                    None => self.unknown_object(&j.object, &objects),
+                    Some(o) if o.joint.is_none() => self.no_joint(&j.object, "a joint position needs a joint"),
+                    Some(_) => {}
+                }
+            }
+            for p in &c.poses {
+                match object(&p.object.node) {
+                    None => self.unknown_object(&p.object, &objects),
+                    Some(o) => {
+                        let free = s.models.iter().any(|m| m.name.node == o.model.node && m.free);
+                        if !free {
+                            self.report(
+                                Problem::error("capel::check::pose", format!("object `{}` is not free to be placed", p.object.node), p.object.span)
+                                    .label("part of an articulation")
+                                    .help("only objects of a `:free` model (a box) take a position; set joints with `:joints`"),
+                            );
+                        }
+                    }
+                }
+            }
+        }
+        let config_names: Vec<&str> = s.configs.iter().map(|c| c.name.node.as_str()).collect();
+        for t in &s.tasks {
+            if !t.from.node.is_empty() && s.config(&t.from.node).is_none() {
+                let help = match closest(&t.from.node, &config_names) {
+                    Some(c) => format!("did you mean `{c}`? The configs are {}", list(&config_names)),
+                    None => format!("the scenario's configs are {}", list(&config_names)),
+                };
+                self.report(
+                    Problem::error("capel::check::unknown-config", format!("config `{}` is not defined", t.from.node), t.from.span)
+                        .label("unknown config")
+                        .help(help),
+                );
+            }
+            if t.max_actions.node == 0 {
+                self.report(
+                    Problem::error("capel::check::task", "a task needs at least one action", t.max_actions.span)
+                        .label("zero actions")
+                        .help("use `:max-actions 5`, the paper's limit"),
+                );
+            }
+            self.ground_formula(&t.goal, d, &objects, "goal");
+        }
+        if let Some(c) = &s.collect {
+            if let Some(n) = &c.experiences {
+                if n.node == 0 {
+                    self.report(
+                        Problem::error("capel::check::collect", "the collection plan collects no experiences", n.span)
+                            .label("zero")
+                            .help("collect at least one experience (the paper uses 500 and 1000)"),
+                    );
+                }
+            }
+            for (key, v) in [
+                (":force-limit", &c.force_limit),
+                (":force-rate", &c.force_rate),
+                (":time-limit", &c.time_limit),
+                (":min-speed", &c.min_speed),
+            ] {
+                if let Some(x) = v {
+                    if x.node.get() <= 0.0 {
+                        self.report(
+                            Problem::error("capel::check::collect", format!("`{key}` must be positive"), x.span)
+                                .label("not positive")
+                                .help(format!("give `{key}` a value above zero")),
+                        );
+                    }
+                }
+            }
+            if let Some(x) = &c.noise_deg {
+                if x.node.get() < 0.0 {
+                    self.report(
+                        Problem::error("capel::check::collect", "`:noise-deg` cannot be negative", x.span)
+                            .label("negative")
+                            .help("the paper uses 10 degrees; 0 turns the noise off"),
+                    );
+                }
+            }
+        }
+    }
+
+    fn no_joint(&mut self, name: &Ident, why: &str) {
+        self.report(
+            Problem::error("capel::check::no-joint", format!("object `{}` has no joint", name.node), name.span)
+                .label("no `:joint`")
+                .help(format!("{why}: give the object `:joint NAME`")),
+        );
+    }
+
+    fn urdf_binding(&mut self, o: &ObjectDecl, names: &UrdfNames) {
+        if !names.links.iter().any(|l| l == &o.link.node) {
+            let links: Vec<&str> = names.links.iter().map(String::as_str).collect();
+            self.report(
+                Problem::error("capel::check::urdf-link", format!("model `{}` has no link `{}`", o.model.node, o.link.node), o.link.span)
+                    .label("not in the URDF")
+                    .help(match closest(&o.link.node, &links) {
+                        Some(l) => format!("did you mean `{l}`? The links are {}", list(&links)),
+                        None => format!("the links are {}", list(&links)),
+                    }),
+            );
+        }
+        if let Some(j) = &o.joint {
+            match names.joints.iter().find(|(name, _)| name == &j.node) {
+                None => {
+                    let joints: Vec<&str> = names.joints.iter().map(|(n, _)| n.as_str()).collect();
+                    self.report(
+                        Problem::error("capel::check::urdf-joint", format!("model `{}` has no joint `{}`", o.model.node, j.node), j.span)
+                            .label("not in the URDF")
+                            .help(match closest(&j.node, &joints) {
+                                Some(n) => format!("did you mean `{n}`? The joints are {}", list(&joints)),
+                                None => format!("the joints are {}", list(&joints)),
+                            }),
+                    );
+                }
+                Some((_, child)) if child != &o.link.node && names.links.iter().any(|l| l == &o.link.node) => {
+                    self.report(
+                        Problem::error(
+                            "capel::check::urdf-joint",
+                            format!("joint `{}` moves link `{child}`, not `{}`", j.node, o.link.node),
+                            j.span,
+                        )
+                        .label("moves another link")
+                        .help(format!("bind the object to link `{child}`, or name the joint that moves `{}`", o.link.node)),
+                    );
+                }
+                Some(_) => {}
+            }
+        }
+    }
+}

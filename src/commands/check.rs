@@ -1,0 +1,39 @@
+//! `capel check FILE...`: parse and check every file, report every problem at once.
+
+use std::path::{Path, PathBuf};
+
+use crate::load::{check_loaded, load_domain, parse_path, Loaded};
+use crate::syntax::Diagnostics;
+
+/// Checks `files`; `domain` is an explicit domain file for models and scenarios.
+/// Returns the problems of all files (empty when everything is fine).
+pub fn check_paths(files: &[PathBuf], domain: Option<&Path>) -> Diagnostics {
+    let mut diags = Diagnostics::default();
+    let explicit = match domain.map(load_domain).transpose() {
+        Ok(d) => d,
+        Err(e) => return e,
+    };
+    let mut loaded: Vec<Loaded> = Vec::new();
+    for f in files {
+        match parse_path(f) {
+            Ok(l) => loaded.push(l),
+            Err(e) => diags.extend(e),
+        }
+    }
+    let given: Vec<&Loaded> = loaded.iter().collect();
+    for l in &loaded {
+        let (_, d) = check_loaded(l, explicit.as_ref(), &given);
+        diags.extend(d);
+    }
+    diags
+}
+
+/// Runs `capel check`: `Ok(())` when no file has an error.
+pub fn run(files: &[PathBuf], domain: Option<&Path>) -> miette::Result<()> {
+    let diags = check_paths(files, domain);
+    if diags.has_errors() {
+        return Err(diags.into());
+    }
+    eprintln!("checked {} file{}: no problems", files.len(), if files.len() == 1 { "" } else { "s" });
+    Ok(())
+}

@@ -1,0 +1,200 @@
+//! Diagnostics: every syntax and semantic error of a file, as miette reports.
+//!
+//! A [`Problem`] is one error with its file, a labelled span and a help line; a
+//! [`Diagnostics`] holds all problems found, so a file's errors are reported at once.
+
+use std::fmt;
+use std::sync::Arc;
+
+use miette::{Diagnostic, LabeledSpan, NamedSource, Severity, SourceCode};
+
+use super::span::Span;
+
+/// The text of one file, shared by all problems found in it.
+pub type Source = Arc<NamedSource<String>>;
+
+/// Makes the shared source of a file for its diagnostics.
+pub fn source(path: &str, text: &str) -> Source {
+    Arc::new(NamedSource::new(path, text.to_string()).with_language("lisp"))
+}
+
+/// One error in one file.
+#[derive(Clone)]
+pub struct Problem {
+    /// A stable code, e.g. `capel::syntax`, `capel::check::arity`.
+    pub code: &'static str,
+    /// Lowercase, user names in backticks.
+    pub message: String,
+    pub span: Span,
+    /// What the span shows.
+    pub label: String,
+    /// How to fix it.
+    pub help: Option<String>,
+    pub severity: Severity,
+    pub src: Option<Source>,
+}
+
+impl Problem {
+    pub fn error(code: &'static str, message: impl Into<String>, span: Span) -> Self {
+        Problem {
+            code,
+            message: message.into(),
+            span,
+            label: String::new(),
+            help: None,
+            severity: Severity::Error,
+            src: None,
+        }
+    }
+
+    pub fn label(mut self, label: impl Into<String>) -> Self {
+        self.label = label.into();
+        self
+    }
+
+    pub fn help(mut self, help: impl Into<String>) -> Self {
+        self.help = Some(help.into());
+        self
+    }
+
+    pub fn warning(mut self) -> Self {
+        self.severity = Severity::Warning;
+        self
+    }
+
+    pub fn in_source(mut self, src: &Source) -> Self {
+        self.src = Some(src.clone());
+        self
+    }
+
+    /// The file this problem is in, if known.
+    pub fn path(&self) -> Option<&str> {
+        self.src.as_ref().map(|s| s.name())
+    }
+
+    pub fn is_error(&self) -> bool {
+        self.severity == Severity::Error
+    }
+}
+
+impl fmt::Debug for Problem {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("Problem")
+            .field("code", &self.code)
+            .field("message", &self.message)
+            .field("span", &(self.span.start..self.span.end))
+            .field("label", &self.label)
+            .field("help", &self.help)
+            .finish()
+    }
+}
+
+impl fmt::Display for Problem {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+impl std::error::Error for Problem {}
+
+impl Diagnostic for Problem {
+    fn code<'a>(&'a self) -> Option<Box<dyn fmt::Display + 'a>> {
+        Some(Box::new(self.code))
+    }
+
+    fn severity(&self) -> Option<Severity> {
+        Some(self.severity)
+    }
+
+    fn help<'a>(&'a self) -> Option<Box<dyn fmt::Display + 'a>> {
+        self.help.as_ref().map(|h| Box::new(h) as Box<dyn fmt::Display>)
+    }
+
+    fn source_code(&self) -> Option<&dyn SourceCode> {
+        self.src.as_ref().map(|s| s.as_ref() as &dyn SourceCode)
+    }
+
+    fn labels(&self) -> Option<Box<dyn Iterator<Item = LabeledSpan> + '_>> {
+        self.src.as_ref()?;
+        let label = (!self.label.is_empty()).then(|| self.label.clone());
+        Some(Box::new(std::iter::once(LabeledSpan::new_with_span(label, self.span))))
+    }
+}
+
+/// All problems found in one or more files. Its `Display` says how many there are; the
+/// problems render as related diagnostics.
+#[derive(Clone, Debug, Default)]
+pub struct Diagnostics {
+    pub problems: Vec<Problem>,
+}
+
+impl Diagnostics {
+    pub fn new(problems: Vec<Problem>) -> Self {
+        Diagnostics { problems }
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.problems.is_empty()
+    }
+
+    pub fn has_errors(&self) -> bool {
+        self.problems.iter().any(Problem::is_error)
+    }
+
+    pub fn extend(&mut self, other: Diagnostics) {
+        self.problems.extend(other.problems);
+    }
+
+    pub fn push(&mut self, p: Problem) {
+        self.problems.push(p);
+    }
+
+    /// `Ok(value)` when no problem is an error.
+    pub fn into_result<T>(self, value: T) -> Result<T, Diagnostics> {
+        if self.has_errors() { Err(self) } else { Ok(value) }
+    }
+
+    /// Renders every problem as miette does on a terminal without colour: the form the
+    /// snapshot tests keep.
+    pub fn render_plain(&self) -> String {
+        let handler = miette::GraphicalReportHandler::new_themed(miette::GraphicalTheme::unicode_nocolor())
+            .with_width(100)
+            .with_links(false);
+        let mut out = String::new();
+        for p in &self.problems {
+            // INVARIANT: writing into a String cannot fail.
+            let _ = handler.render_report(&mut out, p);
+        }
+        out
+    }
+}
+
+impl fmt::Display for Diagnostics {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let errors = self.problems.iter().filter(|p| p.is_error()).count();
+        let files: Vec<&str> = {
+            let mut v: Vec<&str> = self.problems.iter().filter_map(Problem::path).collect();
+            v.dedup();
+            v
+        };
+        let plural = if errors == 1 { "" } else { "s" };
+        match files.as_slice() {
+            [one] => write!(f, "{errors} error{plural} in `{one}`"),
+            _ => write!(f, "{errors} error{plural}"),
+        }
+    }
+}
+
+impl std::error::Error for Diagnostics {}
+
+impl Diagnostic for Diagnostics {
+    fn related<'a>(&'a self) -> Option<Box<dyn Iterator<Item = &'a dyn Diagnostic> + 'a>> {
+        Some(Box::new(self.problems.iter().map(|p| p as &dyn Diagnostic)))
+    }
+}
+
+impl From<Problem> for Diagnostics {
+    fn from(p: Problem) -> Self {
+        Diagnostics { problems: vec![p] }
+    }
+}
