@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 
 use crate::check::check_file;
 use crate::syntax::ast::{Domain, File, Model, Scenario};
-use crate::syntax::{parse_file, source, Diagnostics, Problem, Source, Span};
+use crate::syntax::{Diagnostics, Problem, Source, Span, parse_file, source};
 
 /// A parsed file and where it came from.
 #[derive(Clone, Debug)]
@@ -23,9 +23,13 @@ pub struct Loaded {
 /// Reads a file into a string, as a diagnostic when it cannot be read.
 pub fn read_text(path: &Path) -> Result<String, Diagnostics> {
     std::fs::read_to_string(path).map_err(|e| {
-        Problem::error("capel::io", format!("cannot read `{}`: {e}", path.display()), Span::default())
-            .help("check the path and the file's permissions")
-            .into()
+        Problem::error(
+            "capel::io",
+            format!("cannot read `{}`: {e}", path.display()),
+            Span::default(),
+        )
+        .help("check the path and the file's permissions")
+        .into()
     })
 }
 
@@ -34,7 +38,12 @@ pub fn parse_path(path: &Path) -> Result<Loaded, Diagnostics> {
     let text = read_text(path)?;
     let name = path.display().to_string();
     let file = parse_file(&text, &name)?;
-    Ok(Loaded { path: path.to_path_buf(), src: source(&name, &text), text, file })
+    Ok(Loaded {
+        path: path.to_path_buf(),
+        src: source(&name, &text),
+        text,
+        file,
+    })
 }
 
 /// Finds the domain named `name` for the file at `near` (see the module docs).
@@ -47,19 +56,29 @@ pub fn find_domain(name: &str, near: &Path, given: &[&Loaded]) -> Option<(PathBu
         }
     }
     let start = near.parent().map(Path::to_path_buf).unwrap_or_default();
-    let start = if start.as_os_str().is_empty() { PathBuf::from(".") } else { start };
+    let start = if start.as_os_str().is_empty() {
+        PathBuf::from(".")
+    } else {
+        start
+    };
     let start = start.canonicalize().unwrap_or(start);
     for dir in start.ancestors() {
         let mut candidates = capel_files(dir);
         if let Ok(entries) = std::fs::read_dir(dir.join("domains")) {
-            let mut subdirs: Vec<PathBuf> = entries.filter_map(|e| e.ok()).map(|e| e.path()).filter(|p| p.is_dir()).collect();
+            let mut subdirs: Vec<PathBuf> = entries
+                .filter_map(|e| e.ok())
+                .map(|e| e.path())
+                .filter(|p| p.is_dir())
+                .collect();
             subdirs.sort();
             for s in subdirs {
                 candidates.extend(capel_files(&s));
             }
         }
         for c in candidates {
-            let Ok(text) = std::fs::read_to_string(&c) else { continue };
+            let Ok(text) = std::fs::read_to_string(&c) else {
+                continue;
+            };
             if let Ok(File::Domain(d)) = parse_file(&text, &c.display().to_string()) {
                 if d.name.node == name {
                     return Some((c, d));
@@ -94,7 +113,11 @@ fn domain_ref(file: &File) -> Option<&crate::syntax::ast::Ident> {
 }
 
 /// Resolves the domain of a loaded file and checks it. `explicit` is a `--domain` file.
-pub fn check_loaded(l: &Loaded, explicit: Option<&Domain>, given: &[&Loaded]) -> (Option<Domain>, Diagnostics) {
+pub fn check_loaded(
+    l: &Loaded,
+    explicit: Option<&Domain>,
+    given: &[&Loaded],
+) -> (Option<Domain>, Diagnostics) {
     let mut diags = Diagnostics::default();
     let domain = match domain_ref(&l.file) {
         None => None,
@@ -129,11 +152,19 @@ pub fn load_domain(path: &Path) -> Result<Domain, Diagnostics> {
     let (_, diags) = check_loaded(&l, None, &[]);
     match l.file {
         File::Domain(d) => diags.into_result(d),
-        other => Err(Problem::error("capel::load::kind", format!("`{}` is a {} file, not a domain", path.display(), other.kind()), other.name().span)
-            .label("not a domain")
-            .help("pass the domain file, the one that starts with `(domain ...`")
-            .in_source(&l.src)
-            .into()),
+        other => Err(Problem::error(
+            "capel::load::kind",
+            format!(
+                "`{}` is a {} file, not a domain",
+                path.display(),
+                other.kind()
+            ),
+            other.name().span,
+        )
+        .label("not a domain")
+        .help("pass the domain file, the one that starts with `(domain ...`")
+        .in_source(&l.src)
+        .into()),
     }
 }
 
@@ -145,28 +176,50 @@ pub fn load_model(path: &Path, domain: Option<&Path>) -> Result<(Model, Domain),
     let found = diags.into_result(found)?;
     match (l.file, found) {
         (File::Model(m), Some(d)) => Ok((m, d)),
-        (other, _) => Err(Problem::error("capel::load::kind", format!("`{}` is a {} file, not a model", path.display(), other.kind()), other.name().span)
-            .label("not a model")
-            .help("pass a rule file, the kind that starts with `(model ...`")
-            .in_source(&l.src)
-            .into()),
+        (other, _) => Err(Problem::error(
+            "capel::load::kind",
+            format!(
+                "`{}` is a {} file, not a model",
+                path.display(),
+                other.kind()
+            ),
+            other.name().span,
+        )
+        .label("not a model")
+        .help("pass a rule file, the kind that starts with `(model ...`")
+        .in_source(&l.src)
+        .into()),
     }
 }
 
 /// Loads a scenario with its domain and checks both. Relative URDF paths in the scenario
 /// are relative to the returned directory.
-pub fn load_scenario(path: &Path, domain: Option<&Path>) -> Result<(Scenario, Domain, PathBuf), Diagnostics> {
+pub fn load_scenario(
+    path: &Path,
+    domain: Option<&Path>,
+) -> Result<(Scenario, Domain, PathBuf), Diagnostics> {
     let explicit = domain.map(load_domain).transpose()?;
     let l = parse_path(path)?;
     let (found, diags) = check_loaded(&l, explicit.as_ref(), &[]);
     let found = diags.into_result(found)?;
-    let dir = path.parent().map(Path::to_path_buf).unwrap_or_else(|| PathBuf::from("."));
+    let dir = path
+        .parent()
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| PathBuf::from("."));
     match (l.file, found) {
         (File::Scenario(s), Some(d)) => Ok((s, d, dir)),
-        (other, _) => Err(Problem::error("capel::load::kind", format!("`{}` is a {} file, not a scenario", path.display(), other.kind()), other.name().span)
-            .label("not a scenario")
-            .help("pass a scenario file, the kind that starts with `(scenario ...`")
-            .in_source(&l.src)
-            .into()),
+        (other, _) => Err(Problem::error(
+            "capel::load::kind",
+            format!(
+                "`{}` is a {} file, not a scenario",
+                path.display(),
+                other.kind()
+            ),
+            other.name().span,
+        )
+        .label("not a scenario")
+        .help("pass a scenario file, the kind that starts with `(scenario ...`")
+        .in_source(&l.src)
+        .into()),
     }
 }

@@ -9,7 +9,11 @@ use clap::{Args, Parser, Subcommand};
 use capel::commands;
 
 #[derive(Parser)]
-#[command(name = "capel", version, about = "Learn what a robot can do with furniture from its own experience (CAPEL)")]
+#[command(
+    name = "capel",
+    version,
+    about = "Learn what a robot can do with furniture from its own experience (CAPEL)"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -44,12 +48,19 @@ struct FmtArgs {
 
 fn main() -> ExitCode {
     miette::set_hook(Box::new(|_| {
-        Box::new(miette::MietteHandlerOpts::new().terminal_links(false).context_lines(2).build())
+        Box::new(
+            miette::MietteHandlerOpts::new()
+                .terminal_links(false)
+                .context_lines(2)
+                .build(),
+        )
     }))
     .ok();
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Check { files, domain } => commands::check::run(&files, domain.as_deref()).map(|()| true),
+        Command::Check { files, domain } => {
+            commands::check::run(&files, domain.as_deref()).map(|()| true)
+        }
         Command::Fmt(a) => {
             let mode = match (a.check, a.write) {
                 (true, _) => commands::fmt::Mode::Check,

@@ -1,8 +1,8 @@
 //! Domain checks: every symbol declared once, parameters distinct.
 
 use super::Checker;
-use crate::syntax::ast::{Domain, Ident};
 use crate::syntax::Problem;
+use crate::syntax::ast::{Domain, Ident};
 
 impl Checker {
     pub(super) fn domain(&mut self, d: &Domain) {

@@ -20,7 +20,10 @@ use crate::syntax::{Diagnostics, Problem, Source};
 /// it was not found: that is reported by the loader). `path` is the file's path on disk,
 /// used to find the URDF files a scenario names.
 pub fn check_file(file: &File, domain: Option<&Domain>, path: &Path, src: &Source) -> Diagnostics {
-    let mut c = Checker { src: src.clone(), problems: Vec::new() };
+    let mut c = Checker {
+        src: src.clone(),
+        problems: Vec::new(),
+    };
     match file {
         File::Domain(d) => c.domain(d),
         File::Model(m) => {
@@ -57,9 +60,16 @@ impl Checker {
             if let Some(first) = seen.get(n.node.as_str()) {
                 let first_span = first.span;
                 self.report(
-                    Problem::error("capel::check::duplicate", format!("{what} `{}` is defined twice", n.node), n.span)
-                        .label("defined again here")
-                        .help(format!("rename one of the two {what}s; the first is at byte {}", first_span.start)),
+                    Problem::error(
+                        "capel::check::duplicate",
+                        format!("{what} `{}` is defined twice", n.node),
+                        n.span,
+                    )
+                    .label("defined again here")
+                    .help(format!(
+                        "rename one of the two {what}s; the first is at byte {}",
+                        first_span.start
+                    )),
                 );
             } else {
                 seen.insert(&n.node, n);
@@ -75,13 +85,23 @@ impl Checker {
                 let mut known: Vec<&str> = d.types.iter().map(|t| t.node.as_str()).collect();
                 known.extend(d.predicates.iter().map(|p| p.name.node.as_str()));
                 let help = match closest(&name.node, &known) {
-                    Some(s) => format!("did you mean `{s}`? Otherwise declare it in `(:predicates ...)` of domain `{}`", d.name.node),
-                    None => format!("declare it in `(:predicates ...)` of domain `{}`", d.name.node),
+                    Some(s) => format!(
+                        "did you mean `{s}`? Otherwise declare it in `(:predicates ...)` of domain `{}`",
+                        d.name.node
+                    ),
+                    None => format!(
+                        "declare it in `(:predicates ...)` of domain `{}`",
+                        d.name.node
+                    ),
                 };
                 self.report(
-                    Problem::error("capel::check::undeclared", format!("predicate `{}` is not declared", name.node), name.span)
-                        .label("not in the domain")
-                        .help(help),
+                    Problem::error(
+                        "capel::check::undeclared",
+                        format!("predicate `{}` is not declared", name.node),
+                        name.span,
+                    )
+                    .label("not in the domain")
+                    .help(help),
                 );
                 false
             }
@@ -89,11 +109,24 @@ impl Checker {
                 self.report(
                     Problem::error(
                         "capel::check::arity",
-                        format!("`{}` takes {arity} argument{}, but is given {}", name.node, plural(arity), l.atom.args.len()),
+                        format!(
+                            "`{}` takes {arity} argument{}, but is given {}",
+                            name.node,
+                            plural(arity),
+                            l.atom.args.len()
+                        ),
                         l.span(),
                     )
-                    .label(format!("{} argument{}", l.atom.args.len(), plural(l.atom.args.len())))
-                    .help(format!("give `{}` exactly {arity} argument{}", name.node, plural(arity))),
+                    .label(format!(
+                        "{} argument{}",
+                        l.atom.args.len(),
+                        plural(l.atom.args.len())
+                    ))
+                    .help(format!(
+                        "give `{}` exactly {arity} argument{}",
+                        name.node,
+                        plural(arity)
+                    )),
                 );
                 false
             }
@@ -109,11 +142,17 @@ impl Checker {
             for t in &l.atom.args {
                 match t {
                     Term::Var(v) => self.report(
-                        Problem::error("capel::check::variable", format!("a {what} cannot use variable `?{}`", v.node), v.span)
-                            .label("a variable")
-                            .help("name an object of the scenario, e.g. `o2`"),
+                        Problem::error(
+                            "capel::check::variable",
+                            format!("a {what} cannot use variable `?{}`", v.node),
+                            v.span,
+                        )
+                        .label("a variable")
+                        .help("name an object of the scenario, e.g. `o2`"),
                     ),
-                    Term::Const(o) if !objects.contains(&o.node.as_str()) => self.unknown_object(o, objects),
+                    Term::Const(o) if !objects.contains(&o.node.as_str()) => {
+                        self.unknown_object(o, objects)
+                    }
                     Term::Const(_) => {}
                 }
             }
@@ -122,13 +161,20 @@ impl Checker {
 
     fn unknown_object(&mut self, o: &Ident, objects: &[&str]) {
         let help = match closest(&o.node, objects) {
-            Some(s) => format!("did you mean `{s}`? The scenario's objects are {}", list(objects)),
+            Some(s) => format!(
+                "did you mean `{s}`? The scenario's objects are {}",
+                list(objects)
+            ),
             None => format!("the scenario's objects are {}", list(objects)),
         };
         self.report(
-            Problem::error("capel::check::unknown-object", format!("object `{}` is not in the scenario", o.node), o.span)
-                .label("unknown object")
-                .help(help),
+            Problem::error(
+                "capel::check::unknown-object",
+                format!("object `{}` is not in the scenario", o.node),
+                o.span,
+            )
+            .label("unknown object")
+            .help(help),
         );
     }
 }
@@ -141,7 +187,11 @@ pub(crate) fn list(names: &[&str]) -> String {
     if names.is_empty() {
         return "none".to_string();
     }
-    names.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ")
+    names
+        .iter()
+        .map(|n| format!("`{n}`"))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// The known name nearest to `name` (edit distance at most 2), for "did you mean".

@@ -1,12 +1,22 @@
 //! Model checks: actions against the domain's templates, rules' symbols and variables,
 //! outcome probabilities and contradictions.
 
-use super::{list, plural, Checker};
-use crate::syntax::ast::{Conjunction, DefaultRule, Domain, LearnedAction, Model, Outcome, OutcomeEffect, Rule, Term};
+use super::{Checker, list, plural};
+use crate::syntax::ast::{
+    Conjunction, DefaultRule, Domain, LearnedAction, Model, Outcome, OutcomeEffect, Rule, Term,
+};
 use crate::syntax::{Problem, Span};
 
 /// The strategies a model header may name.
-pub const STRATEGIES: &[&str] = &["capel-simul", "act-eff", "eff-act", "action-only", "effect-only", "random", "rules"];
+pub const STRATEGIES: &[&str] = &[
+    "capel-simul",
+    "act-eff",
+    "eff-act",
+    "action-only",
+    "effect-only",
+    "random",
+    "rules",
+];
 
 /// Probabilities must sum to one within this, after the printer's rounding.
 const SUM_TOLERANCE: f64 = 1e-6;
@@ -16,9 +26,13 @@ impl Checker {
         if let Some(s) = &m.header.strategy {
             if !STRATEGIES.contains(&s.node.as_str()) {
                 self.report(
-                    Problem::error("capel::check::strategy", format!("unknown strategy `{}`", s.node), s.span)
-                        .label("not a strategy")
-                        .help(format!("use one of {}", list(STRATEGIES))),
+                    Problem::error(
+                        "capel::check::strategy",
+                        format!("unknown strategy `{}`", s.node),
+                        s.span,
+                    )
+                    .label("not a strategy")
+                    .help(format!("use one of {}", list(STRATEGIES))),
                 );
             }
         }
@@ -38,7 +52,11 @@ impl Checker {
                 }
                 found
             }
-            None => d.action(&a.name.node).or(if d.actions.len() == 1 { d.actions.first() } else { None }),
+            None => d.action(&a.name.node).or(if d.actions.len() == 1 {
+                d.actions.first()
+            } else {
+                None
+            }),
         };
         if template.is_none() && a.template.is_none() {
             let names: Vec<&str> = d.actions.iter().map(|x| x.name.node.as_str()).collect();
@@ -57,9 +75,13 @@ impl Checker {
             let norm = (x * x + y * y + z * z).sqrt();
             if (norm - 1.0).abs() > 1e-2 {
                 self.report(
-                    Problem::error("capel::check::direction", format!("the direction has length {norm:.4}, not 1"), dir.span)
-                        .label("not a unit vector")
-                        .help("divide the vector by its length"),
+                    Problem::error(
+                        "capel::check::direction",
+                        format!("the direction has length {norm:.4}, not 1"),
+                        dir.span,
+                    )
+                    .label("not a unit vector")
+                    .help("divide the vector by its length"),
                 );
             }
         }
@@ -75,9 +97,17 @@ impl Checker {
     fn unknown_action(&mut self, name: &crate::syntax::ast::Ident, d: &Domain) {
         let names: Vec<&str> = d.actions.iter().map(|x| x.name.node.as_str()).collect();
         self.report(
-            Problem::error("capel::check::undeclared-action", format!("action `{}` is not declared", name.node), name.span)
-                .label("not in the domain")
-                .help(format!("domain `{}` declares {}", d.name.node, list(&names))),
+            Problem::error(
+                "capel::check::undeclared-action",
+                format!("action `{}` is not declared", name.node),
+                name.span,
+            )
+            .label("not in the domain")
+            .help(format!(
+                "domain `{}` declares {}",
+                d.name.node,
+                list(&names)
+            )),
         );
     }
 
@@ -87,11 +117,17 @@ impl Checker {
             self.report(
                 Problem::error(
                     "capel::check::rule-action",
-                    format!("a rule of action `{}` is written for `{}`", a.name.node, act.predicate.node),
+                    format!(
+                        "a rule of action `{}` is written for `{}`",
+                        a.name.node, act.predicate.node
+                    ),
                     act.predicate.span,
                 )
                 .label("a different action")
-                .help(format!("write `:action ({} ...)` or move the rule into `(action {} ...)`", a.name.node, act.predicate.node)),
+                .help(format!(
+                    "write `:action ({} ...)` or move the rule into `(action {} ...)`",
+                    a.name.node, act.predicate.node
+                )),
             );
         }
         if let Some(n) = arity {
@@ -99,10 +135,19 @@ impl Checker {
                 self.report(
                     Problem::error(
                         "capel::check::arity",
-                        format!("action `{}` takes {n} argument{}, but is given {}", a.name.node, plural(n), act.args.len()),
+                        format!(
+                            "action `{}` takes {n} argument{}, but is given {}",
+                            a.name.node,
+                            plural(n),
+                            act.args.len()
+                        ),
                         act.loc.0,
                     )
-                    .label(format!("{} argument{}", act.args.len(), plural(act.args.len())))
+                    .label(format!(
+                        "{} argument{}",
+                        act.args.len(),
+                        plural(act.args.len())
+                    ))
                     .help(format!("give the action exactly {n} variable{}", plural(n))),
                 );
             }
@@ -112,9 +157,13 @@ impl Checker {
         for t in &act.args {
             match t {
                 Term::Var(v) if bound.contains(&v.node.as_str()) => self.report(
-                    Problem::error("capel::check::variable", format!("`?{}` is an argument twice", v.node), v.span)
-                        .label("repeated")
-                        .help("give each action argument its own variable"),
+                    Problem::error(
+                        "capel::check::variable",
+                        format!("`?{}` is an argument twice", v.node),
+                        v.span,
+                    )
+                    .label("repeated")
+                    .help("give each action argument its own variable"),
                 ),
                 Term::Var(v) => bound.push(&v.node),
                 Term::Const(c) => self.constant_in_rule(c.span, &c.node),
@@ -123,21 +172,37 @@ impl Checker {
         for dref in &r.deictic {
             if bound.contains(&dref.var.node.as_str()) {
                 self.report(
-                    Problem::error("capel::check::variable", format!("`?{}` is bound twice", dref.var.node), dref.var.span)
-                        .label("already bound")
-                        .help("a deictic reference introduces a new variable; pick a fresh name"),
+                    Problem::error(
+                        "capel::check::variable",
+                        format!("`?{}` is bound twice", dref.var.node),
+                        dref.var.span,
+                    )
+                    .label("already bound")
+                    .help("a deictic reference introduces a new variable; pick a fresh name"),
                 );
             }
             bound.push(&dref.var.node);
-            if !dref.restriction.literals.iter().any(|l| l.positive && l.atom.args.iter().any(|t| t.ident().node == dref.var.node && t.is_var())) {
+            if !dref.restriction.literals.iter().any(|l| {
+                l.positive
+                    && l.atom
+                        .args
+                        .iter()
+                        .any(|t| t.ident().node == dref.var.node && t.is_var())
+            }) {
                 self.report(
                     Problem::error(
                         "capel::check::deictic",
-                        format!("the restriction of `?{}` does not mention it in a positive literal", dref.var.node),
+                        format!(
+                            "the restriction of `?{}` does not mention it in a positive literal",
+                            dref.var.node
+                        ),
                         dref.loc.0,
                     )
                     .label("cannot pick out an object")
-                    .help(format!("restrict `?{}` with a positive literal such as `(plane ?{})`", dref.var.node, dref.var.node)),
+                    .help(format!(
+                        "restrict `?{}` with a positive literal such as `(plane ?{})`",
+                        dref.var.node, dref.var.node
+                    )),
                 );
             }
             self.rule_formula(&dref.restriction, &bound, d);
@@ -205,25 +270,48 @@ impl Checker {
             sum += p;
             if !(0.0..=1.0).contains(&p) {
                 self.report(
-                    Problem::error("capel::check::probability", format!("probability {} is not between 0 and 1", o.probability.node), o.probability.span)
-                        .label("out of range")
-                        .help("outcome probabilities lie in [0, 1] and sum to 1"),
+                    Problem::error(
+                        "capel::check::probability",
+                        format!("probability {} is not between 0 and 1", o.probability.node),
+                        o.probability.span,
+                    )
+                    .label("out of range")
+                    .help("outcome probabilities lie in [0, 1] and sum to 1"),
                 );
             }
         }
         if !os.is_empty() && (sum - 1.0).abs() > SUM_TOLERANCE {
-            let span = os.first().map(|o| o.loc.0).unwrap_or(head).join(os.last().map(|o| o.loc.0).unwrap_or(head));
+            let span = os
+                .first()
+                .map(|o| o.loc.0)
+                .unwrap_or(head)
+                .join(os.last().map(|o| o.loc.0).unwrap_or(head));
             self.report(
-                Problem::error("capel::check::probability-sum", format!("outcome probabilities sum to {}, not 1", fmt_sum(sum)), span)
-                    .label("these outcomes")
-                    .help(format!("adjust them so they sum to 1 (now off by {})", fmt_sum(sum - 1.0))),
+                Problem::error(
+                    "capel::check::probability-sum",
+                    format!("outcome probabilities sum to {}, not 1", fmt_sum(sum)),
+                    span,
+                )
+                .label("these outcomes")
+                .help(format!(
+                    "adjust them so they sum to 1 (now off by {})",
+                    fmt_sum(sum - 1.0)
+                )),
             );
         }
         if os.is_empty() {
             self.report(
-                Problem::error("capel::check::no-outcomes", "the rule has no outcomes", head)
-                    .label("no outcomes")
-                    .help(if is_default { "write `:outcomes ((1.0 (and)))`" } else { "give at least one outcome, e.g. `(1.0 (and))`" }),
+                Problem::error(
+                    "capel::check::no-outcomes",
+                    "the rule has no outcomes",
+                    head,
+                )
+                .label("no outcomes")
+                .help(if is_default {
+                    "write `:outcomes ((1.0 (and)))`"
+                } else {
+                    "give at least one outcome, e.g. `(1.0 (and))`"
+                }),
             );
         }
         let noises: Vec<&Outcome> = os.iter().filter(|o| o.is_noise()).collect();
@@ -236,9 +324,14 @@ impl Checker {
         }
         let mut seen: Vec<Vec<String>> = Vec::new();
         for o in os {
-            let OutcomeEffect::Changes(c) = &o.effect else { continue };
+            let OutcomeEffect::Changes(c) = &o.effect else {
+                continue;
+            };
             for (i, l) in c.literals.iter().enumerate() {
-                if c.literals[..i].iter().any(|m| m.atom == l.atom && m.positive != l.positive) {
+                if c.literals[..i]
+                    .iter()
+                    .any(|m| m.atom == l.atom && m.positive != l.positive)
+                {
                     self.report(
                         Problem::error(
                             "capel::check::contradiction",
@@ -250,14 +343,22 @@ impl Checker {
                     );
                 }
             }
-            let mut key: Vec<String> = c.literals.iter().map(crate::syntax::print_literal).collect();
+            let mut key: Vec<String> = c
+                .literals
+                .iter()
+                .map(crate::syntax::print_literal)
+                .collect();
             key.sort();
             key.dedup();
             if seen.contains(&key) {
                 self.report(
-                    Problem::error("capel::check::outcome", "two outcomes make the same changes", o.loc.0)
-                        .label("same changes as an earlier outcome")
-                        .help("merge them into one outcome, adding their probabilities"),
+                    Problem::error(
+                        "capel::check::outcome",
+                        "two outcomes make the same changes",
+                        o.loc.0,
+                    )
+                    .label("same changes as an earlier outcome")
+                    .help("merge them into one outcome, adding their probabilities"),
                 );
             } else {
                 seen.push(key);
@@ -269,5 +370,9 @@ impl Checker {
 fn fmt_sum(x: f64) -> String {
     let s = format!("{x:.6}");
     let s = s.trim_end_matches('0');
-    if s.ends_with('.') { format!("{s}0") } else { s.to_string() }
+    if s.ends_with('.') {
+        format!("{s}0")
+    } else {
+        s.to_string()
+    }
 }

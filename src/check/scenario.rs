@@ -4,9 +4,9 @@
 use std::collections::HashMap;
 use std::path::Path;
 
-use super::{closest, list, Checker};
-use crate::syntax::ast::{Domain, Ident, ObjectDecl, Scenario};
+use super::{Checker, closest, list};
 use crate::syntax::Problem;
+use crate::syntax::ast::{Domain, Ident, ObjectDecl, Scenario};
 
 /// The link and joint names of one URDF file (`None` when it could not be read).
 struct UrdfNames {
@@ -28,16 +28,24 @@ impl Checker {
             let file = base.join(&m.urdf.node);
             let names = if !file.is_file() {
                 self.report(
-                    Problem::error("capel::check::urdf-missing", format!("URDF file `{}` not found", m.urdf.node), m.urdf.span)
-                        .label(format!("looked for {}", file.display()))
-                        .help("URDF paths are relative to the scenario file's directory"),
+                    Problem::error(
+                        "capel::check::urdf-missing",
+                        format!("URDF file `{}` not found", m.urdf.node),
+                        m.urdf.span,
+                    )
+                    .label(format!("looked for {}", file.display()))
+                    .help("URDF paths are relative to the scenario file's directory"),
                 );
                 None
             } else {
                 match urdf_rs::read_file(&file) {
                     Ok(robot) => Some(UrdfNames {
                         links: robot.links.iter().map(|l| l.name.clone()).collect(),
-                        joints: robot.joints.iter().map(|j| (j.name.clone(), j.child.link.clone())).collect(),
+                        joints: robot
+                            .joints
+                            .iter()
+                            .map(|j| (j.name.clone(), j.child.link.clone()))
+                            .collect(),
                     }),
                     Err(e) => {
                         self.report(
@@ -57,20 +65,32 @@ impl Checker {
         for o in &s.objects {
             if !types.contains(&o.ty.node.as_str()) {
                 let help = match closest(&o.ty.node, &types) {
-                    Some(t) => format!("did you mean `{t}`? Domain `{}` has types {}", d.name.node, list(&types)),
+                    Some(t) => format!(
+                        "did you mean `{t}`? Domain `{}` has types {}",
+                        d.name.node,
+                        list(&types)
+                    ),
                     None => format!("domain `{}` has types {}", d.name.node, list(&types)),
                 };
                 self.report(
-                    Problem::error("capel::check::undeclared-type", format!("type `{}` is not declared", o.ty.node), o.ty.span)
-                        .label("not a type of the domain")
-                        .help(help),
+                    Problem::error(
+                        "capel::check::undeclared-type",
+                        format!("type `{}` is not declared", o.ty.node),
+                        o.ty.span,
+                    )
+                    .label("not a type of the domain")
+                    .help(help),
                 );
             }
             match urdfs.get(o.model.node.as_str()) {
                 None if !o.model.node.is_empty() => self.report(
-                    Problem::error("capel::check::unknown-model", format!("model `{}` is not in `(:models ...)`", o.model.node), o.model.span)
-                        .label("unknown model")
-                        .help(format!("the scenario's models are {}", list(&model_names))),
+                    Problem::error(
+                        "capel::check::unknown-model",
+                        format!("model `{}` is not in `(:models ...)`", o.model.node),
+                        o.model.span,
+                    )
+                    .label("unknown model")
+                    .help(format!("the scenario's models are {}", list(&model_names))),
                 ),
                 Some(Some(names)) => self.urdf_binding(o, names),
                 _ => {}
@@ -78,9 +98,13 @@ impl Checker {
             if o.joint.is_none() {
                 for b in [&o.closed, &o.open].into_iter().flatten() {
                     self.report(
-                        Problem::error("capel::check::threshold", format!("object `{}` has a threshold but no joint", o.name.node), b.span)
-                            .label("threshold of which joint?")
-                            .help("add `:joint NAME`, or remove the threshold"),
+                        Problem::error(
+                            "capel::check::threshold",
+                            format!("object `{}` has a threshold but no joint", o.name.node),
+                            b.span,
+                        )
+                        .label("threshold of which joint?")
+                        .help("add `:joint NAME`, or remove the threshold"),
                     );
                 }
             }
@@ -105,9 +129,13 @@ impl Checker {
             let [lo, hi] = b.region.node;
             if (0..3).any(|i| lo[i].get() > hi[i].get()) {
                 self.report(
-                    Problem::error("capel::check::region", "the region's first corner is not below its second", b.region.span)
-                        .label("empty region")
-                        .help("write the corner with the smaller x, y and z first"),
+                    Problem::error(
+                        "capel::check::region",
+                        "the region's first corner is not below its second",
+                        b.region.span,
+                    )
+                    .label("empty region")
+                    .help("write the corner with the smaller x, y and z first"),
                 );
             }
         }
@@ -115,7 +143,9 @@ impl Checker {
             for j in &c.joints {
                 match object(&j.object.node) {
                     None => self.unknown_object(&j.object, &objects),
-                    Some(o) if o.joint.is_none() => self.no_joint(&j.object, "a joint position needs a joint"),
+                    Some(o) if o.joint.is_none() => {
+                        self.no_joint(&j.object, "a joint position needs a joint")
+                    }
                     Some(_) => {}
                 }
             }
@@ -123,7 +153,10 @@ impl Checker {
                 match object(&p.object.node) {
                     None => self.unknown_object(&p.object, &objects),
                     Some(o) => {
-                        let free = s.models.iter().any(|m| m.name.node == o.model.node && m.free);
+                        let free = s
+                            .models
+                            .iter()
+                            .any(|m| m.name.node == o.model.node && m.free);
                         if !free {
                             self.report(
                                 Problem::error("capel::check::pose", format!("object `{}` is not free to be placed", p.object.node), p.object.span)
@@ -139,20 +172,31 @@ impl Checker {
         for t in &s.tasks {
             if !t.from.node.is_empty() && s.config(&t.from.node).is_none() {
                 let help = match closest(&t.from.node, &config_names) {
-                    Some(c) => format!("did you mean `{c}`? The configs are {}", list(&config_names)),
+                    Some(c) => format!(
+                        "did you mean `{c}`? The configs are {}",
+                        list(&config_names)
+                    ),
                     None => format!("the scenario's configs are {}", list(&config_names)),
                 };
                 self.report(
-                    Problem::error("capel::check::unknown-config", format!("config `{}` is not defined", t.from.node), t.from.span)
-                        .label("unknown config")
-                        .help(help),
+                    Problem::error(
+                        "capel::check::unknown-config",
+                        format!("config `{}` is not defined", t.from.node),
+                        t.from.span,
+                    )
+                    .label("unknown config")
+                    .help(help),
                 );
             }
             if t.max_actions.node == 0 {
                 self.report(
-                    Problem::error("capel::check::task", "a task needs at least one action", t.max_actions.span)
-                        .label("zero actions")
-                        .help("use `:max-actions 5`, the paper's limit"),
+                    Problem::error(
+                        "capel::check::task",
+                        "a task needs at least one action",
+                        t.max_actions.span,
+                    )
+                    .label("zero actions")
+                    .help("use `:max-actions 5`, the paper's limit"),
                 );
             }
             self.ground_formula(&t.goal, d, &objects, "goal");
@@ -161,9 +205,13 @@ impl Checker {
             if let Some(n) = &c.experiences {
                 if n.node == 0 {
                     self.report(
-                        Problem::error("capel::check::collect", "the collection plan collects no experiences", n.span)
-                            .label("zero")
-                            .help("collect at least one experience (the paper uses 500 and 1000)"),
+                        Problem::error(
+                            "capel::check::collect",
+                            "the collection plan collects no experiences",
+                            n.span,
+                        )
+                        .label("zero")
+                        .help("collect at least one experience (the paper uses 500 and 1000)"),
                     );
                 }
             }
@@ -176,9 +224,13 @@ impl Checker {
                 if let Some(x) = v {
                     if x.node.get() <= 0.0 {
                         self.report(
-                            Problem::error("capel::check::collect", format!("`{key}` must be positive"), x.span)
-                                .label("not positive")
-                                .help(format!("give `{key}` a value above zero")),
+                            Problem::error(
+                                "capel::check::collect",
+                                format!("`{key}` must be positive"),
+                                x.span,
+                            )
+                            .label("not positive")
+                            .help(format!("give `{key}` a value above zero")),
                         );
                     }
                 }
@@ -186,9 +238,13 @@ impl Checker {
             if let Some(x) = &c.noise_deg {
                 if x.node.get() < 0.0 {
                     self.report(
-                        Problem::error("capel::check::collect", "`:noise-deg` cannot be negative", x.span)
-                            .label("negative")
-                            .help("the paper uses 10 degrees; 0 turns the noise off"),
+                        Problem::error(
+                            "capel::check::collect",
+                            "`:noise-deg` cannot be negative",
+                            x.span,
+                        )
+                        .label("negative")
+                        .help("the paper uses 10 degrees; 0 turns the noise off"),
                     );
                 }
             }
@@ -197,9 +253,13 @@ impl Checker {
 
     fn no_joint(&mut self, name: &Ident, why: &str) {
         self.report(
-            Problem::error("capel::check::no-joint", format!("object `{}` has no joint", name.node), name.span)
-                .label("no `:joint`")
-                .help(format!("{why}: give the object `:joint NAME`")),
+            Problem::error(
+                "capel::check::no-joint",
+                format!("object `{}` has no joint", name.node),
+                name.span,
+            )
+            .label("no `:joint`")
+            .help(format!("{why}: give the object `:joint NAME`")),
         );
     }
 
@@ -207,12 +267,16 @@ impl Checker {
         if !names.links.iter().any(|l| l == &o.link.node) {
             let links: Vec<&str> = names.links.iter().map(String::as_str).collect();
             self.report(
-                Problem::error("capel::check::urdf-link", format!("model `{}` has no link `{}`", o.model.node, o.link.node), o.link.span)
-                    .label("not in the URDF")
-                    .help(match closest(&o.link.node, &links) {
-                        Some(l) => format!("did you mean `{l}`? The links are {}", list(&links)),
-                        None => format!("the links are {}", list(&links)),
-                    }),
+                Problem::error(
+                    "capel::check::urdf-link",
+                    format!("model `{}` has no link `{}`", o.model.node, o.link.node),
+                    o.link.span,
+                )
+                .label("not in the URDF")
+                .help(match closest(&o.link.node, &links) {
+                    Some(l) => format!("did you mean `{l}`? The links are {}", list(&links)),
+                    None => format!("the links are {}", list(&links)),
+                }),
             );
         }
         if let Some(j) = &o.joint {
@@ -220,23 +284,37 @@ impl Checker {
                 None => {
                     let joints: Vec<&str> = names.joints.iter().map(|(n, _)| n.as_str()).collect();
                     self.report(
-                        Problem::error("capel::check::urdf-joint", format!("model `{}` has no joint `{}`", o.model.node, j.node), j.span)
-                            .label("not in the URDF")
-                            .help(match closest(&j.node, &joints) {
-                                Some(n) => format!("did you mean `{n}`? The joints are {}", list(&joints)),
-                                None => format!("the joints are {}", list(&joints)),
-                            }),
+                        Problem::error(
+                            "capel::check::urdf-joint",
+                            format!("model `{}` has no joint `{}`", o.model.node, j.node),
+                            j.span,
+                        )
+                        .label("not in the URDF")
+                        .help(match closest(&j.node, &joints) {
+                            Some(n) => {
+                                format!("did you mean `{n}`? The joints are {}", list(&joints))
+                            }
+                            None => format!("the joints are {}", list(&joints)),
+                        }),
                     );
                 }
-                Some((_, child)) if child != &o.link.node && names.links.iter().any(|l| l == &o.link.node) => {
+                Some((_, child))
+                    if child != &o.link.node && names.links.iter().any(|l| l == &o.link.node) =>
+                {
                     self.report(
                         Problem::error(
                             "capel::check::urdf-joint",
-                            format!("joint `{}` moves link `{child}`, not `{}`", j.node, o.link.node),
+                            format!(
+                                "joint `{}` moves link `{child}`, not `{}`",
+                                j.node, o.link.node
+                            ),
                             j.span,
                         )
                         .label("moves another link")
-                        .help(format!("bind the object to link `{child}`, or name the joint that moves `{}`", o.link.node)),
+                        .help(format!(
+                            "bind the object to link `{child}`, or name the joint that moves `{}`",
+                            o.link.node
+                        )),
                     );
                 }
                 Some(_) => {}

@@ -2,7 +2,7 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::load::{check_loaded, load_domain, parse_path, Loaded};
+use crate::load::{Loaded, check_loaded, load_domain, parse_path};
 use crate::syntax::Diagnostics;
 
 /// Checks `files`; `domain` is an explicit domain file for models and scenarios.
@@ -34,6 +34,10 @@ pub fn run(files: &[PathBuf], domain: Option<&Path>) -> miette::Result<()> {
     if diags.has_errors() {
         return Err(diags.into());
     }
-    eprintln!("checked {} file{}: no problems", files.len(), if files.len() == 1 { "" } else { "s" });
+    eprintln!(
+        "checked {} file{}: no problems",
+        files.len(),
+        if files.len() == 1 { "" } else { "s" }
+    );
     Ok(())
 }

@@ -9,7 +9,7 @@ use std::path::PathBuf;
 
 use crate::io::write_atomic;
 use crate::load::parse_path;
-use crate::syntax::{print_checked, Diagnostics, Problem, Span};
+use crate::syntax::{Diagnostics, Problem, Span, print_checked};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Mode {
@@ -76,8 +76,12 @@ pub fn format_paths(files: &[PathBuf], mode: Mode) -> Result<Report, Diagnostics
                 if text != loaded.text {
                     if let Err(e) = write_atomic(f, text.as_bytes()) {
                         diags.push(
-                            Problem::error("capel::io", format!("cannot write `{}`: {e}", f.display()), Span::default())
-                                .help("check that the directory is writable"),
+                            Problem::error(
+                                "capel::io",
+                                format!("cannot write `{}`: {e}", f.display()),
+                                Span::default(),
+                            )
+                            .help("check that the directory is writable"),
                         );
                     }
                 }
@@ -112,7 +116,10 @@ fn comment_spans(text: &str) -> Vec<Span> {
 }
 
 fn comment_texts(text: &str) -> Vec<&str> {
-    comment_spans(text).into_iter().map(|s| text[s.start..s.end].trim()).collect()
+    comment_spans(text)
+        .into_iter()
+        .map(|s| text[s.start..s.end].trim())
+        .collect()
 }
 
 /// Runs `capel fmt`; with `--check`, fails when a file would change.

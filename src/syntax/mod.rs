@@ -10,13 +10,16 @@ mod parse;
 mod real;
 mod span;
 
-pub use diagnostics::{source, Diagnostics, Problem, Source};
-pub use parse::{parse_domain, parse_file, parse_formula, parse_model, parse_scenario, DEFAULT_MAX_ACTIONS};
-pub use real::{round_distribution, Real, DECIMALS};
+pub use diagnostics::{Diagnostics, Problem, Source, source};
+pub use parse::{
+    DEFAULT_MAX_ACTIONS, parse_domain, parse_file, parse_formula, parse_model, parse_scenario,
+};
+pub use real::{DECIMALS, Real, round_distribution};
 pub use span::{Loc, Span, Spanned};
 mod print;
 
 pub use print::{
-    atom as print_atom, canonical, canonical_model, conj as print_conjunction, literal as print_literal, natural_cmp,
-    print_checked, print_file, print_model, term as print_term,
+    atom as print_atom, canonical, canonical_model, conj as print_conjunction,
+    literal as print_literal, natural_cmp, print_checked, print_file, print_model,
+    term as print_term,
 };

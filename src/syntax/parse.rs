@@ -4,11 +4,11 @@
 //! while building the AST (unknown or repeated properties, values of the wrong shape,
 //! missing clauses) are all collected and reported together.
 
-use pest::iterators::Pair;
 use pest::Parser as _;
+use pest::iterators::Pair;
 
 use super::ast::*;
-use super::diagnostics::{source, Diagnostics, Problem, Source};
+use super::diagnostics::{Diagnostics, Problem, Source, source};
 use super::real::Real;
 use super::span::{Loc, Span, Spanned};
 
@@ -21,9 +21,12 @@ pub fn parse_file(text: &str, path: &str) -> Result<File, Diagnostics> {
     let src = source(path, text);
     let mut pairs = match CapelParser::parse(Rule::file, text) {
         Ok(pairs) => pairs,
-        Err(e) => return Err(syntax_error(e, &src).into()),
+        Err(_) => return Err(syntax_error(detailed_error(Rule::file, text), &src).into()),
     };
-    let mut b = Builder { src: src.clone(), problems: Vec::new() };
+    let mut b = Builder {
+        src: src.clone(),
+        problems: Vec::new(),
+    };
     let mut file = None;
     let mut comments = Vec::new();
     if let Some(file_pair) = pairs.next() {
@@ -32,7 +35,9 @@ pub fn parse_file(text: &str, path: &str) -> Result<File, Diagnostics> {
                 Rule::COMMENT => comments.push(comment_text(&item)),
                 Rule::domain => file = Some(File::Domain(b.domain(item, take(&mut comments)))),
                 Rule::model => file = Some(File::Model(b.model(item, take(&mut comments)))),
-                Rule::scenario => file = Some(File::Scenario(b.scenario(item, take(&mut comments)))),
+                Rule::scenario => {
+                    file = Some(File::Scenario(b.scenario(item, take(&mut comments))))
+                }
                 _ => {}
             }
         }
@@ -40,7 +45,11 @@ pub fn parse_file(text: &str, path: &str) -> Result<File, Diagnostics> {
     let diagnostics = Diagnostics::new(b.problems);
     match file {
         Some(file) => diagnostics.into_result(file),
-        None => Err(Problem::error("capel::syntax", "empty file", Span::default()).in_source(&src).into()),
+        None => Err(
+            Problem::error("capel::syntax", "empty file", Span::default())
+                .in_source(&src)
+                .into(),
+        ),
     }
 }
 
@@ -73,10 +82,15 @@ pub fn parse_formula(text: &str, path: &str) -> Result<Conjunction, Diagnostics>
     let src = source(path, text);
     let mut pairs = match CapelParser::parse(Rule::formula_input, text) {
         Ok(pairs) => pairs,
-        Err(e) => return Err(syntax_error(e, &src).into()),
+        Err(_) => return Err(syntax_error(detailed_error(Rule::formula_input, text), &src).into()),
     };
-    let mut b = Builder { src, problems: Vec::new() };
-    let formula = pairs.next().and_then(|p| p.into_inner().find(|p| p.as_rule() == Rule::formula));
+    let mut b = Builder {
+        src,
+        problems: Vec::new(),
+    };
+    let formula = pairs
+        .next()
+        .and_then(|p| p.into_inner().find(|p| p.as_rule() == Rule::formula));
     let conj = formula.map(|f| b.formula(f)).unwrap_or_default();
     Diagnostics::new(b.problems).into_result(conj)
 }
@@ -99,8 +113,16 @@ fn take<T>(v: &mut Vec<T>) -> Vec<T> {
 }
 
 fn comment_text(pair: &Pair<'_, Rule>) -> String {
-    let text = pair.clone().into_inner().next().map(|p| p.as_str()).unwrap_or("");
-    text.strip_prefix(' ').unwrap_or(text).trim_end().to_string()
+    let text = pair
+        .clone()
+        .into_inner()
+        .next()
+        .map(|p| p.as_str())
+        .unwrap_or("");
+    text.strip_prefix(' ')
+        .unwrap_or(text)
+        .trim_end()
+        .to_string()
 }
 
 /// A readable name for a grammar rule in "expected ..." messages.
@@ -149,16 +171,60 @@ fn token_name(r: Rule) -> String {
         Some("action_key") => "`:action`".to_string(),
         Some(word) => {
             let sections = [
-                "types", "predicates", "deictic", "context", "outcomes", "models", "objects", "locks",
-                "blocks", "configs", "collect", "tasks",
+                "types",
+                "predicates",
+                "deictic",
+                "context",
+                "outcomes",
+                "models",
+                "objects",
+                "locks",
+                "blocks",
+                "configs",
+                "collect",
+                "tasks",
             ];
-            if sections.contains(&word) { format!("`:{word}`") } else { format!("`{word}`") }
+            if sections.contains(&word) {
+                format!("`:{word}`")
+            } else {
+                format!("`{word}`")
+            }
         }
         None => format!("`{}`", raw.replace('_', " ")),
     }
 }
 
+/// Parses again with pest's error detail on, which also records the literal tokens
+/// (`)`, `:action`) that were expected. It costs time, so only failing inputs pay it.
+fn detailed_error(start: Rule, text: &str) -> pest::error::Error<Rule> {
+    pest::set_error_detail(true);
+    let result = CapelParser::parse(start, text);
+    pest::set_error_detail(false);
+    match result {
+        Err(e) => e,
+        // INVARIANT: the same input failed a moment ago; report a generic error if not.
+        Ok(_) => pest::error::Error::new_from_pos(
+            pest::error::ErrorVariant::CustomError {
+                message: "syntax error".to_string(),
+            },
+            pest::Position::from_start(text),
+        ),
+    }
+}
+
 fn syntax_error(e: pest::error::Error<Rule>, src: &Source) -> Problem {
+    let literals: Vec<String> = e
+        .parse_attempts()
+        .map(|a| {
+            a.expected_tokens()
+                .into_iter()
+                .map(|t| t.to_string())
+                // Parentheses and `:keywords`; words and number pieces are named by rules.
+                .filter(|t| t == "(" || t == ")" || (t.starts_with(':') && t.len() > 1))
+                .map(|t| format!("`{t}`"))
+                .collect()
+        })
+        .unwrap_or_default();
     let span = match e.location {
         pest::error::InputLocation::Pos(p) => Span::new(p, p),
         pest::error::InputLocation::Span((a, b)) => Span::new(a, b),
@@ -170,22 +236,36 @@ fn syntax_error(e: pest::error::Error<Rule>, src: &Source) -> Problem {
         .find(|&(i, c)| c.is_whitespace() || (i > 0 && (c == '(' || c == ')')))
         .map(|(i, c)| span.start + if i == 0 { c.len_utf8() } else { i })
         .unwrap_or(text.len());
-    let span = Span::new(span.start.min(text.len()), end.max(span.start).min(text.len()));
+    let span = Span::new(
+        span.start.min(text.len()),
+        end.max(span.start).min(text.len()),
+    );
     let found = if span.start >= text.len() {
         "end of file".to_string()
     } else {
         format!("`{}`", &text[span.start..span.end])
     };
     match e.variant {
-        pest::error::ErrorVariant::ParsingError { positives, negatives } => {
-            let mut expected: Vec<String> = positives.into_iter().map(token_name).collect();
+        pest::error::ErrorVariant::ParsingError {
+            positives,
+            negatives,
+        } => {
+            let mut expected: Vec<String> = positives
+                .into_iter()
+                .filter(|r| !matches!(r, Rule::COMMENT | Rule::WHITESPACE | Rule::comment_text))
+                .map(token_name)
+                .collect();
+            expected.extend(literals);
             expected.sort();
             expected.dedup();
             let list = match expected.len() {
                 0 => String::new(),
                 1 => expected[0].clone(),
                 _ => {
-                    let (last, rest) = expected.split_last().map(|(l, r)| (l.clone(), r.to_vec())).unwrap_or_default();
+                    let (last, rest) = expected
+                        .split_last()
+                        .map(|(l, r)| (l.clone(), r.to_vec()))
+                        .unwrap_or_default();
                     format!("{} or {last}", rest.join(", "))
                 }
             };
@@ -196,7 +276,11 @@ fn syntax_error(e: pest::error::Error<Rule>, src: &Source) -> Problem {
                 format!("expected {list}, found {found}")
             };
             let mut p = Problem::error("capel::syntax", message, span)
-                .label(if list.is_empty() { "not expected here".to_string() } else { format!("expected {list}") })
+                .label(if list.is_empty() {
+                    "not expected here".to_string()
+                } else {
+                    format!("expected {list}")
+                })
                 .in_source(src);
             p = p.help(if !unexpected.is_empty() {
                 format!("{} cannot appear here", unexpected.join(", "))
@@ -208,7 +292,9 @@ fn syntax_error(e: pest::error::Error<Rule>, src: &Source) -> Problem {
             p
         }
         pest::error::ErrorVariant::CustomError { message } => {
-            Problem::error("capel::syntax", message, span).label("here").in_source(src)
+            Problem::error("capel::syntax", message, span)
+                .label("here")
+                .in_source(src)
         }
     }
 }
@@ -271,7 +357,8 @@ fn ident(pair: &Pair<'_, Rule>) -> Ident {
 
 /// The children of a pair without keywords (fixed words carry no content).
 fn children<'a>(pair: Pair<'a, Rule>) -> impl Iterator<Item = Pair<'a, Rule>> {
-    pair.into_inner().filter(|p| !format!("{:?}", p.as_rule()).starts_with("kw_"))
+    pair.into_inner()
+        .filter(|p| !format!("{:?}", p.as_rule()).starts_with("kw_"))
 }
 
 impl Builder {
@@ -296,14 +383,20 @@ impl Builder {
         let mut inner = children(pair).filter(|p| p.as_rule() != Rule::COMMENT);
         let predicate = inner.next().map(|p| ident(&p)).unwrap_or_default();
         let args = inner.map(|p| self.term(p)).collect();
-        Atom { predicate, args, loc }
+        Atom {
+            predicate,
+            args,
+            loc,
+        }
     }
 
     fn literal(&mut self, pair: Pair<'_, Rule>) -> Literal {
         let inner = children(pair).find(|p| p.as_rule() != Rule::COMMENT);
         match inner {
             Some(p) if p.as_rule() == Rule::negation => {
-                let atom = children(p).find(|p| p.as_rule() == Rule::atom).map(|a| self.atom(a));
+                let atom = children(p)
+                    .find(|p| p.as_rule() == Rule::atom)
+                    .map(|a| self.atom(a));
                 Literal::neg(atom.unwrap_or_else(|| Atom::new("", vec![])))
             }
             Some(p) => Literal::pos(self.atom(p)),
@@ -317,9 +410,10 @@ impl Builder {
             return Conjunction::default();
         };
         let literals = match inner.as_rule() {
-            Rule::conjunction => {
-                children(inner).filter(|p| p.as_rule() == Rule::literal).map(|l| self.literal(l)).collect()
-            }
+            Rule::conjunction => children(inner)
+                .filter(|p| p.as_rule() == Rule::literal)
+                .map(|l| self.literal(l))
+                .collect(),
             _ => vec![self.literal(inner)],
         };
         Conjunction { literals, loc }
@@ -332,9 +426,13 @@ impl Builder {
             Ok(x) if x.is_finite() => x,
             _ => {
                 self.problem(
-                    Problem::error("capel::syntax::number", format!("`{}` is out of range", pair.as_str()), span_of(pair))
-                        .label("too large")
-                        .help("use a number between -1e300 and 1e300"),
+                    Problem::error(
+                        "capel::syntax::number",
+                        format!("`{}` is out of range", pair.as_str()),
+                        span_of(pair),
+                    )
+                    .label("too large")
+                    .help("use a number between -1e300 and 1e300"),
                 );
                 0.0
             }
@@ -349,11 +447,18 @@ impl Builder {
                 Err(_) => Value::Num(self.real(&pair)),
             },
             Rule::number => Value::Num(self.real(&pair)),
-            Rule::string => {
-                Value::Str(pair.clone().into_inner().next().map(|p| p.as_str().to_string()).unwrap_or_default())
-            }
+            Rule::string => Value::Str(
+                pair.clone()
+                    .into_inner()
+                    .next()
+                    .map(|p| p.as_str().to_string())
+                    .unwrap_or_default(),
+            ),
             Rule::vector3 => {
-                let xs: Vec<f64> = children(pair).filter(|p| p.as_rule() == Rule::number).map(|p| self.real(&p)).collect();
+                let xs: Vec<f64> = children(pair)
+                    .filter(|p| p.as_rule() == Rule::number)
+                    .map(|p| self.real(&p))
+                    .collect();
                 match xs.as_slice() {
                     &[x, y, z] => Value::Vec3([x, y, z]),
                     // INVARIANT: the grammar's `vector3` holds exactly three numbers.
@@ -361,25 +466,43 @@ impl Builder {
                 }
             }
             Rule::formula => Value::Formula(self.formula(pair)),
-            Rule::list => Value::List(children(pair).filter(|p| p.as_rule() != Rule::COMMENT).map(|p| self.value(p)).collect()),
+            Rule::list => Value::List(
+                children(pair)
+                    .filter(|p| p.as_rule() != Rule::COMMENT)
+                    .map(|p| self.value(p))
+                    .collect(),
+            ),
             _ => Value::Name(pair.as_str().to_string()),
         };
         Spanned::new(v, span)
     }
 
-    fn props<'a>(&mut self, owner: &'static str, pairs: impl Iterator<Item = Pair<'a, Rule>>) -> Props {
+    fn props<'a>(
+        &mut self,
+        owner: &'static str,
+        pairs: impl Iterator<Item = Pair<'a, Rule>>,
+    ) -> Props {
         let mut items: Vec<(Spanned<String>, Option<Spanned<Value>>)> = Vec::new();
         for pair in pairs {
             let mut inner = pair.into_inner();
             let Some(key) = inner.next() else { continue };
             let key = ident(&key);
-            let value = inner.find(|p| p.as_rule() != Rule::COMMENT).map(|v| self.value(v));
+            let value = inner
+                .find(|p| p.as_rule() != Rule::COMMENT)
+                .map(|v| self.value(v));
             if let Some((first, _)) = items.iter().find(|(k, _)| k.node == key.node) {
                 let first = first.span;
                 self.problem(
-                    Problem::error("capel::syntax::duplicate-property", format!("`{}` is given twice", key.node), key.span)
-                        .label("given again here")
-                        .help(format!("remove one of the two; the first is at byte {}", first.start)),
+                    Problem::error(
+                        "capel::syntax::duplicate-property",
+                        format!("`{}` is given twice", key.node),
+                        key.span,
+                    )
+                    .label("given again here")
+                    .help(format!(
+                        "remove one of the two; the first is at byte {}",
+                        first.start
+                    )),
                 );
                 continue;
             }
@@ -421,9 +544,13 @@ impl Builder {
     ) -> Option<Spanned<Value>> {
         if value.is_none() {
             self.problem(
-                Problem::error("capel::syntax::missing-value", format!("`{}` needs a value", key.node), key.span)
-                    .label(format!("expected {what} after this"))
-                    .help(format!("write `{} VALUE` with {what}", key.node)),
+                Problem::error(
+                    "capel::syntax::missing-value",
+                    format!("`{}` needs a value", key.node),
+                    key.span,
+                )
+                .label(format!("expected {what} after this"))
+                .help(format!("write `{} VALUE` with {what}", key.node)),
             );
         }
         value
@@ -516,9 +643,13 @@ impl Builder {
             Some((_, None)) => true,
             Some((k, Some(v))) => {
                 self.problem(
-                    Problem::error("capel::syntax::value", format!("`{}` is a flag and takes no value", k.node), v.span)
-                        .label("remove this")
-                        .help(format!("write just `{}`", k.node)),
+                    Problem::error(
+                        "capel::syntax::value",
+                        format!("`{}` is a flag and takes no value", k.node),
+                        v.span,
+                    )
+                    .label("remove this")
+                    .help(format!("write just `{}`", k.node)),
                 );
                 true
             }
@@ -558,18 +689,34 @@ impl Builder {
                 return None;
             }
         };
-        Some(elems.into_iter().filter_map(|e| each(self, &k, e)).collect())
+        Some(
+            elems
+                .into_iter()
+                .filter_map(|e| each(self, &k, e))
+                .collect(),
+        )
     }
 
     /// `(name NUMBER)` or `(name (x y z))` inside a list.
-    fn pair_elem(&mut self, k: &Spanned<String>, e: Spanned<Value>, what: &str) -> Option<(Ident, Spanned<Value>)> {
+    fn pair_elem(
+        &mut self,
+        k: &Spanned<String>,
+        e: Spanned<Value>,
+        what: &str,
+    ) -> Option<(Ident, Spanned<Value>)> {
         let elems = match &e.node {
             Value::List(elems) if elems.len() == 2 => elems.clone(),
             Value::Formula(c) if c.literals.len() == 1 => atom_as_list(&c.literals[0].atom),
             _ => Vec::new(),
         };
         match elems.as_slice() {
-            [Spanned { node: Value::Name(n), span }, v] => Some((Spanned::new(n.clone(), *span), v.clone())),
+            [
+                Spanned {
+                    node: Value::Name(n),
+                    span,
+                },
+                v,
+            ] => Some((Spanned::new(n.clone(), *span), v.clone())),
             _ => {
                 self.wrong(k, &e, what);
                 None
@@ -579,8 +726,15 @@ impl Builder {
 }
 
 fn atom_as_list(atom: &Atom) -> Vec<Spanned<Value>> {
-    let mut v = vec![Spanned::new(Value::Name(atom.predicate.node.clone()), atom.predicate.span)];
-    v.extend(atom.args.iter().map(|t| Spanned::new(Value::Name(t.ident().node.clone()), t.ident().span)));
+    let mut v = vec![Spanned::new(
+        Value::Name(atom.predicate.node.clone()),
+        atom.predicate.span,
+    )];
+    v.extend(
+        atom.args
+            .iter()
+            .map(|t| Spanned::new(Value::Name(t.ident().node.clone()), t.ident().span)),
+    );
     v
 }
 
@@ -631,14 +785,24 @@ impl Builder {
                             Rule::COMMENT => pending.push(comment_text(&p)),
                             _ => {
                                 let (name, params, loc) = self.signature(p);
-                                d.predicates.push(PredicateDecl { name, params, comments: Comments(take(&mut pending)), loc });
+                                d.predicates.push(PredicateDecl {
+                                    name,
+                                    params,
+                                    comments: Comments(take(&mut pending)),
+                                    loc,
+                                });
                             }
                         }
                     }
                 }
                 Rule::action_decl => {
                     let (name, params, loc) = self.signature(item);
-                    d.actions.push(ActionDecl { name, params, comments: Comments(take(&mut pending)), loc });
+                    d.actions.push(ActionDecl {
+                        name,
+                        params,
+                        comments: Comments(take(&mut pending)),
+                        loc,
+                    });
                 }
                 _ => {}
             }
@@ -653,7 +817,9 @@ impl Builder {
         for p in children(pair) {
             match p.as_rule() {
                 Rule::name => name = ident(&p),
-                Rule::variable => params.push(Spanned::new(p.as_str()[1..].to_string(), span_of(&p))),
+                Rule::variable => {
+                    params.push(Spanned::new(p.as_str()[1..].to_string(), span_of(&p)))
+                }
                 _ => {}
             }
         }
@@ -664,8 +830,21 @@ impl Builder {
 // --- models --------------------------------------------------------------------------
 
 const MODEL_KEYS: &[&str] = &[
-    ":domain", ":data", ":strategy", ":k", ":seed", ":iterations", ":alpha", ":beta", ":p-min", ":eff", ":loss",
-    ":loss-action", ":loss-likelihood", ":loss-penalty", ":loss-eff",
+    ":domain",
+    ":data",
+    ":strategy",
+    ":k",
+    ":seed",
+    ":iterations",
+    ":alpha",
+    ":beta",
+    ":p-min",
+    ":eff",
+    ":loss",
+    ":loss-action",
+    ":loss-likelihood",
+    ":loss-penalty",
+    ":loss-eff",
 ];
 const ACTION_KEYS: &[&str] = &[":template", ":direction", ":experiences"];
 
@@ -714,7 +893,13 @@ impl Builder {
         };
         props.finish(self, MODEL_KEYS);
         let _ = head_span;
-        Model { name, header, actions, comments: Comments(leading), loc }
+        Model {
+            name,
+            header,
+            actions,
+            comments: Comments(leading),
+            loc,
+        }
     }
 
     fn learned_action(&mut self, pair: Pair<'_, Rule>, leading: Vec<String>) -> LearnedAction {
@@ -741,7 +926,10 @@ impl Builder {
                                 span,
                             )
                             .label("second default rule")
-                            .help(format!("keep one; the first starts at byte {}", first.loc.0.start)),
+                            .help(format!(
+                                "keep one; the first starts at byte {}",
+                                first.loc.0.start
+                            )),
                         );
                     } else {
                         default = Some(d);
@@ -789,22 +977,38 @@ impl Builder {
             if let Some((_, first)) = seen.iter().find(|(c, _)| *c == clause) {
                 let first = *first;
                 self.problem(
-                    Problem::error("capel::syntax::duplicate-clause", format!("the rule has two `{clause}` clauses"), item_span)
-                        .label("second clause")
-                        .help(format!("merge them into the first, at byte {}", first.start)),
+                    Problem::error(
+                        "capel::syntax::duplicate-clause",
+                        format!("the rule has two `{clause}` clauses"),
+                        item_span,
+                    )
+                    .label("second clause")
+                    .help(format!(
+                        "merge them into the first, at byte {}",
+                        first.start
+                    )),
                 );
                 continue;
             }
             seen.push((clause, item_span));
             match item.as_rule() {
-                Rule::action_clause => action = children(item).find(|p| p.as_rule() == Rule::atom).map(|a| self.atom(a)),
+                Rule::action_clause => {
+                    action = children(item)
+                        .find(|p| p.as_rule() == Rule::atom)
+                        .map(|a| self.atom(a))
+                }
                 Rule::deictic_clause => {
                     deictic = Some(
-                        children(item).filter(|p| p.as_rule() == Rule::deictic_ref).map(|d| self.deictic_ref(d)).collect(),
+                        children(item)
+                            .filter(|p| p.as_rule() == Rule::deictic_ref)
+                            .map(|d| self.deictic_ref(d))
+                            .collect(),
                     )
                 }
                 Rule::context_clause => {
-                    context = children(item).find(|p| p.as_rule() == Rule::formula).map(|f| self.formula(f))
+                    context = children(item)
+                        .find(|p| p.as_rule() == Rule::formula)
+                        .map(|f| self.formula(f))
                 }
                 Rule::outcomes_clause => outcomes = Some(self.outcomes(item)),
                 _ => {}
@@ -812,17 +1016,25 @@ impl Builder {
         }
         let action = action.unwrap_or_else(|| {
             self.problem(
-                Problem::error("capel::syntax::missing-clause", "the rule has no `:action` clause", Span::new(span.start, span.start + 5))
-                    .label("this rule")
-                    .help("add `:action (ACTION ?x)` naming the action and its arguments"),
+                Problem::error(
+                    "capel::syntax::missing-clause",
+                    "the rule has no `:action` clause",
+                    Span::new(span.start, span.start + 5),
+                )
+                .label("this rule")
+                .help("add `:action (ACTION ?x)` naming the action and its arguments"),
             );
             Atom::new("", vec![])
         });
         let outcomes = outcomes.unwrap_or_else(|| {
             self.problem(
-                Problem::error("capel::syntax::missing-clause", "the rule has no `:outcomes` clause", Span::new(span.start, span.start + 5))
-                    .label("this rule")
-                    .help("add `:outcomes ((1.0 (and ...)))` with the rule's outcomes"),
+                Problem::error(
+                    "capel::syntax::missing-clause",
+                    "the rule has no `:outcomes` clause",
+                    Span::new(span.start, span.start + 5),
+                )
+                .label("this rule")
+                .help("add `:outcomes ((1.0 (and ...)))` with the rule's outcomes"),
             );
             Vec::new()
         });
@@ -848,7 +1060,11 @@ impl Builder {
                 _ => {}
             }
         }
-        DeicticRef { var, restriction, loc }
+        DeicticRef {
+            var,
+            restriction,
+            loc,
+        }
     }
 
     fn outcomes(&mut self, pair: Pair<'_, Rule>) -> Vec<Outcome> {
@@ -865,7 +1081,11 @@ impl Builder {
                     _ => {}
                 }
             }
-            out.push(Outcome { probability, effect, loc });
+            out.push(Outcome {
+                probability,
+                effect,
+                loc,
+            });
         }
         out
     }
@@ -885,14 +1105,27 @@ impl Builder {
 const SCENARIO_KEYS: &[&str] = &[":domain"];
 const INSTANCE_KEYS: &[&str] = &[":at", ":yaw-deg", ":free"];
 const OBJECT_KEYS: &[&str] = &[
-    ":model", ":link", ":joint", ":closed-above", ":closed-below", ":open-above", ":open-below", ":graspable",
+    ":model",
+    ":link",
+    ":joint",
+    ":closed-above",
+    ":closed-below",
+    ":open-above",
+    ":open-below",
+    ":graspable",
     ":binding",
 ];
 const LOCK_KEYS: &[&str] = &[":while"];
 const BLOCK_KEYS: &[&str] = &[":blocks", ":region"];
 const CONFIG_KEYS: &[&str] = &[":joints", ":poses"];
 const COLLECT_KEYS: &[&str] = &[
-    ":experiences", ":seed", ":noise-deg", ":force-limit", ":force-rate", ":time-limit", ":min-speed",
+    ":experiences",
+    ":seed",
+    ":noise-deg",
+    ":force-limit",
+    ":force-rate",
+    ":time-limit",
+    ":min-speed",
 ];
 const TASK_KEYS: &[&str] = &[":from", ":goal", ":max-actions"];
 
@@ -927,15 +1160,24 @@ impl Builder {
                     let c = self.collect(item, Comments(take(&mut pending)));
                     if s.collect.is_some() {
                         self.problem(
-                            Problem::error("capel::syntax::duplicate-section", "the scenario has two `:collect` sections", c.loc.0)
-                                .label("second section")
-                                .help("merge the two into one"),
+                            Problem::error(
+                                "capel::syntax::duplicate-section",
+                                "the scenario has two `:collect` sections",
+                                c.loc.0,
+                            )
+                            .label("second section")
+                            .help("merge the two into one"),
                         );
                     } else {
                         s.collect = Some(c);
                     }
                 }
-                Rule::models | Rule::objects | Rule::locks | Rule::blocks | Rule::configs | Rule::tasks => {
+                Rule::models
+                | Rule::objects
+                | Rule::locks
+                | Rule::blocks
+                | Rule::configs
+                | Rule::tasks => {
                     for entry in children(item) {
                         if entry.as_rule() == Rule::COMMENT {
                             pending.push(comment_text(&entry));
@@ -970,17 +1212,29 @@ impl Builder {
 
     /// Name and property pairs of an item `(NAME [NAME|STRING] PROPERTY...)`.
     fn item<'a>(&mut self, pair: Pair<'a, Rule>) -> (Vec<Pair<'a, Rule>>, Vec<Pair<'a, Rule>>) {
-        let (props, heads): (Vec<_>, Vec<_>) =
-            children(pair).filter(|p| p.as_rule() != Rule::COMMENT).partition(|p| p.as_rule() == Rule::property);
+        let (props, heads): (Vec<_>, Vec<_>) = children(pair)
+            .filter(|p| p.as_rule() != Rule::COMMENT)
+            .partition(|p| p.as_rule() == Rule::property);
         (heads, props)
     }
 
-    fn required<T>(&mut self, value: Option<T>, owner: &Ident, what: &str, key: &str, example: &str) -> Option<T> {
+    fn required<T>(
+        &mut self,
+        value: Option<T>,
+        owner: &Ident,
+        what: &str,
+        key: &str,
+        example: &str,
+    ) -> Option<T> {
         if value.is_none() {
             self.problem(
-                Problem::error("capel::syntax::missing-property", format!("{what} `{}` has no `{key}`", owner.node), owner.span)
-                    .label(format!("needs `{key}`"))
-                    .help(format!("add `{key} {example}`")),
+                Problem::error(
+                    "capel::syntax::missing-property",
+                    format!("{what} `{}` has no `{key}`", owner.node),
+                    owner.span,
+                )
+                .label(format!("needs `{key}`"))
+                .help(format!("add `{key} {example}`")),
             );
         }
         value
@@ -992,7 +1246,16 @@ impl Builder {
         let name = heads.first().map(ident).unwrap_or_default();
         let urdf = heads
             .get(1)
-            .map(|p| Spanned::new(p.clone().into_inner().next().map(|s| s.as_str().to_string()).unwrap_or_default(), span_of(p)))
+            .map(|p| {
+                Spanned::new(
+                    p.clone()
+                        .into_inner()
+                        .next()
+                        .map(|s| s.as_str().to_string())
+                        .unwrap_or_default(),
+                    span_of(p),
+                )
+            })
             .unwrap_or_default();
         let mut props = self.props("a model instance", props.into_iter());
         let m = ModelInstance {
@@ -1008,7 +1271,12 @@ impl Builder {
         m
     }
 
-    fn bound(&mut self, props: &mut Props, above: &str, below: &str) -> Option<Spanned<JointBound>> {
+    fn bound(
+        &mut self,
+        props: &mut Props,
+        above: &str,
+        below: &str,
+    ) -> Option<Spanned<JointBound>> {
         let a = self.p_real(props, above).map(|r| r.map(JointBound::Above));
         let b = self.p_real(props, below).map(|r| r.map(JointBound::Below));
         match (a, b) {
@@ -1035,9 +1303,13 @@ impl Builder {
         let ty = heads.get(1).map(ident).unwrap_or_default();
         let mut props = self.props("an object", props.into_iter());
         let model = self.p_name(&mut props, ":model");
-        let model = self.required(model, &name, "object", ":model", "NAME").unwrap_or_default();
+        let model = self
+            .required(model, &name, "object", ":model", "NAME")
+            .unwrap_or_default();
         let link = self.p_name(&mut props, ":link");
-        let link = self.required(link, &name, "object", ":link", "LINK").unwrap_or_default();
+        let link = self
+            .required(link, &name, "object", ":link", "LINK")
+            .unwrap_or_default();
         let o = ObjectDecl {
             name,
             ty,
@@ -1061,9 +1333,22 @@ impl Builder {
         let object = heads.first().map(ident).unwrap_or_default();
         let mut props = self.props("a lock", props.into_iter());
         let condition = self.p_formula(&mut props, ":while");
-        let condition = self.required(condition, &object, "the lock of", ":while", "(jointClosed o3)").unwrap_or_default();
+        let condition = self
+            .required(
+                condition,
+                &object,
+                "the lock of",
+                ":while",
+                "(jointClosed o3)",
+            )
+            .unwrap_or_default();
         props.finish(self, LOCK_KEYS);
-        Lock { object, condition, comments, loc }
+        Lock {
+            object,
+            condition,
+            comments,
+            loc,
+        }
     }
 
     fn block(&mut self, pair: Pair<'_, Rule>, comments: Comments) -> Block {
@@ -1072,16 +1357,34 @@ impl Builder {
         let blocker = heads.first().map(ident).unwrap_or_default();
         let mut props = self.props("a block", props.into_iter());
         let blocked = self.p_name(&mut props, ":blocks");
-        let blocked = self.required(blocked, &blocker, "the block of", ":blocks", "OBJECT").unwrap_or_default();
-        let region = self.p_list(&mut props, ":region", "two corners", |b, k, e| b.as_vec3(k, &e)).and_then(|v| {
-            match v.as_slice() {
+        let blocked = self
+            .required(blocked, &blocker, "the block of", ":blocks", "OBJECT")
+            .unwrap_or_default();
+        let region = self
+            .p_list(&mut props, ":region", "two corners", |b, k, e| {
+                b.as_vec3(k, &e)
+            })
+            .and_then(|v| match v.as_slice() {
                 [lo, hi] => Some(Spanned::new([lo.node, hi.node], lo.span.join(hi.span))),
                 _ => None,
-            }
-        });
-        let region = self.required(region, &blocker, "the block of", ":region", "((x0 y0 z0) (x1 y1 z1))").unwrap_or_default();
+            });
+        let region = self
+            .required(
+                region,
+                &blocker,
+                "the block of",
+                ":region",
+                "((x0 y0 z0) (x1 y1 z1))",
+            )
+            .unwrap_or_default();
         props.finish(self, BLOCK_KEYS);
-        Block { blocker, blocked, region, comments, loc }
+        Block {
+            blocker,
+            blocked,
+            region,
+            comments,
+            loc,
+        }
     }
 
     fn config(&mut self, pair: Pair<'_, Rule>, comments: Comments) -> Config {
@@ -1094,7 +1397,11 @@ impl Builder {
                 let span = e.span;
                 let (object, v) = b.pair_elem(k, e, "joint positions")?;
                 let position = b.as_real(k, &v).map(|x| Spanned::new(Real(x), v.span))?;
-                Some(JointSetting { object, position, loc: Loc(span) })
+                Some(JointSetting {
+                    object,
+                    position,
+                    loc: Loc(span),
+                })
             })
             .unwrap_or_default();
         let poses = self
@@ -1102,11 +1409,21 @@ impl Builder {
                 let span = e.span;
                 let (object, v) = b.pair_elem(k, e, "positions")?;
                 let at = b.as_vec3(k, &v)?;
-                Some(PoseSetting { object, at, loc: Loc(span) })
+                Some(PoseSetting {
+                    object,
+                    at,
+                    loc: Loc(span),
+                })
             })
             .unwrap_or_default();
         props.finish(self, CONFIG_KEYS);
-        Config { name, joints, poses, comments, loc }
+        Config {
+            name,
+            joints,
+            poses,
+            comments,
+            loc,
+        }
     }
 
     fn collect(&mut self, pair: Pair<'_, Rule>, comments: Comments) -> CollectPlan {
@@ -1134,12 +1451,24 @@ impl Builder {
         let name = heads.first().map(ident).unwrap_or_default();
         let mut props = self.props("a task", props.into_iter());
         let from = self.p_name(&mut props, ":from");
-        let from = self.required(from, &name, "task", ":from", "CONFIG").unwrap_or_default();
+        let from = self
+            .required(from, &name, "task", ":from", "CONFIG")
+            .unwrap_or_default();
         let goal = self.p_formula(&mut props, ":goal");
-        let goal = self.required(goal, &name, "task", ":goal", "(and (jointOpen o2))").unwrap_or_default();
-        let max_actions =
-            self.p_int(&mut props, ":max-actions").unwrap_or_else(|| Spanned::unspanned(DEFAULT_MAX_ACTIONS));
+        let goal = self
+            .required(goal, &name, "task", ":goal", "(and (jointOpen o2))")
+            .unwrap_or_default();
+        let max_actions = self
+            .p_int(&mut props, ":max-actions")
+            .unwrap_or_else(|| Spanned::unspanned(DEFAULT_MAX_ACTIONS));
         props.finish(self, TASK_KEYS);
-        Task { name, from, goal, max_actions, comments, loc }
+        Task {
+            name,
+            from,
+            goal,
+            max_actions,
+            comments,
+            loc,
+        }
     }
 }

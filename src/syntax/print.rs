@@ -9,7 +9,7 @@ use std::cmp::Ordering;
 use std::fmt::Write as _;
 
 use super::ast::*;
-use super::diagnostics::{source, Problem};
+use super::diagnostics::{Problem, source};
 use super::parse::parse_file;
 use super::real::Real;
 use super::span::Span;
@@ -38,19 +38,35 @@ pub fn print_checked(file: &File, path: &str) -> Result<String, Problem> {
     let expected = canonical(file);
     match parse_file(&text, path) {
         Ok(back) if back == expected => Ok(text),
-        Ok(_) => Err(internal(path, &text, "the printed form reads back as a different file")),
+        Ok(_) => Err(internal(
+            path,
+            &text,
+            "the printed form reads back as a different file",
+        )),
         Err(d) => {
-            let why = d.problems.first().map(|p| p.message.clone()).unwrap_or_default();
-            Err(internal(path, &text, &format!("the printed form does not parse: {why}")))
+            let why = d
+                .problems
+                .first()
+                .map(|p| p.message.clone())
+                .unwrap_or_default();
+            Err(internal(
+                path,
+                &text,
+                &format!("the printed form does not parse: {why}"),
+            ))
         }
     }
 }
 
 fn internal(path: &str, text: &str, why: &str) -> Problem {
-    Problem::error("capel::internal::printer", format!("internal error: {why}"), Span::new(0, 0))
-        .label("printed text")
-        .help("this is a bug in capel's printer; please report it with the input file")
-        .in_source(&source(&format!("{path} (printed)"), text))
+    Problem::error(
+        "capel::internal::printer",
+        format!("internal error: {why}"),
+        Span::new(0, 0),
+    )
+    .label("printed text")
+    .help("this is a bug in capel's printer; please report it with the input file")
+    .in_source(&source(&format!("{path} (printed)"), text))
 }
 
 /// The canonical form of a file: what `parse(print(file))` gives.
@@ -77,7 +93,8 @@ pub fn canonical_model(model: &Model) -> Model {
             sort_outcomes(&mut d.outcomes);
         }
     }
-    m.actions.sort_by(|x, y| natural_cmp(&x.name.node, &y.name.node));
+    m.actions
+        .sort_by(|x, y| natural_cmp(&x.name.node, &y.name.node));
     m
 }
 
@@ -94,7 +111,9 @@ fn literal_cmp(a: &Literal, b: &Literal) -> Ordering {
 }
 
 fn term_key(args: &[Term]) -> Vec<(bool, &str)> {
-    args.iter().map(|t| (!t.is_var(), t.ident().node.as_str())).collect()
+    args.iter()
+        .map(|t| (!t.is_var(), t.ident().node.as_str()))
+        .collect()
 }
 
 fn sort_outcomes(os: &mut [Outcome]) {
@@ -106,14 +125,22 @@ fn sort_outcomes(os: &mut [Outcome]) {
     os.sort_by(|a, b| {
         a.is_noise()
             .cmp(&b.is_noise())
-            .then(b.probability.node.quantized().total_cmp(&a.probability.node.quantized()))
+            .then(
+                b.probability
+                    .node
+                    .quantized()
+                    .total_cmp(&a.probability.node.quantized()),
+            )
             .then_with(|| outcome_text(a).cmp(&outcome_text(b)))
     });
 }
 
 fn rule_key(r: &super::ast::Rule) -> (String, String, String, String) {
-    let deictic: Vec<String> =
-        r.deictic.iter().map(|d| format!("(?{} {})", d.var.node, conj(&d.restriction))).collect();
+    let deictic: Vec<String> = r
+        .deictic
+        .iter()
+        .map(|d| format!("(?{} {})", d.var.node, conj(&d.restriction)))
+        .collect();
     (
         atom(&r.action),
         conj(&r.context),
@@ -171,7 +198,11 @@ pub fn atom(a: &Atom) -> String {
 }
 
 pub fn literal(l: &Literal) -> String {
-    if l.positive { atom(&l.atom) } else { format!("(not {})", atom(&l.atom)) }
+    if l.positive {
+        atom(&l.atom)
+    } else {
+        format!("(not {})", atom(&l.atom))
+    }
 }
 
 /// Always `(and ...)`, even for one literal, so every conjunction reads alike.
@@ -273,7 +304,13 @@ impl Printer {
         }
         for a in &d.actions {
             self.comments(2, &a.comments);
-            self.line(2, format!("(:action {})", signature(&a.name.node, &a.params).trim_matches(['(', ')'])));
+            self.line(
+                2,
+                format!(
+                    "(:action {})",
+                    signature(&a.name.node, &a.params).trim_matches(['(', ')'])
+                ),
+            );
         }
         self.close();
     }
@@ -292,12 +329,20 @@ impl Printer {
         if let Some(x) = names[0].1 {
             self.line(2, format!("{} {}", names[0].0, x.node));
         }
-        for (key, v) in [(":k", &h.k), (":seed", &h.seed), (":iterations", &h.iterations)] {
+        for (key, v) in [
+            (":k", &h.k),
+            (":seed", &h.seed),
+            (":iterations", &h.iterations),
+        ] {
             if let Some(x) = v {
                 self.line(2, format!("{key} {}", x.node));
             }
         }
-        for (key, v) in [(":alpha", &h.alpha), (":beta", &h.beta), (":p-min", &h.p_min)] {
+        for (key, v) in [
+            (":alpha", &h.alpha),
+            (":beta", &h.beta),
+            (":p-min", &h.p_min),
+        ] {
             if let Some(x) = v {
                 self.line(2, format!("{key} {}", x.node));
             }
@@ -353,8 +398,11 @@ impl Printer {
         }
         self.line(6, format!(":action {}", atom(&r.action)));
         if !r.deictic.is_empty() {
-            let refs: Vec<String> =
-                r.deictic.iter().map(|d| format!("(?{} {})", d.var.node, conj(&d.restriction))).collect();
+            let refs: Vec<String> = r
+                .deictic
+                .iter()
+                .map(|d| format!("(?{} {})", d.var.node, conj(&d.restriction)))
+                .collect();
             self.aligned(6, ":deictic ", &refs);
         }
         self.line(6, format!(":context {}", conj(&r.context)));
@@ -370,7 +418,13 @@ impl Printer {
         self.line(0, format!("(scenario {}", s.name.node));
         self.line(2, format!(":domain {}", s.domain.node));
         self.section(":models", &s.models, |m| {
-            let mut t = format!("({} \"{}\" :at {} :yaw-deg {}", m.name.node, m.urdf.node, vec3(&m.at.node), m.yaw_deg.node);
+            let mut t = format!(
+                "({} \"{}\" :at {} :yaw-deg {}",
+                m.name.node,
+                m.urdf.node,
+                vec3(&m.at.node),
+                m.yaw_deg.node
+            );
             if m.free {
                 t.push_str(" :free");
             }
@@ -378,7 +432,10 @@ impl Printer {
             (&m.comments, t)
         });
         self.section(":objects", &s.objects, |o| {
-            let mut t = format!("({} {} :model {} :link {}", o.name.node, o.ty.node, o.model.node, o.link.node);
+            let mut t = format!(
+                "({} {} :model {} :link {}",
+                o.name.node, o.ty.node, o.model.node, o.link.node
+            );
             if let Some(j) = &o.joint {
                 let _ = write!(t, " :joint {}", j.node);
             }
@@ -397,19 +454,41 @@ impl Printer {
             t.push(')');
             (&o.comments, t)
         });
-        self.section(":locks", &s.locks, |l| (&l.comments, format!("(lock {} :while {})", l.object.node, conj(&l.condition))));
+        self.section(":locks", &s.locks, |l| {
+            (
+                &l.comments,
+                format!("(lock {} :while {})", l.object.node, conj(&l.condition)),
+            )
+        });
         self.section(":blocks", &s.blocks, |b| {
             let [lo, hi] = &b.region.node;
-            (&b.comments, format!("(block {} :blocks {} :region ({} {}))", b.blocker.node, b.blocked.node, vec3(lo), vec3(hi)))
+            (
+                &b.comments,
+                format!(
+                    "(block {} :blocks {} :region ({} {}))",
+                    b.blocker.node,
+                    b.blocked.node,
+                    vec3(lo),
+                    vec3(hi)
+                ),
+            )
         });
         self.section(":configs", &s.configs, |c| {
             let mut t = format!("(config {}", c.name.node);
             if !c.joints.is_empty() {
-                let js: Vec<String> = c.joints.iter().map(|j| format!("({} {})", j.object.node, j.position.node)).collect();
+                let js: Vec<String> = c
+                    .joints
+                    .iter()
+                    .map(|j| format!("({} {})", j.object.node, j.position.node))
+                    .collect();
                 let _ = write!(t, " :joints ({})", js.join(" "));
             }
             if !c.poses.is_empty() {
-                let ps: Vec<String> = c.poses.iter().map(|p| format!("({} {})", p.object.node, vec3(&p.at.node))).collect();
+                let ps: Vec<String> = c
+                    .poses
+                    .iter()
+                    .map(|p| format!("({} {})", p.object.node, vec3(&p.at.node)))
+                    .collect();
                 let _ = write!(t, " :poses ({})", ps.join(" "));
             }
             t.push(')');
@@ -440,13 +519,24 @@ impl Printer {
         self.section(":tasks", &s.tasks, |t| {
             (
                 &t.comments,
-                format!("(task {} :from {} :goal {} :max-actions {})", t.name.node, t.from.node, conj(&t.goal), t.max_actions.node),
+                format!(
+                    "(task {} :from {} :goal {} :max-actions {})",
+                    t.name.node,
+                    t.from.node,
+                    conj(&t.goal),
+                    t.max_actions.node
+                ),
             )
         });
         self.close();
     }
 
-    fn section<T>(&mut self, head: &str, items: &[T], mut show: impl FnMut(&T) -> (&Comments, String)) {
+    fn section<T>(
+        &mut self,
+        head: &str,
+        items: &[T],
+        mut show: impl FnMut(&T) -> (&Comments, String),
+    ) {
         if items.is_empty() {
             return;
         }

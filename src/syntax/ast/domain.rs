@@ -7,9 +7,9 @@
 //!   (:action push ?o))
 //! ```
 
+use super::Comments;
 use super::formula::Ident;
 use crate::syntax::span::Loc;
-use super::Comments;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Domain {
@@ -63,7 +63,10 @@ impl Domain {
         if self.types.iter().any(|t| t.node == symbol) {
             return Some(1);
         }
-        self.predicates.iter().find(|p| p.name.node == symbol).map(PredicateDecl::arity)
+        self.predicates
+            .iter()
+            .find(|p| p.name.node == symbol)
+            .map(PredicateDecl::arity)
     }
 
     pub fn action(&self, name: &str) -> Option<&ActionDecl> {

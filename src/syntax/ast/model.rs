@@ -13,10 +13,10 @@
 //!     (default :outcomes ((0.97 (and)) (0.03 noise)))))
 //! ```
 
+use super::Comments;
 use super::formula::{Atom, Conjunction, Ident, Literal, Term};
 use crate::syntax::real::Real;
 use crate::syntax::span::{Loc, Spanned};
-use super::Comments;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Model {
@@ -125,7 +125,11 @@ impl Rule {
     /// The number of literals in context and deictic restrictions (the PEN term).
     pub fn literal_count(&self) -> usize {
         self.context.literals.len()
-            + self.deictic.iter().map(|d| d.restriction.literals.len()).sum::<usize>()
+            + self
+                .deictic
+                .iter()
+                .map(|d| d.restriction.literals.len())
+                .sum::<usize>()
     }
 
     /// All outcome literals that change, outcome by outcome (noise excluded).
@@ -139,7 +143,11 @@ impl Rule {
 
 impl Outcome {
     pub fn new(probability: f64, effect: OutcomeEffect) -> Self {
-        Outcome { probability: Spanned::unspanned(Real(probability)), effect, loc: Loc::default() }
+        Outcome {
+            probability: Spanned::unspanned(Real(probability)),
+            effect,
+            loc: Loc::default(),
+        }
     }
 
     pub fn is_noise(&self) -> bool {

@@ -17,10 +17,10 @@
 //!
 //! URDF paths are relative to the scenario file.
 
+use super::Comments;
 use super::formula::{Conjunction, Ident};
 use crate::syntax::real::Real;
 use crate::syntax::span::{Loc, Spanned};
-use super::Comments;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Scenario {
