@@ -7,6 +7,7 @@
 //!   (:action push ?o))
 //! ```
 
+use super::Comments;
 use super::formula::Ident;
 use crate::syntax::span::Loc;
 
@@ -19,6 +20,8 @@ pub struct Domain {
     /// Relational action symbols with their parameters (`push ?o`). Learned actions
     /// `c1..cK` take the signature of the template they were learned for.
     pub actions: Vec<ActionDecl>,
+    /// Whole-line `;` comments written just before it, kept by the printer.
+    pub comments: Comments,
     pub loc: Loc,
 }
 
@@ -27,6 +30,8 @@ pub struct Domain {
 pub struct PredicateDecl {
     pub name: Ident,
     pub params: Vec<Ident>,
+    /// Whole-line `;` comments written just before it, kept by the printer.
+    pub comments: Comments,
     pub loc: Loc,
 }
 
@@ -41,6 +46,8 @@ impl PredicateDecl {
 pub struct ActionDecl {
     pub name: Ident,
     pub params: Vec<Ident>,
+    /// Whole-line `;` comments written just before it, kept by the printer.
+    pub comments: Comments,
     pub loc: Loc,
 }
 
@@ -56,7 +63,10 @@ impl Domain {
         if self.types.iter().any(|t| t.node == symbol) {
             return Some(1);
         }
-        self.predicates.iter().find(|p| p.name.node == symbol).map(PredicateDecl::arity)
+        self.predicates
+            .iter()
+            .find(|p| p.name.node == symbol)
+            .map(PredicateDecl::arity)
     }
 
     pub fn action(&self, name: &str) -> Option<&ActionDecl> {

@@ -9,13 +9,26 @@ mod scenario;
 
 pub use domain::{ActionDecl, Domain, PredicateDecl};
 pub use formula::{Atom, Conjunction, Ident, Literal, Term};
-pub use model::{DefaultRule, DeicticRef, LearnedAction, Model, ModelHeader, Outcome, OutcomeEffect, Rule};
+pub use model::{
+    DefaultRule, DeicticRef, LearnedAction, Model, ModelHeader, Outcome, OutcomeEffect, Rule,
+};
 pub use scenario::{
-    Block, CollectPlan, Config, JointBound, JointSetting, Lock, ModelInstance, ObjectDecl, PoseSetting,
-    Scenario, Task,
+    Block, CollectPlan, Config, JointBound, JointSetting, Lock, ModelInstance, ObjectDecl,
+    PoseSetting, Scenario, Task,
 };
 
 use super::span::Spanned;
+
+/// Whole-line comments (without the leading `;` and one space) attached to the item that
+/// follows them.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Comments(pub Vec<String>);
+
+impl Comments {
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+}
 
 /// One parsed file: which kind it is follows from its first keyword.
 #[derive(Clone, Debug, PartialEq)]

@@ -13,6 +13,7 @@
 //!     (default :outcomes ((0.97 (and)) (0.03 noise)))))
 //! ```
 
+use super::Comments;
 use super::formula::{Atom, Conjunction, Ident, Literal, Term};
 use crate::syntax::real::Real;
 use crate::syntax::span::{Loc, Spanned};
@@ -22,6 +23,8 @@ pub struct Model {
     pub name: Ident,
     pub header: ModelHeader,
     pub actions: Vec<LearnedAction>,
+    /// Whole-line `;` comments written just before it, kept by the printer.
+    pub comments: Comments,
     pub loc: Loc,
 }
 
@@ -64,6 +67,8 @@ pub struct LearnedAction {
     pub experiences: Option<Spanned<u64>>,
     pub rules: Vec<Rule>,
     pub default: Option<DefaultRule>,
+    /// Whole-line `;` comments written just before it, kept by the printer.
+    pub comments: Comments,
     pub loc: Loc,
 }
 
@@ -80,6 +85,8 @@ pub struct Rule {
     pub context: Conjunction,
     /// The outcomes, the noise outcome (if any) among them.
     pub outcomes: Vec<Outcome>,
+    /// Whole-line `;` comments written just before it, kept by the printer.
+    pub comments: Comments,
     pub loc: Loc,
 }
 
@@ -118,7 +125,11 @@ impl Rule {
     /// The number of literals in context and deictic restrictions (the PEN term).
     pub fn literal_count(&self) -> usize {
         self.context.literals.len()
-            + self.deictic.iter().map(|d| d.restriction.literals.len()).sum::<usize>()
+            + self
+                .deictic
+                .iter()
+                .map(|d| d.restriction.literals.len())
+                .sum::<usize>()
     }
 
     /// All outcome literals that change, outcome by outcome (noise excluded).
@@ -132,7 +143,11 @@ impl Rule {
 
 impl Outcome {
     pub fn new(probability: f64, effect: OutcomeEffect) -> Self {
-        Outcome { probability: Spanned::unspanned(Real(probability)), effect, loc: Loc::default() }
+        Outcome {
+            probability: Spanned::unspanned(Real(probability)),
+            effect,
+            loc: Loc::default(),
+        }
     }
 
     pub fn is_noise(&self) -> bool {
