@@ -9,6 +9,6 @@ pub mod commands;
 pub mod experience;
 pub mod io;
 pub mod load;
-pub mod syntax;
 pub mod logic;
 pub mod rules;
+pub mod syntax;

@@ -32,6 +32,47 @@ enum Command {
     },
     /// Print files in canonical form.
     Fmt(FmtArgs),
+    /// Learn one NID rule set per action symbol from experiences (no clustering).
+    LearnRules(LearnRulesArgs),
+    /// Draw new after-states for experiences from a model (ground-truth generator).
+    Sample(SampleArgs),
+}
+
+#[derive(Args)]
+struct LearnRulesArgs {
+    /// Experiences, one JSON object a line.
+    data: PathBuf,
+    /// The domain file declaring the predicates and actions.
+    #[arg(long)]
+    domain: PathBuf,
+    /// Weight of the literal-count penalty.
+    #[arg(long, default_value_t = capel::rules::DEFAULT_ALPHA)]
+    alpha: f64,
+    /// Probability the noise outcome gives any successor state.
+    #[arg(long, default_value_t = capel::rules::DEFAULT_P_MIN)]
+    p_min: f64,
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// The rule file to write.
+    #[arg(short, long)]
+    output: PathBuf,
+}
+
+#[derive(Args)]
+struct SampleArgs {
+    /// The model to sample from.
+    model: PathBuf,
+    /// Experiences whose before-states and actions are kept.
+    #[arg(long)]
+    from: PathBuf,
+    /// The model's domain file (otherwise found by name, see README).
+    #[arg(long)]
+    domain: Option<PathBuf>,
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// The experience file to write.
+    #[arg(short, long)]
+    output: PathBuf,
 }
 
 #[derive(Args)]
@@ -69,6 +110,29 @@ fn main() -> ExitCode {
             };
             commands::fmt::run(&a.files, mode)
         }
+        Command::LearnRules(a) => {
+            let params = capel::rules::learn::LearnParams {
+                alpha: a.alpha,
+                p_min: a.p_min,
+                seed: a.seed,
+                ..Default::default()
+            };
+            commands::learn_rules::run(&commands::learn_rules::LearnRulesArgs {
+                data: &a.data,
+                domain: &a.domain,
+                params,
+                out: &a.output,
+            })
+            .map(|()| true)
+        }
+        Command::Sample(a) => commands::sample::run(&commands::sample::SampleArgs {
+            model: &a.model,
+            from: &a.from,
+            domain: a.domain.as_deref(),
+            seed: a.seed,
+            out: &a.output,
+        })
+        .map(|()| true),
     };
     match result {
         Ok(true) => ExitCode::SUCCESS,

@@ -2,3 +2,5 @@
 
 pub mod check;
 pub mod fmt;
+pub mod learn_rules;
+pub mod sample;

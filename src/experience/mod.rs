@@ -1,5 +1,10 @@
-//! Experiences: what one executed action did, as JSON Lines.
+//! Experiences: what one executed action did, as JSON Lines, and their relational form
+//! (interned [`crate::logic::Example`]s) for the rule learner.
 
+mod jsonl;
 mod record;
+mod relational;
 
+pub use jsonl::{Line, parse_experiences, read_experiences, to_jsonl, write_experiences};
 pub use record::{Experience, Termination};
+pub use relational::{Dataset, read_examples, to_example};

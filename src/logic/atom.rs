@@ -62,7 +62,9 @@ impl GroundAtom {
 /// Reads `(pred o1 ...)` (a bare `pred` for a nullary atom is also accepted), checking
 /// the predicate against the symbol table and interning the objects.
 pub fn parse_ground_atom(text: &str, symbols: &mut Symbols) -> Result<GroundAtom, LogicError> {
-    let bad = || LogicError::BadAtom { text: text.to_string() };
+    let bad = || LogicError::BadAtom {
+        text: text.to_string(),
+    };
     let trimmed = text.trim();
     let inner = match trimmed.strip_prefix('(') {
         Some(rest) => rest.strip_suffix(')').ok_or_else(bad)?,
@@ -75,14 +77,20 @@ pub fn parse_ground_atom(text: &str, symbols: &mut Symbols) -> Result<GroundAtom
     let name = words.next().ok_or_else(bad)?;
     let pred = symbols
         .predicate(name)
-        .ok_or_else(|| LogicError::UnknownPredicate { name: name.to_string() })?;
+        .ok_or_else(|| LogicError::UnknownPredicate {
+            name: name.to_string(),
+        })?;
     let mut args = Vec::with_capacity(MAX_ARITY);
     for w in words {
         args.push(symbols.intern_object(w)?);
     }
     let expected = symbols.arity(pred);
     if args.len() != expected {
-        return Err(LogicError::Arity { name: name.to_string(), expected, found: args.len() });
+        return Err(LogicError::Arity {
+            name: name.to_string(),
+            expected,
+            found: args.len(),
+        });
     }
     Ok(GroundAtom::new(pred, &args))
 }
@@ -110,9 +118,21 @@ mod tests {
         assert_eq!(a.display(&s), "(jointClosed o3)");
         let b = parse_ground_atom("(on o1 o3)", &mut s).unwrap();
         assert_eq!(b.arg(1), a.arg(0));
-        assert!(matches!(parse_ground_atom("(on o1)", &mut s), Err(LogicError::Arity { .. })));
-        assert!(matches!(parse_ground_atom("(foo o1)", &mut s), Err(LogicError::UnknownPredicate { .. })));
-        assert!(matches!(parse_ground_atom("(on (o1)", &mut s), Err(LogicError::BadAtom { .. })));
-        assert!(matches!(parse_ground_atom("()", &mut s), Err(LogicError::BadAtom { .. })));
+        assert!(matches!(
+            parse_ground_atom("(on o1)", &mut s),
+            Err(LogicError::Arity { .. })
+        ));
+        assert!(matches!(
+            parse_ground_atom("(foo o1)", &mut s),
+            Err(LogicError::UnknownPredicate { .. })
+        ));
+        assert!(matches!(
+            parse_ground_atom("(on (o1)", &mut s),
+            Err(LogicError::BadAtom { .. })
+        ));
+        assert!(matches!(
+            parse_ground_atom("()", &mut s),
+            Err(LogicError::BadAtom { .. })
+        ));
     }
 }

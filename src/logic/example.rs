@@ -30,7 +30,15 @@ impl Example {
         objects.extend(args.iter().copied());
         objects.sort_unstable();
         objects.dedup();
-        Example { action, args, before, after, objects, added, removed }
+        Example {
+            action,
+            args,
+            before,
+            after,
+            objects,
+            added,
+            removed,
+        }
     }
 
     /// No atom changed (a void effect).

@@ -55,7 +55,9 @@ pub fn bind(refs: &[Vec<Lit>], ex: &Example, sub: &mut Vec<ObjId>) -> bool {
 pub fn outcome_explains(changes: &[Lit], ex: &Example, sub: &[ObjId]) -> bool {
     let mut explained = 0;
     for &l in changes {
-        let Some(atom) = l.ground(sub) else { return false };
+        let Some(atom) = l.ground(sub) else {
+            return false;
+        };
         let after = ex.after.holds(atom);
         if after != l.positive() {
             return false;

@@ -11,7 +11,7 @@ mod state;
 mod substitution;
 mod symbols;
 
-pub use atom::{parse_ground_atom, GroundAtom, MAX_ARITY};
+pub use atom::{GroundAtom, MAX_ARITY, parse_ground_atom};
 pub use error::LogicError;
 pub use example::Example;
 pub use literal::{Arg, Lit};

@@ -42,8 +42,12 @@ impl State {
 
     /// The state after deleting `del` and adding `add` (deletions first).
     pub fn apply(&self, add: &[GroundAtom], del: &[GroundAtom]) -> State {
-        let mut atoms: Vec<GroundAtom> =
-            self.atoms.iter().copied().filter(|a| !del.contains(a)).collect();
+        let mut atoms: Vec<GroundAtom> = self
+            .atoms
+            .iter()
+            .copied()
+            .filter(|a| !del.contains(a))
+            .collect();
         atoms.extend_from_slice(add);
         State::new(atoms)
     }

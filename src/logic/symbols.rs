@@ -61,18 +61,32 @@ impl Symbols {
         if let Some(&id) = self.pred_index.get(name) {
             let expected = self.preds[id.0 as usize].arity;
             if expected != arity {
-                return Err(LogicError::Arity { name: name.to_string(), expected, found: arity });
+                return Err(LogicError::Arity {
+                    name: name.to_string(),
+                    expected,
+                    found: arity,
+                });
             }
             return Ok(id);
         }
         if arity > MAX_ARITY {
-            return Err(LogicError::ArityLimit { name: name.to_string(), arity, max: MAX_ARITY });
+            return Err(LogicError::ArityLimit {
+                name: name.to_string(),
+                arity,
+                max: MAX_ARITY,
+            });
         }
         if self.preds.len() >= MAX_SYMBOLS {
-            return Err(LogicError::TooMany { what: "predicates", max: MAX_SYMBOLS });
+            return Err(LogicError::TooMany {
+                what: "predicates",
+                max: MAX_SYMBOLS,
+            });
         }
         let id = PredId(self.preds.len() as u16);
-        self.preds.push(Named { name: name.to_string(), arity });
+        self.preds.push(Named {
+            name: name.to_string(),
+            arity,
+        });
         self.pred_index.insert(name.to_string(), id);
         Ok(id)
     }
@@ -82,18 +96,32 @@ impl Symbols {
         if let Some(&id) = self.action_index.get(name) {
             let expected = self.actions[id.0 as usize].arity;
             if expected != arity {
-                return Err(LogicError::Arity { name: name.to_string(), expected, found: arity });
+                return Err(LogicError::Arity {
+                    name: name.to_string(),
+                    expected,
+                    found: arity,
+                });
             }
             return Ok(id);
         }
         if arity > MAX_ARITY {
-            return Err(LogicError::ArityLimit { name: name.to_string(), arity, max: MAX_ARITY });
+            return Err(LogicError::ArityLimit {
+                name: name.to_string(),
+                arity,
+                max: MAX_ARITY,
+            });
         }
         if self.actions.len() >= MAX_SYMBOLS {
-            return Err(LogicError::TooMany { what: "actions", max: MAX_SYMBOLS });
+            return Err(LogicError::TooMany {
+                what: "actions",
+                max: MAX_SYMBOLS,
+            });
         }
         let id = ActionId(self.actions.len() as u16);
-        self.actions.push(Named { name: name.to_string(), arity });
+        self.actions.push(Named {
+            name: name.to_string(),
+            arity,
+        });
         self.action_index.insert(name.to_string(), id);
         Ok(id)
     }
@@ -104,7 +132,10 @@ impl Symbols {
             return Ok(id);
         }
         if self.objects.len() >= MAX_SYMBOLS {
-            return Err(LogicError::TooMany { what: "objects", max: MAX_SYMBOLS });
+            return Err(LogicError::TooMany {
+                what: "objects",
+                max: MAX_SYMBOLS,
+            });
         }
         let id = ObjId(self.objects.len() as u16);
         self.objects.push(name.to_string());
@@ -125,7 +156,9 @@ impl Symbols {
     }
 
     pub fn predicate_name(&self, p: PredId) -> &str {
-        self.preds.get(p.0 as usize).map_or("?", |n| n.name.as_str())
+        self.preds
+            .get(p.0 as usize)
+            .map_or("?", |n| n.name.as_str())
     }
 
     pub fn arity(&self, p: PredId) -> usize {
@@ -133,7 +166,9 @@ impl Symbols {
     }
 
     pub fn action_name(&self, a: ActionId) -> &str {
-        self.actions.get(a.0 as usize).map_or("?", |n| n.name.as_str())
+        self.actions
+            .get(a.0 as usize)
+            .map_or("?", |n| n.name.as_str())
     }
 
     pub fn action_arity(&self, a: ActionId) -> usize {
@@ -146,11 +181,17 @@ impl Symbols {
 
     /// Every predicate with its arity, in declaration order.
     pub fn predicates(&self) -> impl Iterator<Item = (PredId, usize)> + '_ {
-        self.preds.iter().enumerate().map(|(i, n)| (PredId(i as u16), n.arity))
+        self.preds
+            .iter()
+            .enumerate()
+            .map(|(i, n)| (PredId(i as u16), n.arity))
     }
 
     pub fn actions(&self) -> impl Iterator<Item = (ActionId, usize)> + '_ {
-        self.actions.iter().enumerate().map(|(i, n)| (ActionId(i as u16), n.arity))
+        self.actions
+            .iter()
+            .enumerate()
+            .map(|(i, n)| (ActionId(i as u16), n.arity))
     }
 
     pub fn object_count(&self) -> usize {

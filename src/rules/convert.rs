@@ -4,9 +4,9 @@
 
 use std::collections::HashMap;
 
-use crate::logic::{Arg, Lit, Symbols, MAX_ARITY};
-use crate::syntax::ast::{self, Atom, Conjunction, Literal, Term};
-use crate::syntax::{round_distribution, Loc, Spanned};
+use crate::logic::{Arg, Lit, MAX_ARITY, Symbols};
+use crate::syntax::ast::{self, Atom, Comments, Conjunction, Literal, Term};
+use crate::syntax::{Loc, Spanned, round_distribution};
 
 use super::error::RuleError;
 use super::outcome::Outcome;
@@ -35,7 +35,10 @@ fn lit_to_ast(l: Lit, symbols: &Symbols) -> Literal {
             Arg::Obj(o) => Term::constant(symbols.object_name(o)),
         })
         .collect();
-    Literal { positive: l.positive(), atom: Atom::new(symbols.predicate_name(l.pred()), args) }
+    Literal {
+        positive: l.positive(),
+        atom: Atom::new(symbols.predicate_name(l.pred()), args),
+    }
 }
 
 fn conj(lits: &[Lit], symbols: &Symbols) -> Conjunction {
@@ -65,7 +68,9 @@ fn outcomes_to_ast(outcomes: &[(f64, Option<Conjunction>)]) -> Vec<ast::Outcome>
         let bn = matches!(b.1, ast::OutcomeEffect::Noise);
         an.cmp(&bn).then(b.0.total_cmp(&a.0))
     });
-    out.into_iter().map(|(p, e)| ast::Outcome::new(p, e)).collect()
+    out.into_iter()
+        .map(|(p, e)| ast::Outcome::new(p, e))
+        .collect()
 }
 
 impl Rule {
@@ -84,8 +89,11 @@ impl Rule {
                 loc: Loc::default(),
             })
             .collect();
-        let mut outcomes: Vec<(f64, Option<Conjunction>)> =
-            self.outcomes.iter().map(|o| (o.probability, Some(conj(&o.changes, symbols)))).collect();
+        let mut outcomes: Vec<(f64, Option<Conjunction>)> = self
+            .outcomes
+            .iter()
+            .map(|o| (o.probability, Some(conj(&o.changes, symbols))))
+            .collect();
         outcomes.push((self.noise, None));
         ast::Rule {
             name: None,
@@ -93,6 +101,7 @@ impl Rule {
             deictic,
             context: conj(&self.context, symbols),
             outcomes: outcomes_to_ast(&outcomes),
+            comments: Comments::default(),
             loc: Loc::default(),
         }
     }
@@ -112,14 +121,21 @@ impl RuleSet {
             direction: None,
             experiences: None,
             rules: self.rules.iter().map(|r| r.to_ast(symbols)).collect(),
-            default: Some(ast::DefaultRule { outcomes: default, loc: Loc::default() }),
+            default: Some(ast::DefaultRule {
+                outcomes: default,
+                loc: Loc::default(),
+            }),
+            comments: Comments::default(),
             loc: Loc::default(),
         }
     }
 
     /// Reads a model action. Its action symbol is interned with the arity of its
     /// template (or of its first rule) when the domain does not declare it.
-    pub fn from_ast(action: &ast::LearnedAction, symbols: &mut Symbols) -> Result<RuleSet, RuleError> {
+    pub fn from_ast(
+        action: &ast::LearnedAction,
+        symbols: &mut Symbols,
+    ) -> Result<RuleSet, RuleError> {
         let name = action.name.node.as_str();
         let id = match symbols.action(name) {
             Some(id) => id,
@@ -138,7 +154,10 @@ impl RuleSet {
         for r in &action.rules {
             rules.push(rule_from_ast(r, id, name, symbols)?);
         }
-        let mut default = DefaultRule { no_change: 0.0, noise: 0.0 };
+        let mut default = DefaultRule {
+            no_change: 0.0,
+            noise: 0.0,
+        };
         match &action.default {
             Some(d) => {
                 for o in &d.outcomes {
@@ -155,7 +174,11 @@ impl RuleSet {
             }
             None => default = DefaultRule::default(),
         }
-        Ok(RuleSet { action: id, rules, default })
+        Ok(RuleSet {
+            action: id,
+            rules,
+            default,
+        })
     }
 }
 
@@ -177,12 +200,20 @@ fn rule_from_ast(
         match arg {
             Term::Var(v) => {
                 if vars.contains_key(&v.node) {
-                    return Err(RuleError::DuplicateArgument { name: v.node.clone(), span: v.span });
+                    return Err(RuleError::DuplicateArgument {
+                        name: v.node.clone(),
+                        span: v.span,
+                    });
                 }
                 let next = vars.len() as u8;
                 vars.insert(v.node.clone(), next);
             }
-            Term::Const(c) => return Err(RuleError::ConstantArgument { name: c.node.clone(), span: c.span }),
+            Term::Const(c) => {
+                return Err(RuleError::ConstantArgument {
+                    name: c.node.clone(),
+                    span: c.span,
+                });
+            }
         }
     }
     let arity = vars.len();
@@ -201,21 +232,29 @@ fn rule_from_ast(
     for o in &r.outcomes {
         match &o.effect {
             ast::OutcomeEffect::Noise => rule.noise += o.probability.get(),
-            ast::OutcomeEffect::Changes(c) => {
-                rule.outcomes.push(Outcome::new(lits_from_ast(c, &vars, symbols)?, o.probability.get()))
-            }
+            ast::OutcomeEffect::Changes(c) => rule.outcomes.push(Outcome::new(
+                lits_from_ast(c, &vars, symbols)?,
+                o.probability.get(),
+            )),
         }
     }
     Ok(rule)
 }
 
-fn lits_from_ast(c: &Conjunction, vars: &HashMap<String, u8>, symbols: &mut Symbols) -> Result<Vec<Lit>, RuleError> {
+fn lits_from_ast(
+    c: &Conjunction,
+    vars: &HashMap<String, u8>,
+    symbols: &mut Symbols,
+) -> Result<Vec<Lit>, RuleError> {
     let mut out = Vec::with_capacity(c.literals.len());
     for l in &c.literals {
         let pname = &l.atom.predicate.node;
-        let pred = symbols
-            .predicate(pname)
-            .ok_or_else(|| crate::logic::LogicError::UnknownPredicate { name: pname.clone() })?;
+        let pred =
+            symbols
+                .predicate(pname)
+                .ok_or_else(|| crate::logic::LogicError::UnknownPredicate {
+                    name: pname.clone(),
+                })?;
         let expected = symbols.arity(pred);
         if l.atom.args.len() != expected || expected > MAX_ARITY {
             return Err(crate::logic::LogicError::Arity {
@@ -228,10 +267,16 @@ fn lits_from_ast(c: &Conjunction, vars: &HashMap<String, u8>, symbols: &mut Symb
         let mut args = Vec::with_capacity(expected);
         for t in &l.atom.args {
             args.push(match t {
-                Term::Var(v) => Arg::Var(*vars.get(&v.node).ok_or_else(|| RuleError::UnboundVariable {
-                    name: v.node.clone(),
-                    span: v.span,
-                })?),
+                Term::Var(v) => {
+                    Arg::Var(
+                        *vars
+                            .get(&v.node)
+                            .ok_or_else(|| RuleError::UnboundVariable {
+                                name: v.node.clone(),
+                                span: v.span,
+                            })?,
+                    )
+                }
                 Term::Const(o) => Arg::Obj(symbols.intern_object(&o.node)?),
             });
         }

@@ -49,7 +49,9 @@ pub fn fit_mixture(patterns: &[Pattern], k: usize, p_min: f64) -> (Vec<f64>, f64
     if total <= 0.0 {
         return (vec![0.0; k], 1.0);
     }
-    let overlapping = patterns.iter().any(|p| p.weight > 0.0 && p.mask.count_ones() > 1);
+    let overlapping = patterns
+        .iter()
+        .any(|p| p.weight > 0.0 && p.mask.count_ones() > 1);
     if !overlapping {
         if let Some(fit) = closed_form(patterns, k, p_min, total) {
             return fit;
@@ -78,7 +80,11 @@ fn closed_form(patterns: &[Pattern], k: usize, p_min: f64, total: f64) -> Option
     let noise = w0 / (total * denom);
     let mut probs = Vec::with_capacity(k);
     for &wj in &w {
-        let p = if wj > 0.0 { wj / total - noise * p_min } else { 0.0 };
+        let p = if wj > 0.0 {
+            wj / total - noise * p_min
+        } else {
+            0.0
+        };
         if p < 0.0 {
             return None;
         }
@@ -90,7 +96,11 @@ fn closed_form(patterns: &[Pattern], k: usize, p_min: f64, total: f64) -> Option
 /// Expectation-maximisation for mixture weights: monotone, and the objective is concave,
 /// so it converges to the global maximum.
 fn em(patterns: &[Pattern], k: usize, p_min: f64, total: f64) -> (Vec<f64>, f64) {
-    let live: Vec<Pattern> = patterns.iter().copied().filter(|p| p.weight > 0.0).collect();
+    let live: Vec<Pattern> = patterns
+        .iter()
+        .copied()
+        .filter(|p| p.weight > 0.0)
+        .collect();
     // Start from each example's weight split evenly over the outcomes that explain it.
     let mut probs = vec![0.0; k];
     let mut noise = 0.0;
@@ -168,7 +178,9 @@ mod tests {
         let pats = [pat(1, 5.0), pat(2, 2.0), pat(0, 1.0)];
         let (pc, nc) = fit_mixture(&pats, 2, 0.01);
         let (pe, ne) = em(&pats, 2, 0.01, 8.0);
-        assert!((pc[0] - pe[0]).abs() < 1e-6 && (pc[1] - pe[1]).abs() < 1e-6 && (nc - ne).abs() < 1e-6);
+        assert!(
+            (pc[0] - pe[0]).abs() < 1e-6 && (pc[1] - pe[1]).abs() < 1e-6 && (nc - ne).abs() < 1e-6
+        );
         let sum = pc.iter().sum::<f64>() + nc;
         assert!((sum - 1.0).abs() < 1e-12);
     }

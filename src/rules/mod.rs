@@ -9,12 +9,13 @@ pub mod learn;
 mod outcome;
 mod rule;
 mod rule_set;
+mod sample;
 mod score;
 
 pub use convert::var_name;
 pub use error::RuleError;
-pub use fit::{fit_mixture, mixture_log_likelihood, Pattern, MAX_OUTCOMES};
+pub use fit::{MAX_OUTCOMES, Pattern, fit_mixture, mixture_log_likelihood};
 pub use outcome::Outcome;
 pub use rule::Rule;
 pub use rule_set::{Coverage, DefaultRule, RuleSet};
-pub use score::{Score, ScoreParams, DEFAULT_ALPHA, DEFAULT_P_MIN};
+pub use score::{DEFAULT_ALPHA, DEFAULT_P_MIN, Score, ScoreParams};

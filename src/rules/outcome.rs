@@ -1,6 +1,6 @@
 //! An outcome: the literals a rule's action makes true (or false), with its probability.
 
-use crate::logic::{outcome_explains, Example, Lit, ObjId};
+use crate::logic::{Example, Lit, ObjId, outcome_explains};
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Outcome {
@@ -13,7 +13,10 @@ impl Outcome {
     pub fn new(mut changes: Vec<Lit>, probability: f64) -> Self {
         changes.sort_unstable();
         changes.dedup();
-        Outcome { changes, probability }
+        Outcome {
+            changes,
+            probability,
+        }
     }
 
     /// Whether this outcome turns the example's before-state into its after-state.

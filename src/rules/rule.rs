@@ -1,9 +1,9 @@
 //! One NID rule: an action with variables, deictic references, a context and outcomes
 //! plus the noise outcome.
 
-use crate::logic::{bind, holds_all, ActionId, Example, Lit, ObjId, Substitution};
+use crate::logic::{ActionId, Example, Lit, ObjId, Substitution, bind, holds_all};
 
-use super::fit::{fit_mixture, Pattern, MAX_OUTCOMES};
+use super::fit::{MAX_OUTCOMES, Pattern, fit_mixture};
 use super::outcome::Outcome;
 
 /// Variables are numbered in binding order: the action's arguments `0..arity`, then one
@@ -25,7 +25,12 @@ pub struct Rule {
 
 impl Rule {
     /// A rule with no outcome yet (all noise).
-    pub fn new(action: ActionId, arity: usize, deictic: Vec<Vec<Lit>>, mut context: Vec<Lit>) -> Self {
+    pub fn new(
+        action: ActionId,
+        arity: usize,
+        deictic: Vec<Vec<Lit>>,
+        mut context: Vec<Lit>,
+    ) -> Self {
         context.sort_unstable();
         context.dedup();
         let deictic = deictic
@@ -36,7 +41,14 @@ impl Rule {
                 r
             })
             .collect();
-        Rule { action, arity, deictic, context, outcomes: Vec::new(), noise: 1.0 }
+        Rule {
+            action,
+            arity,
+            deictic,
+            context,
+            outcomes: Vec::new(),
+            noise: 1.0,
+        }
     }
 
     /// Variables the rule binds.
@@ -69,8 +81,12 @@ impl Rule {
     /// `P(s' | s, a)` for a covered example: the probabilities of every outcome that
     /// explains it, plus `noise * p_min`.
     pub fn likelihood(&self, ex: &Example, sub: &[ObjId], p_min: f64) -> f64 {
-        let explained: f64 =
-            self.outcomes.iter().filter(|o| o.explains(ex, sub)).map(|o| o.probability).sum();
+        let explained: f64 = self
+            .outcomes
+            .iter()
+            .filter(|o| o.explains(ex, sub))
+            .map(|o| o.probability)
+            .sum();
         explained + self.noise * p_min
     }
 

@@ -15,7 +15,10 @@ pub struct DefaultRule {
 
 impl Default for DefaultRule {
     fn default() -> Self {
-        DefaultRule { no_change: 1.0, noise: 0.0 }
+        DefaultRule {
+            no_change: 1.0,
+            noise: 0.0,
+        }
     }
 }
 
@@ -32,8 +35,12 @@ impl DefaultRule {
         if total <= 0.0 || p_min >= 1.0 {
             return DefaultRule::default();
         }
-        let p = ((void * (1.0 - p_min) - changed * p_min) / ((1.0 - p_min) * total)).clamp(0.0, 1.0);
-        DefaultRule { no_change: p, noise: 1.0 - p }
+        let p =
+            ((void * (1.0 - p_min) - changed * p_min) / ((1.0 - p_min) * total)).clamp(0.0, 1.0);
+        DefaultRule {
+            no_change: p,
+            noise: 1.0 - p,
+        }
     }
 
     /// The weighted log-likelihood of a fit to `void` and `changed` weights.
@@ -68,7 +75,11 @@ pub struct RuleSet {
 impl RuleSet {
     /// Only the default rule.
     pub fn new(action: ActionId) -> Self {
-        RuleSet { action, rules: Vec::new(), default: DefaultRule::default() }
+        RuleSet {
+            action,
+            rules: Vec::new(),
+            default: DefaultRule::default(),
+        }
     }
 
     /// The rule that uniquely covers `ex`, or the default rule.
@@ -119,7 +130,8 @@ impl RuleSet {
     /// Refits every probability (rules and default) to weighted examples under unique
     /// coverage, keeping the outcomes.
     pub fn refit(&mut self, examples: &[&Example], weights: &[f64], p_min: f64) {
-        let mut covered: Vec<Vec<(&Example, Substitution, f64)>> = vec![Vec::new(); self.rules.len()];
+        let mut covered: Vec<Vec<(&Example, Substitution, f64)>> =
+            vec![Vec::new(); self.rules.len()];
         let (mut void, mut changed) = (0.0, 0.0);
         for (ex, &w) in examples.iter().zip(weights) {
             if ex.action != self.action {

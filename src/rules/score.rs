@@ -15,7 +15,10 @@ pub struct ScoreParams {
 
 impl Default for ScoreParams {
     fn default() -> Self {
-        ScoreParams { alpha: DEFAULT_ALPHA, p_min: DEFAULT_P_MIN }
+        ScoreParams {
+            alpha: DEFAULT_ALPHA,
+            p_min: DEFAULT_P_MIN,
+        }
     }
 }
 
@@ -31,6 +34,10 @@ pub struct Score {
 
 impl Score {
     pub fn new(log_likelihood: f64, literals: usize, alpha: f64) -> Self {
-        Score { log_likelihood, literals, total: log_likelihood - alpha * literals as f64 }
+        Score {
+            log_likelihood,
+            literals,
+            total: log_likelihood - alpha * literals as f64,
+        }
     }
 }

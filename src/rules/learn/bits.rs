@@ -7,11 +7,15 @@ pub(crate) struct Bits {
 
 impl Bits {
     pub fn zeros(n: usize) -> Self {
-        Bits { words: vec![0; n.div_ceil(64)] }
+        Bits {
+            words: vec![0; n.div_ceil(64)],
+        }
     }
 
     pub fn ones(n: usize) -> Self {
-        let mut b = Bits { words: vec![!0; n.div_ceil(64)] };
+        let mut b = Bits {
+            words: vec![!0; n.div_ceil(64)],
+        };
         if n % 64 != 0 {
             if let Some(last) = b.words.last_mut() {
                 *last = (1u64 << (n % 64)) - 1;

@@ -3,10 +3,10 @@
 //! literal over those variables as context), then trimmed greedily against the default
 //! rule alone.
 
-use crate::logic::{resolve_reference, Example, Lit, ObjId};
+use crate::logic::{Example, Lit, ObjId, resolve_reference};
 
 use super::search::Cand;
-use super::workspace::{tuples, Workspace};
+use super::workspace::{Workspace, tuples};
 
 /// References and context of the most specific rule that covers `ex`.
 pub(crate) fn most_specific(
@@ -15,7 +15,12 @@ pub(crate) fn most_specific(
     max_refs: usize,
 ) -> (Vec<Vec<Lit>>, Vec<Lit>) {
     let mut sub: Vec<ObjId> = ex.args.clone();
-    let mut changed: Vec<ObjId> = ex.added.iter().chain(&ex.removed).flat_map(|a| a.args()).collect();
+    let mut changed: Vec<ObjId> = ex
+        .added
+        .iter()
+        .chain(&ex.removed)
+        .flat_map(|a| a.args())
+        .collect();
     changed.sort_unstable();
     changed.dedup();
     let mut refs: Vec<Vec<Lit>> = Vec::new();
@@ -52,7 +57,10 @@ pub(crate) fn most_specific(
         refs.push(restriction);
         sub.push(o);
     }
-    let in_refs = |l: Lit| refs.iter().any(|r| r.contains(&l) || r.contains(&l.negated()));
+    let in_refs = |l: Lit| {
+        refs.iter()
+            .any(|r| r.contains(&l) || r.contains(&l.negated()))
+    };
     let mut context = Vec::new();
     for &(p, arity) in preds {
         for t in tuples(sub.len(), arity) {
@@ -60,7 +68,11 @@ pub(crate) fn most_specific(
             if in_refs(l) {
                 continue;
             }
-            context.push(if l.holds(&ex.before, &sub) { l } else { l.negated() });
+            context.push(if l.holds(&ex.before, &sub) {
+                l
+            } else {
+                l.negated()
+            });
         }
     }
     context.sort_unstable();
@@ -98,10 +110,20 @@ pub(crate) fn trim(ws: &mut Workspace<'_>, refs: Vec<Vec<Lit>>, context: Vec<Lit
             let mut ctx = cur.context.clone();
             ctx.remove(j);
             let fit = ws.fit(t, &cov);
-            let cand = Cand { t, refs: cur.refs.clone(), context: ctx, cov, fit };
+            let cand = Cand {
+                t,
+                refs: cur.refs.clone(),
+                context: ctx,
+                cov,
+                fit,
+            };
             let s = alone(ws, &cand);
             let key = (lit.positive(), lit);
-            if s > score + 1e-12 && best.as_ref().is_none_or(|b| s > b.0 + 1e-12 || (s > b.0 - 1e-12 && key < b.1)) {
+            if s > score + 1e-12
+                && best
+                    .as_ref()
+                    .is_none_or(|b| s > b.0 + 1e-12 || (s > b.0 - 1e-12 && key < b.1))
+            {
                 best = Some((s, key, cand));
             }
             prefix.and_with(&bits[j]);
@@ -115,11 +137,15 @@ pub(crate) fn trim(ws: &mut Workspace<'_>, refs: Vec<Vec<Lit>>, context: Vec<Lit
                     let lit = cur.refs[r][j];
                     let mut refs = cur.refs.clone();
                     refs[r].remove(j);
-                    let Some(cand) = Cand::build(ws, refs, cur.context.clone()) else { continue };
+                    let Some(cand) = Cand::build(ws, refs, cur.context.clone()) else {
+                        continue;
+                    };
                     let s = alone(ws, &cand);
                     let key = (lit.positive(), lit);
                     if s > score + 1e-12
-                        && best.as_ref().is_none_or(|b| s > b.0 + 1e-12 || (s > b.0 - 1e-12 && key < b.1))
+                        && best
+                            .as_ref()
+                            .is_none_or(|b| s > b.0 + 1e-12 || (s > b.0 - 1e-12 && key < b.1))
                     {
                         best = Some((s, key, cand));
                     }

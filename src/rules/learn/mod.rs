@@ -12,7 +12,7 @@ use crate::logic::{ActionId, Example, ObjId, Symbols};
 
 use super::rule::Rule;
 use super::rule_set::RuleSet;
-use super::score::{Score, ScoreParams, DEFAULT_ALPHA, DEFAULT_P_MIN};
+use super::score::{DEFAULT_ALPHA, DEFAULT_P_MIN, Score, ScoreParams};
 
 pub use outcomes::lifted_change;
 
@@ -33,13 +33,22 @@ pub struct LearnParams {
 
 impl Default for LearnParams {
     fn default() -> Self {
-        LearnParams { alpha: DEFAULT_ALPHA, p_min: DEFAULT_P_MIN, seed: 0, max_refs: 2, max_steps: 200 }
+        LearnParams {
+            alpha: DEFAULT_ALPHA,
+            p_min: DEFAULT_P_MIN,
+            seed: 0,
+            max_refs: 2,
+            max_steps: 200,
+        }
     }
 }
 
 impl LearnParams {
     pub fn score_params(&self) -> ScoreParams {
-        ScoreParams { alpha: self.alpha, p_min: self.p_min }
+        ScoreParams {
+            alpha: self.alpha,
+            p_min: self.p_min,
+        }
     }
 }
 
@@ -104,13 +113,26 @@ pub fn learn_rule_set(
     }
     let (default, dll) = ws.default_fit(&covered);
     let score = Score::new(ll + dll, lits, params.alpha);
-    LearnReport { rule_set: RuleSet { action, rules, default }, score, trace: found.trace, initial_score }
+    LearnReport {
+        rule_set: RuleSet {
+            action,
+            rules,
+            default,
+        },
+        score,
+        trace: found.trace,
+        initial_score,
+    }
 }
 
 /// Outcome induction for one rule over the examples it covers (`(example, substitution,
 /// weight)`): replaces the rule's outcomes and probabilities. CAPEL uses this to refit a
 /// rule after adding or removing an example.
-pub fn induce_outcomes(rule: &mut Rule, covered: &[(&Example, &[ObjId], f64)], params: &ScoreParams) {
+pub fn induce_outcomes(
+    rule: &mut Rule,
+    covered: &[(&Example, &[ObjId], f64)],
+    params: &ScoreParams,
+) {
     let fit = outcomes::induce_rows(covered, params);
     rule.outcomes = fit.outcomes;
     rule.noise = fit.noise;
@@ -128,7 +150,11 @@ pub fn explain_example(ex: &Example, symbols: &Symbols, params: &LearnParams) ->
     let (refs, context) = explain::most_specific(ex, &preds, params.max_refs);
     let mut rule = Rule::new(ex.action, ex.args.len(), refs, context);
     if let Some(sub) = rule.bind(ex) {
-        induce_outcomes(&mut rule, &[(ex, sub.objects(), 1.0)], &params.score_params());
+        induce_outcomes(
+            &mut rule,
+            &[(ex, sub.objects(), 1.0)],
+            &params.score_params(),
+        );
     }
     rule
 }

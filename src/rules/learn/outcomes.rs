@@ -4,8 +4,8 @@
 
 use std::collections::BTreeMap;
 
-use crate::logic::{outcome_explains, Example, Lit, ObjId};
-use crate::rules::fit::{fit_mixture, mixture_log_likelihood, Pattern, MAX_OUTCOMES};
+use crate::logic::{Example, Lit, ObjId, outcome_explains};
+use crate::rules::fit::{MAX_OUTCOMES, Pattern, fit_mixture, mixture_log_likelihood};
 use crate::rules::outcome::Outcome;
 use crate::rules::score::ScoreParams;
 
@@ -75,11 +75,17 @@ pub(crate) fn induce_rows(covered: &[(&Example, &[ObjId], f64)], params: &ScoreP
     keys.sort_by(|a, b| b.1.total_cmp(&a.1).then_with(|| a.0.cmp(&b.0)));
     keys.truncate(MAX_OUTCOMES);
     let mut outcomes: Vec<Vec<Lit>> = keys.into_iter().map(|(k, _)| k).collect();
-    let group_of: BTreeMap<&Vec<Lit>, usize> = outcomes.iter().enumerate().map(|(j, k)| (k, j)).collect();
+    let group_of: BTreeMap<&Vec<Lit>, usize> =
+        outcomes.iter().enumerate().map(|(j, k)| (k, j)).collect();
     let rows: Vec<Row<'_>> = covered
         .iter()
         .zip(&lifted)
-        .map(|(&(ex, sub, weight), l)| Row { ex, sub, weight, group: l.as_ref().and_then(|l| group_of.get(l).copied()) })
+        .map(|(&(ex, sub, weight), l)| Row {
+            ex,
+            sub,
+            weight,
+            group: l.as_ref().and_then(|l| group_of.get(l).copied()),
+        })
         .collect();
     drop(group_of);
 
@@ -92,13 +98,19 @@ pub(crate) fn induce_rows(covered: &[(&Example, &[ObjId], f64)], params: &ScoreP
             }
         }
     }
-    let mut active: u64 = if outcomes.len() >= 64 { !0 } else { (1u64 << outcomes.len()) - 1 };
+    let mut active: u64 = if outcomes.len() >= 64 {
+        !0
+    } else {
+        (1u64 << outcomes.len()) - 1
+    };
     let (mut probs, mut noise, mut score) = evaluate(&rows, &masks, active, &outcomes, params);
 
     if outcomes.len() <= MAX_SEARCH_OUTCOMES && outcomes.len() >= 2 {
         loop {
             let mut best: Option<(f64, Move)> = None;
-            let act: Vec<usize> = (0..outcomes.len()).filter(|&j| active >> j & 1 == 1).collect();
+            let act: Vec<usize> = (0..outcomes.len())
+                .filter(|&j| active >> j & 1 == 1)
+                .collect();
             for &j in &act {
                 let (_, _, s) = evaluate(&rows, &masks, active & !(1 << j), &outcomes, params);
                 if s > score + EPS && best.as_ref().is_none_or(|b| s > b.0) {
@@ -111,7 +123,8 @@ pub(crate) fn induce_rows(covered: &[(&Example, &[ObjId], f64)], params: &ScoreP
                         if !Outcome::compatible(&outcomes[a], &outcomes[b]) {
                             continue;
                         }
-                        let mut union: Vec<Lit> = outcomes[a].iter().chain(&outcomes[b]).copied().collect();
+                        let mut union: Vec<Lit> =
+                            outcomes[a].iter().chain(&outcomes[b]).copied().collect();
                         union.sort_unstable();
                         union.dedup();
                         if outcomes.contains(&union) {
@@ -120,8 +133,11 @@ pub(crate) fn induce_rows(covered: &[(&Example, &[ObjId], f64)], params: &ScoreP
                         let j = outcomes.len();
                         outcomes.push(union);
                         let col = column(&rows, &outcomes, j);
-                        let trial: Vec<u64> =
-                            masks.iter().zip(&col).map(|(&m, &c)| if c { m | 1 << j } else { m }).collect();
+                        let trial: Vec<u64> = masks
+                            .iter()
+                            .zip(&col)
+                            .map(|(&m, &c)| if c { m | 1 << j } else { m })
+                            .collect();
                         let (_, _, s) = evaluate(&rows, &trial, active | 1 << j, &outcomes, params);
                         let union = outcomes.pop().unwrap_or_default();
                         if s > score + EPS && best.as_ref().is_none_or(|b| s > b.0) {
@@ -154,10 +170,17 @@ pub(crate) fn induce_rows(covered: &[(&Example, &[ObjId], f64)], params: &ScoreP
         .into_iter()
         .enumerate()
         .filter(|&(j, _)| active >> j & 1 == 1 && probs[j] > 0.0)
-        .map(|(j, c)| Outcome { changes: c, probability: probs[j] })
+        .map(|(j, c)| Outcome {
+            changes: c,
+            probability: probs[j],
+        })
         .collect();
     out.sort_by(|a, b| a.changes.cmp(&b.changes));
-    Fit { outcomes: out, noise, ll }
+    Fit {
+        outcomes: out,
+        noise,
+        ll,
+    }
 }
 
 enum Move {
@@ -169,12 +192,16 @@ enum Move {
 /// can be explained by it, which the group test decides without touching the states.
 fn column(rows: &[Row<'_>], outcomes: &[Vec<Lit>], j: usize) -> Vec<bool> {
     let o = &outcomes[j];
-    let candidate: Vec<bool> =
-        outcomes.iter().map(|g| g.iter().all(|l| o.binary_search(l).is_ok())).collect();
+    let candidate: Vec<bool> = outcomes
+        .iter()
+        .map(|g| g.iter().all(|l| o.binary_search(l).is_ok()))
+        .collect();
     rows.iter()
         .map(|r| match r.group {
             Some(g) if g == j => true,
-            Some(g) if candidate.get(g).copied().unwrap_or(false) => outcome_explains(o, r.ex, r.sub),
+            Some(g) if candidate.get(g).copied().unwrap_or(false) => {
+                outcome_explains(o, r.ex, r.sub)
+            }
             Some(_) => false,
             // Not liftable, or a change dropped by the 64-outcome cap.
             None => outcome_explains(o, r.ex, r.sub),
@@ -187,7 +214,9 @@ fn patterns(rows: &[Row<'_>], masks: &[u64], active: u64) -> Vec<Pattern> {
     for (r, &m) in rows.iter().zip(masks) {
         *agg.entry(m & active).or_insert(0.0) += r.weight;
     }
-    agg.into_iter().map(|(mask, weight)| Pattern { mask, weight }).collect()
+    agg.into_iter()
+        .map(|(mask, weight)| Pattern { mask, weight })
+        .collect()
 }
 
 fn evaluate(
@@ -200,7 +229,11 @@ fn evaluate(
     let pats = patterns(rows, masks, active);
     let (probs, noise) = fit_mixture(&pats, outcomes.len(), params.p_min);
     let ll = mixture_log_likelihood(&pats, &probs, noise, params.p_min);
-    let lits: usize =
-        outcomes.iter().enumerate().filter(|&(j, _)| active >> j & 1 == 1).map(|(_, o)| o.len()).sum();
+    let lits: usize = outcomes
+        .iter()
+        .enumerate()
+        .filter(|&(j, _)| active >> j & 1 == 1)
+        .map(|(_, o)| o.len())
+        .sum();
     (probs, noise, ll - params.alpha * lits as f64)
 }

@@ -6,17 +6,17 @@
 use std::collections::{HashMap, HashSet};
 use std::rc::Rc;
 
-use rand::seq::SliceRandom;
 use rand::SeedableRng;
+use rand::seq::SliceRandom;
 use rand_chacha::ChaCha8Rng;
 
 use crate::logic::Lit;
 
+use super::Operator;
 use super::bits::Bits;
 use super::explain::{most_specific, trim};
 use super::outcomes::Fit;
 use super::workspace::Workspace;
-use super::Operator;
 
 /// A candidate rule: references, context, what it covers and its fitted outcomes.
 #[derive(Clone, Debug)]
@@ -36,12 +36,24 @@ impl Cand {
         Cand::with_cov(ws, t, refs, context, cov)
     }
 
-    fn with_cov(ws: &mut Workspace<'_>, t: usize, refs: Vec<Vec<Lit>>, context: Vec<Lit>, cov: Bits) -> Option<Cand> {
+    fn with_cov(
+        ws: &mut Workspace<'_>,
+        t: usize,
+        refs: Vec<Vec<Lit>>,
+        context: Vec<Lit>,
+        cov: Bits,
+    ) -> Option<Cand> {
         if cov.is_empty() {
             return None;
         }
         let fit = ws.fit(t, &cov);
-        Some(Cand { t, refs, context, cov, fit })
+        Some(Cand {
+            t,
+            refs,
+            context,
+            cov,
+            fit,
+        })
     }
 
     pub fn literal_count(&self) -> usize {
@@ -93,7 +105,11 @@ pub(crate) fn run(ws: &mut Workspace<'_>, seed: u64, max_refs: usize, max_steps:
     let mut trace = Vec::new();
     for _ in 0..max_steps {
         let mut best: Option<Best> = None;
-        let consider = |ws: &Workspace<'_>, op: Operator, remove: &[usize], add: Vec<Cand>, best: &mut Option<Best>| {
+        let consider = |ws: &Workspace<'_>,
+                        op: Operator,
+                        remove: &[usize],
+                        add: Vec<Cand>,
+                        best: &mut Option<Best>| {
             let mut kept: Vec<&Cand> = Vec::with_capacity(rules.len() + add.len());
             for (i, r) in rules.iter().enumerate() {
                 if remove.contains(&i) || add.iter().any(|a| a.cov.intersects(&r.cov)) {
@@ -104,7 +120,11 @@ pub(crate) fn run(ws: &mut Workspace<'_>, seed: u64, max_refs: usize, max_steps:
             kept.extend(add.iter());
             let s = score_of(ws, &kept);
             if s > score + 1e-9 && best.as_ref().is_none_or(|b| s > b.score + 1e-12) {
-                *best = Some(Best { score: s, op, rules: kept.into_iter().cloned().collect() });
+                *best = Some(Best {
+                    score: s,
+                    op,
+                    rules: kept.into_iter().cloned().collect(),
+                });
             }
         };
 
@@ -180,7 +200,11 @@ pub(crate) fn run(ws: &mut Workspace<'_>, seed: u64, max_refs: usize, max_steps:
             let nvars = rule.nvars(ws);
             let universe = ws.universe(nvars);
             for &atom in universe.iter() {
-                let used = rule.context.iter().chain(rule.refs.iter().flatten()).any(|l| l.atom() == atom);
+                let used = rule
+                    .context
+                    .iter()
+                    .chain(rule.refs.iter().flatten())
+                    .any(|l| l.atom() == atom);
                 if used {
                     continue;
                 }
@@ -199,7 +223,8 @@ pub(crate) fn run(ws: &mut Workspace<'_>, seed: u64, max_refs: usize, max_steps:
                     c
                 };
                 let pos = Cand::with_cov(ws, rule.t, rule.refs.clone(), with(atom), pos_cov);
-                let neg = Cand::with_cov(ws, rule.t, rule.refs.clone(), with(atom.negated()), neg_cov);
+                let neg =
+                    Cand::with_cov(ws, rule.t, rule.refs.clone(), with(atom.negated()), neg_cov);
                 if let (Some(p), Some(n)) = (pos, neg) {
                     consider(ws, Operator::AddLits, &[ri], vec![p.clone()], &mut best);
                     consider(ws, Operator::AddLits, &[ri], vec![n.clone()], &mut best);
@@ -243,11 +268,20 @@ pub(crate) fn run(ws: &mut Workspace<'_>, seed: u64, max_refs: usize, max_steps:
 
 /// The references and context without reference `r`: literals that mention its
 /// variable go, later variables shift down. `None` when a later restriction empties.
-fn drop_ref(arity: usize, refs: &[Vec<Lit>], context: &[Lit], r: usize) -> Option<(Vec<Vec<Lit>>, Vec<Lit>)> {
+fn drop_ref(
+    arity: usize,
+    refs: &[Vec<Lit>],
+    context: &[Lit],
+    r: usize,
+) -> Option<(Vec<Vec<Lit>>, Vec<Lit>)> {
     let var = (arity + r) as u8;
     let shift = |l: Lit| l.map_vars(|v| if v > var { v - 1 } else { v });
     let keep = |lits: &[Lit]| -> Vec<Lit> {
-        let mut out: Vec<Lit> = lits.iter().filter(|l| !l.mentions_var(var)).map(|&l| shift(l)).collect();
+        let mut out: Vec<Lit> = lits
+            .iter()
+            .filter(|l| !l.mentions_var(var))
+            .map(|&l| shift(l))
+            .collect();
         out.sort_unstable();
         out
     };

@@ -5,12 +5,12 @@
 use std::collections::HashMap;
 use std::rc::Rc;
 
-use crate::logic::{resolve_reference, Example, Lit, ObjId, PredId};
-use crate::rules::score::ScoreParams;
+use crate::logic::{Example, Lit, ObjId, PredId, resolve_reference};
 use crate::rules::DefaultRule;
+use crate::rules::score::ScoreParams;
 
 use super::bits::Bits;
-use super::outcomes::{induce, Fit};
+use super::outcomes::{Fit, induce};
 
 /// The substitutions of one list of deictic references in every example.
 pub(crate) struct Table {
@@ -97,7 +97,11 @@ impl<'a> Workspace<'a> {
                         subs.extend(std::iter::repeat_n(ObjId(0), self.arity));
                     }
                 }
-                Table { nvars: self.arity, subs, valid }
+                Table {
+                    nvars: self.arity,
+                    subs,
+                    valid,
+                }
             }
             Some((last, prefix)) => {
                 let p = self.table_of(prefix);
@@ -109,8 +113,11 @@ impl<'a> Workspace<'a> {
                 for i in 0..n {
                     sub.clear();
                     sub.extend_from_slice(parent.sub(i));
-                    let found =
-                        if parent.valid.get(i) { resolve_reference(last, self.exs[i], &mut sub) } else { None };
+                    let found = if parent.valid.get(i) {
+                        resolve_reference(last, self.exs[i], &mut sub)
+                    } else {
+                        None
+                    };
                     match found {
                         Some(o) => {
                             valid.set(i);

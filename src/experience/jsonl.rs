@@ -1,0 +1,133 @@
+//! JSON Lines: one experience a line. A line that does not parse is a diagnostic naming
+//! the file and the line; every bad line of a file is reported at once.
+
+use std::path::Path;
+
+use crate::io::write_atomic;
+use crate::load::read_text;
+use crate::syntax::{Diagnostics, Problem, Source, Span, source};
+
+use super::record::Experience;
+
+/// Where an experience was written: its 1-based line and the line's span.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Line {
+    pub number: usize,
+    pub span: Span,
+}
+
+/// Parses JSON Lines text (blank lines are skipped). `path` names the file in diagnostics.
+pub fn parse_experiences(
+    text: &str,
+    path: &str,
+) -> Result<(Vec<(Experience, Line)>, Source), Diagnostics> {
+    let src = source(path, text);
+    let mut out = Vec::new();
+    let mut diags = Diagnostics::default();
+    let mut offset = 0;
+    for (i, raw) in text.split_inclusive('\n').enumerate() {
+        let start = offset;
+        offset += raw.len();
+        let body = raw.trim_end_matches(['\n', '\r']);
+        if body.trim().is_empty() {
+            continue;
+        }
+        let line = Line {
+            number: i + 1,
+            span: Span::new(start, start + body.len()),
+        };
+        match serde_json::from_str::<Experience>(body) {
+            Ok(e) => out.push((e, line)),
+            Err(e) => diags.push(
+                Problem::error(
+                    "capel::experience::json",
+                    format!("{path}:{}: not an experience: {e}", line.number),
+                    json_error_span(&line, body, &e),
+                )
+                .label("here")
+                .help(
+                    "each line is one JSON object with `object`, `direction` ([x, y, z]), `before` and `after` (lists of atoms such as \"(jointClosed o3)\")",
+                )
+                .in_source(&src),
+            ),
+        }
+    }
+    diags.into_result((out, src))
+}
+
+/// The column serde reports, as a one-character span inside the line.
+fn json_error_span(line: &Line, body: &str, e: &serde_json::Error) -> Span {
+    let col = e.column().saturating_sub(1).min(body.len());
+    let at = line.span.start + col;
+    if body.is_empty() {
+        line.span
+    } else {
+        Span::new(
+            at.min(line.span.end.saturating_sub(1)),
+            (at + 1).min(line.span.end),
+        )
+    }
+}
+
+/// Reads and parses a `.jsonl` file.
+pub fn read_experiences(path: &Path) -> Result<(Vec<(Experience, Line)>, Source), Diagnostics> {
+    let text = read_text(path)?;
+    parse_experiences(&text, &path.display().to_string())
+}
+
+/// One compact JSON object per line, in the given order.
+pub fn to_jsonl(experiences: &[Experience]) -> Result<String, serde_json::Error> {
+    let mut out = String::new();
+    for e in experiences {
+        out.push_str(&serde_json::to_string(e)?);
+        out.push('\n');
+    }
+    Ok(out)
+}
+
+/// Writes experiences as JSON Lines, atomically.
+pub fn write_experiences(path: &Path, experiences: &[Experience]) -> miette::Result<()> {
+    let text = to_jsonl(experiences).map_err(|e| {
+        miette::miette!("cannot serialise experiences for `{}`: {e}", path.display())
+    })?;
+    write_atomic(path, text.as_bytes()).map_err(|e| {
+        miette::miette!(
+            help = "check that the directory exists and is writable",
+            "cannot write `{}`: {e}",
+            path.display()
+        )
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reports_every_bad_line_with_its_number() {
+        let text = "{\"object\":\"o1\",\"direction\":[1,0,0],\"before\":[],\"after\":[]}\n\nnot json\n{\"object\":\"o1\"}\n";
+        let d = parse_experiences(text, "data.jsonl").unwrap_err();
+        assert_eq!(d.problems.len(), 2);
+        assert!(
+            d.problems[0].message.starts_with("data.jsonl:3:"),
+            "{}",
+            d.problems[0].message
+        );
+        assert!(
+            d.problems[1].message.starts_with("data.jsonl:4:"),
+            "{}",
+            d.problems[1].message
+        );
+    }
+
+    #[test]
+    fn round_trips_and_keeps_unknown_fields() {
+        let text = "{\"object\":\"o1\",\"direction\":[1.0,0.0,0.0],\"before\":[\"(a o1)\"],\"after\":[],\"colour\":\"red\"}\n";
+        let (exps, _) = parse_experiences(text, "d.jsonl").unwrap();
+        assert_eq!(exps[0].1.number, 1);
+        let back = to_jsonl(&[exps[0].0.clone()]).unwrap();
+        assert!(back.contains("\"colour\":\"red\""));
+        let (again, _) = parse_experiences(&back, "d.jsonl").unwrap();
+        assert_eq!(again[0].0, exps[0].0);
+    }
+}
