@@ -214,7 +214,26 @@ pub(crate) fn run(ws: &mut Workspace<'_>, seed: u64, max_refs: usize, max_steps:
                 let mut neg_cov = rule.cov.clone();
                 neg_cov.and_not_with(&pos_bits);
                 if pos_cov.is_empty() || neg_cov.is_empty() {
-                    continue; // Adding either sign keeps or empties the coverage.
+                    // One sign keeps the coverage: worth adding only when it makes
+                    // other literals redundant (e.g. `(knob ?x)` for
+                    // `(not (plane ?x)) (not (handle ?x))`).
+                    let lit = if neg_cov.is_empty() {
+                        atom
+                    } else {
+                        atom.negated()
+                    };
+                    let mut ctx = rule.context.clone();
+                    ctx.push(lit);
+                    ctx.sort_unstable();
+                    let ctx = simplify(ws, rule.t, ctx, &rule.cov, lit);
+                    if ctx.len() < rule.context.len() {
+                        if let Some(c) =
+                            Cand::with_cov(ws, rule.t, rule.refs.clone(), ctx, rule.cov.clone())
+                        {
+                            consider(ws, Operator::AddLits, &[ri], vec![c], &mut best);
+                        }
+                    }
+                    continue;
                 }
                 let with = |lit: Lit| {
                     let mut c = rule.context.clone();
@@ -264,6 +283,34 @@ pub(crate) fn run(ws: &mut Workspace<'_>, seed: u64, max_refs: usize, max_steps:
         }
     }
     Search { rules, trace }
+}
+
+/// Drops context literals (other than `keep`) whose removal leaves the coverage `cov`
+/// unchanged, negative literals first, until none is redundant.
+fn simplify(
+    ws: &mut Workspace<'_>,
+    t: usize,
+    mut ctx: Vec<Lit>,
+    cov: &Bits,
+    keep: Lit,
+) -> Vec<Lit> {
+    loop {
+        let mut order: Vec<usize> = (0..ctx.len()).filter(|&j| ctx[j] != keep).collect();
+        order.sort_by_key(|&j| (ctx[j].positive(), ctx[j]));
+        let mut dropped = false;
+        for j in order {
+            let mut rest = ctx.clone();
+            rest.remove(j);
+            if ws.coverage(t, &rest) == *cov {
+                ctx = rest;
+                dropped = true;
+                break;
+            }
+        }
+        if !dropped {
+            return ctx;
+        }
+    }
 }
 
 /// The references and context without reference `r`: literals that mention its
