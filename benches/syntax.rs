@@ -1,11 +1,17 @@
 //! Parse + check + print of a generated model file with 10,000 rules.
 
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    reason = "test code: a failure should stop the run"
+)]
+
 use std::hint::black_box;
 use std::path::Path;
 
 use capel::check::check_file;
 use capel::syntax::{parse_domain, parse_file, print_file, source};
-use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 
 /// A model of `n` rules over the furniture domain, spread over 12 actions.
 pub fn generated_model(n: usize) -> String {
@@ -15,7 +21,9 @@ pub fn generated_model(n: usize) -> String {
     let per_action = n.div_ceil(12);
     let mut written = 0;
     for a in 1..=12 {
-        s.push_str(&format!("  (action c{a} :direction (0.0 0.6 0.8) :experiences {per_action}\n"));
+        s.push_str(&format!(
+            "  (action c{a} :direction (0.0 0.6 0.8) :experiences {per_action}\n"
+        ));
         for r in 0..per_action {
             if written == n {
                 break;
@@ -53,7 +61,9 @@ fn bench(c: &mut Criterion) {
             black_box(print_file(&file))
         })
     });
-    g.bench_function("parse_10000_rules", |b| b.iter(|| parse_file(black_box(&text), "generated.rules").unwrap()));
+    g.bench_function("parse_10000_rules", |b| {
+        b.iter(|| parse_file(black_box(&text), "generated.rules").unwrap())
+    });
     g.finish();
 }
 

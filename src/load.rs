@@ -49,10 +49,10 @@ pub fn parse_path(path: &Path) -> Result<Loaded, Diagnostics> {
 /// Finds the domain named `name` for the file at `near` (see the module docs).
 pub fn find_domain(name: &str, near: &Path, given: &[&Loaded]) -> Option<(PathBuf, Domain)> {
     for l in given {
-        if let File::Domain(d) = &l.file {
-            if d.name.node == name {
-                return Some((l.path.clone(), d.clone()));
-            }
+        if let File::Domain(d) = &l.file
+            && d.name.node == name
+        {
+            return Some((l.path.clone(), d.clone()));
         }
     }
     let start = near.parent().map(Path::to_path_buf).unwrap_or_default();
@@ -79,10 +79,10 @@ pub fn find_domain(name: &str, near: &Path, given: &[&Loaded]) -> Option<(PathBu
             let Ok(text) = std::fs::read_to_string(&c) else {
                 continue;
             };
-            if let Ok(File::Domain(d)) = parse_file(&text, &c.display().to_string()) {
-                if d.name.node == name {
-                    return Some((c, d));
-                }
+            if let Ok(File::Domain(d)) = parse_file(&text, &c.display().to_string())
+                && d.name.node == name
+            {
+                return Some((c, d));
             }
         }
     }

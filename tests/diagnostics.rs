@@ -3,6 +3,12 @@
 //! its code and a span over exactly TEXT (`\n` for a line break). The rendered report is
 //! snapshotted next to the fixtures.
 
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    reason = "test code: a failure should stop the run"
+)]
+
 use std::path::Path;
 
 use capel::commands::check::check_paths;

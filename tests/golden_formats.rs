@@ -2,6 +2,12 @@
 //! round-trips through the printer, formats idempotently, and its printed form is
 //! snapshotted next to it.
 
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    reason = "test code: a failure should stop the run"
+)]
+
 use std::path::Path;
 
 use capel::commands::check::check_paths;
@@ -43,22 +49,18 @@ fn golden(path: &Path) {
 
 #[test]
 fn domain_files_round_trip() {
-    in_fixture_dir("domain", || {
-        insta::glob!("fixtures/domain/*.capel", |path| golden(path))
-    });
+    in_fixture_dir("domain", || insta::glob!("fixtures/domain/*.capel", golden));
 }
 
 #[test]
 fn rule_files_round_trip() {
-    in_fixture_dir("rules", || {
-        insta::glob!("fixtures/rules/*.rules", |path| golden(path))
-    });
+    in_fixture_dir("rules", || insta::glob!("fixtures/rules/*.rules", golden));
 }
 
 #[test]
 fn scenario_files_round_trip() {
     in_fixture_dir("scenario", || {
-        insta::glob!("fixtures/scenario/*.scenario", |path| golden(path))
+        insta::glob!("fixtures/scenario/*.scenario", golden)
     });
 }
 
@@ -69,7 +71,7 @@ fn project_domains_are_canonical_and_check_clean() {
         let path = entry.unwrap().path();
         let text = std::fs::read_to_string(&path).unwrap();
         let name = relative(&path);
-        let diags = check_paths(&[path.clone()], None);
+        let diags = check_paths(std::slice::from_ref(&path), None);
         assert!(diags.is_empty(), "{name}:\n{}", diags.render_plain());
         let file = parse_file(&text, &name).unwrap();
         assert_eq!(

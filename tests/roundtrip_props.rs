@@ -1,11 +1,19 @@
 //! Property tests: random ASTs survive print -> parse unchanged (up to canonical order),
 //! printing is idempotent, and no input, random or mutated, panics the parser or checker.
 
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    reason = "test code: a failure should stop the run"
+)]
+
 use std::path::Path;
 
 use capel::check::check_file;
 use capel::syntax::ast::*;
-use capel::syntax::{canonical, parse_domain, parse_file, print_file, round_distribution, source, Loc, Real, Spanned};
+use capel::syntax::{
+    Loc, Real, Spanned, canonical, parse_domain, parse_file, print_file, round_distribution, source,
+};
 use proptest::prelude::*;
 
 fn sp<T>(x: T) -> Spanned<T> {
@@ -14,7 +22,9 @@ fn sp<T>(x: T) -> Spanned<T> {
 
 fn name() -> impl Strategy<Value = String> {
     // Names that are not the reserved words `and`, `not`, `noise`.
-    "[a-zA-Z_][a-zA-Z0-9_-]{0,6}".prop_filter("reserved", |s| !["and", "not", "noise"].contains(&s.as_str()))
+    "[a-zA-Z_][a-zA-Z0-9_-]{0,6}".prop_filter("reserved", |s| {
+        !["and", "not", "noise"].contains(&s.as_str())
+    })
 }
 
 fn comments() -> impl Strategy<Value = Comments> {
@@ -22,7 +32,11 @@ fn comments() -> impl Strategy<Value = Comments> {
 }
 
 fn real() -> impl Strategy<Value = Real> {
-    prop_oneof![(-1000.0f64..1000.0).prop_map(Real), (-0.002f64..0.002).prop_map(Real), Just(Real(0.0))]
+    prop_oneof![
+        (-1000.0f64..1000.0).prop_map(Real),
+        (-0.002f64..0.002).prop_map(Real),
+        Just(Real(0.0))
+    ]
 }
 
 fn term(vars: Vec<String>) -> impl Strategy<Value = Term> {
@@ -30,13 +44,24 @@ fn term(vars: Vec<String>) -> impl Strategy<Value = Term> {
     if vars.is_empty() {
         consts.boxed()
     } else {
-        prop_oneof![prop::sample::select(vars).prop_map(|v| Term::var(&v)), consts].boxed()
+        prop_oneof![
+            prop::sample::select(vars).prop_map(|v| Term::var(&v)),
+            consts
+        ]
+        .boxed()
     }
 }
 
 fn literal(vars: Vec<String>) -> impl Strategy<Value = Literal> {
-    (name(), prop::collection::vec(term(vars), 0..3), any::<bool>())
-        .prop_map(|(p, args, positive)| Literal { positive, atom: Atom::new(&p, args) })
+    (
+        name(),
+        prop::collection::vec(term(vars), 0..3),
+        any::<bool>(),
+    )
+        .prop_map(|(p, args, positive)| Literal {
+            positive,
+            atom: Atom::new(&p, args),
+        })
 }
 
 fn conj(vars: Vec<String>) -> impl Strategy<Value = Conjunction> {
@@ -44,18 +69,24 @@ fn conj(vars: Vec<String>) -> impl Strategy<Value = Conjunction> {
 }
 
 fn outcomes(vars: Vec<String>) -> impl Strategy<Value = Vec<Outcome>> {
-    (prop::collection::vec(conj(vars), 1..4), any::<bool>(), prop::collection::vec(0.01f64..1.0, 4)).prop_map(
-        |(changes, noise, weights)| {
+    (
+        prop::collection::vec(conj(vars), 1..4),
+        any::<bool>(),
+        prop::collection::vec(0.01f64..1.0, 4),
+    )
+        .prop_map(|(changes, noise, weights)| {
             let n = changes.len() + usize::from(noise);
             let ps = round_distribution(&weights[..n]);
-            let mut os: Vec<Outcome> =
-                changes.into_iter().zip(&ps).map(|(c, p)| Outcome::new(*p, OutcomeEffect::Changes(c))).collect();
+            let mut os: Vec<Outcome> = changes
+                .into_iter()
+                .zip(&ps)
+                .map(|(c, p)| Outcome::new(*p, OutcomeEffect::Changes(c)))
+                .collect();
             if noise {
                 os.push(Outcome::new(ps[n - 1], OutcomeEffect::Noise));
             }
             os
-        },
-    )
+        })
 }
 
 fn rule(action: String) -> impl Strategy<Value = capel::syntax::ast::Rule> {
@@ -64,51 +95,64 @@ fn rule(action: String) -> impl Strategy<Value = capel::syntax::ast::Rule> {
         v
     });
     let deictic_vars = prop::collection::vec(name(), 0..2);
-    (args, deictic_vars, prop::option::of(name()), comments()).prop_flat_map(move |(args, dvars, rname, cs)| {
-        let mut all = args.clone();
-        all.extend(dvars.iter().cloned());
-        let deictic = dvars
-            .iter()
-            .map(|v| conj(all.clone()).prop_map({
-                let v = v.clone();
-                move |restriction| DeicticRef { var: sp(v.clone()), restriction, loc: Loc::default() }
-            }))
-            .collect::<Vec<_>>();
-        let action = Atom::new(&action, args.iter().map(|a| Term::var(a)).collect());
-        (deictic, conj(all.clone()), outcomes(all)).prop_map(move |(deictic, context, outcomes)| {
-            capel::syntax::ast::Rule {
-                name: rname.clone().map(sp),
-                action: action.clone(),
-                deictic,
-                context,
-                outcomes,
-                comments: cs.clone(),
-                loc: Loc::default(),
-            }
-        })
-    })
+    (args, deictic_vars, prop::option::of(name()), comments()).prop_flat_map(
+        move |(args, dvars, rname, cs)| {
+            let mut all = args.clone();
+            all.extend(dvars.iter().cloned());
+            let deictic = dvars
+                .iter()
+                .map(|v| {
+                    conj(all.clone()).prop_map({
+                        let v = v.clone();
+                        move |restriction| DeicticRef {
+                            var: sp(v.clone()),
+                            restriction,
+                            loc: Loc::default(),
+                        }
+                    })
+                })
+                .collect::<Vec<_>>();
+            let action = Atom::new(&action, args.iter().map(|a| Term::var(a)).collect());
+            (deictic, conj(all.clone()), outcomes(all)).prop_map(
+                move |(deictic, context, outcomes)| capel::syntax::ast::Rule {
+                    name: rname.clone().map(sp),
+                    action: action.clone(),
+                    deictic,
+                    context,
+                    outcomes,
+                    comments: cs.clone(),
+                    loc: Loc::default(),
+                },
+            )
+        },
+    )
 }
 
 fn learned_action() -> impl Strategy<Value = LearnedAction> {
     name().prop_flat_map(|n| {
         (
             prop::collection::vec(rule(n.clone()), 0..3),
-            prop::option::of(outcomes(vec![]).prop_map(|os| DefaultRule { outcomes: os, loc: Loc::default() })),
+            prop::option::of(outcomes(vec![]).prop_map(|os| DefaultRule {
+                outcomes: os,
+                loc: Loc::default(),
+            })),
             prop::option::of([real(), real(), real()]),
             prop::option::of(any::<u32>()),
             prop::option::of(name()),
             comments(),
         )
-            .prop_map(move |(rules, default, direction, experiences, template, cs)| LearnedAction {
-                name: sp(n.clone()),
-                template: template.map(sp),
-                direction: direction.map(sp),
-                experiences: experiences.map(|e| sp(u64::from(e))),
-                rules,
-                default,
-                comments: cs,
-                loc: Loc::default(),
-            })
+            .prop_map(
+                move |(rules, default, direction, experiences, template, cs)| LearnedAction {
+                    name: sp(n.clone()),
+                    template: template.map(sp),
+                    direction: direction.map(sp),
+                    experiences: experiences.map(|e| sp(u64::from(e))),
+                    rules,
+                    default,
+                    comments: cs,
+                    loc: Loc::default(),
+                },
+            )
     })
 }
 
@@ -153,11 +197,21 @@ fn domain() -> impl Strategy<Value = Domain> {
             types: types.into_iter().map(sp).collect(),
             predicates: preds
                 .into_iter()
-                .map(|(n, ps, c)| PredicateDecl { name: sp(n), params: ps.into_iter().map(sp).collect(), comments: c, loc: Loc::default() })
+                .map(|(n, ps, c)| PredicateDecl {
+                    name: sp(n),
+                    params: ps.into_iter().map(sp).collect(),
+                    comments: c,
+                    loc: Loc::default(),
+                })
                 .collect(),
             actions: actions
                 .into_iter()
-                .map(|(n, ps, c)| ActionDecl { name: sp(n), params: ps.into_iter().map(sp).collect(), comments: c, loc: Loc::default() })
+                .map(|(n, ps, c)| ActionDecl {
+                    name: sp(n),
+                    params: ps.into_iter().map(sp).collect(),
+                    comments: c,
+                    loc: Loc::default(),
+                })
                 .collect(),
             comments: cs,
             loc: Loc::default(),
@@ -169,25 +223,54 @@ fn ground_conj() -> impl Strategy<Value = Conjunction> {
 }
 
 fn scenario() -> impl Strategy<Value = Scenario> {
-    let object = (name(), name(), name(), name(), prop::option::of(name()), prop::option::of(real()), any::<bool>(), comments())
-        .prop_map(|(n, ty, model, link, joint, open, graspable, cs)| ObjectDecl {
-            name: sp(n),
-            ty: sp(ty),
-            model: sp(model),
-            link: sp(link),
-            joint: joint.map(sp),
-            closed: None,
-            open: open.map(|x| sp(JointBound::Above(x))),
-            graspable,
-            binding: None,
-            comments: cs,
-            loc: Loc::default(),
-        });
-    let config = (name(), prop::collection::vec((name(), real()), 0..3), prop::collection::vec((name(), [real(), real(), real()]), 0..2))
+    let object = (
+        name(),
+        name(),
+        name(),
+        name(),
+        prop::option::of(name()),
+        prop::option::of(real()),
+        any::<bool>(),
+        comments(),
+    )
+        .prop_map(
+            |(n, ty, model, link, joint, open, graspable, cs)| ObjectDecl {
+                name: sp(n),
+                ty: sp(ty),
+                model: sp(model),
+                link: sp(link),
+                joint: joint.map(sp),
+                closed: None,
+                open: open.map(|x| sp(JointBound::Above(x))),
+                graspable,
+                binding: None,
+                comments: cs,
+                loc: Loc::default(),
+            },
+        );
+    let config = (
+        name(),
+        prop::collection::vec((name(), real()), 0..3),
+        prop::collection::vec((name(), [real(), real(), real()]), 0..2),
+    )
         .prop_map(|(n, joints, poses)| Config {
             name: sp(n),
-            joints: joints.into_iter().map(|(o, q)| JointSetting { object: sp(o), position: sp(q), loc: Loc::default() }).collect(),
-            poses: poses.into_iter().map(|(o, at)| PoseSetting { object: sp(o), at: sp(at), loc: Loc::default() }).collect(),
+            joints: joints
+                .into_iter()
+                .map(|(o, q)| JointSetting {
+                    object: sp(o),
+                    position: sp(q),
+                    loc: Loc::default(),
+                })
+                .collect(),
+            poses: poses
+                .into_iter()
+                .map(|(o, at)| PoseSetting {
+                    object: sp(o),
+                    at: sp(at),
+                    loc: Loc::default(),
+                })
+                .collect(),
             comments: Comments::default(),
             loc: Loc::default(),
         });
@@ -199,7 +282,12 @@ fn scenario() -> impl Strategy<Value = Scenario> {
         comments: Comments::default(),
         loc: Loc::default(),
     });
-    let lock = (name(), ground_conj()).prop_map(|(o, condition)| Lock { object: sp(o), condition, comments: Comments::default(), loc: Loc::default() });
+    let lock = (name(), ground_conj()).prop_map(|(o, condition)| Lock {
+        object: sp(o),
+        condition,
+        comments: Comments::default(),
+        loc: Loc::default(),
+    });
     (
         name(),
         name(),
@@ -209,42 +297,45 @@ fn scenario() -> impl Strategy<Value = Scenario> {
         prop::collection::vec(lock, 0..2),
         prop::option::of((any::<u16>(), real())),
     )
-        .prop_map(|(n, domain, objects, configs, tasks, locks, collect)| Scenario {
-            name: sp(n),
-            domain: sp(domain),
-            models: vec![ModelInstance {
-                name: sp("cab".into()),
-                urdf: sp("cab.urdf".into()),
-                at: sp([Real(0.0), Real(0.5), Real(1.0)]),
-                yaw_deg: sp(Real(90.0)),
-                free: false,
+        .prop_map(
+            |(n, domain, objects, configs, tasks, locks, collect)| Scenario {
+                name: sp(n),
+                domain: sp(domain),
+                models: vec![ModelInstance {
+                    name: sp("cab".into()),
+                    urdf: sp("cab.urdf".into()),
+                    at: sp([Real(0.0), Real(0.5), Real(1.0)]),
+                    yaw_deg: sp(Real(90.0)),
+                    free: false,
+                    comments: Comments::default(),
+                    loc: Loc::default(),
+                }],
+                objects,
+                locks,
+                blocks: Vec::new(),
+                configs,
+                collect: collect.map(|(n, noise)| CollectPlan {
+                    experiences: Some(sp(u64::from(n))),
+                    seed: None,
+                    noise_deg: Some(sp(noise)),
+                    force_limit: None,
+                    force_rate: None,
+                    time_limit: None,
+                    min_speed: None,
+                    comments: Comments::default(),
+                    loc: Loc::default(),
+                }),
+                tasks,
                 comments: Comments::default(),
                 loc: Loc::default(),
-            }],
-            objects,
-            locks,
-            blocks: Vec::new(),
-            configs,
-            collect: collect.map(|(n, noise)| CollectPlan {
-                experiences: Some(sp(u64::from(n))),
-                seed: None,
-                noise_deg: Some(sp(noise)),
-                force_limit: None,
-                force_rate: None,
-                time_limit: None,
-                min_speed: None,
-                comments: Comments::default(),
-                loc: Loc::default(),
-            }),
-            tasks,
-            comments: Comments::default(),
-            loc: Loc::default(),
-        })
+            },
+        )
 }
 
 fn round_trip(file: File) -> Result<(), TestCaseError> {
     let text = print_file(&file);
-    let back = parse_file(&text, "generated").map_err(|d| TestCaseError::fail(format!("{}\n{text}", d.render_plain())))?;
+    let back = parse_file(&text, "generated")
+        .map_err(|d| TestCaseError::fail(format!("{}\n{text}", d.render_plain())))?;
     prop_assert_eq!(&back, &canonical(&file), "printed:\n{}", text);
     prop_assert_eq!(print_file(&back), text);
     Ok(())
@@ -273,7 +364,11 @@ fn fixture_texts() -> Vec<String> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures");
     let mut texts = Vec::new();
     for kind in ["domain", "rules", "scenario", "errors"] {
-        let mut paths: Vec<_> = std::fs::read_dir(root.join(kind)).unwrap().map(|e| e.unwrap().path()).filter(|p| p.is_file()).collect();
+        let mut paths: Vec<_> = std::fs::read_dir(root.join(kind))
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.is_file())
+            .collect();
         paths.sort();
         for p in paths {
             if p.extension().is_some_and(|e| e != "urdf") {
@@ -296,7 +391,25 @@ fn parse_and_check(text: &str) {
     }
 }
 
-const TOKENS: &[&str] = &["(", ")", "(and", "(not", ":action", ":outcomes", "?x", "noise", "1e999", "-", "\"", ";", "0.5", "\n", "é", ":joints", "((o2 0.0))"];
+const TOKENS: &[&str] = &[
+    "(",
+    ")",
+    "(and",
+    "(not",
+    ":action",
+    ":outcomes",
+    "?x",
+    "noise",
+    "1e999",
+    "-",
+    "\"",
+    ";",
+    "0.5",
+    "\n",
+    "é",
+    ":joints",
+    "((o2 0.0))",
+];
 
 proptest! {
     #![proptest_config(ProptestConfig { cases: 300, ..ProptestConfig::default() })]

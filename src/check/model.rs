@@ -23,18 +23,18 @@ const SUM_TOLERANCE: f64 = 1e-6;
 
 impl Checker {
     pub(super) fn model(&mut self, m: &Model, d: &Domain) {
-        if let Some(s) = &m.header.strategy {
-            if !STRATEGIES.contains(&s.node.as_str()) {
-                self.report(
-                    Problem::error(
-                        "capel::check::strategy",
-                        format!("unknown strategy `{}`", s.node),
-                        s.span,
-                    )
-                    .label("not a strategy")
-                    .help(format!("use one of {}", list(STRATEGIES))),
-                );
-            }
+        if let Some(s) = &m.header.strategy
+            && !STRATEGIES.contains(&s.node.as_str())
+        {
+            self.report(
+                Problem::error(
+                    "capel::check::strategy",
+                    format!("unknown strategy `{}`", s.node),
+                    s.span,
+                )
+                .label("not a strategy")
+                .help(format!("use one of {}", list(STRATEGIES))),
+            );
         }
         self.unique("action", m.actions.iter().map(|a| &a.name));
         for a in &m.actions {
@@ -130,27 +130,28 @@ impl Checker {
                 )),
             );
         }
-        if let Some(n) = arity {
-            if n != act.args.len() && !act.predicate.node.is_empty() {
-                self.report(
-                    Problem::error(
-                        "capel::check::arity",
-                        format!(
-                            "action `{}` takes {n} argument{}, but is given {}",
-                            a.name.node,
-                            plural(n),
-                            act.args.len()
-                        ),
-                        act.loc.0,
-                    )
-                    .label(format!(
-                        "{} argument{}",
-                        act.args.len(),
-                        plural(act.args.len())
-                    ))
-                    .help(format!("give the action exactly {n} variable{}", plural(n))),
-                );
-            }
+        if let Some(n) = arity
+            && n != act.args.len()
+            && !act.predicate.node.is_empty()
+        {
+            self.report(
+                Problem::error(
+                    "capel::check::arity",
+                    format!(
+                        "action `{}` takes {n} argument{}, but is given {}",
+                        a.name.node,
+                        plural(n),
+                        act.args.len()
+                    ),
+                    act.loc.0,
+                )
+                .label(format!(
+                    "{} argument{}",
+                    act.args.len(),
+                    plural(act.args.len())
+                ))
+                .help(format!("give the action exactly {n} variable{}", plural(n))),
+            );
         }
         // Bound variables, in binding order.
         let mut bound: Vec<&str> = Vec::new();
@@ -247,14 +248,14 @@ impl Checker {
 
     fn default_rule(&mut self, def: &DefaultRule) {
         for o in &def.outcomes {
-            if let OutcomeEffect::Changes(c) = &o.effect {
-                if !c.is_empty() {
-                    self.report(
+            if let OutcomeEffect::Changes(c) = &o.effect
+                && !c.is_empty()
+            {
+                self.report(
                         Problem::error("capel::check::default-rule", "the default rule predicts a change", o.loc.0)
                             .label("a change")
                             .help("the default rule predicts only no change `(and)` and `noise`; write a rule for this effect"),
                     );
-                }
             }
         }
         let span = def.loc.0;

@@ -202,18 +202,18 @@ impl Checker {
             self.ground_formula(&t.goal, d, &objects, "goal");
         }
         if let Some(c) = &s.collect {
-            if let Some(n) = &c.experiences {
-                if n.node == 0 {
-                    self.report(
-                        Problem::error(
-                            "capel::check::collect",
-                            "the collection plan collects no experiences",
-                            n.span,
-                        )
-                        .label("zero")
-                        .help("collect at least one experience (the paper uses 500 and 1000)"),
-                    );
-                }
+            if let Some(n) = &c.experiences
+                && n.node == 0
+            {
+                self.report(
+                    Problem::error(
+                        "capel::check::collect",
+                        "the collection plan collects no experiences",
+                        n.span,
+                    )
+                    .label("zero")
+                    .help("collect at least one experience (the paper uses 500 and 1000)"),
+                );
             }
             for (key, v) in [
                 (":force-limit", &c.force_limit),
@@ -221,32 +221,32 @@ impl Checker {
                 (":time-limit", &c.time_limit),
                 (":min-speed", &c.min_speed),
             ] {
-                if let Some(x) = v {
-                    if x.node.get() <= 0.0 {
-                        self.report(
-                            Problem::error(
-                                "capel::check::collect",
-                                format!("`{key}` must be positive"),
-                                x.span,
-                            )
-                            .label("not positive")
-                            .help(format!("give `{key}` a value above zero")),
-                        );
-                    }
-                }
-            }
-            if let Some(x) = &c.noise_deg {
-                if x.node.get() < 0.0 {
+                if let Some(x) = v
+                    && x.node.get() <= 0.0
+                {
                     self.report(
                         Problem::error(
                             "capel::check::collect",
-                            "`:noise-deg` cannot be negative",
+                            format!("`{key}` must be positive"),
                             x.span,
                         )
-                        .label("negative")
-                        .help("the paper uses 10 degrees; 0 turns the noise off"),
+                        .label("not positive")
+                        .help(format!("give `{key}` a value above zero")),
                     );
                 }
+            }
+            if let Some(x) = &c.noise_deg
+                && x.node.get() < 0.0
+            {
+                self.report(
+                    Problem::error(
+                        "capel::check::collect",
+                        "`:noise-deg` cannot be negative",
+                        x.span,
+                    )
+                    .label("negative")
+                    .help("the paper uses 10 degrees; 0 turns the noise off"),
+                );
             }
         }
     }

@@ -73,17 +73,17 @@ pub fn format_paths(files: &[PathBuf], mode: Mode) -> Result<Report, Diagnostics
             Mode::Stdout => print!("{text}"),
             Mode::Check => {}
             Mode::Write => {
-                if text != loaded.text {
-                    if let Err(e) = write_atomic(f, text.as_bytes()) {
-                        diags.push(
-                            Problem::error(
-                                "capel::io",
-                                format!("cannot write `{}`: {e}", f.display()),
-                                Span::default(),
-                            )
-                            .help("check that the directory is writable"),
-                        );
-                    }
+                if text != loaded.text
+                    && let Err(e) = write_atomic(f, text.as_bytes())
+                {
+                    diags.push(
+                        Problem::error(
+                            "capel::io",
+                            format!("cannot write `{}`: {e}", f.display()),
+                            Span::default(),
+                        )
+                        .help("check that the directory is writable"),
+                    );
                 }
             }
         }

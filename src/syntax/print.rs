@@ -88,7 +88,7 @@ pub fn canonical_model(model: &Model) -> Model {
             }
             sort_outcomes(&mut r.outcomes);
         }
-        a.rules.sort_by(|x, y| rule_key(x).cmp(&rule_key(y)));
+        a.rules.sort_by_key(rule_key);
         if let Some(d) = &mut a.default {
             sort_outcomes(&mut d.outcomes);
         }

@@ -160,10 +160,10 @@ impl Rule {
     pub fn bound_variables(&self) -> Vec<&str> {
         let mut vars: Vec<&str> = Vec::new();
         for arg in &self.action.args {
-            if let Term::Var(v) = arg {
-                if !vars.contains(&v.node.as_str()) {
-                    vars.push(&v.node);
-                }
+            if let Term::Var(v) = arg
+                && !vars.contains(&v.node.as_str())
+            {
+                vars.push(&v.node);
             }
         }
         for d in &self.deictic {
