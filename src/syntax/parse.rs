@@ -357,8 +357,39 @@ fn ident(pair: &Pair<'_, Rule>) -> Ident {
 
 /// The children of a pair without keywords (fixed words carry no content).
 fn children<'a>(pair: Pair<'a, Rule>) -> impl Iterator<Item = Pair<'a, Rule>> {
-    pair.into_inner()
-        .filter(|p| !format!("{:?}", p.as_rule()).starts_with("kw_"))
+    pair.into_inner().filter(|p| !is_keyword(p.as_rule()))
+}
+
+/// The fixed words of the grammar (`kw_*` rules).
+fn is_keyword(r: Rule) -> bool {
+    matches!(
+        r,
+        Rule::kw_action
+            | Rule::kw_action_key
+            | Rule::kw_and
+            | Rule::kw_block
+            | Rule::kw_blocks
+            | Rule::kw_collect
+            | Rule::kw_config
+            | Rule::kw_configs
+            | Rule::kw_context
+            | Rule::kw_default
+            | Rule::kw_deictic
+            | Rule::kw_domain
+            | Rule::kw_lock
+            | Rule::kw_locks
+            | Rule::kw_model
+            | Rule::kw_models
+            | Rule::kw_not
+            | Rule::kw_objects
+            | Rule::kw_outcomes
+            | Rule::kw_predicates
+            | Rule::kw_rule
+            | Rule::kw_scenario
+            | Rule::kw_task
+            | Rule::kw_tasks
+            | Rule::kw_types
+    )
 }
 
 impl Builder {

@@ -88,7 +88,7 @@ pub fn canonical_model(model: &Model) -> Model {
             }
             sort_outcomes(&mut r.outcomes);
         }
-        a.rules.sort_by_key(rule_key);
+        a.rules.sort_by_cached_key(rule_key);
         if let Some(d) = &mut a.default {
             sort_outcomes(&mut d.outcomes);
         }
