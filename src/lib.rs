@@ -6,6 +6,7 @@
 
 pub mod check;
 pub mod commands;
+pub mod diff;
 pub mod experience;
 pub mod io;
 pub mod load;

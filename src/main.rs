@@ -32,6 +32,17 @@ enum Command {
     },
     /// Print files in canonical form.
     Fmt(FmtArgs),
+    /// Semantic diff of two models: exit 0 when equal, 1 when different, 2 on error.
+    Diff {
+        a: PathBuf,
+        b: PathBuf,
+        /// Probability changes up to this are not differences.
+        #[arg(long, default_value_t = 1e-4)]
+        tolerance: f64,
+        /// Direction changes up to this many degrees are not differences.
+        #[arg(long, default_value_t = 0.5)]
+        angle_tolerance: f64,
+    },
 }
 
 #[derive(Args)]
@@ -57,6 +68,12 @@ fn main() -> ExitCode {
     }))
     .ok();
     let cli = Cli::parse();
+    // `diff` reports errors with status 2, like diff(1); everything else with 1.
+    let error_status = if matches!(cli.command, Command::Diff { .. }) {
+        2
+    } else {
+        1
+    };
     let result = match cli.command {
         Command::Check { files, domain } => {
             commands::check::run(&files, domain.as_deref()).map(|()| true)
@@ -69,13 +86,26 @@ fn main() -> ExitCode {
             };
             commands::fmt::run(&a.files, mode)
         }
+        Command::Diff {
+            a,
+            b,
+            tolerance,
+            angle_tolerance,
+        } => commands::diff::run(
+            &a,
+            &b,
+            capel::diff::Tolerance {
+                probability: tolerance,
+                angle_deg: angle_tolerance,
+            },
+        ),
     };
     match result {
         Ok(true) => ExitCode::SUCCESS,
         Ok(false) => ExitCode::from(1),
         Err(report) => {
             eprintln!("{report:?}");
-            ExitCode::from(1)
+            ExitCode::from(error_status)
         }
     }
 }
