@@ -309,10 +309,10 @@ fn renaming(r: &Rule) -> BTreeMap<String, String> {
 fn renamed_literal(l: &Literal, names: &BTreeMap<String, String>) -> String {
     let mut l = l.clone();
     for t in &mut l.atom.args {
-        if let Term::Var(v) = t {
-            if let Some(n) = names.get(&v.node) {
-                v.node = n.clone();
-            }
+        if let Term::Var(v) = t
+            && let Some(n) = names.get(&v.node)
+        {
+            v.node = n.clone();
         }
     }
     print_literal(&l)
