@@ -5,6 +5,7 @@
 //! (`cluster`, `rules`) -> printed models, plans (`plan`) and evaluation (`eval`).
 
 pub mod check;
+pub mod cluster;
 pub mod commands;
 pub mod diff;
 pub mod experience;

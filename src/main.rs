@@ -36,6 +36,8 @@ enum Command {
     LearnRules(LearnRulesArgs),
     /// Draw new after-states for experiences from a model (ground-truth generator).
     Sample(SampleArgs),
+    /// Learn K actions (directions and NID rule sets) by clustering experiences (CAPEL).
+    Learn(LearnArgs),
     /// Semantic diff of two models: exit 0 when equal, 1 when different, 2 on error.
     Diff {
         a: PathBuf,
@@ -47,6 +49,50 @@ enum Command {
         #[arg(long, default_value_t = 0.5)]
         angle_tolerance: f64,
     },
+}
+
+#[derive(Args)]
+struct LearnArgs {
+    /// Experiences, one JSON object a line.
+    data: PathBuf,
+    /// The domain file (its one action template is what c1..cK instantiate).
+    #[arg(long)]
+    domain: PathBuf,
+    /// capel-simul, act-eff, eff-act, action-only, effect-only or random.
+    #[arg(long, default_value = "capel-simul", value_parser = parse_strategy)]
+    strategy: capel::cluster::Strategy,
+    /// The number of actions to learn.
+    #[arg(long, default_value_t = 9)]
+    k: usize,
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Weight of the literal-count penalty.
+    #[arg(long, default_value_t = capel::rules::DEFAULT_ALPHA)]
+    alpha: f64,
+    /// Weight of the multi-effect penalty.
+    #[arg(long, default_value_t = 1.0)]
+    beta: f64,
+    /// The multi-effect penalty: `specialise` (default) or Eq. 6 as `printed`.
+    #[arg(long, default_value = "specialise", value_parser = parse_eff)]
+    eff: capel::cluster::EffMode,
+    /// The rule file to write.
+    #[arg(short, long)]
+    output: PathBuf,
+}
+
+fn parse_strategy(s: &str) -> Result<capel::cluster::Strategy, String> {
+    capel::cluster::Strategy::parse(s).ok_or_else(|| {
+        let names: Vec<&str> = capel::cluster::Strategy::ALL
+            .iter()
+            .map(|x| x.name())
+            .collect();
+        format!("unknown strategy `{s}`; use one of {}", names.join(", "))
+    })
+}
+
+fn parse_eff(s: &str) -> Result<capel::cluster::EffMode, String> {
+    capel::cluster::EffMode::parse(s)
+        .ok_or_else(|| format!("unknown penalty `{s}`; use `specialise` or `printed`"))
 }
 
 #[derive(Args)]
@@ -137,6 +183,28 @@ fn main() -> ExitCode {
             commands::learn_rules::run(&commands::learn_rules::LearnRulesArgs {
                 data: &a.data,
                 domain: &a.domain,
+                params,
+                out: &a.output,
+            })
+            .map(|()| true)
+        }
+        Command::Learn(a) => {
+            let params = capel::cluster::Params {
+                k: a.k,
+                seed: a.seed,
+                beta: a.beta,
+                eff: a.eff,
+                learn: capel::rules::learn::LearnParams {
+                    alpha: a.alpha,
+                    seed: a.seed,
+                    ..Default::default()
+                },
+                ..Default::default()
+            };
+            commands::learn::run(&commands::learn::LearnArgs {
+                data: &a.data,
+                domain: &a.domain,
+                strategy: a.strategy,
                 params,
                 out: &a.output,
             })

@@ -3,5 +3,6 @@
 pub mod check;
 pub mod diff;
 pub mod fmt;
+pub mod learn;
 pub mod learn_rules;
 pub mod sample;

@@ -1,0 +1,351 @@
+//! CAPEL (paper Sec. V, Alg. 1): cluster experiences in action space and in relational
+//! effect space at once; hands K (direction, NID rule set) pairs to the model printer.
+//!
+//! Strategies: `capel-simul` optimises L = L_action + L_effect jointly; `act-eff` and
+//! `eff-act` optimise one term to convergence, then the other; the baselines are
+//! `action-only` (k-means on directions), `effect-only` and `random` (K uniformly random
+//! directions). Every strategy ends the same way: centroids from the non-void members,
+//! one rule set per cluster learned with `w_e = sim_action(centroid, a_e)`, and the loss
+//! of Eq. 2, so all can be compared and planned with.
+
+mod effect;
+mod model;
+mod moves;
+mod partition;
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+pub use effect::{EffCounts, EffMode, EffectClass, effect_class};
+pub use model::to_model;
+pub use partition::{Loss, Partition, Weighting};
+
+use crate::logic::{ActionId, Example, PredId, Symbols};
+use crate::rules::learn::LearnParams;
+
+/// A 3D direction.
+pub type V3 = [f64; 3];
+
+pub fn dot(a: V3, b: V3) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+pub fn normalise(a: V3) -> Option<V3> {
+    let n = dot(a, a).sqrt();
+    (n > 1e-12).then(|| [a[0] / n, a[1] / n, a[2] / n])
+}
+
+/// `sim_action(a, b) = max(0, a . b)` (paper Sec. VI).
+pub fn sim_action(a: V3, b: V3) -> f64 {
+    dot(a, b).max(0.0)
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Strategy {
+    CapelSimul,
+    ActEff,
+    EffAct,
+    ActionOnly,
+    EffectOnly,
+    Random,
+}
+
+impl Strategy {
+    pub const ALL: [Strategy; 6] = [
+        Strategy::CapelSimul,
+        Strategy::ActEff,
+        Strategy::EffAct,
+        Strategy::ActionOnly,
+        Strategy::EffectOnly,
+        Strategy::Random,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Strategy::CapelSimul => "capel-simul",
+            Strategy::ActEff => "act-eff",
+            Strategy::EffAct => "eff-act",
+            Strategy::ActionOnly => "action-only",
+            Strategy::EffectOnly => "effect-only",
+            Strategy::Random => "random",
+        }
+    }
+
+    pub fn parse(s: &str) -> Option<Self> {
+        Strategy::ALL.into_iter().find(|x| x.name() == s)
+    }
+}
+
+/// CAPEL's settings.
+#[derive(Clone, Copy, Debug)]
+pub struct Params {
+    pub k: usize,
+    pub seed: u64,
+    /// Weight of the multi-effect penalty (paper: 1).
+    pub beta: f64,
+    pub eff: EffMode,
+    /// An experience moves only when its similarity gain exceeds this (paper: 0.05).
+    pub threshold: f64,
+    /// At most this many iterations per optimisation phase.
+    pub max_iterations: usize,
+    /// The rule learner's settings (alpha = 1e-5 in the paper).
+    pub learn: LearnParams,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Params {
+            k: 9,
+            seed: 0,
+            beta: 1.0,
+            eff: EffMode::Specialise,
+            threshold: 0.05,
+            max_iterations: 30,
+            learn: LearnParams::default(),
+        }
+    }
+}
+
+/// The experiences to cluster, in relational form with their (commanded) directions.
+pub struct Input<'a> {
+    pub examples: &'a [Example],
+    pub directions: &'a [V3],
+    pub symbols: &'a Symbols,
+    /// The action template every example instantiates.
+    pub action: ActionId,
+    /// Effect class per example (`None`: void).
+    classes: Vec<Option<EffectClass>>,
+    /// Group per example: equal before-states and arguments share a group.
+    groups: Vec<usize>,
+}
+
+impl<'a> Input<'a> {
+    /// `types` are the domain's type predicates (they define effect classes).
+    pub fn new(
+        examples: &'a [Example],
+        directions: &'a [V3],
+        symbols: &'a Symbols,
+        action: ActionId,
+        types: &[PredId],
+    ) -> Self {
+        let classes = examples.iter().map(|ex| effect_class(ex, types)).collect();
+        let mut index = std::collections::HashMap::new();
+        let groups = examples
+            .iter()
+            .map(|ex| {
+                let n = index.len();
+                *index
+                    .entry((ex.before.clone(), ex.args.clone()))
+                    .or_insert(n)
+            })
+            .collect();
+        Input {
+            examples,
+            directions,
+            symbols,
+            action,
+            classes,
+            groups,
+        }
+    }
+}
+
+/// The result: a partition with learned rule sets, its loss and how it got there.
+#[derive(Clone, Debug)]
+pub struct Clustering {
+    pub partition: Partition,
+    pub loss: Loss,
+    /// Iterations run, over all phases.
+    pub iterations: usize,
+    /// The objective after every accepted iteration of the last phase that uses it.
+    pub trace: Vec<f64>,
+}
+
+/// Runs `strategy` on the input.
+pub fn run(input: &Input<'_>, params: &Params, strategy: Strategy) -> Clustering {
+    let k = params.k.max(1);
+    let mut rng = ChaCha8Rng::seed_from_u64(params.seed);
+    let mut part = Partition {
+        assign: vec![0; input.examples.len()],
+        centroids: initial_centroids(input, k, strategy, &mut rng),
+        rule_sets: Vec::new(),
+        weighting: Weighting::Action,
+    };
+    assign_by_action(&mut part, input);
+    let mut iterations = 0;
+    let mut trace = Vec::new();
+    match strategy {
+        Strategy::Random => {}
+        Strategy::ActionOnly => iterations += kmeans(&mut part, input, params),
+        Strategy::CapelSimul => {
+            iterations += coupled(&mut part, input, params, Phase::Joint, &mut trace)
+        }
+        Strategy::EffectOnly => {
+            iterations += coupled(&mut part, input, params, Phase::Effect, &mut trace)
+        }
+        Strategy::ActEff => {
+            iterations += kmeans(&mut part, input, params);
+            iterations += coupled(&mut part, input, params, Phase::Effect, &mut trace);
+        }
+        Strategy::EffAct => {
+            iterations += coupled(&mut part, input, params, Phase::Effect, &mut trace);
+            iterations += kmeans(&mut part, input, params);
+        }
+    }
+    // Every strategy ends alike: centroids (the random baseline keeps its random
+    // directions), rule sets weighted by sim_action, the loss of Eq. 2.
+    part.weighting = Weighting::Action;
+    if strategy != Strategy::Random {
+        part.update_centroids(input);
+    }
+    part.update_rule_sets(input, params);
+    let loss = part.loss(input, params);
+    Clustering {
+        partition: part,
+        loss,
+        iterations,
+        trace,
+    }
+}
+
+/// K distinct directions of random experiences (Forgy), or K uniformly random unit
+/// vectors for the random baseline (or when there are fewer experiences than K).
+fn initial_centroids(
+    input: &Input<'_>,
+    k: usize,
+    strategy: Strategy,
+    rng: &mut ChaCha8Rng,
+) -> Vec<V3> {
+    let n = input.directions.len();
+    let mut out: Vec<V3> = Vec::with_capacity(k);
+    if strategy != Strategy::Random {
+        let mut order: Vec<usize> = (0..n).collect();
+        for i in 0..n {
+            let j = rng.random_range(i..n);
+            order.swap(i, j);
+        }
+        for &e in &order {
+            if out.len() == k {
+                break;
+            }
+            let d = input.directions[e];
+            if let Some(d) = normalise(d)
+                && !out.iter().any(|c| dot(*c, d) > 1.0 - 1e-9)
+            {
+                out.push(d);
+            }
+        }
+    }
+    while out.len() < k {
+        // Uniform on the sphere: normalised Gaussian vectors.
+        let g: V3 = [gauss(rng), gauss(rng), gauss(rng)];
+        if let Some(d) = normalise(g) {
+            out.push(d);
+        }
+    }
+    out
+}
+
+fn gauss(rng: &mut ChaCha8Rng) -> f64 {
+    // Box-Muller from two uniforms in (0, 1].
+    let u1: f64 = 1.0 - rng.random::<f64>();
+    let u2: f64 = rng.random::<f64>();
+    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+}
+
+/// Alg. 1 lines 2-3: each experience to the centroid of highest sim_action (ties: the
+/// lower index). Returns how many experiences changed cluster.
+fn assign_by_action(part: &mut Partition, input: &Input<'_>) -> usize {
+    let mut moved = 0;
+    for e in 0..input.examples.len() {
+        let mut best = (0, f64::NEG_INFINITY);
+        for (c, &centroid) in part.centroids.iter().enumerate() {
+            let s = sim_action(centroid, input.directions[e]);
+            if s > best.1 {
+                best = (c, s);
+            }
+        }
+        if part.assign[e] != best.0 {
+            moved += 1;
+            part.assign[e] = best.0;
+        }
+    }
+    moved
+}
+
+/// k-means on directions (L_action alone): centroids from non-void members, assignment
+/// by sim_action, until no experience moves.
+fn kmeans(part: &mut Partition, input: &Input<'_>, params: &Params) -> usize {
+    let mut it = 0;
+    while it < params.max_iterations {
+        it += 1;
+        part.update_centroids(input);
+        if assign_by_action(part, input) == 0 {
+            break;
+        }
+    }
+    it
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Phase {
+    /// L_action + L_effect with w̄ = sim_action: CAPEL (simul.).
+    Joint,
+    /// L_effect alone with uniform weights.
+    Effect,
+}
+
+/// Alternates the update step and the assignment step until the objective stops
+/// changing. An iteration whose objective would rise is not taken (the partition before
+/// it is kept and the phase ends), so the objective never rises from one accepted
+/// iteration to the next.
+fn coupled(
+    part: &mut Partition,
+    input: &Input<'_>,
+    params: &Params,
+    phase: Phase,
+    trace: &mut Vec<f64>,
+) -> usize {
+    part.weighting = match phase {
+        Phase::Joint => Weighting::Action,
+        Phase::Effect => Weighting::Uniform,
+    };
+    let objective = |p: &Partition| {
+        let l = p.loss(input, params);
+        match phase {
+            Phase::Joint => l.total(),
+            Phase::Effect => l.effect(),
+        }
+    };
+    trace.clear();
+    update(part, input, params);
+    let mut last = objective(part);
+    trace.push(last);
+    let mut it = 0;
+    while it < params.max_iterations {
+        it += 1;
+        let assign = moves::assignment_step(part, input, params, phase == Phase::Joint);
+        if assign == part.assign {
+            break;
+        }
+        let mut next = part.clone();
+        next.assign = assign;
+        update(&mut next, input, params);
+        let value = objective(&next);
+        if value > last + 1e-9 * last.abs().max(1.0) {
+            break;
+        }
+        *part = next;
+        trace.push(value);
+        if (last - value).abs() <= 1e-9 * last.abs().max(1.0) {
+            break;
+        }
+        last = value;
+    }
+    it
+}
+
+fn update(part: &mut Partition, input: &Input<'_>, params: &Params) {
+    part.update_centroids(input);
+    part.update_rule_sets(input, params);
+}

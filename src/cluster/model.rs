@@ -1,0 +1,81 @@
+//! A clustering as a model file: one learned action `c1..cK` per cluster, in canonical
+//! order (most experiences first, ties by centroid), each with its centroid, experience
+//! count and rule set.
+
+use crate::syntax::ast::{Comments, Ident, LearnedAction, Model, ModelHeader};
+use crate::syntax::{Loc, Real, Spanned};
+
+use super::{Clustering, Input, Params, Strategy};
+
+/// Cluster indices in canonical order.
+pub fn canonical_order(c: &Clustering) -> Vec<usize> {
+    let members = c.partition.members();
+    let mut order: Vec<usize> = (0..c.partition.k()).collect();
+    order.sort_by(|&a, &b| {
+        members[b].len().cmp(&members[a].len()).then_with(|| {
+            let (x, y) = (c.partition.centroids[a], c.partition.centroids[b]);
+            x.iter()
+                .zip(y.iter())
+                .map(|(p, q)| q.total_cmp(p))
+                .find(|o| o.is_ne())
+                .unwrap_or(std::cmp::Ordering::Equal)
+        })
+    });
+    order
+}
+
+/// Builds the model. `name` names it, `domain` and `template` are the domain and the
+/// action template the clusters instantiate, `data` the experience file.
+#[expect(clippy::too_many_arguments, reason = "the model header's fields")]
+pub fn to_model(
+    c: &Clustering,
+    input: &Input<'_>,
+    params: &Params,
+    strategy: Strategy,
+    name: &str,
+    domain: &Ident,
+    template: &str,
+    data: Option<&str>,
+) -> Model {
+    let members = c.partition.members();
+    let mut actions = Vec::with_capacity(c.partition.k());
+    for (i, &k) in canonical_order(c).iter().enumerate() {
+        let action_name = format!("c{}", i + 1);
+        let mut la: LearnedAction = c.partition.rule_sets[k].to_ast(input.symbols);
+        la.name = Spanned::unspanned(action_name.clone());
+        for r in &mut la.rules {
+            r.action.predicate = Spanned::unspanned(action_name.clone());
+        }
+        la.template = Some(Spanned::unspanned(template.to_string()));
+        let d = c.partition.centroids[k];
+        la.direction = Some(Spanned::unspanned([Real(d[0]), Real(d[1]), Real(d[2])]));
+        la.experiences = Some(Spanned::unspanned(members[k].len() as u64));
+        actions.push(la);
+    }
+    let real = |x: f64| Some(Spanned::unspanned(Real(x)));
+    let int = |x: u64| Some(Spanned::unspanned(x));
+    let word = |s: &str| Some(Spanned::unspanned(s.to_string()));
+    Model {
+        name: Spanned::unspanned(name.to_string()),
+        header: ModelHeader {
+            domain: domain.clone(),
+            data: data.map(|d| Spanned::unspanned(d.to_string())),
+            strategy: word(strategy.name()),
+            k: int(params.k as u64),
+            seed: int(params.seed),
+            iterations: int(c.iterations as u64),
+            alpha: real(params.learn.alpha),
+            beta: real(params.beta),
+            p_min: real(params.learn.p_min),
+            eff: word(params.eff.name()),
+            loss: real(c.loss.total()),
+            loss_action: real(c.loss.action),
+            loss_likelihood: real(c.loss.likelihood),
+            loss_penalty: real(c.loss.penalty),
+            loss_eff: real(c.loss.eff),
+        },
+        actions,
+        comments: Comments::default(),
+        loc: Loc::default(),
+    }
+}
