@@ -12,5 +12,6 @@ pub mod experience;
 pub mod io;
 pub mod load;
 pub mod logic;
+pub mod plan;
 pub mod rules;
 pub mod syntax;

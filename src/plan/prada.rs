@@ -1,0 +1,173 @@
+//! PRADA (Lang & Toussaint 2010): sample action sequences, each step's action drawn in
+//! proportion to the probability that its rules apply in the propagated belief, and keep
+//! the sequence of highest discounted expected reward; A-PRADA then drops the actions
+//! that do not add to it.
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use super::belief::Belief;
+use super::ground::{GLit, Grounding};
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PradaParams {
+    pub discount: f64,
+    pub horizon: usize,
+    pub samples: usize,
+    pub seed: u64,
+    /// A-PRADA: shorten the best sequence by dropping actions that do not add value.
+    pub shorten: bool,
+}
+
+impl Default for PradaParams {
+    fn default() -> Self {
+        PradaParams {
+            discount: 0.95,
+            horizon: 5,
+            samples: 500,
+            seed: 0,
+            shorten: false,
+        }
+    }
+}
+
+/// One planned step: the ground action, the probability that one of its rules applies,
+/// and the probability of the goal after it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Step {
+    pub action: usize,
+    pub applies: f64,
+    pub goal: f64,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Plan {
+    pub steps: Vec<Step>,
+    /// `sum_t discount^(t-1) P_t(goal)` of the sequence.
+    pub value: f64,
+}
+
+/// `P(goal)` under the belief: the product of the goal literals' marginals.
+pub fn goal_probability(b: &Belief, goal: &[GLit]) -> f64 {
+    b.all(goal)
+}
+
+/// The value of a fixed sequence and its steps.
+pub fn evaluate(
+    g: &Grounding,
+    start: &Belief,
+    goal: &[GLit],
+    seq: &[usize],
+    discount: f64,
+) -> Plan {
+    let mut b = start.clone();
+    let mut value = 0.0;
+    let mut weight = 1.0;
+    let mut steps = Vec::with_capacity(seq.len());
+    for &a in seq {
+        let applies = b.applies(&g.actions[a]);
+        b = b.step(&g.actions[a]);
+        let pg = goal_probability(&b, goal);
+        value += weight * pg;
+        weight *= discount;
+        steps.push(Step {
+            action: a,
+            applies,
+            goal: pg,
+        });
+    }
+    Plan { steps, value }
+}
+
+/// Plans from `start` towards `goal`. Deterministic for a seed.
+pub fn plan(g: &Grounding, start: &Belief, goal: &[GLit], params: &PradaParams) -> Plan {
+    let n = g.actions.len();
+    let mut best = Plan {
+        steps: Vec::new(),
+        value: 0.0,
+    };
+    if n == 0 || params.horizon == 0 {
+        return best;
+    }
+    let mut rng = ChaCha8Rng::seed_from_u64(params.seed);
+    // The first step's weights are the same for every sample.
+    let first: Vec<f64> = g.actions.iter().map(|a| start.applies(a)).collect();
+    for _ in 0..params.samples.max(1) {
+        let mut b = start.clone();
+        let mut value = 0.0;
+        let mut weight = 1.0;
+        let mut steps = Vec::with_capacity(params.horizon);
+        for t in 0..params.horizon {
+            let weights: Vec<f64> = if t == 0 {
+                first.clone()
+            } else {
+                g.actions.iter().map(|a| b.applies(a)).collect()
+            };
+            let a = sample(&weights, &mut rng);
+            let applies = weights[a];
+            b = b.step(&g.actions[a]);
+            let pg = goal_probability(&b, goal);
+            value += weight * pg;
+            weight *= params.discount;
+            steps.push(Step {
+                action: a,
+                applies,
+                goal: pg,
+            });
+        }
+        if value > best.value + 1e-12 {
+            best = Plan { steps, value };
+        }
+    }
+    // Keep the sequence only up to its last useful step.
+    if let Some(last) = best.steps.iter().rposition(|s| s.goal > 0.0) {
+        let seq: Vec<usize> = best.steps[..=last].iter().map(|s| s.action).collect();
+        let truncated = evaluate(g, start, goal, &seq, params.discount);
+        if truncated.value >= best.value - 1e-12 {
+            best = truncated;
+        }
+    }
+    if params.shorten {
+        best = shorten(g, start, goal, best, params.discount);
+    }
+    best
+}
+
+/// A-PRADA: repeatedly drop the action whose removal lowers the value least, while the
+/// value does not fall.
+fn shorten(g: &Grounding, start: &Belief, goal: &[GLit], mut best: Plan, discount: f64) -> Plan {
+    loop {
+        let seq: Vec<usize> = best.steps.iter().map(|s| s.action).collect();
+        let mut improved = None;
+        for i in 0..seq.len() {
+            let mut shorter = seq.clone();
+            shorter.remove(i);
+            let p = evaluate(g, start, goal, &shorter, discount);
+            if p.value >= best.value - 1e-12
+                && improved.as_ref().is_none_or(|q: &Plan| p.value > q.value)
+            {
+                improved = Some(p);
+            }
+        }
+        match improved {
+            Some(p) if !p.steps.is_empty() => best = p,
+            _ => return best,
+        }
+    }
+}
+
+/// An index drawn in proportion to `weights`; uniform when all are zero.
+fn sample(weights: &[f64], rng: &mut ChaCha8Rng) -> usize {
+    let total: f64 = weights.iter().sum();
+    if total <= 0.0 {
+        return rng.random_range(0..weights.len());
+    }
+    let mut x = rng.random::<f64>() * total;
+    for (i, &w) in weights.iter().enumerate() {
+        if x < w {
+            return i;
+        }
+        x -= w;
+    }
+    weights.iter().rposition(|&w| w > 0.0).unwrap_or(0)
+}
