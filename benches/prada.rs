@@ -1,6 +1,10 @@
 //! One PRADA decision: 12 learned actions, 6 objects, horizon 5, 500 samples.
 
-#![allow(clippy::unwrap_used, clippy::expect_used, reason = "bench code: a failure should stop the run")]
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    reason = "bench code: a failure should stop the run"
+)]
 
 use std::path::Path;
 
@@ -11,38 +15,71 @@ use criterion::{Criterion, criterion_group, criterion_main};
 /// The hand-written box-handle model, its six actions doubled to twelve.
 fn model_text() -> String {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(root.join("tests/fixtures/rules/box-handle-hand.rules")).unwrap();
+    let text =
+        std::fs::read_to_string(root.join("tests/fixtures/rules/box-handle-hand.rules")).unwrap();
     let start = text.find("  (action c1").unwrap();
     let body = &text[start..text.len() - 2];
     let mut twin = body.to_string();
     for i in (1..=6).rev() {
-        twin = twin.replace(&format!("c{i} "), &format!("c{} ", i + 6)).replace(&format!("(c{i} ?"), &format!("(c{} ?", i + 6));
+        twin = twin
+            .replace(&format!("c{i} "), &format!("c{} ", i + 6))
+            .replace(&format!("(c{i} ?"), &format!("(c{} ?", i + 6));
     }
     format!("{}{}\n{})\n", &text[..start], body, twin)
 }
 
 fn bench(c: &mut Criterion) {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let domain = parse_domain(&std::fs::read_to_string(root.join("domains/furniture/domain.capel")).unwrap(), "d").unwrap();
+    let domain = parse_domain(
+        &std::fs::read_to_string(root.join("domains/furniture/domain.capel")).unwrap(),
+        "d",
+    )
+    .unwrap();
     let model = parse_model(&model_text(), "m").unwrap();
     assert_eq!(model.actions.len(), 12);
     let objects = ["o1", "o2", "o3", "o4", "o5", "o6"];
     let mut p = Planner::new(&model, &domain, &objects, &["o3", "o4", "o6"]).unwrap();
     let atoms: Vec<String> = [
-        "(frame o1)", "(plane o2)", "(handle o3)", "(box o4)", "(plane o5)", "(handle o6)", "(joint o2)", "(joint o3)",
-        "(joint o5)", "(joint o6)", "(jointClosed o2)", "(jointClosed o3)", "(jointClosed o5)", "(jointClosed o6)",
-        "(blocked o2)", "(blocking o4)",
+        "(frame o1)",
+        "(plane o2)",
+        "(handle o3)",
+        "(box o4)",
+        "(plane o5)",
+        "(handle o6)",
+        "(joint o2)",
+        "(joint o3)",
+        "(joint o5)",
+        "(joint o6)",
+        "(jointClosed o2)",
+        "(jointClosed o3)",
+        "(jointClosed o5)",
+        "(jointClosed o6)",
+        "(blocked o2)",
+        "(blocking o4)",
     ]
     .iter()
     .map(|s| s.to_string())
     .collect();
     let start = p.state(&atoms).unwrap();
-    let (goal, _) = p.goal(&parse_formula("(and (jointOpen o2) (jointOpen o5))", "goal").unwrap()).unwrap();
+    let (goal, _) = p
+        .goal(&parse_formula("(and (jointOpen o2) (jointOpen o5))", "goal").unwrap())
+        .unwrap();
     let belief = p.belief(&start);
     let instances: usize = p.grounding.actions.iter().map(|a| a.instances.len()).sum();
-    eprintln!("{} ground actions, {} ground rule instances", p.grounding.actions.len(), instances);
-    let params = PradaParams { horizon: 5, samples: 500, seed: 1, ..PradaParams::default() };
-    c.bench_function("prada_decision_12_actions_6_objects_h5_500", |b| b.iter(|| plan(&p.grounding, &belief, &goal, &params)));
+    eprintln!(
+        "{} ground actions, {} ground rule instances",
+        p.grounding.actions.len(),
+        instances
+    );
+    let params = PradaParams {
+        horizon: 5,
+        samples: 500,
+        seed: 1,
+        ..PradaParams::default()
+    };
+    c.bench_function("prada_decision_12_actions_6_objects_h5_500", |b| {
+        b.iter(|| plan(&p.grounding, &belief, &goal, &params))
+    });
 }
 
 criterion_group!(benches, bench);

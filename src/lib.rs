@@ -9,6 +9,7 @@ pub mod cluster;
 pub mod commands;
 pub mod diff;
 pub mod experience;
+pub mod export;
 pub mod io;
 pub mod load;
 pub mod logic;
