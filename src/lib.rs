@@ -7,4 +7,5 @@
 pub mod check;
 pub mod experience;
 pub mod io;
+pub mod sim;
 pub mod syntax;

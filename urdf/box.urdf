@@ -1,20 +1,20 @@
 <?xml version="1.0"?>
-<!-- A free box, 0.2 x 0.2 x 0.25 m, 2 kg, its origin at its centre. -->
+<!-- A free box, 0.2 x 0.2 x 0.18 m, 2 kg, its origin at its centre. -->
 <robot name="box">
   <link name="box">
     <inertial>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <mass value="2.0"/>
-      <inertia ixx="0.0170833" ixy="0" ixz="0" iyy="0.0170833" iyz="0" izz="0.0133333"/>
+      <inertia ixx="0.012067" ixy="0" ixz="0" iyy="0.012067" iyz="0" izz="0.013333"/>
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><box size="0.2 0.2 0.25"/></geometry>
+      <geometry><box size="0.2 0.2 0.18"/></geometry>
       <material name="box_colour"><color rgba="0.3 0.5 0.8 1"/></material>
     </visual>
     <collision>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><box size="0.2 0.2 0.25"/></geometry>
+      <geometry><box size="0.2 0.2 0.18"/></geometry>
     </collision>
   </link>
 </robot>

@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- Cabinet with a door on a revolute hinge (z up, door normal +x, opening angle positive) and a rotary handle: the lever turns about the door normal; pushing it down turns it negative (open). -->
+<!-- Cabinet with a floor rail in front (it keeps the box from being pushed away from the door), a door on a revolute hinge (z up, door normal +x, opening angle positive) and a rotary handle: the lever turns about the door normal; pushing it down turns it negative (open). -->
 <robot name="cabinet_handle">
   <link name="frame">
     <inertial>
@@ -15,6 +15,15 @@
     <collision>
       <origin xyz="-0.2 0 0.3" rpy="0 0 0"/>
       <geometry><box size="0.4 0.44 0.6"/></geometry>
+    </collision>
+    <visual name="rail">
+      <origin xyz="0.265 0 0.075" rpy="0 0 0"/>
+      <geometry><box size="0.04 1.4 0.15"/></geometry>
+      <material name="rail_colour"><color rgba="0.4 0.4 0.4 1"/></material>
+    </visual>
+    <collision name="rail">
+      <origin xyz="0.265 0 0.075" rpy="0 0 0"/>
+      <geometry><box size="0.04 1.4 0.15"/></geometry>
     </collision>
   </link>
   <link name="door">
@@ -37,7 +46,7 @@
     <inertial>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <mass value="0.2"/>
-      <inertia ixx="0.00096" ixy="0" ixz="0" iyy="2e-05" iyz="0" izz="0.00096"/>
+      <inertia ixx="0.00096" ixy="0" ixz="0" iyy="0.0005" iyz="0" izz="0.00096"/>
     </inertial>
     <visual>
       <origin xyz="0 -0.06 0" rpy="0 0 0"/>
@@ -55,7 +64,7 @@
     <origin xyz="0.015 -0.2 0.3" rpy="0 0 0"/>
     <axis xyz="0 0 -1"/>
     <limit lower="0.0" upper="1.6" effort="100" velocity="2"/>
-    <dynamics damping="1.0" friction="0.3"/>
+    <dynamics damping="1.0" friction="1.0"/>
   </joint>
   <joint name="handle_joint" type="revolute">
     <parent link="door"/>

@@ -65,18 +65,18 @@
       <geometry><box size="0.06 0.02 0.02"/></geometry>
     </collision>
   </link>
-  <joint name="knob_joint" type="fixed">
-    <parent link="door"/>
-    <child link="knob"/>
-    <origin xyz="0.035 0.34 0" rpy="0 0 0"/>
-  </joint>
   <joint name="door_hinge" type="revolute">
     <parent link="frame"/>
     <child link="door"/>
     <origin xyz="0.015 -0.2 0.3" rpy="0 0 0"/>
     <axis xyz="0 0 -1"/>
     <limit lower="0.0" upper="1.6" effort="100" velocity="2"/>
-    <dynamics damping="1.0" friction="0.3"/>
+    <dynamics damping="1.0" friction="1.0"/>
+  </joint>
+  <joint name="knob_joint" type="fixed">
+    <parent link="door"/>
+    <child link="knob"/>
+    <origin xyz="0.035 0.34 0" rpy="0 0 0"/>
   </joint>
   <joint name="latch_joint" type="prismatic">
     <parent link="door"/>
@@ -84,6 +84,6 @@
     <origin xyz="0.03 0.3 0.15" rpy="0 0 0"/>
     <axis xyz="0.8192 -0.5736 0"/>
     <limit lower="0.0" upper="0.05" effort="100" velocity="2"/>
-    <dynamics damping="5.0" friction="1.5"/>
+    <dynamics damping="5.0" friction="0.5"/>
   </joint>
 </robot>

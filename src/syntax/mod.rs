@@ -5,8 +5,8 @@
 //! its own output as a soundness check. Errors become miette diagnostics ([`diagnostics`]).
 
 pub mod ast;
-mod span;
 mod real;
+mod span;
 
-pub use real::{round_distribution, Real, DECIMALS};
+pub use real::{DECIMALS, Real, round_distribution};
 pub use span::{Loc, Span, Spanned};

@@ -58,11 +58,17 @@ impl<T> Spanned<T> {
 
     /// A value that was not parsed from text (built by a learner, say).
     pub fn unspanned(node: T) -> Self {
-        Self { node, span: Span::default() }
+        Self {
+            node,
+            span: Span::default(),
+        }
     }
 
     pub fn map<U>(self, f: impl FnOnce(T) -> U) -> Spanned<U> {
-        Spanned { node: f(self.node), span: self.span }
+        Spanned {
+            node: f(self.node),
+            span: self.span,
+        }
     }
 }
 

@@ -56,7 +56,10 @@ impl Domain {
         if self.types.iter().any(|t| t.node == symbol) {
             return Some(1);
         }
-        self.predicates.iter().find(|p| p.name.node == symbol).map(PredicateDecl::arity)
+        self.predicates
+            .iter()
+            .find(|p| p.name.node == symbol)
+            .map(PredicateDecl::arity)
     }
 
     pub fn action(&self, name: &str) -> Option<&ActionDecl> {

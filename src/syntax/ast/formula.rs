@@ -43,7 +43,11 @@ pub struct Atom {
 
 impl Atom {
     pub fn new(predicate: &str, args: Vec<Term>) -> Self {
-        Atom { predicate: Spanned::unspanned(predicate.to_string()), args, loc: Loc::default() }
+        Atom {
+            predicate: Spanned::unspanned(predicate.to_string()),
+            args,
+            loc: Loc::default(),
+        }
     }
 }
 
@@ -56,11 +60,17 @@ pub struct Literal {
 
 impl Literal {
     pub fn pos(atom: Atom) -> Self {
-        Literal { positive: true, atom }
+        Literal {
+            positive: true,
+            atom,
+        }
     }
 
     pub fn neg(atom: Atom) -> Self {
-        Literal { positive: false, atom }
+        Literal {
+            positive: false,
+            atom,
+        }
     }
 
     pub fn span(&self) -> Span {
@@ -77,7 +87,10 @@ pub struct Conjunction {
 
 impl Conjunction {
     pub fn new(literals: Vec<Literal>) -> Self {
-        Conjunction { literals, loc: Loc::default() }
+        Conjunction {
+            literals,
+            loc: Loc::default(),
+        }
     }
 
     pub fn is_empty(&self) -> bool {

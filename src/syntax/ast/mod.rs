@@ -9,10 +9,12 @@ mod scenario;
 
 pub use domain::{ActionDecl, Domain, PredicateDecl};
 pub use formula::{Atom, Conjunction, Ident, Literal, Term};
-pub use model::{DefaultRule, DeicticRef, LearnedAction, Model, ModelHeader, Outcome, OutcomeEffect, Rule};
+pub use model::{
+    DefaultRule, DeicticRef, LearnedAction, Model, ModelHeader, Outcome, OutcomeEffect, Rule,
+};
 pub use scenario::{
-    Block, CollectPlan, Config, JointBound, JointSetting, Lock, ModelInstance, ObjectDecl, PoseSetting,
-    Scenario, Task,
+    Block, CollectPlan, Config, JointBound, JointSetting, Lock, ModelInstance, ObjectDecl,
+    PoseSetting, Scenario, Task,
 };
 
 use super::span::Spanned;

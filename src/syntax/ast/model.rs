@@ -118,7 +118,11 @@ impl Rule {
     /// The number of literals in context and deictic restrictions (the PEN term).
     pub fn literal_count(&self) -> usize {
         self.context.literals.len()
-            + self.deictic.iter().map(|d| d.restriction.literals.len()).sum::<usize>()
+            + self
+                .deictic
+                .iter()
+                .map(|d| d.restriction.literals.len())
+                .sum::<usize>()
     }
 
     /// All outcome literals that change, outcome by outcome (noise excluded).
@@ -132,7 +136,11 @@ impl Rule {
 
 impl Outcome {
     pub fn new(probability: f64, effect: OutcomeEffect) -> Self {
-        Outcome { probability: Spanned::unspanned(Real(probability)), effect, loc: Loc::default() }
+        Outcome {
+            probability: Spanned::unspanned(Real(probability)),
+            effect,
+            loc: Loc::default(),
+        }
     }
 
     pub fn is_noise(&self) -> bool {

@@ -1,0 +1,64 @@
+//! The abstraction: continuous state -> the relational state of the paper's Table I
+//! (object types, `joint`, `jointOpen`/`jointClosed` from the scenario's thresholds,
+//! `blocked`/`blocking` from where the blocker stands).
+
+use super::world::World;
+
+/// Whether the unary atom `(pred o)` holds for object `obj`.
+pub fn holds(world: &World<'_>, pred: &str, obj: usize) -> bool {
+    let scene = world.scene;
+    let Some(o) = scene.objects.get(obj) else {
+        return false;
+    };
+    match pred {
+        "joint" => o.has_joint(),
+        "jointOpen" => o
+            .open
+            .zip(world.joint_position(obj))
+            .is_some_and(|(b, q)| b.holds(q)),
+        "jointClosed" => o
+            .closed
+            .zip(world.joint_position(obj))
+            .is_some_and(|(b, q)| b.holds(q)),
+        "blocked" => scene
+            .blocks
+            .iter()
+            .any(|b| b.blocked == obj && b.holds(world)),
+        "blocking" => scene
+            .blocks
+            .iter()
+            .any(|b| b.blocker == obj && b.holds(world)),
+        ty => o.ty == ty,
+    }
+}
+
+/// The true ground atoms of the current state, as text (`"(jointClosed o3)"`), sorted.
+pub fn relational_state(world: &World<'_>) -> Vec<String> {
+    let scene = world.scene;
+    let mut atoms = Vec::new();
+    for (i, o) in scene.objects.iter().enumerate() {
+        atoms.push(format!("({} {})", o.ty, o.name));
+        for pred in ["joint", "jointOpen", "jointClosed", "blocked", "blocking"] {
+            if holds(world, pred, i) {
+                atoms.push(format!("({pred} {})", o.name));
+            }
+        }
+    }
+    atoms.sort();
+    atoms
+}
+
+/// The atoms that changed: `(added, removed)`.
+pub fn effect(before: &[String], after: &[String]) -> (Vec<String>, Vec<String>) {
+    let added = after
+        .iter()
+        .filter(|a| !before.contains(a))
+        .cloned()
+        .collect();
+    let removed = before
+        .iter()
+        .filter(|a| !after.contains(a))
+        .cloned()
+        .collect();
+    (added, removed)
+}

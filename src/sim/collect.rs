@@ -1,0 +1,141 @@
+//! Step three of the simulator: random data collection (paper Sec. VII-1). Each
+//! experience draws a configuration, a graspable object and a direction uniform on the
+//! sphere from its own ChaCha stream (seed, index), so a dataset is the same byte for byte
+//! whatever the number of threads. Hands [`Experience`] records to the learner.
+
+use std::io::IsTerminal;
+use std::time::{Duration, Instant};
+
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use nalgebra::Vector3;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha12Rng;
+use rand_distr::{Distribution, UnitSphere};
+use rayon::prelude::*;
+
+use super::controller::{Trace, execute};
+use super::error::SimError;
+use super::world::Scene;
+use crate::experience::Experience;
+
+/// A collected dataset and what it cost.
+#[derive(Clone, Debug)]
+pub struct Dataset {
+    pub experiences: Vec<Experience>,
+    /// Physics steps taken by the actions (settling of configurations excluded).
+    pub steps: u64,
+    pub elapsed: Duration,
+}
+
+impl Dataset {
+    /// One JSON object per line, in index order.
+    pub fn to_jsonl(&self) -> Result<String, SimError> {
+        let mut out = String::new();
+        for e in &self.experiences {
+            let line = serde_json::to_string(e).map_err(|e| SimError::Io {
+                path: "<dataset>".into(),
+                source: std::io::Error::other(e),
+            })?;
+            out.push_str(&line);
+            out.push('\n');
+        }
+        Ok(out)
+    }
+}
+
+/// The random stream of experience `index` of dataset `seed`.
+pub fn experience_rng(seed: u64, index: u64) -> ChaCha12Rng {
+    let mut rng = ChaCha12Rng::seed_from_u64(seed);
+    rng.set_stream(index);
+    rng
+}
+
+fn round6(x: f64) -> f64 {
+    let r = (x * 1e6).round() / 1e6;
+    if r == 0.0 { 0.0 } else { r }
+}
+
+/// Turns a trace into the experience record.
+pub fn record(scene: &Scene, seed: u64, index: u64, trace: &Trace) -> Experience {
+    let round3 = |v: [f64; 3]| v.map(round6);
+    let round_map = |m: &std::collections::BTreeMap<String, f64>| {
+        m.iter().map(|(k, v)| (k.clone(), round6(*v))).collect()
+    };
+    Experience {
+        scenario: Some(scene.name.clone()),
+        dataset_seed: Some(seed),
+        index: Some(index),
+        action: None,
+        object: trace.object.clone(),
+        direction: round3(trace.commanded),
+        executed_direction: Some(round3(trace.executed)),
+        before: trace.before.clone(),
+        after: trace.after.clone(),
+        joints_before: Some(round_map(&trace.joints_before)),
+        joints_after: Some(round_map(&trace.joints_after)),
+        termination: Some(trace.termination),
+        peak_force: Some(round6(trace.peak_force)),
+        extra: Default::default(),
+    }
+}
+
+/// Runs experience `index` of dataset `seed`: random configuration, random graspable
+/// object, direction uniform on the sphere.
+pub fn run_experience(scene: &Scene, seed: u64, index: u64) -> Result<(Experience, u64), SimError> {
+    let mut rng = experience_rng(seed, index);
+    if scene.configs.is_empty() {
+        return Err(SimError::NoConfigs {
+            scenario: scene.name.clone(),
+        });
+    }
+    let graspable = scene.graspable();
+    if graspable.is_empty() {
+        return Err(SimError::NoGraspable {
+            scenario: scene.name.clone(),
+        });
+    }
+    let config = rng.random_range(0..scene.configs.len());
+    let obj = graspable[rng.random_range(0..graspable.len())];
+    let [x, y, z]: [f64; 3] = UnitSphere.sample(&mut rng);
+    let mut world = scene.world(config)?;
+    let trace = execute(
+        &mut world,
+        obj,
+        Vector3::new(x, y, z),
+        &scene.settings,
+        &mut rng,
+    )?;
+    Ok((record(scene, seed, index, &trace), trace.steps))
+}
+
+/// Collects `n` experiences of dataset `seed` in parallel on rayon's current pool; a
+/// progress bar shows on a terminal.
+pub fn collect(scene: &Scene, n: u64, seed: u64) -> Result<Dataset, SimError> {
+    let start = Instant::now();
+    let bar = if std::io::stderr().is_terminal() {
+        ProgressBar::with_draw_target(Some(n), ProgressDrawTarget::stderr())
+    } else {
+        ProgressBar::hidden()
+    };
+    if let Ok(style) =
+        ProgressStyle::with_template("{prefix} [{bar:40}] {pos}/{len} {per_sec} eta {eta}")
+    {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    bar.set_prefix(format!("collect {}", scene.name));
+    let results: Vec<(Experience, u64)> = (0..n)
+        .into_par_iter()
+        .map(|i| {
+            let r = run_experience(scene, seed, i);
+            bar.inc(1);
+            r
+        })
+        .collect::<Result<_, _>>()?;
+    bar.finish_and_clear();
+    let steps = results.iter().map(|(_, s)| s).sum();
+    Ok(Dataset {
+        experiences: results.into_iter().map(|(e, _)| e).collect(),
+        steps,
+        elapsed: start.elapsed(),
+    })
+}

@@ -1,0 +1,253 @@
+//! Step two of the simulator: the push/pull action of the paper (Sec. VI). Fixed grasp on
+//! an object; a unit direction in the object's frame plus Gaussian direction noise; the
+//! force ramps from zero until the grasp point moves at 1 cm/s, then follows the motion
+//! compliantly; aborted at the force limit or the time limit. Hands back a [`Trace`].
+
+use std::collections::BTreeMap;
+
+use nalgebra::Vector3;
+use rand::Rng;
+use rand_distr::{Distribution, Normal};
+
+use super::abstraction::relational_state;
+use super::error::SimError;
+use super::world::{TIME_STEP, World};
+use crate::experience::Termination;
+use crate::syntax::ast::CollectPlan;
+
+/// The controller's parameters. The first five come from the scenario's `:collect`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ActionSettings {
+    /// Standard deviation of the direction noise, degrees.
+    pub noise_deg: f64,
+    /// Newtons.
+    pub force_limit: f64,
+    /// Newtons per second.
+    pub force_rate: f64,
+    /// Seconds.
+    pub time_limit: f64,
+    /// Metres per second at the grasp point that count as moving.
+    pub min_speed: f64,
+    /// Once moving, the force is regulated toward this speed, metres per second.
+    pub cruise_speed: f64,
+    /// Once moving, the action ends after the grasp point travelled this far, metres.
+    pub travel: f64,
+    /// Once moving, the action ends when the part stayed below `min_speed` this long.
+    pub stall_time: f64,
+    /// How strongly the force follows the motion once moving: 0 keeps the commanded
+    /// direction, 1 pushes exactly along the motion.
+    pub compliance: f64,
+    /// Seconds of release (no force) before the outcome is read.
+    pub release: f64,
+}
+
+impl Default for ActionSettings {
+    fn default() -> Self {
+        ActionSettings {
+            noise_deg: 10.0,
+            force_limit: 40.0,
+            force_rate: 50.0,
+            time_limit: 5.0,
+            min_speed: 0.01,
+            cruise_speed: 0.2,
+            travel: 0.3,
+            stall_time: 0.15,
+            compliance: 0.5,
+            release: 0.3,
+        }
+    }
+}
+
+impl ActionSettings {
+    /// The defaults, overridden by whatever `plan` sets.
+    pub fn from_plan(plan: Option<&CollectPlan>) -> Self {
+        let mut s = ActionSettings::default();
+        if let Some(p) = plan {
+            let get = |x: &Option<crate::syntax::Spanned<crate::syntax::Real>>, d: f64| {
+                x.as_ref().map_or(d, |v| v.get())
+            };
+            s.noise_deg = get(&p.noise_deg, s.noise_deg);
+            s.force_limit = get(&p.force_limit, s.force_limit);
+            s.force_rate = get(&p.force_rate, s.force_rate);
+            s.time_limit = get(&p.time_limit, s.time_limit);
+            s.min_speed = get(&p.min_speed, s.min_speed);
+        }
+        s
+    }
+}
+
+/// What one action did.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Trace {
+    pub object: String,
+    /// Commanded unit direction, object frame.
+    pub commanded: [f64; 3],
+    /// Executed direction after noise, object frame.
+    pub executed: [f64; 3],
+    pub termination: Termination,
+    /// Newtons.
+    pub peak_force: f64,
+    /// Seconds of force application.
+    pub duration: f64,
+    /// Path length of the grasp point, metres.
+    pub travel: f64,
+    /// Physics steps of the action, release included.
+    pub steps: u64,
+    pub before: Vec<String>,
+    pub after: Vec<String>,
+    pub joints_before: BTreeMap<String, f64>,
+    pub joints_after: BTreeMap<String, f64>,
+}
+
+impl Trace {
+    /// Whether the relational state changed.
+    pub fn changed(&self) -> bool {
+        self.before != self.after
+    }
+}
+
+/// Rotates unit vector `d` by a Gaussian angle (standard deviation `sigma_deg`) about a
+/// uniformly random axis perpendicular to it.
+pub fn perturb(d: &Vector3<f64>, sigma_deg: f64, rng: &mut impl Rng) -> Vector3<f64> {
+    if sigma_deg <= 0.0 {
+        return *d;
+    }
+    let helper = if d.x.abs() < 0.9 {
+        Vector3::x()
+    } else {
+        Vector3::y()
+    };
+    let u = d.cross(&helper).normalize();
+    let v = d.cross(&u);
+    let phi = rng.random_range(0.0..std::f64::consts::TAU);
+    let theta = match Normal::new(0.0, sigma_deg.to_radians()) {
+        Ok(n) => n.sample(rng),
+        Err(_) => 0.0,
+    };
+    let p = u * phi.cos() + v * phi.sin();
+    (d * theta.cos() + p * theta.sin()).normalize()
+}
+
+/// Whether the grasped part's own joint moved to the end of its travel during the action
+/// (a latch slid out, a handle turned down): the action has run its course there.
+fn reached_limit(q: Option<f64>, q_start: Option<f64>, limits: Option<[f64; 2]>) -> bool {
+    let (Some(q), Some(q0), Some([lo, hi])) = (q, q_start, limits) else {
+        return false;
+    };
+    let eps = 0.02 * (hi - lo).abs();
+    ((q - lo).abs() < eps && q0 - q > eps) || ((hi - q).abs() < eps && q - q0 > eps)
+}
+
+#[derive(PartialEq)]
+enum Phase {
+    Ramp,
+    Moving,
+}
+
+/// Executes one action on object `obj`: `direction` (object frame, need not be unit) plus
+/// noise drawn from `rng`, with `settings`.
+pub fn execute(
+    world: &mut World<'_>,
+    obj: usize,
+    direction: Vector3<f64>,
+    settings: &ActionSettings,
+    rng: &mut impl Rng,
+) -> Result<Trace, SimError> {
+    let norm = direction.norm();
+    if !(norm.is_finite() && norm > 0.0) {
+        return Err(SimError::ZeroDirection);
+    }
+    let commanded = direction / norm;
+    let executed = perturb(&commanded, settings.noise_deg, rng);
+    let before = relational_state(world);
+    let joints_before = world.joint_positions();
+    let start_steps = world.steps;
+
+    let goal = world.object_rotation(obj) * executed;
+    let mut dir = goal;
+    let dt = TIME_STEP;
+    let mut force = 0.0_f64;
+    let mut peak = 0.0_f64;
+    let mut phase = Phase::Ramp;
+    let mut t = 0.0;
+    let mut travel = 0.0;
+    let mut stalled = 0.0;
+    let mut point = world.grasp_point(obj);
+    let q_start = world.joint_position(obj);
+    let limits = world.joint_limits(obj);
+    let termination = loop {
+        if t >= settings.time_limit {
+            break Termination::TimeLimit;
+        }
+        force = match phase {
+            Phase::Ramp => (force + settings.force_rate * dt).min(settings.force_limit),
+            // Once moving, the force was regulated at the end of the previous step.
+            Phase::Moving => force,
+        };
+        peak = peak.max(force);
+        world.applied = Some((obj, dir * force));
+        world.step();
+        t += dt;
+        let next = world.grasp_point(obj);
+        let velocity = (next - point) / dt;
+        let speed = velocity.norm();
+        travel += (next - point).norm();
+        point = next;
+        match phase {
+            Phase::Ramp => {
+                if speed >= settings.min_speed {
+                    phase = Phase::Moving;
+                } else if force >= settings.force_limit {
+                    break Termination::ForceLimit;
+                }
+            }
+            Phase::Moving => {
+                if travel >= settings.travel
+                    || reached_limit(world.joint_position(obj), q_start, limits)
+                {
+                    break Termination::Moved;
+                }
+                if speed < settings.min_speed {
+                    stalled += dt;
+                    if stalled >= settings.stall_time {
+                        break Termination::Moved;
+                    }
+                } else {
+                    stalled = 0.0;
+                }
+            }
+        }
+        if phase == Phase::Moving {
+            // Regulate toward the cruise speed and follow the motion compliantly.
+            let step = settings.force_rate * dt;
+            force = if speed < settings.cruise_speed {
+                (force + step).min(settings.force_limit)
+            } else {
+                (force - step).max(0.0)
+            };
+            if speed >= settings.min_speed {
+                let along = velocity / speed;
+                let blended = goal * (1.0 - settings.compliance) + along * settings.compliance;
+                if blended.norm() > 1e-9 {
+                    dir = blended.normalize();
+                }
+            }
+        }
+    };
+    world.applied = None;
+    world.settle(settings.release);
+    Ok(Trace {
+        object: world.scene.objects[obj].name.clone(),
+        commanded: commanded.into(),
+        executed: executed.into(),
+        termination,
+        peak_force: peak,
+        duration: t,
+        travel,
+        steps: world.steps - start_steps,
+        before,
+        after: relational_state(world),
+        joints_before,
+        joints_after: world.joint_positions(),
+    })
+}

@@ -1,0 +1,21 @@
+//! The simulator: URDF furniture in rapier3d ([`Scene`], [`World`]), the mechanisms,
+//! the force-controlled push/pull action ([`execute`]), the relational abstraction
+//! ([`relational_state`]) and random data collection ([`collect`]).
+//!
+//! Build a scene once with [`Scene::load`], take a settled copy of a configuration with
+//! [`Scene::world`], act with [`execute`], read the state with [`relational_state`].
+
+mod abstraction;
+mod collect;
+mod controller;
+mod error;
+mod mechanism;
+mod render;
+mod world;
+
+pub use abstraction::{effect, holds, relational_state};
+pub use collect::{Dataset, collect, experience_rng, record, run_experience};
+pub use controller::{ActionSettings, Trace, execute, perturb};
+pub use error::SimError;
+pub use render::render;
+pub use world::{JointKind, SETTLE_SECONDS, Scene, SimObject, TIME_STEP, World};

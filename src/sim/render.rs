@@ -1,0 +1,276 @@
+//! A picture of a scene's colliders: front view (from +x, the robot's side) and top view,
+//! each collider drawn as the outline of its projection, coloured per object.
+
+use std::path::Path;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use rapier3d::prelude::*;
+
+use super::error::SimError;
+use super::world::World;
+
+const SIZE: (u32, u32) = (1200, 640);
+
+/// One projected collider: its owner's label and the convex outline.
+struct Outline {
+    label: Option<String>,
+    colour: RGBColor,
+    front: Vec<(f64, f64)>,
+    top: Vec<(f64, f64)>,
+}
+
+/// The eight corners of a collider's box (its cuboid, else its world bounding box).
+fn corners(pose: &Pose, shape: &dyn rapier3d::parry::shape::Shape) -> Vec<Vector> {
+    let signs = [-1.0, 1.0];
+    let mut out = Vec::with_capacity(8);
+    if let Some(c) = shape.as_cuboid() {
+        let h = c.half_extents;
+        for sx in signs {
+            for sy in signs {
+                for sz in signs {
+                    out.push(pose.transform_point(Vector::new(sx * h.x, sy * h.y, sz * h.z)));
+                }
+            }
+        }
+    } else {
+        let b = shape.compute_aabb(pose);
+        for x in [b.mins.x, b.maxs.x] {
+            for y in [b.mins.y, b.maxs.y] {
+                for z in [b.mins.z, b.maxs.z] {
+                    out.push(Vector::new(x, y, z));
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Convex hull (monotone chain), closed.
+fn hull(mut pts: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
+    pts.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    pts.dedup();
+    if pts.len() < 3 {
+        return pts;
+    }
+    let cross = |o: (f64, f64), a: (f64, f64), b: (f64, f64)| {
+        (a.0 - o.0) * (b.1 - o.1) - (a.1 - o.1) * (b.0 - o.0)
+    };
+    let mut lower: Vec<(f64, f64)> = Vec::new();
+    for &p in &pts {
+        while lower.len() >= 2 && cross(lower[lower.len() - 2], lower[lower.len() - 1], p) <= 0.0 {
+            lower.pop();
+        }
+        lower.push(p);
+    }
+    let mut upper: Vec<(f64, f64)> = Vec::new();
+    for &p in pts.iter().rev() {
+        while upper.len() >= 2 && cross(upper[upper.len() - 2], upper[upper.len() - 1], p) <= 0.0 {
+            upper.pop();
+        }
+        upper.push(p);
+    }
+    lower.pop();
+    upper.pop();
+    lower.extend(upper);
+    if let Some(&first) = lower.first() {
+        lower.push(first);
+    }
+    lower
+}
+
+const PALETTE: [RGBColor; 8] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+];
+
+fn outlines(world: &World<'_>) -> Vec<Outline> {
+    let scene = world.scene();
+    world
+        .colliders()
+        .into_iter()
+        .map(|(owner, pose, shape)| {
+            let pts = corners(&pose, shape);
+            // Seen from +x, world +y is on the left: the horizontal axis is -y.
+            let front = hull(
+                pts.iter()
+                    .map(|p| (-f64::from(p.y), f64::from(p.z)))
+                    .collect(),
+            );
+            let top = hull(
+                pts.iter()
+                    .map(|p| (-f64::from(p.y), f64::from(p.x)))
+                    .collect(),
+            );
+            let label = owner.map(|i| format!("{} {}", scene.objects[i].name, scene.objects[i].ty));
+            let colour = owner.map_or(RGBColor(90, 90, 90), |i| PALETTE[i % PALETTE.len()]);
+            Outline {
+                label,
+                colour,
+                front,
+                top,
+            }
+        })
+        .collect()
+}
+
+fn bounds(pts: impl Iterator<Item = (f64, f64)>) -> ((f64, f64), (f64, f64)) {
+    let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+    for (x, y) in pts {
+        x0 = x0.min(x);
+        x1 = x1.max(x);
+        y0 = y0.min(y);
+        y1 = y1.max(y);
+    }
+    if x0 > x1 {
+        return ((-1.0, 1.0), (-1.0, 1.0));
+    }
+    let pad = 0.08 * (x1 - x0).max(y1 - y0).max(0.1);
+    ((x0 - pad, x1 + pad), (y0 - pad, y1 + pad))
+}
+
+fn draw<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    title: &str,
+    shapes: &[Outline],
+) -> Result<(), String> {
+    root.fill(&WHITE).map_err(|e| e.to_string())?;
+    let root = root
+        .titled(title, ("sans-serif", 22))
+        .map_err(|e| e.to_string())?;
+    let halves = root.split_evenly((1, 2));
+    for (k, area) in halves.iter().enumerate() {
+        let pick = |o: &Outline| {
+            if k == 0 {
+                o.front.clone()
+            } else {
+                o.top.clone()
+            }
+        };
+        let ((x0, x1), (y0, y1)) = bounds(shapes.iter().flat_map(pick));
+        let (caption, ylabel) = if k == 0 {
+            ("front (from +x)", "z [m]")
+        } else {
+            ("top (from +z)", "x [m]")
+        };
+        let mut chart = ChartBuilder::on(area)
+            .caption(caption, ("sans-serif", 18))
+            .margin(12)
+            .x_label_area_size(32)
+            .y_label_area_size(44)
+            .build_cartesian_2d(x0..x1, y0..y1)
+            .map_err(|e| e.to_string())?;
+        chart
+            .configure_mesh()
+            .x_desc("-y [m]")
+            .y_desc(ylabel)
+            .light_line_style(WHITE)
+            .draw()
+            .map_err(|e| e.to_string())?;
+        for o in shapes {
+            let poly = pick(o);
+            chart
+                .draw_series(std::iter::once(Polygon::new(
+                    poly.clone(),
+                    o.colour.mix(0.25),
+                )))
+                .map_err(|e| e.to_string())?;
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    poly,
+                    o.colour.stroke_width(2),
+                )))
+                .map_err(|e| e.to_string())?;
+        }
+        if k == 0 {
+            // Legend: one entry per object.
+            let mut seen = Vec::new();
+            for o in shapes {
+                if let Some(l) = &o.label {
+                    if seen.contains(l) {
+                        continue;
+                    }
+                    seen.push(l.clone());
+                    let c = o.colour;
+                    chart
+                        .draw_series(std::iter::once(PathElement::new(
+                            Vec::<(f64, f64)>::new(),
+                            c,
+                        )))
+                        .map_err(|e| e.to_string())?
+                        .label(l.clone())
+                        .legend(move |(x, y)| {
+                            Rectangle::new([(x, y - 5), (x + 14, y + 5)], c.filled())
+                        });
+                }
+            }
+            chart
+                .configure_series_labels()
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .draw()
+                .map_err(|e| e.to_string())?;
+        }
+    }
+    root.present().map_err(|e| e.to_string())
+}
+
+/// Draws `world`'s colliders to `path` (`.svg` or `.png`), written atomically.
+pub fn render(world: &World<'_>, title: &str, path: &Path) -> Result<(), SimError> {
+    let shapes = outlines(world);
+    let fail = |message: String| SimError::Render {
+        path: path.to_path_buf(),
+        message,
+    };
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .unwrap_or("")
+        .to_ascii_lowercase();
+    match ext.as_str() {
+        "svg" => {
+            let mut text = String::new();
+            draw(
+                SVGBackend::with_string(&mut text, SIZE).into_drawing_area(),
+                title,
+                &shapes,
+            )
+            .map_err(fail)?;
+            crate::io::write_atomic(path, text.as_bytes()).map_err(|source| SimError::Io {
+                path: path.to_path_buf(),
+                source,
+            })
+        }
+        "png" => {
+            let dir = match path.parent() {
+                Some(d) if !d.as_os_str().is_empty() => d,
+                _ => Path::new("."),
+            };
+            let tmp = tempfile::Builder::new()
+                .suffix(".png")
+                .tempfile_in(dir)
+                .map_err(|source| SimError::Io {
+                    path: path.to_path_buf(),
+                    source,
+                })?;
+            draw(
+                BitMapBackend::new(tmp.path(), SIZE).into_drawing_area(),
+                title,
+                &shapes,
+            )
+            .map_err(fail)?;
+            tmp.persist(path).map_err(|e| SimError::Io {
+                path: path.to_path_buf(),
+                source: e.error,
+            })?;
+            Ok(())
+        }
+        other => Err(fail(format!("unknown image format `{other}`"))),
+    }
+}
