@@ -1,6 +1,8 @@
 //! Data collection speed: experiences per second and physics steps per second, for both
 //! scenarios, on rayon's default pool (all cores).
 
+#![allow(clippy::unwrap_used, reason = "a bench fails loudly")]
+
 #[path = "../tests/common/mod.rs"]
 mod common;
 

@@ -1,5 +1,7 @@
 //! Same seed, same dataset, byte for byte, whatever the number of threads.
 
+#![allow(clippy::unwrap_used, reason = "tests fail loudly")]
+
 mod common;
 
 use capel::sim::collect;

@@ -1,7 +1,7 @@
 //! Scenarios built in Rust for the simulator tests (the same values as
 //! `domains/furniture/*.scenario`), and small helpers to run one action.
 
-#![allow(dead_code)]
+#![allow(dead_code, clippy::panic, clippy::unwrap_used, reason = "test helpers fail loudly")]
 
 use std::path::PathBuf;
 
