@@ -44,7 +44,7 @@ fn pushing_the_handle_down_opens_it() {
 #[test]
 fn pushing_the_open_door_back_closes_it() {
     let scene = box_handle();
-    let t = act(&scene, "open", "o3", [-1.0, 0.0, 0.0]);
+    let t = act(&scene, "open-unlocked", "o3", [-1.0, 0.0, 0.0]);
     assert!(has(&t.before, "(jointOpen o2)"), "{t:#?}");
     assert!(has(&t.after, "(jointClosed o2)"), "{t:#?}");
 }

@@ -16,9 +16,9 @@ fn axis(sign: f64, extra_deg: f64) -> [f64; 3] {
 #[test]
 fn a_latch_opens_when_pushed_along_its_axis() {
     let scene = latches();
-    let t1 = act(&scene, "locked", "o4", axis(1.0, 0.0));
+    let t1 = act(&scene, "both-locked", "o4", axis(1.0, 0.0));
     assert!(has(&t1.after, "(jointOpen o4)"), "{t1:#?}");
-    let t2 = act(&scene, "locked", "o8", axis(-1.0, 0.0));
+    let t2 = act(&scene, "both-locked", "o8", axis(-1.0, 0.0));
     assert!(has(&t2.after, "(jointOpen o8)"), "{t2:#?}");
 }
 
@@ -26,9 +26,9 @@ fn a_latch_opens_when_pushed_along_its_axis() {
 fn a_latch_stays_shut_when_pushed_30_degrees_off_its_axis() {
     let scene = latches();
     for extra in [-30.0, 30.0] {
-        let t = act(&scene, "locked", "o4", axis(1.0, extra));
+        let t = act(&scene, "both-locked", "o4", axis(1.0, extra));
         assert!(has(&t.after, "(jointClosed o4)"), "{extra}: {t:#?}");
-        let t = act(&scene, "locked", "o8", axis(-1.0, extra));
+        let t = act(&scene, "both-locked", "o8", axis(-1.0, extra));
         assert!(has(&t.after, "(jointClosed o8)"), "{extra}: {t:#?}");
     }
     // Tilted out of the horizontal plane as well.
@@ -47,7 +47,7 @@ fn a_latch_stays_shut_when_pushed_30_degrees_off_its_axis() {
 fn a_latch_closes_when_pushed_back_along_its_axis() {
     let scene = latches();
     let [x, y, z] = axis(1.0, 0.0);
-    let t = act(&scene, "unlocked", "o4", [-x, -y, -z]);
+    let t = act(&scene, "both-unlocked", "o4", [-x, -y, -z]);
     assert!(has(&t.after, "(jointClosed o4)"), "{t:#?}");
 }
 
@@ -74,8 +74,8 @@ fn no_single_direction_opens_or_closes_both_latch_types() {
     }
     let (mut opened1, mut opened2) = (0, 0);
     for d in &dirs {
-        let a = act(&scene, "locked", "o4", *d);
-        let b = act(&scene, "locked", "o8", *d);
+        let a = act(&scene, "both-locked", "o4", *d);
+        let b = act(&scene, "both-locked", "o8", *d);
         let (oa, ob) = (
             has(&a.after, "(jointOpen o4)"),
             has(&b.after, "(jointOpen o8)"),
@@ -84,8 +84,8 @@ fn no_single_direction_opens_or_closes_both_latch_types() {
         opened2 += usize::from(ob);
         assert!(!(oa && ob), "{d:?} opens both latches");
         let back = [-d[0], -d[1], -d[2]];
-        let a = act(&scene, "unlocked", "o4", back);
-        let b = act(&scene, "unlocked", "o8", back);
+        let a = act(&scene, "both-unlocked", "o4", back);
+        let b = act(&scene, "both-unlocked", "o8", back);
         assert!(
             !(has(&a.after, "(jointClosed o4)") && has(&b.after, "(jointClosed o8)")),
             "{back:?} closes both latches"
@@ -100,8 +100,8 @@ fn no_single_direction_opens_or_closes_both_latch_types() {
 #[test]
 fn pulling_the_knob_opens_an_unlatched_door_only() {
     let scene = latches();
-    let t = act(&scene, "unlocked1", "o3", [1.0, 0.0, 0.0]);
+    let t = act(&scene, "first-unlocked", "o3", [1.0, 0.0, 0.0]);
     assert!(has(&t.after, "(jointOpen o2)"), "{t:#?}");
-    let t = act(&scene, "unlocked1", "o7", [1.0, 0.0, 0.0]);
+    let t = act(&scene, "first-unlocked", "o7", [1.0, 0.0, 0.0]);
     assert!(!has(&t.after, "(jointOpen o6)"), "{t:#?}");
 }

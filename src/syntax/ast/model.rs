@@ -13,6 +13,7 @@
 //!     (default :outcomes ((0.97 (and)) (0.03 noise)))))
 //! ```
 
+use super::Comments;
 use super::formula::{Atom, Conjunction, Ident, Literal, Term};
 use crate::syntax::real::Real;
 use crate::syntax::span::{Loc, Spanned};
@@ -22,6 +23,8 @@ pub struct Model {
     pub name: Ident,
     pub header: ModelHeader,
     pub actions: Vec<LearnedAction>,
+    /// Whole-line `;` comments written just before it, kept by the printer.
+    pub comments: Comments,
     pub loc: Loc,
 }
 
@@ -64,6 +67,8 @@ pub struct LearnedAction {
     pub experiences: Option<Spanned<u64>>,
     pub rules: Vec<Rule>,
     pub default: Option<DefaultRule>,
+    /// Whole-line `;` comments written just before it, kept by the printer.
+    pub comments: Comments,
     pub loc: Loc,
 }
 
@@ -80,6 +85,8 @@ pub struct Rule {
     pub context: Conjunction,
     /// The outcomes, the noise outcome (if any) among them.
     pub outcomes: Vec<Outcome>,
+    /// Whole-line `;` comments written just before it, kept by the printer.
+    pub comments: Comments,
     pub loc: Loc,
 }
 
@@ -153,10 +160,10 @@ impl Rule {
     pub fn bound_variables(&self) -> Vec<&str> {
         let mut vars: Vec<&str> = Vec::new();
         for arg in &self.action.args {
-            if let Term::Var(v) = arg {
-                if !vars.contains(&v.node.as_str()) {
-                    vars.push(&v.node);
-                }
+            if let Term::Var(v) = arg
+                && !vars.contains(&v.node.as_str())
+            {
+                vars.push(&v.node);
             }
         }
         for d in &self.deictic {
