@@ -36,7 +36,7 @@ fn a_latch_stays_shut_when_pushed_30_degrees_off_its_axis() {
     let up = 30f64.to_radians();
     let t = act(
         &scene,
-        "locked",
+        "both-locked",
         "o4",
         [a.cos() * up.cos(), a.sin() * up.cos(), up.sin()],
     );
