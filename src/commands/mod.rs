@@ -1,4 +1,8 @@
 //! One module per CLI verb; `main.rs` parses arguments and calls `run` here.
 
+pub mod act;
 pub mod check;
+pub mod collect;
 pub mod fmt;
+pub mod render;
+mod scene;
