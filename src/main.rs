@@ -32,6 +32,46 @@ enum Command {
     },
     /// Print files in canonical form.
     Fmt(FmtArgs),
+    /// Collect random experience in the simulator (JSON Lines, written atomically).
+    Collect {
+        scenario: PathBuf,
+        /// Number of experiences (default: the scenario's `:experiences`).
+        #[arg(short = 'n', long)]
+        experiences: Option<u64>,
+        /// Dataset seed (default: the scenario's `:seed`).
+        #[arg(long)]
+        seed: Option<u64>,
+        #[arg(short = 'o', long)]
+        output: PathBuf,
+        #[arg(long)]
+        domain: Option<PathBuf>,
+    },
+    /// Run one push/pull action in the simulator and print its effect.
+    Act {
+        scenario: PathBuf,
+        #[arg(long)]
+        config: String,
+        #[arg(long)]
+        object: String,
+        /// The direction in the object's frame, e.g. `--direction 1 0 0`.
+        #[arg(long, num_args = 3, allow_negative_numbers = true, value_names = ["X", "Y", "Z"])]
+        direction: Vec<f64>,
+        /// Seed of the direction noise.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        #[arg(long)]
+        domain: Option<PathBuf>,
+    },
+    /// Draw the scene's colliders (front and top views) to a `.png` or `.svg`.
+    Render {
+        scenario: PathBuf,
+        #[arg(long)]
+        config: Option<String>,
+        #[arg(short = 'o', long)]
+        output: PathBuf,
+        #[arg(long)]
+        domain: Option<PathBuf>,
+    },
 }
 
 #[derive(Args)]
@@ -69,6 +109,33 @@ fn main() -> ExitCode {
             };
             commands::fmt::run(&a.files, mode)
         }
+        Command::Collect {
+            scenario,
+            experiences,
+            seed,
+            output,
+            domain,
+        } => commands::collect::run(&scenario, domain.as_deref(), experiences, seed, &output)
+            .map(|()| true),
+        Command::Act {
+            scenario,
+            config,
+            object,
+            direction,
+            seed,
+            domain,
+        } => {
+            let d = [direction[0], direction[1], direction[2]];
+            commands::act::run(&scenario, domain.as_deref(), &config, &object, d, seed)
+                .map(|()| true)
+        }
+        Command::Render {
+            scenario,
+            config,
+            output,
+            domain,
+        } => commands::render::run(&scenario, domain.as_deref(), config.as_deref(), &output)
+            .map(|()| true),
     };
     match result {
         Ok(true) => ExitCode::SUCCESS,
