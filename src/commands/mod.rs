@@ -3,6 +3,7 @@
 pub mod act;
 pub mod check;
 pub mod collect;
+pub mod diff;
 pub mod fmt;
 pub mod render;
 mod scene;
