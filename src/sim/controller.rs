@@ -251,3 +251,39 @@ pub fn execute(
         joints_after: world.joint_positions(),
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+
+    #[test]
+    fn direction_noise_has_the_requested_spread_and_stays_unit() {
+        let mut rng = rand_chacha::ChaCha12Rng::seed_from_u64(3);
+        let d = Vector3::new(0.3, -0.4, 0.866).normalize();
+        let n = 4000;
+        let mut sum_sq = 0.0;
+        for _ in 0..n {
+            let e = perturb(&d, 10.0, &mut rng);
+            assert!((e.norm() - 1.0).abs() < 1e-9);
+            let angle = d.dot(&e).clamp(-1.0, 1.0).acos().to_degrees();
+            sum_sq += angle * angle;
+        }
+        // The angle is |N(0, 10 deg)|, so its root mean square is 10 degrees.
+        let rms = (sum_sq / f64::from(n)).sqrt();
+        assert!((rms - 10.0).abs() < 0.5, "rms {rms}");
+        assert_eq!(perturb(&d, 0.0, &mut rng), d);
+    }
+
+    #[test]
+    fn a_joint_that_travelled_to_its_limit_has_run_its_course() {
+        let lim = Some([0.0, 0.05]);
+        assert!(reached_limit(Some(0.0499), Some(0.0), lim));
+        assert!(reached_limit(Some(0.0001), Some(0.05), lim));
+        assert!(!reached_limit(Some(0.03), Some(0.0), lim));
+        // Starting at a limit and staying there is not travel.
+        assert!(!reached_limit(Some(0.0), Some(0.0), lim));
+        assert!(!reached_limit(Some(0.05), Some(0.05), lim));
+        assert!(!reached_limit(Some(0.05), Some(0.0), None));
+    }
+}
