@@ -1,7 +1,7 @@
 //! capel: coupled learning of action parameters and relational forward models.
 //!
 //! The pipeline runs one way: text ([`syntax`]) -> checked domain ([`check`], [`load`]) ->
-//! simulated experience (`sim`, [`experience`]) -> clustering and rule learning
+//! simulated experience ([`sim`], [`experience`]) -> clustering and rule learning
 //! (`cluster`, `rules`) -> printed models, plans (`plan`) and evaluation (`eval`).
 
 pub mod check;
@@ -15,4 +15,5 @@ pub mod load;
 pub mod logic;
 pub mod plan;
 pub mod rules;
+pub mod sim;
 pub mod syntax;

@@ -1,8 +1,12 @@
 //! One module per CLI verb; `main.rs` parses arguments and calls `run` here.
 
+pub mod act;
 pub mod check;
+pub mod collect;
 pub mod diff;
 pub mod fmt;
 pub mod learn;
 pub mod learn_rules;
 pub mod sample;
+pub mod render;
+mod scene;

@@ -1,0 +1,65 @@
+//! The furniture scenes of `domains/furniture/*.scenario`, loaded as a user would, and
+//! small helpers to run one action.
+
+#![allow(
+    dead_code,
+    clippy::panic,
+    clippy::unwrap_used,
+    reason = "test helpers fail loudly"
+)]
+
+use std::path::PathBuf;
+
+use capel::sim::{Scene, Trace, execute};
+use capel::syntax::ast::Scenario;
+use rand::SeedableRng;
+
+pub fn scenario_path(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("domains/furniture")
+        .join(format!("{name}.scenario"))
+}
+
+pub fn scenario(name: &str) -> Scenario {
+    match capel::load::load_scenario(&scenario_path(name), None) {
+        Ok((s, _, _)) => s,
+        Err(e) => panic!("{name}: {:?}", miette::Report::new(e)),
+    }
+}
+
+pub fn scene(name: &str) -> Scene {
+    match Scene::load(&scenario(name), &scenario_path(name)) {
+        Ok(s) => s,
+        Err(e) => panic!("{name} scene: {:?}", miette::Report::new(e)),
+    }
+}
+
+pub fn box_handle() -> Scene {
+    scene("box-handle")
+}
+
+pub fn latches() -> Scene {
+    scene("latches")
+}
+
+/// Runs one action without direction noise from configuration `config`.
+pub fn act(scene: &Scene, config: &str, object: &str, dir: [f64; 3]) -> Trace {
+    let mut settings = scene.settings.clone();
+    settings.noise_deg = 0.0;
+    let c = scene.config_index(config).unwrap();
+    let o = scene.object_index(object).unwrap();
+    let mut world = scene.world(c).unwrap();
+    let mut rng = rand_chacha::ChaCha12Rng::seed_from_u64(7);
+    execute(
+        &mut world,
+        o,
+        nalgebra::Vector3::new(dir[0], dir[1], dir[2]),
+        &settings,
+        &mut rng,
+    )
+    .unwrap()
+}
+
+pub fn has(atoms: &[String], atom: &str) -> bool {
+    atoms.iter().any(|a| a == atom)
+}
