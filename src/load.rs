@@ -3,7 +3,8 @@
 //! A model or scenario names its domain (`:domain furniture`). The domain is looked up,
 //! in order: an explicit `--domain FILE`; the files given on the same command line; then
 //! `*.capel` files in the file's directory and each ancestor directory, and in the
-//! `domains/*/` folders of those directories (file names in sorted order).
+//! `domains/*/` folders of those directories (file names in sorted order); then the same
+//! from the current directory.
 
 use std::path::{Path, PathBuf};
 
@@ -62,7 +63,15 @@ pub fn find_domain(name: &str, near: &Path, given: &[&Loaded]) -> Option<(PathBu
         start
     };
     let start = start.canonicalize().unwrap_or(start);
-    for dir in start.ancestors() {
+    let cwd = std::env::current_dir()
+        .ok()
+        .and_then(|d| d.canonicalize().ok());
+    let dirs = start.ancestors().map(Path::to_path_buf).chain(
+        cwd.iter()
+            .flat_map(|c| c.ancestors().map(Path::to_path_buf).collect::<Vec<_>>()),
+    );
+    for dir in dirs {
+        let dir = dir.as_path();
         let mut candidates = capel_files(dir);
         if let Ok(entries) = std::fs::read_dir(dir.join("domains")) {
             let mut subdirs: Vec<PathBuf> = entries

@@ -78,6 +78,51 @@ enum Command {
         #[arg(long)]
         domain: Option<PathBuf>,
     },
+    /// Plan with a model from a scenario configuration (PRADA); `--execute` runs the plan
+    /// in the simulator, replanning after every step. Exit 0 on success.
+    Plan {
+        model: PathBuf,
+        scenario: PathBuf,
+        /// A task of the scenario (start configuration, goal, action limit).
+        #[arg(long)]
+        task: Option<String>,
+        /// A goal such as "(and (jointOpen o2))" (overrides the task's).
+        #[arg(long)]
+        goal: Option<String>,
+        /// The start configuration (overrides the task's).
+        #[arg(long)]
+        from: Option<String>,
+        #[arg(long)]
+        execute: bool,
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        #[arg(long, default_value_t = 5)]
+        horizon: usize,
+        #[arg(long, default_value_t = 500)]
+        samples: usize,
+        #[arg(long, default_value_t = 0.95)]
+        discount: f64,
+        /// A-PRADA: drop actions that do not add to the plan's value.
+        #[arg(long)]
+        shorten: bool,
+        #[arg(long)]
+        domain: Option<PathBuf>,
+    },
+    /// Export a model as a PPDDL domain (and, with a scenario and task, a problem).
+    Export {
+        /// Write PPDDL (the only format).
+        #[arg(long, required = true)]
+        ppddl: bool,
+        model: PathBuf,
+        #[arg(long, requires = "task")]
+        scenario: Option<PathBuf>,
+        #[arg(long, requires = "scenario")]
+        task: Option<String>,
+        #[arg(short = 'o', long)]
+        output: PathBuf,
+        #[arg(long)]
+        domain: Option<PathBuf>,
+    },
     /// Semantic diff of two models: exit 0 when equal, 1 when different, 2 on error.
     Diff {
         a: PathBuf,
@@ -257,6 +302,50 @@ fn main() -> ExitCode {
             seed: a.seed,
             out: &a.output,
         })
+        .map(|()| true),
+        Command::Plan {
+            model,
+            scenario,
+            task,
+            goal,
+            from,
+            execute,
+            seed,
+            horizon,
+            samples,
+            discount,
+            shorten,
+            domain,
+        } => commands::plan::run(&commands::plan::PlanArgs {
+            model: &model,
+            scenario: &scenario,
+            domain: domain.as_deref(),
+            task: task.as_deref(),
+            goal: goal.as_deref(),
+            from: from.as_deref(),
+            execute,
+            params: capel::plan::PradaParams {
+                discount,
+                horizon,
+                samples,
+                seed,
+                shorten,
+            },
+        }),
+        Command::Export {
+            ppddl: _,
+            model,
+            scenario,
+            task,
+            output,
+            domain,
+        } => commands::export::run(
+            &model,
+            domain.as_deref(),
+            scenario.as_deref(),
+            task.as_deref(),
+            &output,
+        )
         .map(|()| true),
         Command::Collect {
             scenario,

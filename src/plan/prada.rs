@@ -42,8 +42,9 @@ pub struct Step {
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Plan {
+    /// The best sequence up to its last step that raises the goal's probability.
     pub steps: Vec<Step>,
-    /// `sum_t discount^(t-1) P_t(goal)` of the sequence.
+    /// `sum_t discount^(t-1) P_t(goal)` over the horizon, `P_t` persisting after the last step.
     pub value: f64,
 }
 
@@ -52,22 +53,25 @@ pub fn goal_probability(b: &Belief, goal: &[GLit]) -> f64 {
     b.all(goal)
 }
 
-/// The value of a fixed sequence and its steps.
+/// The value of a fixed sequence over `horizon` steps, the goal's probability after the
+/// sequence taken to persist for the steps that remain, and its steps.
 pub fn evaluate(
     g: &Grounding,
     start: &Belief,
     goal: &[GLit],
     seq: &[usize],
     discount: f64,
+    horizon: usize,
 ) -> Plan {
     let mut b = start.clone();
     let mut value = 0.0;
     let mut weight = 1.0;
     let mut steps = Vec::with_capacity(seq.len());
+    let mut pg = goal_probability(start, goal);
     for &a in seq {
         let applies = b.applies(&g.actions[a]);
         b = b.step(&g.actions[a]);
-        let pg = goal_probability(&b, goal);
+        pg = goal_probability(&b, goal);
         value += weight * pg;
         weight *= discount;
         steps.push(Step {
@@ -75,6 +79,10 @@ pub fn evaluate(
             applies,
             goal: pg,
         });
+    }
+    for _ in seq.len()..horizon {
+        value += weight * pg;
+        weight *= discount;
     }
     Plan { steps, value }
 }
@@ -119,30 +127,44 @@ pub fn plan(g: &Grounding, start: &Belief, goal: &[GLit], params: &PradaParams) 
             best = Plan { steps, value };
         }
     }
-    // Keep the sequence only up to its last useful step.
-    if let Some(last) = best.steps.iter().rposition(|s| s.goal > 0.0) {
-        let seq: Vec<usize> = best.steps[..=last].iter().map(|s| s.action).collect();
-        let truncated = evaluate(g, start, goal, &seq, params.discount);
-        if truncated.value >= best.value - 1e-12 {
-            best = truncated;
+    // Report the sequence up to the last step that raises P(goal); the value still counts
+    // the whole horizon (the goal's probability persisting after it).
+    let mut last_gain = None;
+    let mut prev = goal_probability(start, goal);
+    for (i, s) in best.steps.iter().enumerate() {
+        if s.goal > prev + 1e-12 {
+            last_gain = Some(i);
         }
+        prev = prev.max(s.goal);
+    }
+    best.steps.truncate(last_gain.map_or(0, |i| i + 1));
+    if !best.steps.is_empty() {
+        let seq: Vec<usize> = best.steps.iter().map(|s| s.action).collect();
+        best = evaluate(g, start, goal, &seq, params.discount, params.horizon);
     }
     if params.shorten {
-        best = shorten(g, start, goal, best, params.discount);
+        best = shorten(g, start, goal, best, params.discount, params.horizon);
     }
     best
 }
 
 /// A-PRADA: repeatedly drop the action whose removal lowers the value least, while the
 /// value does not fall.
-fn shorten(g: &Grounding, start: &Belief, goal: &[GLit], mut best: Plan, discount: f64) -> Plan {
+fn shorten(
+    g: &Grounding,
+    start: &Belief,
+    goal: &[GLit],
+    mut best: Plan,
+    discount: f64,
+    horizon: usize,
+) -> Plan {
     loop {
         let seq: Vec<usize> = best.steps.iter().map(|s| s.action).collect();
         let mut improved = None;
         for i in 0..seq.len() {
             let mut shorter = seq.clone();
             shorter.remove(i);
-            let p = evaluate(g, start, goal, &shorter, discount);
+            let p = evaluate(g, start, goal, &shorter, discount, horizon);
             if p.value >= best.value - 1e-12
                 && improved.as_ref().is_none_or(|q: &Plan| p.value > q.value)
             {

@@ -1,0 +1,108 @@
+//! Plans executed in the simulator: plan with PRADA, execute the first action `ck(o)` as
+//! centroid k applied to o (with the scenario's direction noise), abstract the observed
+//! state, replan, until the goal holds or the action limit is reached.
+
+use nalgebra::Vector3;
+use rand::Rng;
+
+use crate::sim::{World, effect, execute, relational_state};
+
+use super::prada::{PradaParams, plan};
+use super::{GLit, Planner};
+
+/// One executed step.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Executed {
+    /// `c3(o3)`.
+    pub action: String,
+    /// The planner's probability that the goal holds after this step.
+    pub predicted_goal: f64,
+    /// The plan's value when this step was chosen.
+    pub value: f64,
+    /// Atoms that became true and false.
+    pub added: Vec<String>,
+    pub removed: Vec<String>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Execution {
+    pub steps: Vec<Executed>,
+    pub reached: bool,
+    /// Whether planning stopped because no plan had any value.
+    pub gave_up: bool,
+}
+
+/// Plans and acts in `world` until `goal` holds, at most `max_actions` actions.
+/// `directions[k]` is learned action k's direction (`None`: it cannot be executed).
+pub fn plan_and_execute(
+    planner: &mut Planner,
+    world: &mut World<'_>,
+    goal: &[GLit],
+    directions: &[Option<[f64; 3]>],
+    max_actions: usize,
+    params: &PradaParams,
+    rng: &mut impl Rng,
+) -> Result<Execution, crate::sim::SimError> {
+    let mut out = Execution {
+        steps: Vec::new(),
+        reached: false,
+        gave_up: false,
+    };
+    for step in 0..max_actions {
+        let atoms = relational_state(world);
+        let Ok(state) = planner.state(&atoms) else {
+            break;
+        };
+        if goal
+            .iter()
+            .all(|&(a, positive)| state.holds(planner.grounding.atoms[a]) == positive)
+        {
+            out.reached = true;
+            return Ok(out);
+        }
+        let horizon = params.horizon.min(max_actions - step).max(1);
+        let p = plan(
+            &planner.grounding,
+            &planner.belief(&state),
+            goal,
+            &PradaParams {
+                horizon,
+                seed: params.seed.wrapping_add(step as u64),
+                ..*params
+            },
+        );
+        let Some(first) = p.steps.first() else {
+            out.gave_up = true;
+            break;
+        };
+        let ga = &planner.grounding.actions[first.action];
+        let Some(dir) = directions.get(ga.action).copied().flatten() else {
+            out.gave_up = true;
+            break;
+        };
+        let name = planner.symbols.object_name(ga.object).to_string();
+        let obj = world.scene().object_index(&name)?;
+        let trace = execute(
+            world,
+            obj,
+            Vector3::new(dir[0], dir[1], dir[2]),
+            &world.scene().settings.clone(),
+            rng,
+        )?;
+        let (added, removed) = effect(&trace.before, &trace.after);
+        out.steps.push(Executed {
+            action: planner.describe(first.action),
+            predicted_goal: first.goal,
+            value: p.value,
+            added,
+            removed,
+        });
+    }
+    let atoms = relational_state(world);
+    if let Ok(state) = planner.state(&atoms) {
+        out.reached = goal
+            .iter()
+            .all(|&(a, positive)| state.holds(planner.grounding.atoms[a]) == positive);
+    }
+    Ok(out)
+}
