@@ -68,7 +68,10 @@ fn same_inputs_same_bytes() {
     )
     .unwrap();
     assert_eq!(model.actions.len(), 1);
-    assert_eq!(model.actions[0].experiences.as_ref().map(|e| e.node), Some(600));
+    assert_eq!(
+        model.actions[0].experiences.as_ref().map(|e| e.node),
+        Some(600)
+    );
     assert!(!model.actions[0].rules.is_empty());
 }
 

@@ -79,17 +79,36 @@ pub(crate) fn most_specific(
     (refs, context)
 }
 
-/// The score of `{rule, default}`: the rule on what it covers, the default on the rest.
-fn alone(ws: &mut Workspace<'_>, c: &Cand) -> f64 {
-    let (_, dll) = ws.default_fit(&c.cov);
-    c.fit.ll + dll - ws.params.alpha * c.literal_count() as f64
+/// The score of the rule set `others` with `c` integrated: `c` replaces every rule it
+/// overlaps, the default rule takes what no rule covers.
+fn in_context(ws: &mut Workspace<'_>, c: &Cand, others: &[Cand]) -> f64 {
+    let mut covered = c.cov.clone();
+    let mut ll = c.fit.ll;
+    let mut lits = c.literal_count();
+    for o in others {
+        if o.cov.intersects(&c.cov) {
+            continue;
+        }
+        covered.or_with(&o.cov);
+        ll += o.fit.ll;
+        lits += o.literal_count();
+    }
+    let (_, dll) = ws.default_fit(&covered);
+    ll + dll - ws.params.alpha * lits as f64
 }
 
 /// Drops context literals, then restriction literals, one at a time while the score of
-/// `{rule, default}` improves (best drop first; ties drop negative literals first).
-pub(crate) fn trim(ws: &mut Workspace<'_>, refs: Vec<Vec<Lit>>, context: Vec<Lit>) -> Option<Cand> {
+/// the current rule set `others` with the rule integrated improves (best drop first;
+/// ties drop negative literals first). Pasula et al. trim against the default rule
+/// alone; trimming in context keeps a new rule from swallowing rules already learned.
+pub(crate) fn trim(
+    ws: &mut Workspace<'_>,
+    refs: Vec<Vec<Lit>>,
+    context: Vec<Lit>,
+    others: &[Cand],
+) -> Option<Cand> {
     let mut cur = Cand::build(ws, refs, context)?;
-    let mut score = alone(ws, &cur);
+    let mut score = in_context(ws, &cur, others);
     loop {
         let mut best: Option<(f64, (bool, Lit), Cand)> = None;
         // Context drops: coverage without literal j via prefix and suffix intersections.
@@ -117,7 +136,7 @@ pub(crate) fn trim(ws: &mut Workspace<'_>, refs: Vec<Vec<Lit>>, context: Vec<Lit
                 cov,
                 fit,
             };
-            let s = alone(ws, &cand);
+            let s = in_context(ws, &cand, others);
             let key = (lit.positive(), lit);
             if s > score + 1e-12
                 && best
@@ -140,7 +159,7 @@ pub(crate) fn trim(ws: &mut Workspace<'_>, refs: Vec<Vec<Lit>>, context: Vec<Lit
                     let Some(cand) = Cand::build(ws, refs, cur.context.clone()) else {
                         continue;
                     };
-                    let s = alone(ws, &cand);
+                    let s = in_context(ws, &cand, others);
                     let key = (lit.positive(), lit);
                     if s > score + 1e-12
                         && best

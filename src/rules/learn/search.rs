@@ -97,7 +97,6 @@ struct Best {
 pub(crate) fn run(ws: &mut Workspace<'_>, seed: u64, max_refs: usize, max_steps: usize) -> Search {
     let mut order: Vec<usize> = (0..ws.n()).collect();
     order.shuffle(&mut ChaCha8Rng::seed_from_u64(seed));
-    let mut explained: HashMap<(Vec<Vec<Lit>>, Vec<Lit>), Option<Cand>> = HashMap::new();
     let mut explain_key: Vec<Option<(Vec<Vec<Lit>>, Vec<Lit>)>> = vec![None; ws.n()];
 
     let mut rules: Vec<Cand> = Vec::new();
@@ -134,6 +133,7 @@ pub(crate) fn run(ws: &mut Workspace<'_>, seed: u64, max_refs: usize, max_steps:
             covered.or_with(&r.cov);
         }
         let mut seen: HashSet<(Vec<Vec<Lit>>, Vec<Lit>)> = HashSet::new();
+        let mut explained: HashMap<(Vec<Vec<Lit>>, Vec<Lit>), Option<Cand>> = HashMap::new();
         for &i in &order {
             if covered.get(i) || ws.void.get(i) || ws.w[i] <= 0.0 {
                 continue;
@@ -149,10 +149,11 @@ pub(crate) fn run(ws: &mut Workspace<'_>, seed: u64, max_refs: usize, max_steps:
             if !seen.insert(key.clone()) {
                 continue;
             }
+            // Trimming depends on the current rules, so trims are cached per step.
             let cand = match explained.get(&key) {
                 Some(c) => c.clone(),
                 None => {
-                    let c = trim(ws, key.0.clone(), key.1.clone());
+                    let c = trim(ws, key.0.clone(), key.1.clone(), &rules);
                     explained.insert(key, c.clone());
                     c
                 }
