@@ -3,6 +3,11 @@
 //! hand-written rules, two of them with deictic references. The scores are printed once
 //! per size, before timing.
 
+#![allow(
+    clippy::unwrap_used,
+    reason = "bench code: a failure should stop the run"
+)]
+
 use capel::logic::{Example, State, Symbols};
 use capel::rules::RuleSet;
 use capel::rules::learn::{LearnParams, learn_rule_set};

@@ -1,6 +1,11 @@
 //! `capel sample` then `capel learn-rules`: identical inputs and seed give byte-identical
 //! files, and the learned model reads back and checks against its domain.
 
+#![allow(
+    clippy::unwrap_used,
+    reason = "test code: a failure should stop the run"
+)]
+
 mod common;
 
 use std::path::Path;

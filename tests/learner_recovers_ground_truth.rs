@@ -5,6 +5,11 @@
 //! CAPEL's alpha = 1e-5 the search accepts any likelihood gain, including a split on an
 //! irrelevant literal that fits sampling noise.
 
+#![allow(
+    clippy::unwrap_used,
+    reason = "test code: a failure should stop the run"
+)]
+
 mod common;
 
 use capel::logic::Example;

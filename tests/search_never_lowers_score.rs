@@ -2,6 +2,11 @@
 //! of the rule set it returns, and on ground-truth data it does at least as well as the
 //! true rules refitted.
 
+#![allow(
+    clippy::unwrap_used,
+    reason = "test code: a failure should stop the run"
+)]
+
 mod common;
 
 use capel::logic::Example;

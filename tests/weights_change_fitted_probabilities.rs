@@ -1,6 +1,11 @@
 //! Per-example weights enter the fit as they should: outcome probabilities are weighted
 //! fractions, zero weight removes an example, and scaling every weight changes nothing.
 
+#![allow(
+    clippy::unwrap_used,
+    reason = "test code: a failure should stop the run"
+)]
+
 mod common;
 
 use capel::logic::Example;

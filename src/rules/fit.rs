@@ -52,10 +52,8 @@ pub fn fit_mixture(patterns: &[Pattern], k: usize, p_min: f64) -> (Vec<f64>, f64
     let overlapping = patterns
         .iter()
         .any(|p| p.weight > 0.0 && p.mask.count_ones() > 1);
-    if !overlapping {
-        if let Some(fit) = closed_form(patterns, k, p_min, total) {
-            return fit;
-        }
+    if !overlapping && let Some(fit) = closed_form(patterns, k, p_min, total) {
+        return fit;
     }
     em(patterns, k, p_min, total)
 }

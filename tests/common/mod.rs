@@ -2,6 +2,10 @@
 //! ground truth from hand-written rule sets, and comparing learned rules with them.
 
 #![allow(dead_code)]
+#![allow(
+    clippy::unwrap_used,
+    reason = "test code: a failure should stop the run"
+)]
 
 use std::path::{Path, PathBuf};
 

@@ -18,6 +18,9 @@ use super::explain::{most_specific, trim};
 use super::outcomes::Fit;
 use super::workspace::Workspace;
 
+/// A rule's deictic restrictions and context.
+pub(crate) type RuleKey = (Vec<Vec<Lit>>, Vec<Lit>);
+
 /// A candidate rule: references, context, what it covers and its fitted outcomes.
 #[derive(Clone, Debug)]
 pub(crate) struct Cand {
@@ -64,7 +67,7 @@ impl Cand {
         ws.arity + self.refs.len()
     }
 
-    fn key(&self) -> (Vec<Vec<Lit>>, Vec<Lit>) {
+    fn key(&self) -> RuleKey {
         (self.refs.clone(), self.context.clone())
     }
 }
@@ -97,7 +100,7 @@ struct Best {
 pub(crate) fn run(ws: &mut Workspace<'_>, seed: u64, max_refs: usize, max_steps: usize) -> Search {
     let mut order: Vec<usize> = (0..ws.n()).collect();
     order.shuffle(&mut ChaCha8Rng::seed_from_u64(seed));
-    let mut explain_key: Vec<Option<(Vec<Vec<Lit>>, Vec<Lit>)>> = vec![None; ws.n()];
+    let mut explain_key: Vec<Option<RuleKey>> = vec![None; ws.n()];
 
     let mut rules: Vec<Cand> = Vec::new();
     let mut score = score_of(ws, &[]);
@@ -132,8 +135,8 @@ pub(crate) fn run(ws: &mut Workspace<'_>, seed: u64, max_refs: usize, max_steps:
         for r in &rules {
             covered.or_with(&r.cov);
         }
-        let mut seen: HashSet<(Vec<Vec<Lit>>, Vec<Lit>)> = HashSet::new();
-        let mut explained: HashMap<(Vec<Vec<Lit>>, Vec<Lit>), Option<Cand>> = HashMap::new();
+        let mut seen: HashSet<RuleKey> = HashSet::new();
+        let mut explained: HashMap<RuleKey, Option<Cand>> = HashMap::new();
         for &i in &order {
             if covered.get(i) || ws.void.get(i) || ws.w[i] <= 0.0 {
                 continue;
@@ -163,8 +166,7 @@ pub(crate) fn run(ws: &mut Workspace<'_>, seed: u64, max_refs: usize, max_steps:
             }
         }
 
-        for ri in 0..rules.len() {
-            let rule = rules[ri].clone();
+        for (ri, rule) in rules.clone().into_iter().enumerate() {
             consider(ws, Operator::DropRules, &[ri], vec![], &mut best);
 
             // DropLits: context literals, then restriction literals.
@@ -190,10 +192,10 @@ pub(crate) fn run(ws: &mut Workspace<'_>, seed: u64, max_refs: usize, max_steps:
 
             // DropRefs.
             for r in 0..rule.refs.len() {
-                if let Some((refs, ctx)) = drop_ref(ws.arity, &rule.refs, &rule.context, r) {
-                    if let Some(c) = Cand::build(ws, refs, ctx) {
-                        consider(ws, Operator::DropRefs, &[ri], vec![c], &mut best);
-                    }
+                if let Some((refs, ctx)) = drop_ref(ws.arity, &rule.refs, &rule.context, r)
+                    && let Some(c) = Cand::build(ws, refs, ctx)
+                {
+                    consider(ws, Operator::DropRefs, &[ri], vec![c], &mut best);
                 }
             }
 
@@ -227,12 +229,11 @@ pub(crate) fn run(ws: &mut Workspace<'_>, seed: u64, max_refs: usize, max_steps:
                     ctx.push(lit);
                     ctx.sort_unstable();
                     let ctx = simplify(ws, rule.t, ctx, &rule.cov, lit);
-                    if ctx.len() < rule.context.len() {
-                        if let Some(c) =
+                    if ctx.len() < rule.context.len()
+                        && let Some(c) =
                             Cand::with_cov(ws, rule.t, rule.refs.clone(), ctx, rule.cov.clone())
-                        {
-                            consider(ws, Operator::AddLits, &[ri], vec![c], &mut best);
-                        }
+                    {
+                        consider(ws, Operator::AddLits, &[ri], vec![c], &mut best);
                     }
                     continue;
                 }
