@@ -69,3 +69,66 @@ pub fn outcome_explains(changes: &[Lit], ex: &Example, sub: &[ObjId]) -> bool {
     // Literals in one outcome name distinct atoms, so counting suffices.
     explained == ex.added.len() + ex.removed.len()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::logic::{ActionId, GroundAtom, ObjId, PredId, State};
+
+    const PLANE: PredId = PredId(0);
+    const BLOCKED: PredId = PredId(1);
+
+    fn ex(atoms: &[(PredId, u16)], after: &[(PredId, u16)]) -> Example {
+        let s = |a: &[(PredId, u16)]| {
+            State::new(
+                a.iter()
+                    .map(|&(p, o)| GroundAtom::new(p, &[ObjId(o)]))
+                    .collect(),
+            )
+        };
+        Example::new(ActionId(0), vec![ObjId(0)], s(atoms), s(after))
+    }
+
+    #[test]
+    fn a_reference_must_pick_out_exactly_one_object() {
+        let restriction = [Lit::vars(PLANE, &[1]), Lit::vars(BLOCKED, &[1])];
+        let one = ex(&[(PLANE, 1), (BLOCKED, 1), (PLANE, 2)], &[]);
+        let mut sub = Vec::new();
+        assert!(bind(&[restriction.to_vec()], &one, &mut sub));
+        assert_eq!(sub, vec![ObjId(0), ObjId(1)]);
+        let two = ex(&[(PLANE, 1), (BLOCKED, 1), (PLANE, 2), (BLOCKED, 2)], &[]);
+        assert!(!bind(&[restriction.to_vec()], &two, &mut sub));
+        let none = ex(&[(PLANE, 1), (PLANE, 2)], &[]);
+        assert!(!bind(&[restriction.to_vec()], &none, &mut sub));
+    }
+
+    #[test]
+    fn a_reference_skips_objects_already_bound() {
+        // Object 0 (the action argument) is a blocked plane too, but it is bound.
+        let e = ex(&[(PLANE, 0), (BLOCKED, 0), (PLANE, 1), (BLOCKED, 1)], &[]);
+        let mut sub = Vec::new();
+        assert!(bind(
+            &[vec![Lit::vars(PLANE, &[1]), Lit::vars(BLOCKED, &[1])]],
+            &e,
+            &mut sub
+        ));
+        assert_eq!(sub[1], ObjId(1));
+    }
+
+    #[test]
+    fn an_outcome_explains_exactly_the_change() {
+        let e = ex(&[(PLANE, 0), (BLOCKED, 0)], &[(PLANE, 0)]);
+        let sub = [ObjId(0)];
+        let unblock = [Lit::vars(BLOCKED, &[0]).negated()];
+        assert!(outcome_explains(&unblock, &e, &sub));
+        assert!(
+            !outcome_explains(&[], &e, &sub),
+            "no-change misses the change"
+        );
+        // A change that already held is explained by an outcome that asserts it.
+        let e2 = ex(&[(PLANE, 0)], &[(PLANE, 0)]);
+        assert!(outcome_explains(&unblock, &e2, &sub));
+        assert!(outcome_explains(&[], &e2, &sub));
+        assert!(!outcome_explains(&[Lit::vars(BLOCKED, &[0])], &e2, &sub));
+    }
+}

@@ -151,3 +151,87 @@ impl RuleSet {
         self.default = DefaultRule::fit(void, changed, p_min);
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::logic::{GroundAtom, Lit, ObjId, PredId, State};
+    use crate::rules::Outcome;
+
+    const HANDLE: PredId = PredId(0);
+    const OPEN: PredId = PredId(1);
+
+    fn example(before: &[PredId], after: &[PredId]) -> Example {
+        let s = |ps: &[PredId]| {
+            State::new(
+                ps.iter()
+                    .map(|&p| GroundAtom::new(p, &[ObjId(0)]))
+                    .collect(),
+            )
+        };
+        Example::new(ActionId(0), vec![ObjId(0)], s(before), s(after))
+    }
+
+    fn rule(context: Vec<Lit>, p_open: f64) -> Rule {
+        let mut r = Rule::new(ActionId(0), 1, vec![], context);
+        r.outcomes = vec![
+            Outcome::new(vec![Lit::vars(OPEN, &[0])], p_open),
+            Outcome::new(vec![], 0.9 - p_open),
+        ];
+        r.noise = 0.1;
+        r
+    }
+
+    #[test]
+    fn an_example_covered_twice_falls_to_the_default_rule() {
+        let mut rs = RuleSet::new(ActionId(0));
+        rs.rules.push(rule(vec![Lit::vars(HANDLE, &[0])], 0.6));
+        rs.default = DefaultRule {
+            no_change: 0.5,
+            noise: 0.5,
+        };
+        let opened = example(&[HANDLE], &[HANDLE, OPEN]);
+        assert!(matches!(
+            rs.coverage(&opened),
+            Coverage::Rule { index: 0, .. }
+        ));
+        assert!((rs.likelihood(&opened, 0.01) - (0.6 + 0.1 * 0.01)).abs() < 1e-12);
+        rs.rules
+            .push(rule(vec![Lit::vars(OPEN, &[0]).negated()], 0.3));
+        assert_eq!(rs.coverage(&opened), Coverage::Default);
+        // The default rule predicts no change, so the change is noise.
+        assert!((rs.likelihood(&opened, 0.01) - 0.5 * 0.01).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_score_subtracts_alpha_per_literal() {
+        let mut rs = RuleSet::new(ActionId(0));
+        rs.rules.push(rule(
+            vec![Lit::vars(HANDLE, &[0]), Lit::vars(OPEN, &[0]).negated()],
+            0.6,
+        ));
+        let e = example(&[HANDLE], &[HANDLE, OPEN]);
+        let s = rs.score(
+            &[&e, &e],
+            &[1.0, 2.0],
+            &ScoreParams {
+                alpha: 0.5,
+                p_min: 0.01,
+            },
+        );
+        assert_eq!(s.literals, 2);
+        assert!((s.log_likelihood - 3.0 * (0.6f64 + 0.001).ln()).abs() < 1e-12);
+        assert!((s.total - (s.log_likelihood - 1.0)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_default_fit_is_the_exact_maximum() {
+        let d = DefaultRule::fit(8.0, 2.0, 0.01);
+        let ll = |p: f64| 8.0 * (p + (1.0 - p) * 0.01).ln() + 2.0 * ((1.0 - p) * 0.01).ln();
+        let best = d.log_likelihood(8.0, 2.0, 0.01);
+        assert!((best - ll(d.no_change)).abs() < 1e-12);
+        for p in [d.no_change - 1e-3, d.no_change + 1e-3] {
+            assert!(ll(p) < best);
+        }
+    }
+}

@@ -1,0 +1,57 @@
+//! A learned rule set printed in the canonical syntax reads back as the same rules
+//! (contexts, references, outcomes, probabilities at printed precision), and the
+//! read-back rule set predicts as the learned one does.
+
+#![allow(
+    clippy::unwrap_used,
+    reason = "test code: a failure should stop the run"
+)]
+
+mod common;
+
+use capel::logic::Example;
+use capel::rules::RuleSet;
+use capel::rules::learn::{LearnParams, learn_rule_set};
+use capel::syntax::ast::{Model, ModelHeader};
+use capel::syntax::{Spanned, parse_model, print_model};
+
+#[test]
+fn learned_rules_print_and_read_back() {
+    let (mut symbols, truth, _) = common::truth("deictic-effect.rules");
+    let examples = common::sampled_examples(&truth, &mut symbols, 800, 31);
+    let refs: Vec<&Example> = examples.iter().collect();
+    let weights = vec![1.0; refs.len()];
+    let report = learn_rule_set(
+        &refs,
+        &weights,
+        truth.action,
+        &symbols,
+        &LearnParams::default(),
+    );
+    assert!(!report.rule_set.rules.is_empty());
+    let la = report.rule_set.to_ast(&symbols);
+    let model = Model {
+        name: Spanned::unspanned("m".to_string()),
+        header: ModelHeader {
+            domain: Spanned::unspanned("furniture-lite".to_string()),
+            ..ModelHeader::default()
+        },
+        actions: vec![la.clone()],
+        comments: Default::default(),
+        loc: Default::default(),
+    };
+    let text = print_model(&model);
+    let back = parse_model(&text, "m.rules").unwrap();
+    let read = RuleSet::from_ast(&back.actions[0], &mut symbols).unwrap();
+    let again = Model {
+        actions: vec![read.to_ast(&symbols)],
+        ..model.clone()
+    };
+    assert_eq!(print_model(&again), text);
+    assert_eq!(read.rules.len(), report.rule_set.rules.len());
+    for ex in &examples {
+        let a = report.rule_set.likelihood(ex, 1e-6);
+        let b = read.likelihood(ex, 1e-6);
+        assert!((a - b).abs() < 1e-3, "{a} vs {b}");
+    }
+}
