@@ -52,6 +52,7 @@ impl Bits {
         }
     }
 
+    #[cfg(test)]
     pub fn intersects(&self, other: &Bits) -> bool {
         self.words.iter().zip(&other.words).any(|(a, b)| a & b != 0)
     }

@@ -5,7 +5,7 @@
 
 use crate::logic::{Example, Lit, ObjId, resolve_reference};
 
-use super::search::Cand;
+use super::search::{Base, Cand};
 use super::workspace::{Workspace, tuples};
 
 /// References and context of the most specific rule that covers `ex`.
@@ -79,36 +79,24 @@ pub(crate) fn most_specific(
     (refs, context)
 }
 
-/// The score of the rule set `others` with `c` integrated: `c` replaces every rule it
+/// The score of the current rule set with `c` integrated: `c` replaces every rule it
 /// overlaps, the default rule takes what no rule covers.
-fn in_context(ws: &mut Workspace<'_>, c: &Cand, others: &[Cand]) -> f64 {
-    let mut covered = c.cov.clone();
-    let mut ll = c.fit.ll;
-    let mut lits = c.literal_count();
-    for o in others {
-        if o.cov.intersects(&c.cov) {
-            continue;
-        }
-        covered.or_with(&o.cov);
-        ll += o.fit.ll;
-        lits += o.literal_count();
-    }
-    let (_, dll) = ws.default_fit(&covered);
-    ll + dll - ws.params.alpha * lits as f64
+fn in_context(c: &Cand, base: &Base) -> f64 {
+    base.score_with(&[], &[c])
 }
 
 /// Drops context literals, then restriction literals, one at a time while the score of
-/// the current rule set `others` with the rule integrated improves (best drop first;
+/// the current rule set `base` with the rule integrated improves (best drop first;
 /// ties drop negative literals first). Pasula et al. trim against the default rule
 /// alone; trimming in context keeps a new rule from swallowing rules already learned.
 pub(crate) fn trim(
     ws: &mut Workspace<'_>,
     refs: Vec<Vec<Lit>>,
     context: Vec<Lit>,
-    others: &[Cand],
+    base: &Base,
 ) -> Option<Cand> {
     let mut cur = Cand::build(ws, refs, context)?;
-    let mut score = in_context(ws, &cur, others);
+    let mut score = in_context(&cur, base);
     loop {
         let mut best: Option<(f64, (bool, Lit), Cand)> = None;
         // Context drops: coverage without literal j via prefix and suffix intersections.
@@ -136,7 +124,7 @@ pub(crate) fn trim(
                 cov,
                 fit,
             };
-            let s = in_context(ws, &cand, others);
+            let s = in_context(&cand, base);
             let key = (lit.positive(), lit);
             if s > score + 1e-12
                 && best
@@ -159,7 +147,7 @@ pub(crate) fn trim(
                     let Some(cand) = Cand::build(ws, refs, cur.context.clone()) else {
                         continue;
                     };
-                    let s = in_context(ws, &cand, others);
+                    let s = in_context(&cand, base);
                     let key = (lit.positive(), lit);
                     if s > score + 1e-12
                         && best

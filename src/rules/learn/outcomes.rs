@@ -23,6 +23,9 @@ pub(crate) struct Fit {
     pub noise: f64,
     /// The weighted log-likelihood of the covered examples.
     pub ll: f64,
+    /// Weight of the covered examples without, and with, a change.
+    pub void: f64,
+    pub changed: f64,
 }
 
 /// A covered example: its weight and the group (distinct lifted change) it belongs to.
@@ -176,10 +179,20 @@ pub(crate) fn induce_rows(covered: &[(&Example, &[ObjId], f64)], params: &ScoreP
         })
         .collect();
     out.sort_by(|a, b| a.changes.cmp(&b.changes));
+    let (mut void, mut changed) = (0.0, 0.0);
+    for r in &rows {
+        if r.ex.is_void() {
+            void += r.weight;
+        } else {
+            changed += r.weight;
+        }
+    }
     Fit {
         outcomes: out,
         noise,
         ll,
+        void,
+        changed,
     }
 }
 

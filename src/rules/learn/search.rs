@@ -11,6 +11,7 @@ use rand::seq::SliceRandom;
 use rand_chacha::ChaCha8Rng;
 
 use crate::logic::Lit;
+use crate::rules::DefaultRule;
 
 use super::Operator;
 use super::bits::Bits;
@@ -86,6 +87,118 @@ pub(crate) fn score_of(ws: &Workspace<'_>, rules: &[&Cand]) -> f64 {
     ll + dll - ws.params.alpha * lits as f64
 }
 
+const NO_RULE: u32 = u32::MAX;
+
+/// The current rule set, summarised so that the score of an edit (remove some rules,
+/// add some) costs the size of the added coverage instead of a pass over all examples.
+pub(crate) struct Base {
+    /// The rule covering each example, or [`NO_RULE`].
+    owner: Vec<u32>,
+    rules: Vec<(f64, usize, f64, f64)>,
+    sum_ll: f64,
+    sum_lits: usize,
+    sum_void: f64,
+    sum_changed: f64,
+    total_void: f64,
+    total_changed: f64,
+    alpha: f64,
+    p_min: f64,
+}
+
+impl Base {
+    pub fn new(ws: &Workspace<'_>, rules: &[Cand]) -> Self {
+        let mut owner = vec![NO_RULE; ws.n()];
+        let mut summary = Vec::with_capacity(rules.len());
+        let (mut sum_ll, mut sum_lits, mut sum_void, mut sum_changed) = (0.0, 0, 0.0, 0.0);
+        for (j, r) in rules.iter().enumerate() {
+            for i in r.cov.iter() {
+                owner[i] = j as u32;
+            }
+            summary.push((r.fit.ll, r.literal_count(), r.fit.void, r.fit.changed));
+            sum_ll += r.fit.ll;
+            sum_lits += r.literal_count();
+            sum_void += r.fit.void;
+            sum_changed += r.fit.changed;
+        }
+        let (mut total_void, mut total_changed) = (0.0, 0.0);
+        for i in 0..ws.n() {
+            if ws.void.get(i) {
+                total_void += ws.w[i];
+            } else {
+                total_changed += ws.w[i];
+            }
+        }
+        Base {
+            owner,
+            rules: summary,
+            sum_ll,
+            sum_lits,
+            sum_void,
+            sum_changed,
+            total_void,
+            total_changed,
+            alpha: ws.params.alpha,
+            p_min: ws.params.p_min,
+        }
+    }
+
+    /// The score after removing the rules `remove` and every rule that overlaps an
+    /// added one, then adding `add` (whose coverages must be disjoint).
+    pub fn score_with(&self, remove: &[usize], add: &[&Cand]) -> f64 {
+        let mut gone = vec![false; self.rules.len()];
+        for &j in remove {
+            gone[j] = true;
+        }
+        let (mut ll, mut lits, mut void, mut changed) = (
+            self.sum_ll,
+            self.sum_lits as f64,
+            self.sum_void,
+            self.sum_changed,
+        );
+        for a in add {
+            for i in a.cov.iter() {
+                let o = self.owner[i];
+                if o != NO_RULE {
+                    gone[o as usize] = true;
+                }
+            }
+            ll += a.fit.ll;
+            lits += a.literal_count() as f64;
+            void += a.fit.void;
+            changed += a.fit.changed;
+        }
+        for (j, r) in self.rules.iter().enumerate() {
+            if gone[j] {
+                ll -= r.0;
+                lits -= r.1 as f64;
+                void -= r.2;
+                changed -= r.3;
+            }
+        }
+        let dv = (self.total_void - void).max(0.0);
+        let dc = (self.total_changed - changed).max(0.0);
+        let d = DefaultRule::fit(dv, dc, self.p_min);
+        ll + d.log_likelihood(dv, dc, self.p_min) - self.alpha * lits
+    }
+
+    /// Which rules `remove` plus the overlap with `add` takes away, as a keep mask.
+    fn kept(&self, remove: &[usize], add: &[Cand]) -> Vec<bool> {
+        let mut keep = vec![true; self.rules.len()];
+        for &j in remove {
+            keep[j] = false;
+        }
+        for a in add {
+            for i in a.cov.iter() {
+                let o = self.owner[i];
+                if o != NO_RULE {
+                    keep[o as usize] = false;
+                }
+            }
+        }
+        keep
+    }
+}
+
 pub(crate) struct Search {
     pub rules: Vec<Cand>,
     pub trace: Vec<(Operator, f64)>,
@@ -107,25 +220,27 @@ pub(crate) fn run(ws: &mut Workspace<'_>, seed: u64, max_refs: usize, max_steps:
     let mut trace = Vec::new();
     for _ in 0..max_steps {
         let mut best: Option<Best> = None;
-        let consider = |ws: &Workspace<'_>,
+        let base = Base::new(ws, &rules);
+        let consider = |_: &Workspace<'_>,
                         op: Operator,
                         remove: &[usize],
                         add: Vec<Cand>,
                         best: &mut Option<Best>| {
-            let mut kept: Vec<&Cand> = Vec::with_capacity(rules.len() + add.len());
-            for (i, r) in rules.iter().enumerate() {
-                if remove.contains(&i) || add.iter().any(|a| a.cov.intersects(&r.cov)) {
-                    continue;
-                }
-                kept.push(r);
-            }
-            kept.extend(add.iter());
-            let s = score_of(ws, &kept);
+            let added: Vec<&Cand> = add.iter().collect();
+            let s = base.score_with(remove, &added);
             if s > score + 1e-9 && best.as_ref().is_none_or(|b| s > b.score + 1e-12) {
+                let keep = base.kept(remove, &add);
+                let mut kept: Vec<Cand> = rules
+                    .iter()
+                    .zip(&keep)
+                    .filter(|(_, k)| **k)
+                    .map(|(r, _)| r.clone())
+                    .collect();
+                kept.extend(add);
                 *best = Some(Best {
                     score: s,
                     op,
-                    rules: kept.into_iter().cloned().collect(),
+                    rules: kept,
                 });
             }
         };
@@ -156,7 +271,7 @@ pub(crate) fn run(ws: &mut Workspace<'_>, seed: u64, max_refs: usize, max_steps:
             let cand = match explained.get(&key) {
                 Some(c) => c.clone(),
                 None => {
-                    let c = trim(ws, key.0.clone(), key.1.clone(), &rules);
+                    let c = trim(ws, key.0.clone(), key.1.clone(), &base);
                     explained.insert(key, c.clone());
                     c
                 }
