@@ -4,6 +4,7 @@
 
 mod bits;
 mod explain;
+mod incremental;
 mod outcomes;
 mod search;
 mod workspace;
@@ -14,6 +15,7 @@ use super::rule::Rule;
 use super::rule_set::RuleSet;
 use super::score::{DEFAULT_ALPHA, DEFAULT_P_MIN, Score, ScoreParams};
 
+pub use incremental::{Edit, Fitted};
 pub use outcomes::lifted_change;
 
 /// Learner settings.
