@@ -55,3 +55,23 @@ fn learned_rules_print_and_read_back() {
         assert!((a - b).abs() < 1e-3, "{a} vs {b}");
     }
 }
+
+#[test]
+fn a_rule_set_prints_as_a_learned_action_and_retargets_back() {
+    let (mut symbols, truth, _) = common::truth("eq1.rules");
+    let examples = common::sampled_examples(&truth, &mut symbols, 400, 32);
+    let la = truth.to_ast_as(&symbols, "c3", Some("push"));
+    assert_eq!(la.name.node, "c3");
+    assert_eq!(la.rules[0].action.predicate.node, "c3");
+    let mut read = RuleSet::from_ast(&la, &mut symbols).unwrap();
+    assert_ne!(read.action, truth.action);
+    assert!(
+        examples
+            .iter()
+            .all(|e| read.rules.iter().all(|r| !r.covers(e)))
+    );
+    read.retarget(truth.action);
+    for e in &examples {
+        assert!((read.likelihood(e, 1e-6) - truth.likelihood(e, 1e-6)).abs() < 1e-9);
+    }
+}

@@ -75,8 +75,13 @@ fn outcomes_to_ast(outcomes: &[(f64, Option<Conjunction>)]) -> Vec<ast::Outcome>
 
 impl Rule {
     pub fn to_ast(&self, symbols: &Symbols) -> ast::Rule {
+        self.to_ast_as(symbols, symbols.action_name(self.action))
+    }
+
+    /// The rule with its action written as `name` (a learned action `c3`, say).
+    pub fn to_ast_as(&self, symbols: &Symbols, name: &str) -> ast::Rule {
         let action = Atom::new(
-            symbols.action_name(self.action),
+            name,
             (0..self.arity).map(|i| Term::var(&var_name(i))).collect(),
         );
         let deictic = self
@@ -111,22 +116,47 @@ impl RuleSet {
     /// The rule set as a model action named after its action symbol (no direction or
     /// experience count: callers fill those in).
     pub fn to_ast(&self, symbols: &Symbols) -> ast::LearnedAction {
+        self.to_ast_as(symbols, symbols.action_name(self.action), None)
+    }
+
+    /// The rule set as model action `name` (e.g. CAPEL's `c3`), optionally recording the
+    /// domain action it instantiates (`:template push`); rules then read `(c3 ?x)`.
+    pub fn to_ast_as(
+        &self,
+        symbols: &Symbols,
+        name: &str,
+        template: Option<&str>,
+    ) -> ast::LearnedAction {
         let default = outcomes_to_ast(&[
             (self.default.no_change, Some(Conjunction::default())),
             (self.default.noise, None),
         ]);
         ast::LearnedAction {
-            name: Spanned::unspanned(symbols.action_name(self.action).to_string()),
-            template: None,
+            name: Spanned::unspanned(name.to_string()),
+            template: template.map(|t| Spanned::unspanned(t.to_string())),
             direction: None,
             experiences: None,
-            rules: self.rules.iter().map(|r| r.to_ast(symbols)).collect(),
+            rules: self
+                .rules
+                .iter()
+                .map(|r| r.to_ast_as(symbols, name))
+                .collect(),
             default: Some(ast::DefaultRule {
                 outcomes: default,
                 loc: Loc::default(),
             }),
             comments: Comments::default(),
             loc: Loc::default(),
+        }
+    }
+
+    /// The same rules for another action symbol: a learned action `c3` read back with
+    /// [`RuleSet::from_ast`] gets its own symbol; retarget it to its template (`push`) to
+    /// match the experiences it was learned from.
+    pub fn retarget(&mut self, action: crate::logic::ActionId) {
+        self.action = action;
+        for r in &mut self.rules {
+            r.action = action;
         }
     }
 

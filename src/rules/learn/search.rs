@@ -3,7 +3,6 @@
 //! SplitOnLits while the score improves. A new rule replaces every rule that covers one
 //! of its examples, so rules cover disjoint training examples.
 
-use std::collections::{HashMap, HashSet};
 use std::rc::Rc;
 
 use rand::SeedableRng;
@@ -17,7 +16,7 @@ use super::Operator;
 use super::bits::Bits;
 use super::explain::{most_specific, trim};
 use super::outcomes::Fit;
-use super::workspace::Workspace;
+use super::workspace::{FxMap, Workspace};
 
 /// A rule's deictic restrictions and context.
 pub(crate) type RuleKey = (Vec<Vec<Lit>>, Vec<Lit>);
@@ -250,8 +249,8 @@ pub(crate) fn run(ws: &mut Workspace<'_>, seed: u64, max_refs: usize, max_steps:
         for r in &rules {
             covered.or_with(&r.cov);
         }
-        let mut seen: HashSet<RuleKey> = HashSet::new();
-        let mut explained: HashMap<RuleKey, Option<Cand>> = HashMap::new();
+        let mut seen: FxMap<RuleKey, ()> = FxMap::default();
+        let mut explained: FxMap<RuleKey, Option<Cand>> = FxMap::default();
         for &i in &order {
             if covered.get(i) || ws.void.get(i) || ws.w[i] <= 0.0 {
                 continue;
@@ -264,7 +263,7 @@ pub(crate) fn run(ws: &mut Workspace<'_>, seed: u64, max_refs: usize, max_steps:
                     k
                 }
             };
-            if !seen.insert(key.clone()) {
+            if seen.insert(key.clone(), ()).is_some() {
                 continue;
             }
             // Trimming depends on the current rules, so trims are cached per step.

@@ -3,6 +3,7 @@
 //! outcome fits cached by coverage. Scoring a candidate rule is then mostly bit-set ANDs.
 
 use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
 use std::rc::Rc;
 
 use crate::logic::{Example, Lit, ObjId, PredId, resolve_reference};
@@ -11,6 +12,35 @@ use crate::rules::score::ScoreParams;
 
 use super::bits::Bits;
 use super::outcomes::{Fit, induce};
+
+/// The Fx hash (rustc's): the caches are keyed by integers and bit sets built here, so
+/// SipHash's flooding resistance buys nothing and costs a tenth of the run time.
+#[derive(Default)]
+pub(crate) struct FxHasher(u64);
+
+impl Hasher for FxHasher {
+    fn write(&mut self, bytes: &[u8]) {
+        for chunk in bytes.chunks(8) {
+            let mut word = [0u8; 8];
+            word[..chunk.len()].copy_from_slice(chunk);
+            self.write_u64(u64::from_le_bytes(word));
+        }
+    }
+
+    fn write_u64(&mut self, x: u64) {
+        self.0 = (self.0.rotate_left(5) ^ x).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+
+    fn write_usize(&mut self, x: usize) {
+        self.write_u64(x as u64);
+    }
+
+    fn finish(&self) -> u64 {
+        self.0
+    }
+}
+
+pub(crate) type FxMap<K, V> = HashMap<K, V, BuildHasherDefault<FxHasher>>;
 
 /// The substitutions of one list of deictic references in every example.
 pub(crate) struct Table {
@@ -35,10 +65,10 @@ pub(crate) struct Workspace<'a> {
     pub params: ScoreParams,
     pub void: Bits,
     tables: Vec<Table>,
-    table_index: HashMap<Vec<Vec<Lit>>, usize>,
-    lit_bits: HashMap<(usize, Lit), Rc<Bits>>,
-    fits: HashMap<(usize, Bits), Rc<Fit>>,
-    universes: HashMap<usize, Rc<Vec<Lit>>>,
+    table_index: FxMap<Vec<Vec<Lit>>, usize>,
+    lit_bits: FxMap<(usize, Lit), Rc<Bits>>,
+    fits: FxMap<(usize, Bits), Rc<Fit>>,
+    universes: FxMap<usize, Rc<Vec<Lit>>>,
 }
 
 impl<'a> Workspace<'a> {
@@ -64,10 +94,10 @@ impl<'a> Workspace<'a> {
             params,
             void,
             tables: Vec::new(),
-            table_index: HashMap::new(),
-            lit_bits: HashMap::new(),
-            fits: HashMap::new(),
-            universes: HashMap::new(),
+            table_index: FxMap::default(),
+            lit_bits: FxMap::default(),
+            fits: FxMap::default(),
+            universes: FxMap::default(),
         }
     }
 
