@@ -1,6 +1,11 @@
 //! Learning a rule set from weighted examples: the greedy search of Pasula, Zettlemoyer &
 //! Kaelbling (2007) over rule sets, with outcome induction by ADD and REMOVE. Hands a
 //! [`RuleSet`] (and its score and search trace) to the printer or to CAPEL.
+//!
+//! CAPEL learns per cluster with [`learn_rule_set`] (members and their weights `w_e`),
+//! and prices moving one example with [`Fitted::score_with`] / [`Fitted::score_without`];
+//! the pieces are public too: [`RuleSet::coverage`], [`RuleSet::log_likelihood`],
+//! [`Rule::refit`], [`induce_outcomes`] and [`explain_example`].
 
 mod bits;
 mod explain;
