@@ -28,6 +28,12 @@ fn recovers(fixture: &str, seed: u64) {
     let report = learn_rule_set(&refs, &weights, rs.action, &symbols, &params);
     let learned = report.rule_set.to_ast(&symbols);
     common::assert_same_rules(&learned, &truth, 0.05);
+    // The probabilities are the maximum-likelihood ones for the true rules on this
+    // sample (the 0.05 above is mostly sampling noise: the deictic rule covers ~70 of
+    // the 2,000 examples).
+    let mut refit = rs.clone();
+    refit.refit(&refs, &weights, params.p_min);
+    common::assert_same_rules(&learned, &refit.to_ast(&symbols), 0.002);
 }
 
 #[test]
