@@ -17,8 +17,28 @@ pub fn holds_all(lits: &[Lit], state: &State, sub: &[ObjId]) -> bool {
 /// `restriction` holds in the before-state with the new variable (index `sub.len()`)
 /// bound to it. `None` when no object or several qualify.
 pub fn resolve_reference(restriction: &[Lit], ex: &Example, sub: &mut Vec<ObjId>) -> Option<ObjId> {
+    let var = sub.len() as u8;
+    // A positive literal on the new variable names its candidates among the true atoms
+    // of its predicate; otherwise every object is a candidate.
+    let anchor = restriction
+        .iter()
+        .find(|l| l.positive() && l.mentions_var(var));
+    let mut from_atoms: Vec<ObjId> = Vec::new();
+    let candidates: &[ObjId] = match anchor {
+        Some(&l) => {
+            for atom in ex.before.atoms_of(l.pred()) {
+                if let Some(o) = anchor_object(l, atom, var, sub) {
+                    from_atoms.push(o);
+                }
+            }
+            from_atoms.sort_unstable();
+            from_atoms.dedup();
+            &from_atoms
+        }
+        None => &ex.objects,
+    };
     let mut found = None;
-    for &o in &ex.objects {
+    for &o in candidates {
         if sub.contains(&o) {
             continue;
         }
@@ -33,6 +53,29 @@ pub fn resolve_reference(restriction: &[Lit], ex: &Example, sub: &mut Vec<ObjId>
         }
     }
     found
+}
+
+/// The object `atom` gives the new variable `var` if it agrees with `l` on the bound
+/// arguments.
+fn anchor_object(l: Lit, atom: &super::atom::GroundAtom, var: u8, sub: &[ObjId]) -> Option<ObjId> {
+    let mut obj = None;
+    for (i, a) in l.args().enumerate() {
+        let o = atom.arg(i)?;
+        match a {
+            super::literal::Arg::Var(v) if v == var => obj = Some(o),
+            super::literal::Arg::Var(v) => {
+                if sub.get(v as usize) != Some(&o) {
+                    return None;
+                }
+            }
+            super::literal::Arg::Obj(c) => {
+                if c != o {
+                    return None;
+                }
+            }
+        }
+    }
+    obj
 }
 
 /// Binds a rule's variables in `ex`: the action arguments (the rule's action symbol must
@@ -113,6 +156,46 @@ mod tests {
             &mut sub
         ));
         assert_eq!(sub[1], ObjId(1));
+    }
+
+    #[test]
+    fn a_binary_anchor_finds_the_same_object_as_a_scan() {
+        const ON: PredId = PredId(2);
+        let on = |a: u16, b: u16| GroundAtom::new(ON, &[ObjId(a), ObjId(b)]);
+        let before = State::new(vec![
+            on(1, 0),
+            on(2, 0),
+            on(3, 1),
+            GroundAtom::new(BLOCKED, &[ObjId(2)]),
+        ]);
+        let e = Example::new(ActionId(0), vec![ObjId(0)], before.clone(), before);
+        let on_x = Lit::new(
+            true,
+            ON,
+            &[
+                super::super::literal::Arg::Var(1),
+                super::super::literal::Arg::Var(0),
+            ],
+        );
+        let mut sub = vec![ObjId(0)];
+        assert_eq!(
+            resolve_reference(&[on_x], &e, &mut sub),
+            None,
+            "two objects are on x"
+        );
+        let restriction = [on_x, Lit::vars(BLOCKED, &[1])];
+        assert_eq!(
+            resolve_reference(&restriction, &e, &mut sub),
+            Some(ObjId(2))
+        );
+        // The same restriction without a positive anchor scans every object.
+        let negated = [
+            on_x.negated(),
+            Lit::vars(BLOCKED, &[1]).negated(),
+            Lit::vars(PLANE, &[1]).negated(),
+        ];
+        assert_eq!(resolve_reference(&negated, &e, &mut sub), Some(ObjId(3)));
+        assert_eq!(sub, vec![ObjId(0)]);
     }
 
     #[test]

@@ -2,7 +2,7 @@
 //! listed is false.
 
 use super::atom::GroundAtom;
-use super::symbols::ObjId;
+use super::symbols::{ObjId, PredId};
 
 #[derive(Clone, Debug, Default, PartialEq, Eq, Hash)]
 pub struct State {
@@ -22,6 +22,13 @@ impl State {
 
     pub fn atoms(&self) -> &[GroundAtom] {
         &self.atoms
+    }
+
+    /// The true atoms of one predicate (contiguous, as atoms sort by predicate first).
+    pub fn atoms_of(&self, pred: PredId) -> &[GroundAtom] {
+        let lo = self.atoms.partition_point(|a| a.pred() < pred);
+        let hi = lo + self.atoms[lo..].partition_point(|a| a.pred() == pred);
+        &self.atoms[lo..hi]
     }
 
     pub fn len(&self) -> usize {
