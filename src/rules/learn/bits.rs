@@ -61,7 +61,6 @@ impl Bits {
         self.words.iter().all(|&w| w == 0)
     }
 
-    #[cfg(test)]
     pub fn count(&self) -> usize {
         self.words.iter().map(|w| w.count_ones() as usize).sum()
     }

@@ -378,6 +378,7 @@ pub(crate) fn run(ws: &mut Workspace<'_>, seed: u64, max_refs: usize, max_steps:
                     let mut refs = rule.refs.clone();
                     refs.push(vec![atom]);
                     let t = ws.table_of(&refs);
+                    ws.ensure(t, &rule.cov);
                     let mut cov = rule.cov.clone();
                     cov.and_with(&ws.table(t).valid);
                     if let Some(c) = Cand::with_cov(ws, t, refs, rule.context.clone(), cov) {

@@ -42,12 +42,16 @@ impl Hasher for FxHasher {
 
 pub(crate) type FxMap<K, V> = HashMap<K, V, BuildHasherDefault<FxHasher>>;
 
-/// The substitutions of one list of deictic references in every example.
+/// The substitutions of one list of deictic references in every example, computed on
+/// demand: a rule tried with one more reference only needs the examples it covers.
 pub(crate) struct Table {
     pub nvars: usize,
     subs: Vec<ObjId>,
-    /// Examples where every reference picks out exactly one object.
+    /// Examples where every reference picks out exactly one object (among `computed`).
     pub valid: Bits,
+    computed: Bits,
+    /// The table of all references but the last, and the last restriction.
+    parent: Option<(usize, Vec<Lit>)>,
 }
 
 impl Table {
@@ -109,7 +113,8 @@ impl<'a> Workspace<'a> {
         &self.tables[t]
     }
 
-    /// The binding table of `refs`, built from the table of its prefix.
+    /// The binding table of `refs` (nothing computed yet beyond the action arguments;
+    /// see [`Workspace::ensure`]).
     pub fn table_of(&mut self, refs: &[Vec<Lit>]) -> usize {
         if let Some(&t) = self.table_index.get(refs) {
             return t;
@@ -131,33 +136,20 @@ impl<'a> Workspace<'a> {
                     nvars: self.arity,
                     subs,
                     valid,
+                    computed: Bits::ones(n),
+                    parent: None,
                 }
             }
             Some((last, prefix)) => {
                 let p = self.table_of(prefix);
-                let parent = &self.tables[p];
-                let nvars = parent.nvars + 1;
-                let mut valid = Bits::zeros(n);
-                let mut subs = Vec::with_capacity(n * nvars);
-                let mut sub = Vec::with_capacity(nvars);
-                for i in 0..n {
-                    sub.clear();
-                    sub.extend_from_slice(parent.sub(i));
-                    let found = if parent.valid.get(i) {
-                        resolve_reference(last, self.exs[i], &mut sub)
-                    } else {
-                        None
-                    };
-                    match found {
-                        Some(o) => {
-                            valid.set(i);
-                            sub.push(o);
-                        }
-                        None => sub.push(ObjId(0)),
-                    }
-                    subs.extend_from_slice(&sub);
+                let nvars = self.tables[p].nvars + 1;
+                Table {
+                    nvars,
+                    subs: vec![ObjId(0); n * nvars],
+                    valid: Bits::zeros(n),
+                    computed: Bits::zeros(n),
+                    parent: Some((p, last.clone())),
                 }
-                Table { nvars, subs, valid }
             }
         };
         let t = self.tables.len();
@@ -166,11 +158,50 @@ impl<'a> Workspace<'a> {
         t
     }
 
+    /// Computes table `t` on the examples in `mask` (and its ancestors with it).
+    pub fn ensure(&mut self, t: usize, mask: &Bits) {
+        let mut todo = mask.clone();
+        todo.and_not_with(&self.tables[t].computed);
+        if todo.is_empty() {
+            return;
+        }
+        let Some((p, last)) = self.tables[t].parent.clone() else {
+            return;
+        };
+        self.ensure(p, &todo);
+        // INVARIANT: a parent table is created before its children, so `p < t`.
+        let (left, right) = self.tables.split_at_mut(t);
+        let (parent, child) = (&left[p], &mut right[0]);
+        let nvars = child.nvars;
+        let mut sub = Vec::with_capacity(nvars);
+        for i in todo.iter() {
+            child.computed.set(i);
+            if !parent.valid.get(i) {
+                continue;
+            }
+            sub.clear();
+            sub.extend_from_slice(parent.sub(i));
+            if let Some(o) = resolve_reference(&last, self.exs[i], &mut sub) {
+                sub.push(o);
+                child.subs[i * nvars..(i + 1) * nvars].copy_from_slice(&sub);
+                child.valid.set(i);
+            }
+        }
+    }
+
+    /// Computes table `t` on every example.
+    pub fn ensure_all(&mut self, t: usize) {
+        if self.tables[t].computed.count() < self.n() {
+            self.ensure(t, &Bits::ones(self.n()));
+        }
+    }
+
     /// The examples (valid in table `t`) where `lit` holds in the before-state.
     pub fn lit_bits(&mut self, t: usize, lit: Lit) -> Rc<Bits> {
         if let Some(b) = self.lit_bits.get(&(t, lit)) {
             return b.clone();
         }
+        self.ensure_all(t);
         let bits = if !lit.positive() {
             let mut b = self.tables[t].valid.clone();
             b.and_not_with(&self.lit_bits(t, lit.atom()));
@@ -192,6 +223,7 @@ impl<'a> Workspace<'a> {
 
     /// The examples a rule with references `t` and this context covers.
     pub fn coverage(&mut self, t: usize, context: &[Lit]) -> Bits {
+        self.ensure_all(t);
         let mut cov = self.tables[t].valid.clone();
         for &l in context {
             let b = self.lit_bits(t, l);
@@ -205,6 +237,7 @@ impl<'a> Workspace<'a> {
         if let Some(f) = self.fits.get(&(t, cov.clone())) {
             return f.clone();
         }
+        self.ensure(t, cov);
         let fit = Rc::new(induce(self, t, cov));
         self.fits.insert((t, cov.clone()), fit.clone());
         fit
