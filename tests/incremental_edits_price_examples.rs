@@ -125,3 +125,32 @@ fn edits_agree_with_refitting_and_fit_the_example() {
         fitted.score()
     );
 }
+
+#[test]
+fn the_default_rule_alone_prices_a_new_rule() {
+    let (mut symbols, truth, _) = common::truth("eq1.rules");
+    let examples = common::sampled_examples(&truth, &mut symbols, 300, 42);
+    let refs: Vec<&Example> = examples.iter().collect();
+    let weights = vec![1.0; refs.len()];
+    let params = LearnParams::default();
+    let mut empty = capel::rules::RuleSet::new(truth.action);
+    let voids: Vec<&Example> = refs.iter().copied().filter(|e| e.is_void()).collect();
+    empty.refit(&voids, &vec![1.0; voids.len()], params.p_min);
+    let fitted = Fitted::new(empty, &voids, &weights, &symbols, params);
+    assert!(
+        fitted.score().abs() < 1e-9,
+        "only unchanged examples: {}",
+        fitted.score()
+    );
+    let opened = refs.iter().find(|e| !e.is_void()).unwrap();
+    let (s, edit) = fitted.score_with(opened, 1.0);
+    assert!(matches!(edit, Edit::NewRule(_)), "{edit:?}");
+    // Calling it noise would cost the default rule's fit with one changed example.
+    let n = voids.len() as f64;
+    let noise =
+        capel::rules::DefaultRule::fit(n, 1.0, params.p_min).log_likelihood(n, 1.0, params.p_min);
+    assert!(s > noise + 5.0, "new rule {s}, noise {noise}");
+    let (s, edit) = fitted.score_without(0);
+    assert_eq!(edit, Edit::Refit);
+    assert!(s.abs() < 1e-9);
+}

@@ -208,7 +208,7 @@ impl<'a> Fitted<'a> {
     /// example of another rule; the rule's outcomes are re-induced.
     fn drop_literal(&self, ex: &Example, w: f64) -> Option<(f64, Edit)> {
         let mut best: Option<(f64, Edit)> = None;
-        let lits = self.rule_set.literal_count() - 1;
+        let lits = self.rule_set.literal_count().saturating_sub(1);
         for (j, rule) in self.rule_set.rules.iter().enumerate() {
             'lits: for l in 0..rule.context.len() {
                 let mut cand = rule.clone();
