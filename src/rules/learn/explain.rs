@@ -1,7 +1,7 @@
 //! ExplainExamples (Pasula et al. 2007, Sec. 5.2): a rule built from one example (its
 //! action arguments, deictic references to the other objects that changed, and every
-//! literal over those variables as context), then trimmed greedily against the default
-//! rule alone.
+//! literal over those variables as context), then trimmed greedily in the context of
+//! the rules learned so far.
 
 use crate::logic::{Example, Lit, ObjId, resolve_reference};
 
