@@ -17,8 +17,28 @@ pub fn holds_all(lits: &[Lit], state: &State, sub: &[ObjId]) -> bool {
 /// `restriction` holds in the before-state with the new variable (index `sub.len()`)
 /// bound to it. `None` when no object or several qualify.
 pub fn resolve_reference(restriction: &[Lit], ex: &Example, sub: &mut Vec<ObjId>) -> Option<ObjId> {
+    let var = sub.len() as u8;
+    // A positive literal on the new variable names its candidates among the true atoms
+    // of its predicate; otherwise every object is a candidate.
+    let anchor = restriction
+        .iter()
+        .find(|l| l.positive() && l.mentions_var(var));
+    let mut from_atoms: Vec<ObjId> = Vec::new();
+    let candidates: &[ObjId] = match anchor {
+        Some(&l) => {
+            for atom in ex.before.atoms_of(l.pred()) {
+                if let Some(o) = anchor_object(l, atom, var, sub) {
+                    from_atoms.push(o);
+                }
+            }
+            from_atoms.sort_unstable();
+            from_atoms.dedup();
+            &from_atoms
+        }
+        None => &ex.objects,
+    };
     let mut found = None;
-    for &o in &ex.objects {
+    for &o in candidates {
         if sub.contains(&o) {
             continue;
         }
@@ -33,6 +53,29 @@ pub fn resolve_reference(restriction: &[Lit], ex: &Example, sub: &mut Vec<ObjId>
         }
     }
     found
+}
+
+/// The object `atom` gives the new variable `var` if it agrees with `l` on the bound
+/// arguments.
+fn anchor_object(l: Lit, atom: &super::atom::GroundAtom, var: u8, sub: &[ObjId]) -> Option<ObjId> {
+    let mut obj = None;
+    for (i, a) in l.args().enumerate() {
+        let o = atom.arg(i)?;
+        match a {
+            super::literal::Arg::Var(v) if v == var => obj = Some(o),
+            super::literal::Arg::Var(v) => {
+                if sub.get(v as usize) != Some(&o) {
+                    return None;
+                }
+            }
+            super::literal::Arg::Obj(c) => {
+                if c != o {
+                    return None;
+                }
+            }
+        }
+    }
+    obj
 }
 
 /// Binds a rule's variables in `ex`: the action arguments (the rule's action symbol must
@@ -68,4 +111,107 @@ pub fn outcome_explains(changes: &[Lit], ex: &Example, sub: &[ObjId]) -> bool {
     }
     // Literals in one outcome name distinct atoms, so counting suffices.
     explained == ex.added.len() + ex.removed.len()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::logic::{ActionId, GroundAtom, ObjId, PredId, State};
+
+    const PLANE: PredId = PredId(0);
+    const BLOCKED: PredId = PredId(1);
+
+    fn ex(atoms: &[(PredId, u16)], after: &[(PredId, u16)]) -> Example {
+        let s = |a: &[(PredId, u16)]| {
+            State::new(
+                a.iter()
+                    .map(|&(p, o)| GroundAtom::new(p, &[ObjId(o)]))
+                    .collect(),
+            )
+        };
+        Example::new(ActionId(0), vec![ObjId(0)], s(atoms), s(after))
+    }
+
+    #[test]
+    fn a_reference_must_pick_out_exactly_one_object() {
+        let restriction = [Lit::vars(PLANE, &[1]), Lit::vars(BLOCKED, &[1])];
+        let one = ex(&[(PLANE, 1), (BLOCKED, 1), (PLANE, 2)], &[]);
+        let mut sub = Vec::new();
+        assert!(bind(&[restriction.to_vec()], &one, &mut sub));
+        assert_eq!(sub, vec![ObjId(0), ObjId(1)]);
+        let two = ex(&[(PLANE, 1), (BLOCKED, 1), (PLANE, 2), (BLOCKED, 2)], &[]);
+        assert!(!bind(&[restriction.to_vec()], &two, &mut sub));
+        let none = ex(&[(PLANE, 1), (PLANE, 2)], &[]);
+        assert!(!bind(&[restriction.to_vec()], &none, &mut sub));
+    }
+
+    #[test]
+    fn a_reference_skips_objects_already_bound() {
+        // Object 0 (the action argument) is a blocked plane too, but it is bound.
+        let e = ex(&[(PLANE, 0), (BLOCKED, 0), (PLANE, 1), (BLOCKED, 1)], &[]);
+        let mut sub = Vec::new();
+        assert!(bind(
+            &[vec![Lit::vars(PLANE, &[1]), Lit::vars(BLOCKED, &[1])]],
+            &e,
+            &mut sub
+        ));
+        assert_eq!(sub[1], ObjId(1));
+    }
+
+    #[test]
+    fn a_binary_anchor_finds_the_same_object_as_a_scan() {
+        const ON: PredId = PredId(2);
+        let on = |a: u16, b: u16| GroundAtom::new(ON, &[ObjId(a), ObjId(b)]);
+        let before = State::new(vec![
+            on(1, 0),
+            on(2, 0),
+            on(3, 1),
+            GroundAtom::new(BLOCKED, &[ObjId(2)]),
+        ]);
+        let e = Example::new(ActionId(0), vec![ObjId(0)], before.clone(), before);
+        let on_x = Lit::new(
+            true,
+            ON,
+            &[
+                super::super::literal::Arg::Var(1),
+                super::super::literal::Arg::Var(0),
+            ],
+        );
+        let mut sub = vec![ObjId(0)];
+        assert_eq!(
+            resolve_reference(&[on_x], &e, &mut sub),
+            None,
+            "two objects are on x"
+        );
+        let restriction = [on_x, Lit::vars(BLOCKED, &[1])];
+        assert_eq!(
+            resolve_reference(&restriction, &e, &mut sub),
+            Some(ObjId(2))
+        );
+        // The same restriction without a positive anchor scans every object.
+        let negated = [
+            on_x.negated(),
+            Lit::vars(BLOCKED, &[1]).negated(),
+            Lit::vars(PLANE, &[1]).negated(),
+        ];
+        assert_eq!(resolve_reference(&negated, &e, &mut sub), Some(ObjId(3)));
+        assert_eq!(sub, vec![ObjId(0)]);
+    }
+
+    #[test]
+    fn an_outcome_explains_exactly_the_change() {
+        let e = ex(&[(PLANE, 0), (BLOCKED, 0)], &[(PLANE, 0)]);
+        let sub = [ObjId(0)];
+        let unblock = [Lit::vars(BLOCKED, &[0]).negated()];
+        assert!(outcome_explains(&unblock, &e, &sub));
+        assert!(
+            !outcome_explains(&[], &e, &sub),
+            "no-change misses the change"
+        );
+        // A change that already held is explained by an outcome that asserts it.
+        let e2 = ex(&[(PLANE, 0)], &[(PLANE, 0)]);
+        assert!(outcome_explains(&unblock, &e2, &sub));
+        assert!(outcome_explains(&[], &e2, &sub));
+        assert!(!outcome_explains(&[Lit::vars(BLOCKED, &[0])], &e2, &sub));
+    }
 }

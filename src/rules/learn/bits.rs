@@ -16,10 +16,10 @@ impl Bits {
         let mut b = Bits {
             words: vec![!0; n.div_ceil(64)],
         };
-        if n % 64 != 0 {
-            if let Some(last) = b.words.last_mut() {
-                *last = (1u64 << (n % 64)) - 1;
-            }
+        if !n.is_multiple_of(64)
+            && let Some(last) = b.words.last_mut()
+        {
+            *last = (1u64 << (n % 64)) - 1;
         }
         b
     }
@@ -52,6 +52,7 @@ impl Bits {
         }
     }
 
+    #[cfg(test)]
     pub fn intersects(&self, other: &Bits) -> bool {
         self.words.iter().zip(&other.words).any(|(a, b)| a & b != 0)
     }
@@ -60,7 +61,6 @@ impl Bits {
         self.words.iter().all(|&w| w == 0)
     }
 
-    #[cfg(test)]
     pub fn count(&self) -> usize {
         self.words.iter().map(|w| w.count_ones() as usize).sum()
     }

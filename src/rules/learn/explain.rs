@@ -1,11 +1,11 @@
 //! ExplainExamples (Pasula et al. 2007, Sec. 5.2): a rule built from one example (its
 //! action arguments, deictic references to the other objects that changed, and every
-//! literal over those variables as context), then trimmed greedily against the default
-//! rule alone.
+//! literal over those variables as context), then trimmed greedily in the context of
+//! the rules learned so far.
 
 use crate::logic::{Example, Lit, ObjId, resolve_reference};
 
-use super::search::Cand;
+use super::search::{Base, Cand};
 use super::workspace::{Workspace, tuples};
 
 /// References and context of the most specific rule that covers `ex`.
@@ -79,17 +79,24 @@ pub(crate) fn most_specific(
     (refs, context)
 }
 
-/// The score of `{rule, default}`: the rule on what it covers, the default on the rest.
-fn alone(ws: &mut Workspace<'_>, c: &Cand) -> f64 {
-    let (_, dll) = ws.default_fit(&c.cov);
-    c.fit.ll + dll - ws.params.alpha * c.literal_count() as f64
+/// The score of the current rule set with `c` integrated: `c` replaces every rule it
+/// overlaps, the default rule takes what no rule covers.
+fn in_context(c: &Cand, base: &Base) -> f64 {
+    base.score_with(&[], &[c])
 }
 
 /// Drops context literals, then restriction literals, one at a time while the score of
-/// `{rule, default}` improves (best drop first; ties drop negative literals first).
-pub(crate) fn trim(ws: &mut Workspace<'_>, refs: Vec<Vec<Lit>>, context: Vec<Lit>) -> Option<Cand> {
+/// the current rule set `base` with the rule integrated improves (best drop first;
+/// ties drop negative literals first). Pasula et al. trim against the default rule
+/// alone; trimming in context keeps a new rule from swallowing rules already learned.
+pub(crate) fn trim(
+    ws: &mut Workspace<'_>,
+    refs: Vec<Vec<Lit>>,
+    context: Vec<Lit>,
+    base: &Base,
+) -> Option<Cand> {
     let mut cur = Cand::build(ws, refs, context)?;
-    let mut score = alone(ws, &cur);
+    let mut score = in_context(&cur, base);
     loop {
         let mut best: Option<(f64, (bool, Lit), Cand)> = None;
         // Context drops: coverage without literal j via prefix and suffix intersections.
@@ -117,7 +124,7 @@ pub(crate) fn trim(ws: &mut Workspace<'_>, refs: Vec<Vec<Lit>>, context: Vec<Lit
                 cov,
                 fit,
             };
-            let s = alone(ws, &cand);
+            let s = in_context(&cand, base);
             let key = (lit.positive(), lit);
             if s > score + 1e-12
                 && best
@@ -140,7 +147,7 @@ pub(crate) fn trim(ws: &mut Workspace<'_>, refs: Vec<Vec<Lit>>, context: Vec<Lit
                     let Some(cand) = Cand::build(ws, refs, cur.context.clone()) else {
                         continue;
                     };
-                    let s = alone(ws, &cand);
+                    let s = in_context(&cand, base);
                     let key = (lit.positive(), lit);
                     if s > score + 1e-12
                         && best

@@ -1,9 +1,15 @@
 //! Learning a rule set from weighted examples: the greedy search of Pasula, Zettlemoyer &
 //! Kaelbling (2007) over rule sets, with outcome induction by ADD and REMOVE. Hands a
 //! [`RuleSet`] (and its score and search trace) to the printer or to CAPEL.
+//!
+//! CAPEL learns per cluster with [`learn_rule_set`] (members and their weights `w_e`),
+//! and prices moving one example with [`Fitted::score_with`] / [`Fitted::score_without`];
+//! the pieces are public too: [`RuleSet::coverage`], [`RuleSet::log_likelihood`],
+//! [`Rule::refit`], [`induce_outcomes`] and [`explain_example`].
 
 mod bits;
 mod explain;
+mod incremental;
 mod outcomes;
 mod search;
 mod workspace;
@@ -14,6 +20,7 @@ use super::rule::Rule;
 use super::rule_set::RuleSet;
 use super::score::{DEFAULT_ALPHA, DEFAULT_P_MIN, Score, ScoreParams};
 
+pub use incremental::{Edit, Fitted};
 pub use outcomes::lifted_change;
 
 /// Learner settings.
