@@ -123,6 +123,21 @@ enum Command {
         #[arg(long)]
         domain: Option<PathBuf>,
     },
+    /// The main job on the embedded box-handle scenario: collect experience, learn with
+    /// CAPEL, print the rules, plan and execute opening, then closing and locking the door.
+    Demo {
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// How many actions to learn.
+        #[arg(long, default_value_t = 9)]
+        k: usize,
+        /// Experiences to collect (default: the scenario's 500).
+        #[arg(short = 'n', long)]
+        experiences: Option<u64>,
+        /// Keep the dataset and the model in this directory.
+        #[arg(short = 'o', long)]
+        output: Option<PathBuf>,
+    },
     /// Semantic diff of two models: exit 0 when equal, 1 when different, 2 on error.
     Diff {
         a: PathBuf,
@@ -347,6 +362,17 @@ fn main() -> ExitCode {
             &output,
         )
         .map(|()| true),
+        Command::Demo {
+            seed,
+            k,
+            experiences,
+            output,
+        } => commands::demo::run(&commands::demo::DemoArgs {
+            seed,
+            k,
+            experiences,
+            out: output.as_deref(),
+        }),
         Command::Collect {
             scenario,
             experiences,
