@@ -36,7 +36,7 @@ fn a_hand_edit_is_reported_exactly() {
         .iter()
         .map(|e| (e.kind, e.scope.as_str(), e.what.as_str()))
         .collect();
-    let scope = "action c5 / rule (c5 ?x) :deictic ((?y (and (blocked ?y)))) :context (and (box ?x) (blocking ?x))";
+    let scope = "action c5 / rule (c5 ?x) :deictic ((?y (and (blocked ?y)))) :context (and (blocking ?x) (box ?x))";
     assert_eq!(
         got,
         vec![
@@ -63,7 +63,7 @@ fn a_removed_rule_and_an_added_outcome_are_reported() {
             "      :context (and (handle ?x) (jointOpen ?x))\n      :outcomes ((0.9 (and (jointClosed ?x) (not (jointOpen ?x))))\n                 (0.1 (and)))))",
             "      :context (and (handle ?x) (jointOpen ?x))\n      :outcomes ((0.9 (and (jointClosed ?x) (not (jointOpen ?x))))\n                 (0.05 (and))\n                 (0.05 noise))))",
         )
-        .replace("  (action c6 :direction (0.0 -1.0 0.0) :experiences 38\n    (rule\n      :action (c6 ?x)\n      :deictic ((?y (and (blocked ?y))))\n      :context (and (box ?x) (blocking ?x))\n      :outcomes ((0.7 (and (not (blocked ?y)) (not (blocking ?x))))\n                 (0.3 (and))))))", "  (action c6 :direction (0.0 -1.0 0.0) :experiences 38))");
+        .replace("  (action c6 :direction (0.0 -1.0 0.0) :experiences 38\n    (rule\n      :action (c6 ?x)\n      :deictic ((?y (and (blocked ?y))))\n      :context (and (blocking ?x) (box ?x))\n      :outcomes ((0.7 (and (not (blocked ?y)) (not (blocking ?x))))\n                 (0.3 (and))))))", "  (action c6 :direction (0.0 -1.0 0.0) :experiences 38))");
     let d = diff_models(&model(HAND), &model(&edited), Tolerance::default());
     let got: Vec<(Kind, String)> = d
         .entries
@@ -75,7 +75,7 @@ fn a_removed_rule_and_an_added_outcome_are_reported() {
         vec![
             (Kind::Changed, "action c4 / rule (c4 ?x) :context (and (handle ?x) (jointOpen ?x)) | outcome (and): 0.1 -> 0.05".to_string()),
             (Kind::Added, "action c4 / rule (c4 ?x) :context (and (handle ?x) (jointOpen ?x)) | outcome (0.05 noise)".to_string()),
-            (Kind::Removed, "action c6 | rule (c6 ?x) :deictic ((?y (and (blocked ?y)))) :context (and (box ?x) (blocking ?x))".to_string()),
+            (Kind::Removed, "action c6 | rule (c6 ?x) :deictic ((?y (and (blocked ?y)))) :context (and (blocking ?x) (box ?x))".to_string()),
         ]
     );
 }
