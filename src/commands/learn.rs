@@ -12,6 +12,8 @@ use crate::logic::{PredId, Symbols};
 use crate::syntax::ast::{File, Model};
 use crate::syntax::{Diagnostics, Problem, Span, print_checked};
 
+use super::learn_rules::valid_name;
+
 #[derive(Clone, Debug)]
 pub struct LearnArgs<'a> {
     pub data: &'a Path,
@@ -91,14 +93,6 @@ pub fn learn_model(args: &LearnArgs<'_>) -> Result<(Model, cluster::Clustering),
         Some(&args.data.display().to_string()),
     );
     Ok((model, c))
-}
-
-fn valid_name(s: &str) -> bool {
-    let mut chars = s.chars();
-    chars
-        .next()
-        .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
-        && chars.all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-'))
 }
 
 /// Runs `capel learn`, printing its timing to standard error.

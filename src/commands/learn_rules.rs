@@ -76,7 +76,8 @@ pub fn learn_model(args: &LearnRulesArgs<'_>) -> Result<Model, Diagnostics> {
     })
 }
 
-fn valid_name(s: &str) -> bool {
+/// Whether `s` can name a model (the output file's stem names it).
+pub(super) fn valid_name(s: &str) -> bool {
     let mut chars = s.chars();
     chars
         .next()
