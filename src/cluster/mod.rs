@@ -296,9 +296,9 @@ enum Phase {
 }
 
 /// Alternates the update step and the assignment step until the objective stops
-/// changing. An iteration whose objective would rise is not taken (the partition before
-/// it is kept and the phase ends), so the objective never rises from one accepted
-/// iteration to the next.
+/// changing. Moves whose joint effect would raise the objective are not taken (then the
+/// best-gaining half of them is tried, and so on; when even one move would raise it the
+/// phase ends), so the objective never rises from one iteration to the next.
 fn coupled(
     part: &mut Partition,
     input: &Input<'_>,
@@ -324,17 +324,28 @@ fn coupled(
     let mut it = 0;
     while it < params.max_iterations {
         it += 1;
-        let assign = moves::assignment_step(part, input, params, phase == Phase::Joint);
-        if assign == part.assign {
+        let moves = moves::assignment_step(part, input, params, phase == Phase::Joint);
+        if moves.is_empty() {
             break;
         }
-        let mut next = part.clone();
-        next.assign = assign;
-        update(&mut next, input, params);
-        let value = objective(&next);
-        if value > last + 1e-9 * last.abs().max(1.0) {
-            break;
+        // All moves at once; should the loss rise (moves chosen against fixed models can
+        // conflict), the best-gaining half, quarter, ... of them.
+        let mut accepted = None;
+        let mut take = moves.len();
+        while take > 0 {
+            let mut next = part.clone();
+            for m in &moves[..take] {
+                next.assign[m.e] = m.to;
+            }
+            update(&mut next, input, params);
+            let value = objective(&next);
+            if value <= last + 1e-9 * last.abs().max(1.0) {
+                accepted = Some((next, value));
+                break;
+            }
+            take /= 2;
         }
+        let Some((next, value)) = accepted else { break };
         *part = next;
         trace.push(value);
         if (last - value).abs() <= 1e-9 * last.abs().max(1.0) {

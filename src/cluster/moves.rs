@@ -489,15 +489,24 @@ impl EditCache {
     }
 }
 
+/// A proposed move: experience, target cluster, similarity gain over staying.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct Move {
+    pub e: usize,
+    pub to: usize,
+    pub gain: f64,
+}
+
 /// The assignment step: every experience goes to the cluster of highest similarity
 /// (`with_action`: sim_action + sim_effect; otherwise sim_effect alone) when that beats
 /// staying by more than the threshold. Models are fixed while the moves are chosen.
+/// Returns the moves, largest gain first (ties by experience).
 pub(super) fn assignment_step(
     part: &Partition,
     input: &Input<'_>,
     params: &Params,
     with_action: bool,
-) -> Vec<usize> {
+) -> Vec<Move> {
     let members = part.members();
     let views: Vec<View<'_>> = (0..part.k())
         .map(|c| View::new(part, c, &members[c], input, params.learn.p_min))
@@ -528,11 +537,26 @@ pub(super) fn assignment_step(
                     best = (k, sim);
                 }
             }
-            if best.0 != l && best.1 - stay > params.threshold {
-                best.0
-            } else {
-                l
-            }
+            (best.0 != l && best.1 - stay > params.threshold).then_some(Move {
+                e,
+                to: best.0,
+                gain: best.1 - stay,
+            })
         })
-        .collect()
+        .collect::<Vec<Option<Move>>>()
+        .into_iter()
+        .flatten()
+        .collect::<Vec<Move>>()
+        .tap_sort()
+}
+
+trait TapSort {
+    fn tap_sort(self) -> Self;
+}
+
+impl TapSort for Vec<Move> {
+    fn tap_sort(mut self) -> Self {
+        self.sort_by(|a, b| b.gain.total_cmp(&a.gain).then(a.e.cmp(&b.e)));
+        self
+    }
 }
