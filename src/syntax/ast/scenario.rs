@@ -141,7 +141,7 @@ pub struct PoseSetting {
 }
 
 /// `(:collect :experiences 500 :noise-deg 10.0 :force-limit 40.0 ...)`; unset fields
-/// take the defaults of [`CollectPlan::default`].
+/// take the simulator's defaults (`sim::ActionSettings::from_plan`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct CollectPlan {
     pub experiences: Option<Spanned<u64>>,
