@@ -1,6 +1,6 @@
-//! Planning with learned rules: ground a model over a scenario's objects ([`ground`]),
-//! propagate beliefs through the ground rules ([`belief`]), plan with PRADA ([`prada`]);
-//! [`exact`] is an expectimax planner for small problems, used to test PRADA.
+//! Planning with learned rules: ground a model over a scenario's objects ([`Grounding`]),
+//! propagate beliefs through the ground rules ([`Belief`]), plan with PRADA ([`plan`]);
+//! [`expectimax`] is an exact planner for small problems, used to test PRADA.
 
 mod belief;
 mod exact;

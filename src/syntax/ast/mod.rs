@@ -1,6 +1,6 @@
 //! The spanned AST of every capel file kind, one file per concept.
 //!
-//! Built only by [`crate::syntax::parse`], printed only by [`crate::syntax::print`].
+//! Built by [`crate::syntax::parse_file`], printed by [`crate::syntax::print_file`].
 
 mod domain;
 mod formula;
