@@ -8,6 +8,7 @@ pub mod check;
 pub mod cluster;
 pub mod commands;
 pub mod diff;
+pub mod eval;
 pub mod experience;
 pub mod export;
 pub mod io;

@@ -123,6 +123,35 @@ enum Command {
         #[arg(long)]
         domain: Option<PathBuf>,
     },
+    /// The paper's evaluation: collect (or reuse) datasets, learn every strategy x K x init
+    /// x dataset, run the centroid, distribution and planning tests, write the report.
+    Eval {
+        #[arg(required = true)]
+        scenarios: Vec<PathBuf>,
+        /// The sweep directory (data/, runs/, runs.csv, summary.md, fig5-*.svg/png).
+        #[arg(short = 'o', long)]
+        output: PathBuf,
+        /// Datasets per scenario, numbered 1.. (the number is the collection seed).
+        #[arg(long, default_value_t = 3)]
+        datasets: u64,
+        /// Values of K: `5..12` (inclusive) or `5,6,9`.
+        #[arg(long, default_value = "5..12", value_parser = commands::eval::parse_ks)]
+        k: std::vec::Vec<usize>,
+        /// Initialisations per setting, numbered 1.. (the clustering seed).
+        #[arg(long, default_value_t = 5)]
+        inits: u64,
+        /// `all` or a comma-separated list.
+        #[arg(long, default_value = "all", value_parser = commands::eval::parse_strategies)]
+        strategies: std::vec::Vec<capel::cluster::Strategy>,
+        /// Experiences per dataset (default: the scenario's `:collect :experiences`).
+        #[arg(long)]
+        experiences: Option<u64>,
+        /// Threads (default: one per core).
+        #[arg(long)]
+        jobs: Option<usize>,
+        #[arg(long)]
+        domain: Option<PathBuf>,
+    },
     /// The main job on the embedded box-handle scenario: collect experience, learn with
     /// CAPEL, print the rules, plan and execute opening, then closing and locking the door.
     Demo {
@@ -361,6 +390,28 @@ fn main() -> ExitCode {
             task.as_deref(),
             &output,
         )
+        .map(|()| true),
+        Command::Eval {
+            scenarios,
+            output,
+            datasets,
+            k,
+            inits,
+            strategies,
+            experiences,
+            jobs,
+            domain,
+        } => commands::eval::run(&capel::eval::SweepArgs {
+            scenarios,
+            domain,
+            out: output,
+            datasets,
+            ks: k,
+            inits,
+            strategies,
+            experiences,
+            jobs,
+        })
         .map(|()| true),
         Command::Demo {
             seed,

@@ -17,7 +17,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 pub use effect::{EffCounts, EffMode, EffectClass, effect_class};
-pub use model::to_model;
+pub use model::{canonical_order, to_model};
 pub use partition::{Loss, Partition, Weighting};
 
 use crate::logic::{ActionId, Example, PredId, Symbols};

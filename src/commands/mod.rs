@@ -5,6 +5,7 @@ pub mod check;
 pub mod collect;
 pub mod demo;
 pub mod diff;
+pub mod eval;
 pub mod export;
 pub mod fmt;
 pub mod learn;

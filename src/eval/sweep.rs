@@ -1,0 +1,269 @@
+//! The sweep: collect (or reuse) datasets, learn every strategy x K x init x dataset,
+//! evaluate, and keep each finished run as its own JSON file, so a killed sweep resumes
+//! where it stopped. Hands run files to the report.
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::cluster::{self, Input, Params, Strategy, canonical_order};
+use crate::experience::read_examples;
+use crate::io::write_atomic;
+use crate::load::load_scenario;
+use crate::logic::{PredId, Symbols};
+use crate::rules::learn::LearnParams;
+use crate::sim::{Scene, collect};
+
+use super::evaluate;
+
+/// What `capel eval` sweeps over.
+#[derive(Clone, Debug)]
+pub struct SweepArgs {
+    pub scenarios: Vec<PathBuf>,
+    pub domain: Option<PathBuf>,
+    pub out: PathBuf,
+    /// Datasets 1..=datasets (the dataset number is its collection seed).
+    pub datasets: u64,
+    pub ks: Vec<usize>,
+    /// Initialisations 1..=inits (the clustering seed).
+    pub inits: u64,
+    pub strategies: Vec<Strategy>,
+    /// Experiences per dataset (default: the scenario's `:collect :experiences`).
+    pub experiences: Option<u64>,
+    pub jobs: Option<usize>,
+}
+
+/// One finished run, as stored in `DIR/runs/*.json`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunRecord {
+    pub scenario: String,
+    pub dataset: u64,
+    pub strategy: String,
+    pub k: usize,
+    pub init: u64,
+    pub loss: f64,
+    pub loss_action: f64,
+    pub loss_likelihood: f64,
+    pub loss_penalty: f64,
+    pub loss_eff: f64,
+    pub iterations: usize,
+    pub centroid: f64,
+    pub distribution: f64,
+    pub planning: f64,
+    pub learn_seconds: f64,
+    pub eval_seconds: f64,
+}
+
+impl RunRecord {
+    pub fn file_name(scenario: &str, dataset: u64, strategy: &str, k: usize, init: u64) -> String {
+        format!("{scenario}-d{dataset}-{strategy}-k{k}-i{init}.json")
+    }
+}
+
+fn io_err(path: &Path, e: impl std::fmt::Display) -> miette::Report {
+    miette::miette!(
+        help = "check that the directory exists and is writable",
+        "cannot write `{}`: {e}",
+        path.display()
+    )
+}
+
+struct Prepared {
+    scene: Scene,
+    scenario: crate::syntax::ast::Scenario,
+    domain: crate::syntax::ast::Domain,
+    symbols: Symbols,
+    types: Vec<PredId>,
+    action: crate::logic::ActionId,
+    template: String,
+    /// Per dataset: examples and commanded directions.
+    data: Vec<(Vec<crate::logic::Example>, Vec<[f64; 3]>)>,
+}
+
+fn prepare(args: &SweepArgs, path: &Path) -> miette::Result<Prepared> {
+    let (scenario, domain, _) = load_scenario(path, args.domain.as_deref())?;
+    let scene = Scene::load(&scenario, path)?;
+    let mut symbols = Symbols::from_domain(&domain).map_err(|e| miette::miette!("{e}"))?;
+    let template = domain
+        .actions
+        .first()
+        .map(|a| a.name.node.clone())
+        .ok_or_else(|| miette::miette!("domain `{}` has no action template", domain.name.node))?;
+    let action = symbols
+        .action(&template)
+        .ok_or_else(|| miette::miette!("action `{template}` is not interned"))?;
+    let data_dir = args.out.join("data");
+    std::fs::create_dir_all(&data_dir).map_err(|e| io_err(&data_dir, e))?;
+    let mut data = Vec::new();
+    for d in 1..=args.datasets {
+        let file = data_dir.join(format!("{}-{d}.jsonl", scene.name));
+        if !file.exists() {
+            let n = args.experiences.unwrap_or(scene.experiences);
+            let ds = collect(&scene, n, d)?;
+            write_atomic(&file, ds.to_jsonl()?.as_bytes()).map_err(|e| io_err(&file, e))?;
+        }
+        let ds = read_examples(&file, &mut symbols)?;
+        let dirs = ds.experiences.iter().map(|e| e.direction).collect();
+        data.push((ds.examples, dirs));
+    }
+    let types = domain
+        .types
+        .iter()
+        .filter_map(|t| symbols.predicate(&t.node))
+        .collect();
+    Ok(Prepared {
+        scene,
+        scenario,
+        domain,
+        symbols,
+        types,
+        action,
+        template,
+        data,
+    })
+}
+
+struct Job {
+    scenario: usize,
+    dataset: u64,
+    strategy: Strategy,
+    k: usize,
+    init: u64,
+    path: PathBuf,
+}
+
+fn run_one(p: &Prepared, job: &Job) -> miette::Result<RunRecord> {
+    let (examples, dirs) = &p.data[(job.dataset - 1) as usize];
+    let input = Input::new(examples, dirs, &p.symbols, p.action, &p.types);
+    let params = Params {
+        k: job.k,
+        seed: job.init,
+        learn: LearnParams {
+            seed: job.init,
+            ..Default::default()
+        },
+        ..Params::default()
+    };
+    let t = Instant::now();
+    let c = cluster::run(&input, &params, job.strategy);
+    let name = format!("{}-eval", p.scene.name);
+    let model = cluster::to_model(
+        &c,
+        &input,
+        &params,
+        job.strategy,
+        &name,
+        &p.domain.name,
+        &p.template,
+        None,
+    );
+    let learn_seconds = t.elapsed().as_secs_f64();
+    let members = c.partition.members();
+    let clusters: Vec<Vec<[f64; 3]>> = canonical_order(&c)
+        .iter()
+        .map(|&k| members[k].iter().map(|&e| dirs[e]).collect())
+        .collect();
+    let t = Instant::now();
+    let s = evaluate(
+        &p.scene,
+        &p.scenario,
+        &p.domain,
+        &model,
+        Some(&clusters),
+        job.init,
+    )?;
+    Ok(RunRecord {
+        scenario: p.scene.name.clone(),
+        dataset: job.dataset,
+        strategy: job.strategy.name().to_string(),
+        k: job.k,
+        init: job.init,
+        loss: c.loss.total(),
+        loss_action: c.loss.action,
+        loss_likelihood: c.loss.likelihood,
+        loss_penalty: c.loss.penalty,
+        loss_eff: c.loss.eff,
+        iterations: c.iterations,
+        centroid: s.centroid,
+        distribution: s.distribution.unwrap_or(0.0),
+        planning: s.planning,
+        learn_seconds,
+        eval_seconds: t.elapsed().as_secs_f64(),
+    })
+}
+
+/// Runs the sweep's unfinished runs, then rebuilds `runs.csv`, `timings.csv`,
+/// `summary.md` and the plots from every run file. Returns how many runs it ran.
+pub fn run_sweep(args: &SweepArgs) -> miette::Result<usize> {
+    let runs_dir = args.out.join("runs");
+    std::fs::create_dir_all(&runs_dir).map_err(|e| io_err(&runs_dir, e))?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(args.jobs.unwrap_or(0))
+        .build()
+        .map_err(|e| miette::miette!("cannot start the thread pool: {e}"))?;
+    pool.install(|| -> miette::Result<usize> {
+        let prepared: Vec<Prepared> = args
+            .scenarios
+            .iter()
+            .map(|p| prepare(args, p))
+            .collect::<miette::Result<_>>()?;
+        let mut jobs = Vec::new();
+        for (si, p) in prepared.iter().enumerate() {
+            for dataset in 1..=args.datasets {
+                for &strategy in &args.strategies {
+                    for &k in &args.ks {
+                        for init in 1..=args.inits {
+                            let path = runs_dir.join(RunRecord::file_name(
+                                &p.scene.name,
+                                dataset,
+                                strategy.name(),
+                                k,
+                                init,
+                            ));
+                            let finished = std::fs::read(&path)
+                                .ok()
+                                .is_some_and(|b| serde_json::from_slice::<RunRecord>(&b).is_ok());
+                            if !finished {
+                                jobs.push(Job {
+                                    scenario: si,
+                                    dataset,
+                                    strategy,
+                                    k,
+                                    init,
+                                    path,
+                                });
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        let bar = if std::io::stderr().is_terminal() {
+            ProgressBar::with_draw_target(Some(jobs.len() as u64), ProgressDrawTarget::stderr())
+        } else {
+            ProgressBar::hidden()
+        };
+        if let Ok(style) =
+            ProgressStyle::with_template("eval [{bar:40}] {pos}/{len} runs {elapsed} eta {eta}")
+        {
+            bar.set_style(style.progress_chars("=> "));
+        }
+        jobs.par_iter()
+            .map(|job| {
+                let r = run_one(&prepared[job.scenario], job)?;
+                let text = serde_json::to_string_pretty(&r)
+                    .map_err(|e| miette::miette!("cannot serialise a run: {e}"))?;
+                write_atomic(&job.path, text.as_bytes()).map_err(|e| io_err(&job.path, e))?;
+                bar.inc(1);
+                Ok(())
+            })
+            .collect::<miette::Result<Vec<()>>>()?;
+        bar.finish_and_clear();
+        super::write_reports(&args.out)?;
+        Ok(jobs.len())
+    })
+}
