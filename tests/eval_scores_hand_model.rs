@@ -1,0 +1,88 @@
+//! The evaluation tests on hand-made models of box-handle: the hand-written model
+//! (directions picked by hand and checked in the simulator) plans and executes both tasks
+//! (planning success 1), a model whose every action pushes along (0, 0, 1) scores lower
+//! on every test, and all rates lie in [0, 1].
+
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    reason = "test code: a failure should stop the run"
+)]
+
+use std::path::Path;
+
+use capel::eval::{cases, evaluate, task_sequences};
+use capel::load::{load_model, load_scenario};
+use capel::sim::Scene;
+use capel::syntax::{Real, Spanned};
+
+#[test]
+fn hand_model_plans_perfectly_and_a_one_direction_model_does_not() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let (model, domain) = load_model(
+        &root.join("tests/fixtures/rules/box-handle-hand.rules"),
+        None,
+    )
+    .unwrap();
+    let path = root.join("domains/furniture/box-handle.scenario");
+    let (scenario, _, _) = load_scenario(&path, None).unwrap();
+    let scene = Scene::load(&scenario, &path).unwrap();
+
+    // The cases of the protocol: 11 changes over the six configurations.
+    let c = cases(&scene).unwrap();
+    let names: Vec<String> = c
+        .iter()
+        .map(|c| {
+            format!(
+                "{} {}{}",
+                scene.configs[c.config],
+                if c.becomes { "" } else { "not " },
+                c.atom
+            )
+        })
+        .collect();
+    assert!(
+        names.contains(&"locked-blocked not (blocked o2)".to_string()),
+        "{names:?}"
+    );
+    assert!(
+        names.contains(&"locked-blocked (jointOpen o3)".to_string()),
+        "{names:?}"
+    );
+    // A locked door is no case; an unlocked, unblocked one is.
+    assert!(
+        !names.contains(&"locked (jointOpen o2)".to_string()),
+        "{names:?}"
+    );
+    assert!(
+        names.contains(&"unlocked (jointOpen o2)".to_string()),
+        "{names:?}"
+    );
+    assert_eq!(c.len(), 11, "{names:?}");
+    // Opening the door, then closing and locking it, is one sequence.
+    assert_eq!(task_sequences(&scenario), vec![vec![0, 1]]);
+
+    let clusters: Vec<Vec<[f64; 3]>> = model
+        .actions
+        .iter()
+        .map(|a| vec![a.direction.as_ref().unwrap().node.map(|r| r.get())])
+        .collect();
+    let good = evaluate(&scene, &scenario, &domain, &model, Some(&clusters), 1).unwrap();
+    assert_eq!(good.planning, 1.0, "{good:?}");
+    assert_eq!(good.tasks, 2);
+
+    let mut up = model.clone();
+    for a in &mut up.actions {
+        a.direction = Some(Spanned::unspanned([Real(0.0), Real(0.0), Real(1.0)]));
+    }
+    let up_clusters = vec![vec![[0.0, 0.0, 1.0]]; up.actions.len()];
+    let bad = evaluate(&scene, &scenario, &domain, &up, Some(&up_clusters), 1).unwrap();
+    for s in [&good, &bad] {
+        for r in [s.centroid, s.distribution.unwrap(), s.planning] {
+            assert!((0.0..=1.0).contains(&r), "{s:?}");
+        }
+    }
+    assert!(bad.planning < good.planning, "{bad:?} vs {good:?}");
+    assert!(bad.centroid < good.centroid, "{bad:?} vs {good:?}");
+    assert!(bad.distribution < good.distribution, "{bad:?} vs {good:?}");
+}
