@@ -20,6 +20,17 @@ struct Cli {
 }
 
 #[derive(Subcommand)]
+enum EvalCommand {
+    /// Join the run files of sweep slices (`--shard`) and build the report in `-o OUT`.
+    Merge {
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        #[arg(short = 'o', long)]
+        output: PathBuf,
+    },
+}
+
+#[derive(Subcommand)]
 enum Command {
     /// Parse and check domain, rule and scenario files; report every problem at once.
     Check {
@@ -125,12 +136,19 @@ enum Command {
     },
     /// The paper's evaluation: collect (or reuse) datasets, learn every strategy x K x init
     /// x dataset, run the centroid, distribution and planning tests, write the report.
+    #[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
     Eval {
+        #[command(subcommand)]
+        merge: Option<EvalCommand>,
         #[arg(required = true)]
         scenarios: Vec<PathBuf>,
         /// The sweep directory (data/, runs/, runs.csv, summary.md, fig5-*.svg/png).
-        #[arg(short = 'o', long)]
-        output: PathBuf,
+        #[arg(short = 'o', long, required = true)]
+        output: Option<PathBuf>,
+        /// Run one slice `I/N` of the sweep (runs whose index is I mod N); join the
+        /// slices' directories with `capel eval merge`.
+        #[arg(long, value_parser = commands::eval::parse_shard)]
+        shard: Option<(usize, usize)>,
         /// Datasets per scenario, numbered 1.. (the number is the collection seed).
         #[arg(long, default_value_t = 3)]
         datasets: u64,
@@ -392,8 +410,14 @@ fn main() -> ExitCode {
         )
         .map(|()| true),
         Command::Eval {
+            merge: Some(EvalCommand::Merge { dirs, output }),
+            ..
+        } => commands::eval::run_merge(&dirs, &output).map(|()| true),
+        Command::Eval {
+            merge: None,
             scenarios,
             output,
+            shard,
             datasets,
             k,
             inits,
@@ -404,7 +428,8 @@ fn main() -> ExitCode {
         } => commands::eval::run(&capel::eval::SweepArgs {
             scenarios,
             domain,
-            out: output,
+            out: output.unwrap_or_default(),
+            shard,
             datasets,
             ks: k,
             inits,

@@ -27,6 +27,7 @@ fn args(out: &Path) -> SweepArgs {
         strategies: vec![Strategy::ActionOnly, Strategy::CapelSimul],
         experiences: Some(150),
         jobs: Some(2),
+        shard: None,
     }
 }
 
@@ -83,4 +84,32 @@ fn tiny_sweep_writes_report_and_resumes_identically() {
     );
     // A finished sweep runs nothing.
     assert_eq!(run_sweep(&args(out)).unwrap(), 0);
+}
+
+#[test]
+fn shards_merged_equal_a_single_sweep() {
+    let dir = tempfile::tempdir().unwrap();
+    let whole = dir.path().join("whole");
+    run_sweep(&args(&whole)).unwrap();
+    let mut slices = Vec::new();
+    for i in 0..3 {
+        let d = dir.path().join(format!("slice{i}"));
+        // Each slice collects its own copy of the dataset (same seed, same bytes).
+        let n = run_sweep(&SweepArgs {
+            shard: Some((i, 3)),
+            ..args(&d)
+        })
+        .unwrap();
+        assert_eq!(n, [2, 1, 1][i], "slice {i}");
+        slices.push(d);
+    }
+    let merged = dir.path().join("merged");
+    assert_eq!(capel::eval::merge(&slices, &merged).unwrap(), 4);
+    for f in ["runs.csv", "summary.md"] {
+        assert_eq!(
+            std::fs::read_to_string(merged.join(f)).unwrap(),
+            std::fs::read_to_string(whole.join(f)).unwrap(),
+            "{f}"
+        );
+    }
 }

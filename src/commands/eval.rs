@@ -2,7 +2,9 @@
 //! strategy x K x init x dataset, evaluate) and its report; see [`crate::eval`].
 
 use crate::cluster::Strategy;
-use crate::eval::{SweepArgs, run_sweep};
+use std::path::{Path, PathBuf};
+
+use crate::eval::{SweepArgs, merge, run_sweep};
 
 /// Parses `5..12` (inclusive) or `5,6,9`.
 pub fn parse_ks(s: &str) -> Result<Vec<usize>, String> {
@@ -35,6 +37,30 @@ pub fn parse_strategies(s: &str) -> Result<Vec<Strategy>, String> {
             })
         })
         .collect()
+}
+
+/// Parses `I/N` (`0 <= I < N`).
+pub fn parse_shard(s: &str) -> Result<(usize, usize), String> {
+    let bad = || format!("`{s}` is not a shard; write `I/N` with 0 <= I < N, e.g. `0/4`");
+    let (i, n) = s.split_once('/').ok_or_else(bad)?;
+    let i: usize = i.trim().parse().map_err(|_| bad())?;
+    let n: usize = n.trim().parse().map_err(|_| bad())?;
+    if n == 0 || i >= n {
+        return Err(bad());
+    }
+    Ok((i, n))
+}
+
+/// `capel eval merge DIR... -o OUT`: joins the run files of sweep slices and builds the
+/// report in `OUT`.
+pub fn run_merge(dirs: &[PathBuf], out: &Path) -> miette::Result<()> {
+    let copied = merge(dirs, out)?;
+    eprintln!(
+        "merged {} directories ({copied} new runs) into {}",
+        dirs.len(),
+        out.display()
+    );
+    Ok(())
 }
 
 /// Runs the sweep and prints where the report went.

@@ -45,7 +45,7 @@ use crate::sim::{Scene, SimError, World, effect, execute, experience_rng, holds}
 use crate::syntax::ast::{Conjunction, Domain, Model, Scenario, Term};
 
 pub use report::{Summary, plot_fig5, read_runs, summarise, write_reports};
-pub use sweep::{RunRecord, SweepArgs, run_sweep};
+pub use sweep::{RunRecord, SweepArgs, merge, run_sweep};
 
 /// One state change to cause with a single action.
 #[derive(Clone, Debug, PartialEq, Eq)]

@@ -35,6 +35,8 @@ pub struct SweepArgs {
     /// Experiences per dataset (default: the scenario's `:collect :experiences`).
     pub experiences: Option<u64>,
     pub jobs: Option<usize>,
+    /// `(i, n)`: run only the runs whose index in the full sweep is `i` mod `n`.
+    pub shard: Option<(usize, usize)>,
 }
 
 /// One finished run, as stored in `DIR/runs/*.json`.
@@ -196,6 +198,64 @@ fn run_one(p: &Prepared, job: &Job) -> miette::Result<RunRecord> {
     })
 }
 
+/// Copies the run files of every sweep directory in `dirs` into `out/runs/` and builds
+/// the report there; a run present in several directories must be the same run.
+pub fn merge(dirs: &[PathBuf], out: &Path) -> miette::Result<usize> {
+    let runs_dir = out.join("runs");
+    std::fs::create_dir_all(&runs_dir).map_err(|e| io_err(&runs_dir, e))?;
+    let mut copied = 0;
+    for dir in dirs {
+        let from = dir.join("runs");
+        let entries = std::fs::read_dir(&from).map_err(|e| {
+            miette::miette!(
+                help = "pass directories written by `capel eval`",
+                "cannot read `{}`: {e}",
+                from.display()
+            )
+        })?;
+        let mut names: Vec<PathBuf> = entries
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.extension().and_then(|e| e.to_str()) == Some("json"))
+            .collect();
+        names.sort();
+        for path in names {
+            let bytes = std::fs::read(&path).map_err(|e| io_err(&path, e))?;
+            let run: RunRecord = serde_json::from_slice(&bytes)
+                .map_err(|e| miette::miette!("`{}` is not a run file: {e}", path.display()))?;
+            let Some(name) = path.file_name() else {
+                continue;
+            };
+            let target = runs_dir.join(name);
+            if let Ok(old) = std::fs::read(&target) {
+                let same = serde_json::from_slice::<RunRecord>(&old).is_ok_and(|o| {
+                    RunRecord {
+                        learn_seconds: 0.0,
+                        eval_seconds: 0.0,
+                        ..o
+                    } == RunRecord {
+                        learn_seconds: 0.0,
+                        eval_seconds: 0.0,
+                        ..run.clone()
+                    }
+                });
+                if !same {
+                    return Err(miette::miette!(
+                        help = "merge slices of one sweep only (same scenarios, datasets and settings)",
+                        "`{}` and `{}` disagree",
+                        path.display(),
+                        target.display()
+                    ));
+                }
+                continue;
+            }
+            write_atomic(&target, &bytes).map_err(|e| io_err(&target, e))?;
+            copied += 1;
+        }
+    }
+    super::write_reports(out)?;
+    Ok(copied)
+}
+
 /// Runs the sweep's unfinished runs, then rebuilds `runs.csv`, `timings.csv`,
 /// `summary.md` and the plots from every run file. Returns how many runs it ran.
 pub fn run_sweep(args: &SweepArgs) -> miette::Result<usize> {
@@ -212,11 +272,17 @@ pub fn run_sweep(args: &SweepArgs) -> miette::Result<usize> {
             .map(|p| prepare(args, p))
             .collect::<miette::Result<_>>()?;
         let mut jobs = Vec::new();
+        let (shard, shards) = args.shard.unwrap_or((0, 1));
+        let mut index = 0usize;
         for (si, p) in prepared.iter().enumerate() {
             for dataset in 1..=args.datasets {
                 for &strategy in &args.strategies {
                     for &k in &args.ks {
                         for init in 1..=args.inits {
+                            index += 1;
+                            if (index - 1) % shards.max(1) != shard {
+                                continue;
+                            }
                             let path = runs_dir.join(RunRecord::file_name(
                                 &p.scene.name,
                                 dataset,
