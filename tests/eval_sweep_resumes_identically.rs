@@ -1,6 +1,6 @@
 //! The evaluation protocol on a tiny sweep (box-handle, one dataset of 150 experiences,
 //! K in {5, 6}, one init, two strategies): it writes one run file per run, `runs.csv`
-//! with the expected rows in order, `summary.md` and the Fig. 5 plots; and a sweep
+//! with the expected rows in order, `summary.md`, the Fig. 5 and Fig. 6 plots; and a sweep
 //! restarted after losing a run file reruns exactly that run and rebuilds identical files.
 
 #![allow(
@@ -70,6 +70,12 @@ fn tiny_sweep_writes_report_and_resumes_identically() {
     assert!(svg.starts_with("<svg") && svg.contains("planning success"));
     let png = std::fs::read(out.join("fig5-box-handle.png")).unwrap();
     assert_eq!(&png[1..4], b"PNG");
+    // Fig. 6: one clustering per strategy in spherical coordinates.
+    for s in ["capel-simul", "action-only"] {
+        let svg = std::fs::read_to_string(out.join(format!("fig6-box-handle-{s}.svg"))).unwrap();
+        assert!(svg.contains("azimuth") && svg.contains("<circle"), "{s}");
+        assert!(out.join(format!("fig6-box-handle-{s}.png")).exists());
+    }
 
     // Kill one run (its file is gone) and restart: only that run runs again.
     let lost = out.join("runs/box-handle-d1-capel-simul-k6-i1.json");

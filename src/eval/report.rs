@@ -323,6 +323,66 @@ pub fn plot_fig5(summaries: &[Summary], scenario: &str, stem: &Path) -> miette::
     Ok(())
 }
 
+/// Draws Fig. 6: experiences in spherical coordinates of their commanded direction (azimuth
+/// and elevation in degrees), coloured by cluster, as `<stem>.svg` and `<stem>.png`.
+/// `points`: (direction, cluster) of the non-void experiences.
+fn draw6<DB: DrawingBackend>(
+    root: DrawingArea<DB, plotters::coord::Shift>,
+    points: &[([f64; 3], usize)],
+    title: &str,
+) -> Result<(), String> {
+    {
+        let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+        root.fill(&WHITE).map_err(err)?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 18))
+            .margin(10)
+            .x_label_area_size(35)
+            .y_label_area_size(45)
+            .build_cartesian_2d(-180.0..180.0, -90.0..90.0)
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .x_desc("azimuth (deg)")
+            .y_desc("elevation (deg)")
+            .draw()
+            .map_err(err)?;
+        chart
+            .draw_series(points.iter().map(|(d, c)| {
+                let az = d[1].atan2(d[0]).to_degrees();
+                let el = d[2].clamp(-1.0, 1.0).asin().to_degrees();
+                Circle::new((az, el), 3, Palette99::pick(*c).to_rgba().filled())
+            }))
+            .map_err(err)?;
+        root.present().map_err(err)
+    }
+}
+
+/// Fig. 6 as `<stem>.svg` and `<stem>.png` (see [`draw6`]).
+pub fn plot_fig6(points: &[([f64; 3], usize)], title: &str, stem: &Path) -> miette::Result<()> {
+    let draw = |root| draw6(root, points, title);
+    let size = (700, 420);
+    let svg = stem.with_extension("svg");
+    let mut text = String::new();
+    draw(SVGBackend::with_string(&mut text, size).into_drawing_area())
+        .map_err(|e| io_err(&svg, e))?;
+    write_atomic(&svg, text.as_bytes()).map_err(|e| io_err(&svg, e))?;
+    let png = stem.with_extension("png");
+    let dir = png.parent().unwrap_or(Path::new("."));
+    let tmp = tempfile::Builder::new()
+        .suffix(".png")
+        .tempfile_in(dir)
+        .map_err(|e| io_err(&png, e))?;
+    draw6(
+        BitMapBackend::new(tmp.path(), size).into_drawing_area(),
+        points,
+        title,
+    )
+    .map_err(|e| io_err(&png, e))?;
+    tmp.persist(&png).map_err(|e| io_err(&png, e.error))?;
+    Ok(())
+}
+
 /// Rebuilds `runs.csv`, `timings.csv`, `summary.md` and `fig5-<scenario>.{svg,png}` in
 /// `dir` from the run files in `dir/runs/`.
 pub fn write_reports(dir: &Path) -> miette::Result<()> {

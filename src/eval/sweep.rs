@@ -198,6 +198,57 @@ fn run_one(p: &Prepared, job: &Job) -> miette::Result<RunRecord> {
     })
 }
 
+/// Fig. 6 for every swept strategy: dataset 1, init 1, K = 6 (or the sweep's first K),
+/// relearned (deterministically) for the plot: `fig6-<scenario>-<strategy>.{svg,png}`.
+fn fig6(args: &SweepArgs, p: &Prepared) -> miette::Result<()> {
+    let Some(&k) = args.ks.iter().find(|&&k| k == 6).or(args.ks.first()) else {
+        return Ok(());
+    };
+    let Some((examples, dirs)) = p.data.first() else {
+        return Ok(());
+    };
+    let input = Input::new(examples, dirs, &p.symbols, p.action, &p.types);
+    let params = Params {
+        k,
+        seed: 1,
+        learn: LearnParams {
+            seed: 1,
+            ..Default::default()
+        },
+        ..Params::default()
+    };
+    let jobs: Vec<Strategy> = args.strategies.clone();
+    jobs.par_iter()
+        .map(|&strategy| {
+            let c = cluster::run(&input, &params, strategy);
+            let order = canonical_order(&c);
+            let mut rank = vec![0; order.len()];
+            for (i, &cl) in order.iter().enumerate() {
+                rank[cl] = i;
+            }
+            let points: Vec<([f64; 3], usize)> = examples
+                .iter()
+                .enumerate()
+                .filter(|(_, ex)| !ex.is_void())
+                .map(|(e, _)| (dirs[e], rank[c.partition.assign[e]]))
+                .collect();
+            let title = format!(
+                "{}, {}, K = {k}: non-void experiences by cluster",
+                p.scene.name,
+                strategy.name()
+            );
+            super::report::plot_fig6(
+                &points,
+                &title,
+                &args
+                    .out
+                    .join(format!("fig6-{}-{}", p.scene.name, strategy.name())),
+            )
+        })
+        .collect::<miette::Result<Vec<()>>>()?;
+    Ok(())
+}
+
 /// Copies the run files of every sweep directory in `dirs` into `out/runs/` and builds
 /// the report there; a run present in several directories must be the same run.
 pub fn merge(dirs: &[PathBuf], out: &Path) -> miette::Result<usize> {
@@ -329,6 +380,9 @@ pub fn run_sweep(args: &SweepArgs) -> miette::Result<usize> {
             })
             .collect::<miette::Result<Vec<()>>>()?;
         bar.finish_and_clear();
+        for p in &prepared {
+            fig6(args, p)?;
+        }
         super::write_reports(&args.out)?;
         Ok(jobs.len())
     })
