@@ -20,6 +20,17 @@ struct Cli {
 }
 
 #[derive(Subcommand)]
+enum EvalCommand {
+    /// Join the run files of sweep slices (`--shard`) and build the report in `-o OUT`.
+    Merge {
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        #[arg(short = 'o', long)]
+        output: PathBuf,
+    },
+}
+
+#[derive(Subcommand)]
 enum Command {
     /// Parse and check domain, rule and scenario files; report every problem at once.
     Check {
@@ -120,6 +131,42 @@ enum Command {
         task: Option<String>,
         #[arg(short = 'o', long)]
         output: PathBuf,
+        #[arg(long)]
+        domain: Option<PathBuf>,
+    },
+    /// The paper's evaluation: collect (or reuse) datasets, learn every strategy x K x init
+    /// x dataset, run the centroid, distribution and planning tests, write the report.
+    #[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
+    Eval {
+        #[command(subcommand)]
+        merge: Option<EvalCommand>,
+        #[arg(required = true)]
+        scenarios: Vec<PathBuf>,
+        /// The sweep directory (data/, runs/, runs.csv, summary.md, fig5-*.svg/png).
+        #[arg(short = 'o', long, required = true)]
+        output: Option<PathBuf>,
+        /// Run one slice `I/N` of the sweep (runs whose index is I mod N); join the
+        /// slices' directories with `capel eval merge`.
+        #[arg(long, value_parser = commands::eval::parse_shard)]
+        shard: Option<(usize, usize)>,
+        /// Datasets per scenario, numbered 1.. (the number is the collection seed).
+        #[arg(long, default_value_t = 3)]
+        datasets: u64,
+        /// Values of K: `5..12` (inclusive) or `5,6,9`.
+        #[arg(long, default_value = "5..12", value_parser = commands::eval::parse_ks)]
+        k: std::vec::Vec<usize>,
+        /// Initialisations per setting, numbered 1.. (the clustering seed).
+        #[arg(long, default_value_t = 5)]
+        inits: u64,
+        /// `all` or a comma-separated list.
+        #[arg(long, default_value = "all", value_parser = commands::eval::parse_strategies)]
+        strategies: std::vec::Vec<capel::cluster::Strategy>,
+        /// Experiences per dataset (default: the scenario's `:collect :experiences`).
+        #[arg(long)]
+        experiences: Option<u64>,
+        /// Threads (default: one per core).
+        #[arg(long)]
+        jobs: Option<usize>,
         #[arg(long)]
         domain: Option<PathBuf>,
     },
@@ -361,6 +408,35 @@ fn main() -> ExitCode {
             task.as_deref(),
             &output,
         )
+        .map(|()| true),
+        Command::Eval {
+            merge: Some(EvalCommand::Merge { dirs, output }),
+            ..
+        } => commands::eval::run_merge(&dirs, &output).map(|()| true),
+        Command::Eval {
+            merge: None,
+            scenarios,
+            output,
+            shard,
+            datasets,
+            k,
+            inits,
+            strategies,
+            experiences,
+            jobs,
+            domain,
+        } => commands::eval::run(&capel::eval::SweepArgs {
+            scenarios,
+            domain,
+            out: output.unwrap_or_default(),
+            shard,
+            datasets,
+            ks: k,
+            inits,
+            strategies,
+            experiences,
+            jobs,
+        })
         .map(|()| true),
         Command::Demo {
             seed,
