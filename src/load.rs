@@ -155,25 +155,44 @@ pub fn check_loaded(
     (domain, diags)
 }
 
+/// The diagnostic for a file of another kind than the command needs.
+pub fn wrong_kind(
+    code: &'static str,
+    path: &Path,
+    file: &File,
+    expected: &str,
+    help: &str,
+    src: &Source,
+) -> Diagnostics {
+    Problem::error(
+        code,
+        format!(
+            "`{}` is a {} file, not a {expected}",
+            path.display(),
+            file.kind()
+        ),
+        file.name().span,
+    )
+    .label(format!("not a {expected}"))
+    .help(help)
+    .in_source(src)
+    .into()
+}
+
 /// Loads a domain file and checks it.
 pub fn load_domain(path: &Path) -> Result<Domain, Diagnostics> {
     let l = parse_path(path)?;
     let (_, diags) = check_loaded(&l, None, &[]);
     match l.file {
         File::Domain(d) => diags.into_result(d),
-        other => Err(Problem::error(
+        other => Err(wrong_kind(
             "capel::load::kind",
-            format!(
-                "`{}` is a {} file, not a domain",
-                path.display(),
-                other.kind()
-            ),
-            other.name().span,
-        )
-        .label("not a domain")
-        .help("pass the domain file, the one that starts with `(domain ...`")
-        .in_source(&l.src)
-        .into()),
+            path,
+            &other,
+            "domain",
+            "pass the domain file, the one that starts with `(domain ...`",
+            &l.src,
+        )),
     }
 }
 
@@ -185,19 +204,14 @@ pub fn load_model(path: &Path, domain: Option<&Path>) -> Result<(Model, Domain),
     let found = diags.into_result(found)?;
     match (l.file, found) {
         (File::Model(m), Some(d)) => Ok((m, d)),
-        (other, _) => Err(Problem::error(
+        (other, _) => Err(wrong_kind(
             "capel::load::kind",
-            format!(
-                "`{}` is a {} file, not a model",
-                path.display(),
-                other.kind()
-            ),
-            other.name().span,
-        )
-        .label("not a model")
-        .help("pass a rule file, the kind that starts with `(model ...`")
-        .in_source(&l.src)
-        .into()),
+            path,
+            &other,
+            "model",
+            "pass a rule file, the kind that starts with `(model ...`",
+            &l.src,
+        )),
     }
 }
 
@@ -217,18 +231,13 @@ pub fn load_scenario(
         .unwrap_or_else(|| PathBuf::from("."));
     match (l.file, found) {
         (File::Scenario(s), Some(d)) => Ok((s, d, dir)),
-        (other, _) => Err(Problem::error(
+        (other, _) => Err(wrong_kind(
             "capel::load::kind",
-            format!(
-                "`{}` is a {} file, not a scenario",
-                path.display(),
-                other.kind()
-            ),
-            other.name().span,
-        )
-        .label("not a scenario")
-        .help("pass a scenario file, the kind that starts with `(scenario ...`")
-        .in_source(&l.src)
-        .into()),
+            path,
+            &other,
+            "scenario",
+            "pass a scenario file, the kind that starts with `(scenario ...`",
+            &l.src,
+        )),
     }
 }

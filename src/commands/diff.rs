@@ -6,7 +6,7 @@
 use std::path::Path;
 
 use crate::diff::{ModelDiff, Tolerance, diff_models};
-use crate::load::{check_loaded, parse_path};
+use crate::load::{check_loaded, parse_path, wrong_kind};
 use crate::syntax::ast::{File, Model};
 use crate::syntax::{Diagnostics, Problem};
 
@@ -23,19 +23,14 @@ pub fn read_model(path: &Path) -> Result<Model, Diagnostics> {
     let diags = Diagnostics::new(problems);
     match l.file {
         File::Model(m) => diags.into_result(m),
-        other => Err(Problem::error(
+        other => Err(wrong_kind(
             "capel::diff::kind",
-            format!(
-                "`{}` is a {} file, not a model",
-                path.display(),
-                other.kind()
-            ),
-            other.name().span,
-        )
-        .label("not a model")
-        .help("`capel diff` compares two rule files (`(model ...)`)")
-        .in_source(&l.src)
-        .into()),
+            path,
+            &other,
+            "model",
+            "`capel diff` compares two rule files (`(model ...)`)",
+            &l.src,
+        )),
     }
 }
 
