@@ -222,6 +222,11 @@ struct LearnArgs {
     /// The multi-effect penalty: `specialise` (default) or Eq. 6 as `printed`.
     #[arg(long, default_value = "specialise", value_parser = parse_eff)]
     eff: capel::cluster::EffMode,
+    /// Learn each action's printed rule set from the experiences whose nearest centroid
+    /// it is (`nearest`, default: failures included) or from its cluster's members
+    /// (`members`, Alg. 1 as written).
+    #[arg(long = "final", default_value = "nearest", value_parser = parse_final)]
+    final_models: capel::cluster::FinalModels,
     /// The rule file to write.
     #[arg(short, long)]
     output: PathBuf,
@@ -235,6 +240,11 @@ fn parse_strategy(s: &str) -> Result<capel::cluster::Strategy, String> {
             .collect();
         format!("unknown strategy `{s}`; use one of {}", names.join(", "))
     })
+}
+
+fn parse_final(s: &str) -> Result<capel::cluster::FinalModels, String> {
+    capel::cluster::FinalModels::parse(s)
+        .ok_or_else(|| format!("unknown final models `{s}`; use `nearest` or `members`"))
 }
 
 fn parse_eff(s: &str) -> Result<capel::cluster::EffMode, String> {
@@ -341,6 +351,7 @@ fn main() -> ExitCode {
                 seed: a.seed,
                 beta: a.beta,
                 eff: a.eff,
+                final_models: a.final_models,
                 learn: capel::rules::learn::LearnParams {
                     alpha: a.alpha,
                     seed: a.seed,

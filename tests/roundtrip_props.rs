@@ -322,6 +322,7 @@ fn scenario() -> impl Strategy<Value = Scenario> {
                     force_rate: None,
                     time_limit: None,
                     min_speed: None,
+                    chain: None,
                     comments: Comments::default(),
                     loc: Loc::default(),
                 }),

@@ -18,6 +18,9 @@ pub const STRATEGIES: &[&str] = &[
     "rules",
 ];
 
+/// What a model header's `:final` may name (see `cluster::FinalModels`).
+pub const FINAL_MODELS: &[&str] = &["nearest", "members"];
+
 /// Probabilities must sum to one within this, after the printer's rounding.
 const SUM_TOLERANCE: f64 = 1e-6;
 
@@ -34,6 +37,19 @@ impl Checker {
                 )
                 .label("not a strategy")
                 .help(format!("use one of {}", list(STRATEGIES))),
+            );
+        }
+        if let Some(f) = &m.header.final_models
+            && !FINAL_MODELS.contains(&f.node.as_str())
+        {
+            self.report(
+                Problem::error(
+                    "capel::check::final",
+                    format!("unknown final models `{}`", f.node),
+                    f.span,
+                )
+                .label("not a kind of final model")
+                .help(format!("use one of {}", list(FINAL_MODELS))),
             );
         }
         self.unique("action", m.actions.iter().map(|a| &a.name));

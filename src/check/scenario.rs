@@ -6,7 +6,7 @@ use std::path::Path;
 
 use super::{Checker, closest, list};
 use crate::syntax::Problem;
-use crate::syntax::ast::{Domain, Ident, ObjectDecl, Scenario};
+use crate::syntax::ast::{Conjunction, Domain, Ident, Literal, ObjectDecl, Scenario};
 
 /// The link and joint names of one URDF file (`None` when it could not be read).
 struct UrdfNames {
@@ -112,6 +112,13 @@ impl Checker {
 
         let objects: Vec<&str> = s.objects.iter().map(|o| o.name.node.as_str()).collect();
         let object = |name: &str| s.objects.iter().find(|o| o.name.node == name);
+        let relations = Conjunction::new(
+            s.relations
+                .iter()
+                .map(|r| Literal::pos(r.atom.clone()))
+                .collect(),
+        );
+        self.ground_formula(&relations, d, &objects, "relation");
         for l in &s.locks {
             match object(&l.object.node) {
                 None => self.unknown_object(&l.object, &objects),
@@ -234,6 +241,19 @@ impl Checker {
                         .help(format!("give `{key}` a value above zero")),
                     );
                 }
+            }
+            if let Some(x) = &c.chain
+                && !(0.0..1.0).contains(&x.node.get())
+            {
+                self.report(
+                    Problem::error(
+                        "capel::check::collect",
+                        "`:chain` must be a probability below 1",
+                        x.span,
+                    )
+                    .label("not in [0, 1)")
+                    .help("0 starts every experience from a configuration; 0.5 continues half of them from the previous one's end"),
+                );
             }
             if let Some(x) = &c.noise_deg
                 && x.node.get() < 0.0

@@ -6,7 +6,9 @@
 //! `action-only` (k-means on directions), `effect-only` and `random` (K uniformly random
 //! directions). Every strategy ends the same way: centroids from the non-void members,
 //! one rule set per cluster learned with `w_e = sim_action(centroid, a_e)`, and the loss
-//! of Eq. 2, so all can be compared and planned with.
+//! of Eq. 2, so all can be compared. The printed forward model of each action is then
+//! learned from every experience whose nearest centroid it is ([`FinalModels::Nearest`]),
+//! so that it predicts what executing the direction does, failures included.
 
 mod effect;
 mod model;
@@ -76,6 +78,34 @@ impl Strategy {
     }
 }
 
+/// Which experiences the printed rule set of each action is learned from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FinalModels {
+    /// Every experience whose nearest centroid (highest sim_action) is the action's, void
+    /// or not, weighted by sim_action: the model predicts what executing the direction
+    /// does, failures included.
+    Nearest,
+    /// The cluster's members, as Alg. 1 returns them. The loss of Eq. 2 can be lowered by
+    /// moving the experiences an action fails on to a cluster that gives them weight 0, so
+    /// these rule sets may describe only successes.
+    Members,
+}
+
+impl FinalModels {
+    pub const ALL: [FinalModels; 2] = [FinalModels::Nearest, FinalModels::Members];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            FinalModels::Nearest => "nearest",
+            FinalModels::Members => "members",
+        }
+    }
+
+    pub fn parse(s: &str) -> Option<Self> {
+        FinalModels::ALL.into_iter().find(|x| x.name() == s)
+    }
+}
+
 /// CAPEL's settings.
 #[derive(Clone, Copy, Debug)]
 pub struct Params {
@@ -90,6 +120,8 @@ pub struct Params {
     pub max_iterations: usize,
     /// The rule learner's settings (alpha = 1e-5 in the paper).
     pub learn: LearnParams,
+    /// Which experiences the final (printed) rule sets are learned from.
+    pub final_models: FinalModels,
 }
 
 impl Default for Params {
@@ -102,6 +134,7 @@ impl Default for Params {
             threshold: 0.05,
             max_iterations: 30,
             learn: LearnParams::default(),
+            final_models: FinalModels::Nearest,
         }
     }
 }
@@ -150,11 +183,17 @@ impl<'a> Input<'a> {
     }
 }
 
-/// The result: a partition with learned rule sets, its loss and how it got there.
+/// The result: a partition with the final rule sets, its losses and how it got there.
 #[derive(Clone, Debug)]
 pub struct Clustering {
+    /// The clustering (`assign`: cluster members) with its centroids and the final rule
+    /// sets (see [`FinalModels`]).
     pub partition: Partition,
+    /// The loss of Eq. 2 of the clustering, its rule sets learned on the members.
     pub loss: Loss,
+    /// The loss of Eq. 2 of the final rule sets on the experiences they were learned from
+    /// (equal to `loss` for [`FinalModels::Members`]).
+    pub final_loss: Loss,
     /// Iterations run, over all phases.
     pub iterations: usize,
     /// The objective after every accepted iteration of the last phase that uses it.
@@ -200,9 +239,20 @@ pub fn run(input: &Input<'_>, params: &Params, strategy: Strategy) -> Clustering
     }
     part.update_rule_sets(input, params);
     let loss = part.loss(input, params);
+    let final_loss = match params.final_models {
+        FinalModels::Members => loss,
+        FinalModels::Nearest => {
+            let mut nearest = part.clone();
+            assign_by_action(&mut nearest, input);
+            nearest.update_rule_sets(input, params);
+            part.rule_sets = nearest.rule_sets.clone();
+            nearest.loss(input, params)
+        }
+    };
     Clustering {
         partition: part,
         loss,
+        final_loss,
         iterations,
         trace,
     }

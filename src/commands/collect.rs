@@ -3,6 +3,7 @@
 
 use std::path::Path;
 
+use crate::experience::effect_counts;
 use crate::io::write_atomic;
 use crate::sim::{SimError, collect};
 
@@ -41,5 +42,9 @@ pub fn run(
         data.steps as f64 / secs,
         out.display()
     );
+    eprintln!("effects (experiences, effect):");
+    for (effect, count) in effect_counts(&data.experiences) {
+        eprintln!("{count:>7}  {effect}");
+    }
     Ok(())
 }

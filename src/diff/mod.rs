@@ -153,6 +153,13 @@ fn header(d: &mut ModelDiff, a: &Model, b: &Model) {
             real(&hb.loss_penalty),
         ),
         (":loss-eff", real(&ha.loss_eff), real(&hb.loss_eff)),
+        (":final", name(&ha.final_models), name(&hb.final_models)),
+        (":final-loss", real(&ha.final_loss), real(&hb.final_loss)),
+        (
+            ":final-loss-likelihood",
+            real(&ha.final_loss_likelihood),
+            real(&hb.final_loss_likelihood),
+        ),
     ];
     for (key, x, y) in fields {
         if x != y {

@@ -53,3 +53,38 @@ pub struct Experience {
     #[serde(flatten)]
     pub extra: BTreeMap<String, serde_json::Value>,
 }
+
+impl Experience {
+    /// The relational effect as a conjunction, `(and (jointOpen o2) (not (jointClosed o2)))`:
+    /// atoms that became true, then those that became false, each in sorted order;
+    /// `(and)` for a void effect.
+    pub fn effect_text(&self) -> String {
+        let mut added: Vec<&String> = self.after.iter().filter(|a| !self.before.contains(a)).collect();
+        let mut removed: Vec<&String> = self.before.iter().filter(|a| !self.after.contains(a)).collect();
+        added.sort();
+        removed.sort();
+        let mut t = String::from("(and");
+        for a in added {
+            t.push(' ');
+            t.push_str(a);
+        }
+        for r in removed {
+            t.push_str(" (not ");
+            t.push_str(r);
+            t.push(')');
+        }
+        t.push(')');
+        t
+    }
+}
+
+/// How often each effect occurs, most frequent first (ties in text order).
+pub fn effect_counts(experiences: &[Experience]) -> Vec<(String, usize)> {
+    let mut counts: BTreeMap<String, usize> = BTreeMap::new();
+    for e in experiences {
+        *counts.entry(e.effect_text()).or_default() += 1;
+    }
+    let mut out: Vec<(String, usize)> = counts.into_iter().collect();
+    out.sort_by(|a, b| b.1.cmp(&a.1).then_with(|| a.0.cmp(&b.0)));
+    out
+}

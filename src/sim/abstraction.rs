@@ -1,6 +1,7 @@
 //! The abstraction: continuous state -> the relational state of the paper's Table I
 //! (object types, `joint`, `jointOpen`/`jointClosed` from the scenario's thresholds,
-//! `blocked`/`blocking` from where the blocker stands).
+//! `blocked`/`blocking` from where the blocker stands), plus the scene's static relations
+//! (`partOf` from the URDF trees and the scenario's `(:relations ...)`).
 
 use super::world::World;
 
@@ -43,6 +44,10 @@ pub fn relational_state(world: &World<'_>) -> Vec<String> {
                 atoms.push(format!("({pred} {})", o.name));
             }
         }
+    }
+    for (pred, args) in &scene.relations {
+        let names: Vec<&str> = args.iter().map(|&i| scene.objects[i].name.as_str()).collect();
+        atoms.push(format!("({pred} {})", names.join(" ")));
     }
     atoms.sort();
     atoms

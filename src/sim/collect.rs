@@ -1,7 +1,10 @@
 //! Step three of the simulator: random data collection (paper Sec. VII-1). Each
 //! experience draws a configuration, a graspable object and a direction uniform on the
 //! sphere from its own ChaCha stream (seed, index), so a dataset is the same byte for byte
-//! whatever the number of threads. Hands [`Experience`] records to the learner.
+//! whatever the number of threads. With `:chain p` in the scenario's `(:collect ...)`, an
+//! experience continues, with probability p, from the state the previous one left, so
+//! intermediate states (a door left ajar) are seen as start states too. Hands
+//! [`Experience`] records to the learner.
 
 use std::io::IsTerminal;
 use std::time::{Duration, Instant};
@@ -82,7 +85,22 @@ pub fn record(scene: &Scene, seed: u64, index: u64, trace: &Trace) -> Experience
 /// Runs experience `index` of dataset `seed`: random configuration, random graspable
 /// object, direction uniform on the sphere.
 pub fn run_experience(scene: &Scene, seed: u64, index: u64) -> Result<(Experience, u64), SimError> {
-    let mut rng = experience_rng(seed, index);
+    let mut out = run_chain(scene, seed, index, 1)?;
+    out.pop().ok_or(SimError::NoConfigs {
+        scenario: scene.name.clone(),
+    })
+}
+
+/// Runs experiences `start..start + len` in one world: the first from its random
+/// configuration, each later one from the state the one before it left. Every experience
+/// draws its configuration (used only by the first), object and direction from its own
+/// stream, so its draws do not depend on where chains begin.
+fn run_chain(
+    scene: &Scene,
+    seed: u64,
+    start: u64,
+    len: u64,
+) -> Result<Vec<(Experience, u64)>, SimError> {
     if scene.configs.is_empty() {
         return Err(SimError::NoConfigs {
             scenario: scene.name.clone(),
@@ -94,22 +112,40 @@ pub fn run_experience(scene: &Scene, seed: u64, index: u64) -> Result<(Experienc
             scenario: scene.name.clone(),
         });
     }
-    let config = rng.random_range(0..scene.configs.len());
-    let obj = graspable[rng.random_range(0..graspable.len())];
-    let [x, y, z]: [f64; 3] = UnitSphere.sample(&mut rng);
-    let mut world = scene.world(config)?;
-    let trace = execute(
-        &mut world,
-        obj,
-        Vector3::new(x, y, z),
-        &scene.settings,
-        &mut rng,
-    )?;
-    Ok((record(scene, seed, index, &trace), trace.steps))
+    let mut world = None;
+    let mut out = Vec::new();
+    for index in start..start + len {
+        let mut rng = experience_rng(seed, index);
+        let config = rng.random_range(0..scene.configs.len());
+        let obj = graspable[rng.random_range(0..graspable.len())];
+        let [x, y, z]: [f64; 3] = UnitSphere.sample(&mut rng);
+        let world = match &mut world {
+            Some(w) => w,
+            None => world.insert(scene.world(config)?),
+        };
+        let trace = execute(world, obj, Vector3::new(x, y, z), &scene.settings, &mut rng)?;
+        out.push((record(scene, seed, index, &trace), trace.steps));
+    }
+    Ok(out)
 }
 
-/// Collects `n` experiences of dataset `seed` in parallel on rayon's current pool; a
-/// progress bar shows on a terminal.
+/// The chains of a dataset of `n` experiences, as (first index, length): experience i > 0
+/// continues the chain of i - 1 with probability `chain`, drawn from a stream of its own
+/// (`u64::MAX`), so chains are the same whatever the number of threads.
+pub fn chains(n: u64, seed: u64, chain: f64) -> Vec<(u64, u64)> {
+    let mut rng = experience_rng(seed, u64::MAX);
+    let mut out: Vec<(u64, u64)> = Vec::new();
+    for i in 0..n {
+        match out.last_mut() {
+            Some((_, len)) if chain > 0.0 && rng.random::<f64>() < chain => *len += 1,
+            _ => out.push((i, 1)),
+        }
+    }
+    out
+}
+
+/// Collects `n` experiences of dataset `seed` in parallel (chain by chain, see
+/// [`chains`]) on rayon's current pool; a progress bar shows on a terminal.
 pub fn collect(scene: &Scene, n: u64, seed: u64) -> Result<Dataset, SimError> {
     let start = Instant::now();
     let bar = if std::io::stderr().is_terminal() {
@@ -123,15 +159,16 @@ pub fn collect(scene: &Scene, n: u64, seed: u64) -> Result<Dataset, SimError> {
         bar.set_style(style.progress_chars("=> "));
     }
     bar.set_prefix(format!("collect {}", scene.name));
-    let results: Vec<(Experience, u64)> = (0..n)
+    let chunks: Vec<Vec<(Experience, u64)>> = chains(n, seed, scene.chain)
         .into_par_iter()
-        .map(|i| {
-            let r = run_experience(scene, seed, i);
-            bar.inc(1);
+        .map(|(first, len)| {
+            let r = run_chain(scene, seed, first, len);
+            bar.inc(len);
             r
         })
         .collect::<Result<_, _>>()?;
     bar.finish_and_clear();
+    let results: Vec<(Experience, u64)> = chunks.into_iter().flatten().collect();
     let steps = results.iter().map(|(_, s)| s).sum();
     Ok(Dataset {
         experiences: results.into_iter().map(|(e, _)| e).collect(),

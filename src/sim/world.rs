@@ -142,6 +142,11 @@ pub struct Scene {
     pub experiences: u64,
     /// Dataset seed by default.
     pub seed: u64,
+    /// The probability that an experience continues from the previous one's end state.
+    pub chain: f64,
+    /// Static relations between objects, `(pred args...)` by object index: `partOf`
+    /// derived from the URDF trees, then the scenario's `(:relations ...)`.
+    pub relations: Vec<(String, Vec<usize>)>,
     pub(crate) locks: Vec<LockRule>,
     pub(crate) blocks: Vec<BlockRule>,
     pub(crate) params: IntegrationParameters,
@@ -164,6 +169,37 @@ pub struct World<'s> {
     hand: Option<(usize, RigidBodyHandle, ImpulseJointHandle)>,
     /// Physics steps taken since the scene was built (settling included).
     pub steps: u64,
+}
+
+/// `(partOf a b)` for every object `a` whose link hangs, in its model's URDF tree, below
+/// the link of object `b` with no other object's link between them.
+fn part_of(scenario: &Scenario, models: &BTreeMap<String, LoadedModel>) -> Vec<(String, Vec<usize>)> {
+    let mut out = Vec::new();
+    for (a, o) in scenario.objects.iter().enumerate() {
+        let Some(model) = models.get(&o.model.node) else {
+            continue;
+        };
+        let owner = |link: &str| {
+            scenario
+                .objects
+                .iter()
+                .position(|p| p.model.node == o.model.node && p.link.node == link)
+                .filter(|&b| b != a)
+        };
+        let mut link = o.link.node.as_str();
+        // A URDF tree has fewer joints than links; the bound guards a malformed cycle.
+        for _ in 0..=model.robot.joints.len() {
+            let Some(j) = model.robot.joints.iter().find(|j| j.child.link == link) else {
+                break;
+            };
+            link = j.parent.link.as_str();
+            if let Some(b) = owner(link) {
+                out.push(("partOf".to_string(), vec![a, b]));
+                break;
+            }
+        }
+    }
+    out
 }
 
 struct LoadedModel {
@@ -308,6 +344,19 @@ impl Scene {
                         .join(", "),
                 })
         };
+        let mut relations = part_of(scenario, &models);
+        for r in &scenario.relations {
+            let args = r
+                .atom
+                .args
+                .iter()
+                .map(|t| index(&t.ident().node))
+                .collect::<Result<Vec<_>, _>>()?;
+            let rel = (r.atom.predicate.node.clone(), args);
+            if !relations.contains(&rel) {
+                relations.push(rel);
+            }
+        }
         let mut locks = Vec::new();
         for l in &scenario.locks {
             let object = index(&l.object.node)?;
@@ -351,6 +400,11 @@ impl Scene {
             .as_ref()
             .and_then(|c| c.seed.as_ref())
             .map_or(1, |n| n.node);
+        let chain = scenario
+            .collect
+            .as_ref()
+            .and_then(|c| c.chain.as_ref())
+            .map_or(0.0, |p| p.get());
         let params = IntegrationParameters {
             dt: TIME_STEP as Real,
             ..IntegrationParameters::default()
@@ -366,6 +420,8 @@ impl Scene {
             settings,
             experiences,
             seed,
+            chain,
+            relations,
             locks,
             blocks,
             params,

@@ -178,6 +178,7 @@ fn token_name(r: Rule) -> String {
                 "outcomes",
                 "models",
                 "objects",
+                "relations",
                 "locks",
                 "blocks",
                 "configs",
@@ -384,6 +385,7 @@ fn is_keyword(r: Rule) -> bool {
             | Rule::kw_objects
             | Rule::kw_outcomes
             | Rule::kw_predicates
+            | Rule::kw_relations
             | Rule::kw_rule
             | Rule::kw_scenario
             | Rule::kw_task
@@ -876,6 +878,9 @@ const MODEL_KEYS: &[&str] = &[
     ":loss-likelihood",
     ":loss-penalty",
     ":loss-eff",
+    ":final",
+    ":final-loss",
+    ":final-loss-likelihood",
 ];
 const ACTION_KEYS: &[&str] = &[":template", ":direction", ":experiences"];
 
@@ -921,6 +926,9 @@ impl Builder {
             loss_likelihood: self.p_real(&mut props, ":loss-likelihood"),
             loss_penalty: self.p_real(&mut props, ":loss-penalty"),
             loss_eff: self.p_real(&mut props, ":loss-eff"),
+            final_models: self.p_name(&mut props, ":final"),
+            final_loss: self.p_real(&mut props, ":final-loss"),
+            final_loss_likelihood: self.p_real(&mut props, ":final-loss-likelihood"),
         };
         props.finish(self, MODEL_KEYS);
         let _ = head_span;
@@ -1157,6 +1165,7 @@ const COLLECT_KEYS: &[&str] = &[
     ":force-rate",
     ":time-limit",
     ":min-speed",
+    ":chain",
 ];
 const TASK_KEYS: &[&str] = &[":from", ":goal", ":max-actions"];
 
@@ -1171,6 +1180,7 @@ impl Builder {
             domain: Ident::default(),
             models: Vec::new(),
             objects: Vec::new(),
+            relations: Vec::new(),
             locks: Vec::new(),
             blocks: Vec::new(),
             configs: Vec::new(),
@@ -1205,6 +1215,7 @@ impl Builder {
                 }
                 Rule::models
                 | Rule::objects
+                | Rule::relations
                 | Rule::locks
                 | Rule::blocks
                 | Rule::configs
@@ -1218,6 +1229,10 @@ impl Builder {
                         match kind {
                             Rule::models => s.models.push(self.model_instance(entry, c)),
                             Rule::objects => s.objects.push(self.object(entry, c)),
+                            Rule::relations => s.relations.push(Relation {
+                                atom: self.atom(entry),
+                                comments: c,
+                            }),
                             Rule::locks => s.locks.push(self.lock(entry, c)),
                             Rule::blocks => s.blocks.push(self.block(entry, c)),
                             Rule::configs => s.configs.push(self.config(entry, c)),
@@ -1469,6 +1484,7 @@ impl Builder {
             force_rate: self.p_real(&mut props, ":force-rate"),
             time_limit: self.p_real(&mut props, ":time-limit"),
             min_speed: self.p_real(&mut props, ":min-speed"),
+            chain: self.p_real(&mut props, ":chain"),
             comments,
             loc,
         };

@@ -361,6 +361,17 @@ impl Printer {
                 self.line(2, format!("{key} {}", x.node));
             }
         }
+        if let Some(x) = &h.final_models {
+            self.line(2, format!(":final {}", x.node));
+        }
+        for (key, v) in [
+            (":final-loss", &h.final_loss),
+            (":final-loss-likelihood", &h.final_loss_likelihood),
+        ] {
+            if let Some(x) = v {
+                self.line(2, format!("{key} {}", x.node));
+            }
+        }
         for a in &m.actions {
             self.action(a);
         }
@@ -454,6 +465,7 @@ impl Printer {
             t.push(')');
             (&o.comments, t)
         });
+        self.section(":relations", &s.relations, |r| (&r.comments, atom(&r.atom)));
         self.section(":locks", &s.locks, |l| {
             (
                 &l.comments,
@@ -508,6 +520,7 @@ impl Printer {
                 (":force-rate", &c.force_rate),
                 (":time-limit", &c.time_limit),
                 (":min-speed", &c.min_speed),
+                (":chain", &c.chain),
             ] {
                 if let Some(x) = v {
                     let _ = write!(t, " {key} {}", x.node);

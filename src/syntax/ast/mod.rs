@@ -14,7 +14,7 @@ pub use model::{
 };
 pub use scenario::{
     Block, CollectPlan, Config, JointBound, JointSetting, Lock, ModelInstance, ObjectDecl,
-    PoseSetting, Scenario, Task,
+    PoseSetting, Relation, Scenario, Task,
 };
 
 use super::span::Spanned;

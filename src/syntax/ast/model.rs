@@ -52,6 +52,13 @@ pub struct ModelHeader {
     pub loss_likelihood: Option<Spanned<Real>>,
     pub loss_penalty: Option<Spanned<Real>>,
     pub loss_eff: Option<Spanned<Real>>,
+    /// Which experiences the printed rule sets were learned from: `nearest` (every
+    /// experience whose nearest centroid the action's is) or `members` (the cluster's).
+    pub final_models: Option<Ident>,
+    /// The loss of Eq. 2 of the printed rule sets on the experiences they were learned
+    /// from, and its likelihood term.
+    pub final_loss: Option<Spanned<Real>>,
+    pub final_loss_likelihood: Option<Spanned<Real>>,
 }
 
 /// `(action c3 :direction (x y z) :experiences 57 RULE... DEFAULT)`.

@@ -18,7 +18,7 @@
 //! URDF paths are relative to the scenario file.
 
 use super::Comments;
-use super::formula::{Conjunction, Ident};
+use super::formula::{Atom, Conjunction, Ident};
 use crate::syntax::real::Real;
 use crate::syntax::span::{Loc, Spanned};
 
@@ -28,6 +28,8 @@ pub struct Scenario {
     pub domain: Ident,
     pub models: Vec<ModelInstance>,
     pub objects: Vec<ObjectDecl>,
+    /// Declared static relations between objects, `(partOf o3 o2)`.
+    pub relations: Vec<Relation>,
     pub locks: Vec<Lock>,
     pub blocks: Vec<Block>,
     pub configs: Vec<Config>,
@@ -88,6 +90,15 @@ pub struct ObjectDecl {
     /// Whole-line `;` comments written just before it, kept by the printer.
     pub comments: Comments,
     pub loc: Loc,
+}
+
+/// `(partOf o3 o2)` in `(:relations ...)`: a ground atom that holds in every state of the
+/// scenario, beside those the simulator derives (`partOf` from the URDF tree).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Relation {
+    pub atom: Atom,
+    /// Whole-line `;` comments written just before it, kept by the printer.
+    pub comments: Comments,
 }
 
 /// `(lock o2 :while (jointClosed o3))`: the joint of `object` is held fixed while the
@@ -156,6 +167,9 @@ pub struct CollectPlan {
     pub time_limit: Option<Spanned<Real>>,
     /// The speed that counts as moving, metres per second.
     pub min_speed: Option<Spanned<Real>>,
+    /// The probability that an experience starts from the state the previous one left
+    /// rather than from a random configuration (default 0).
+    pub chain: Option<Spanned<Real>>,
     /// Whole-line `;` comments written just before it, kept by the printer.
     pub comments: Comments,
     pub loc: Loc,
