@@ -311,6 +311,7 @@ fn scenario() -> impl Strategy<Value = Scenario> {
                     loc: Loc::default(),
                 }],
                 objects,
+                relations: Vec::new(),
                 locks,
                 blocks: Vec::new(),
                 configs,
