@@ -22,26 +22,6 @@ const DOWN: V3 = [0.0, 0.0, -1.0];
 const HANDLE_RATE: f64 = 0.6;
 const DOOR_RATE: f64 = 0.8;
 
-fn experience(object: &str, d: V3, before: &[&str], after: &[&str]) -> Experience {
-    let atoms = |xs: &[&str]| xs.iter().map(|s| s.to_string()).collect::<Vec<_>>();
-    Experience {
-        scenario: None,
-        dataset_seed: None,
-        index: None,
-        action: None,
-        object: object.to_string(),
-        direction: d,
-        executed_direction: None,
-        before: atoms(before),
-        after: atoms(after),
-        joints_before: None,
-        joints_after: None,
-        termination: None,
-        peak_force: None,
-        extra: Default::default(),
-    }
-}
-
 const HANDLE_CLOSED: [&str; 4] = ["(plane o2)", "(joint o2)", "(handle o3)", "(joint o3)"];
 
 /// Handle o3 and door o2 (unlocked). The robot executes two primitives only, within 5
@@ -64,7 +44,7 @@ fn two_primitive_world(n: usize, seed: u64) -> Vec<Experience> {
                 after.retain(|a| *a != "(jointClosed o2)");
                 after.push("(jointOpen o2)");
             }
-            experience(if on_handle { "o3" } else { "o2" }, d, &before, &after)
+            exp(if on_handle { "o3" } else { "o2" }, d, &before, &after)
         })
         .collect()
 }
@@ -92,8 +72,8 @@ fn final_models_of_the_nearest_experiences_keep_each_directions_failure_rate() {
     unlocked.extend(["(jointClosed o2)", "(jointOpen o3)"]);
     let mut opened: Vec<&str> = HANDLE_CLOSED.to_vec();
     opened.extend(["(jointOpen o2)", "(jointClosed o3)"]);
-    let turn = experience("o3", DOWN, &closed, &unlocked);
-    let pull = experience("o2", PULL, &closed, &opened);
+    let turn = exp("o3", DOWN, &closed, &unlocked);
+    let pull = exp("o2", PULL, &closed, &opened);
     for seed in 0..3 {
         let run = |final_models| {
             let params = Params {

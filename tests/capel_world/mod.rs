@@ -47,7 +47,8 @@ pub fn angle_deg(a: V3, b: V3) -> f64 {
     dot(a, b).clamp(-1.0, 1.0).acos().to_degrees()
 }
 
-fn exp(object: &str, d: V3, before: &[&str], after: &[&str]) -> Experience {
+/// An experience of grasping `object` and pushing along `d`.
+pub fn exp(object: &str, d: V3, before: &[&str], after: &[&str]) -> Experience {
     let atoms = |xs: &[&str]| xs.iter().map(|s| s.to_string()).collect::<Vec<_>>();
     Experience {
         scenario: None,
