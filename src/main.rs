@@ -43,6 +43,8 @@ enum Command {
     },
     /// Print files in canonical form.
     Fmt(FmtArgs),
+    /// Run the expectations of scenario files in the simulator and report what passed.
+    Test(TestArgs),
     /// Learn one NID rule set per action symbol from experiences (no clustering).
     LearnRules(LearnRulesArgs),
     /// Draw new after-states for experiences from a model (ground-truth generator).
@@ -253,6 +255,33 @@ fn parse_eff(s: &str) -> Result<capel::cluster::EffMode, String> {
 }
 
 #[derive(Args)]
+#[command(after_help = "Example: capel test domains/ --junit report.xml")]
+struct TestArgs {
+    /// Scenario files, or directories searched for `*.scenario` files.
+    #[arg(required = true)]
+    paths: Vec<PathBuf>,
+    /// The domain of the scenarios (otherwise found by name, see README).
+    #[arg(long)]
+    domain: Option<PathBuf>,
+    /// Run only the expectations whose name contains this (settle checks are named
+    /// `settle-CONFIG`).
+    #[arg(long)]
+    filter: Option<String>,
+    /// The report on standard output: `text` or `json`.
+    #[arg(long, default_value = "text", value_parser = ["text", "json"])]
+    format: String,
+    /// Also write the report as JUnit XML to this file.
+    #[arg(long)]
+    junit: Option<PathBuf>,
+    /// Run only the snapshot expectations and show the diff of every changed snapshot.
+    #[arg(long)]
+    review: bool,
+    /// Rewrite every snapshot that differs from the model learned now.
+    #[arg(long)]
+    accept: bool,
+}
+
+#[derive(Args)]
 struct LearnRulesArgs {
     /// Experiences, one JSON object a line.
     data: PathBuf,
@@ -322,6 +351,19 @@ fn main() -> ExitCode {
         Command::Check { files, domain } => {
             commands::check::run(&files, domain.as_deref()).map(|()| true)
         }
+        Command::Test(a) => commands::test::run(&commands::test::TestArgs {
+            paths: &a.paths,
+            domain: a.domain.as_deref(),
+            filter: a.filter.as_deref(),
+            format: if a.format == "json" {
+                commands::test::Format::Json
+            } else {
+                commands::test::Format::Text
+            },
+            junit: a.junit.as_deref(),
+            review: a.review,
+            accept: a.accept,
+        }),
         Command::Fmt(a) => {
             let mode = match (a.check, a.write) {
                 (true, _) => commands::fmt::Mode::Check,

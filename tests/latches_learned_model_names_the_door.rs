@@ -87,7 +87,10 @@ fn the_learned_knob_action_opens_the_knobs_own_door() {
     let (own1, other1) = (p(k, "o3", "o2"), p(k, "o3", "o6"));
     let (own2, other2) = (p(k, "o7", "o6"), p(k, "o7", "o2"));
     assert!(own1 > 0.3, "the knob action opens door o2 with {own1:.3}");
-    assert!(own2 > 0.3, "the same action opens door o6 by knob o7 with {own2:.3}");
+    assert!(
+        own2 > 0.3,
+        "the same action opens door o6 by knob o7 with {own2:.3}"
+    );
     assert!(
         other1 < 1e-6 && other2 < 1e-6,
         "a knob opens the other cabinet's door: {other1:e} {other2:e}"

@@ -271,6 +271,8 @@ fn scenario() -> impl Strategy<Value = Scenario> {
                     loc: Loc::default(),
                 })
                 .collect(),
+            unsettled: false,
+            settle_tolerance: None,
             comments: Comments::default(),
             loc: Loc::default(),
         });
@@ -328,6 +330,7 @@ fn scenario() -> impl Strategy<Value = Scenario> {
                     loc: Loc::default(),
                 }),
                 tasks,
+                expectations: Vec::new(),
                 comments: Comments::default(),
                 loc: Loc::default(),
             },

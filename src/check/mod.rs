@@ -5,6 +5,7 @@
 //! contradictory outcomes, duplicate names, missing URDF files, links and joints.
 
 mod domain;
+mod expect;
 mod model;
 mod scenario;
 

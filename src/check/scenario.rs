@@ -119,6 +119,7 @@ impl Checker {
                 .collect(),
         );
         self.ground_formula(&relations, d, &objects, "relation");
+        self.expectations(s, d, path);
         for l in &s.locks {
             match object(&l.object.node) {
                 None => self.unknown_object(&l.object, &objects),

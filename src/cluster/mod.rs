@@ -11,6 +11,7 @@
 //! so that it predicts what executing the direction does, failures included.
 
 mod effect;
+mod learn;
 mod model;
 mod moves;
 mod partition;
@@ -19,6 +20,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 pub use effect::{EffCounts, EffMode, EffectClass, effect_class};
+pub use learn::{LearnError, learn_model};
 pub use model::{canonical_order, to_model};
 pub use partition::{Loss, Partition, Weighting};
 

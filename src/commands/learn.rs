@@ -4,11 +4,11 @@
 use std::path::Path;
 use std::time::Instant;
 
-use crate::cluster::{self, Input, Params, Strategy};
+use crate::cluster::{self, Params, Strategy};
 use crate::experience::read_examples;
 use crate::io::write_atomic;
 use crate::load::load_domain;
-use crate::logic::{PredId, Symbols};
+use crate::logic::Symbols;
 use crate::syntax::ast::{File, Model};
 use crate::syntax::{Diagnostics, Problem, Span, print_checked};
 
@@ -40,58 +40,35 @@ pub fn learn_model(args: &LearnArgs<'_>) -> Result<(Model, cluster::Clustering),
         )
     })?;
     let data = read_examples(args.data, &mut symbols)?;
-    let template = match domain.actions.as_slice() {
-        [one] => one,
-        _ => {
-            return Err(problem(
-                "capel::learn::template",
-                format!(
-                    "domain `{}` declares {} action templates; CAPEL learns actions for one",
-                    domain.name.node,
-                    domain.actions.len()
-                ),
-                "give the domain exactly one `(:action ...)`, the template the learned actions c1..cK instantiate",
-            ));
-        }
-    };
-    let action = symbols.action(&template.name.node).ok_or_else(|| {
-        problem(
-            "capel::learn::template",
-            format!("action `{}` is not interned", template.name.node),
-            "report this as a bug",
-        )
-    })?;
-    if data.examples.is_empty() {
-        return Err(problem(
-            "capel::learn::empty",
-            format!("`{}` holds no experiences", args.data.display()),
-            "collect some with `capel collect SCENARIO -o DATA.jsonl`",
-        ));
-    }
-    let types: Vec<PredId> = domain
-        .types
-        .iter()
-        .filter_map(|t| symbols.predicate(&t.node))
-        .collect();
     let directions: Vec<[f64; 3]> = data.experiences.iter().map(|e| e.direction).collect();
-    let input = Input::new(&data.examples, &directions, &symbols, action, &types);
-    let c = cluster::run(&input, &args.params, args.strategy);
     let name = args
         .out
         .file_stem()
         .and_then(|s| s.to_str())
         .filter(|s| valid_name(s))
         .unwrap_or("learned");
-    let model = cluster::to_model(
-        &c,
-        &input,
-        &args.params,
+    let (model, c) = cluster::learn_model(
+        &domain,
+        &symbols,
+        &data.examples,
+        &directions,
         args.strategy,
+        &args.params,
         name,
-        &domain.name,
-        &template.name.node,
         Some(&args.data.display().to_string()),
-    );
+    )
+    .map_err(|e| match e {
+        cluster::LearnError::Empty => problem(
+            "capel::learn::empty",
+            format!("`{}` holds no experiences", args.data.display()),
+            "collect some with `capel collect SCENARIO -o DATA.jsonl`",
+        ),
+        other => problem(
+            "capel::learn::template",
+            other.to_string(),
+            "give the domain exactly one `(:action ...)`, the template the learned actions c1..cK instantiate",
+        ),
+    })?;
     Ok((model, c))
 }
 

@@ -14,3 +14,4 @@ pub mod plan;
 pub mod render;
 pub mod sample;
 mod scene;
+pub mod test;

@@ -59,23 +59,28 @@ impl Experience {
     /// atoms that became true, then those that became false, each in sorted order;
     /// `(and)` for a void effect.
     pub fn effect_text(&self) -> String {
-        let mut added: Vec<&String> = self.after.iter().filter(|a| !self.before.contains(a)).collect();
-        let mut removed: Vec<&String> = self.before.iter().filter(|a| !self.after.contains(a)).collect();
-        added.sort();
-        removed.sort();
-        let mut t = String::from("(and");
-        for a in added {
-            t.push(' ');
-            t.push_str(a);
-        }
-        for r in removed {
-            t.push_str(" (not ");
-            t.push_str(r);
-            t.push(')');
-        }
-        t.push(')');
-        t
+        effect_text(&self.before, &self.after)
     }
+}
+
+/// The change from `before` to `after` as a conjunction (see [`Experience::effect_text`]).
+pub fn effect_text(before: &[String], after: &[String]) -> String {
+    let mut added: Vec<&String> = after.iter().filter(|a| !before.contains(a)).collect();
+    let mut removed: Vec<&String> = before.iter().filter(|a| !after.contains(a)).collect();
+    added.sort();
+    removed.sort();
+    let mut t = String::from("(and");
+    for a in added {
+        t.push(' ');
+        t.push_str(a);
+    }
+    for r in removed {
+        t.push_str(" (not ");
+        t.push_str(r);
+        t.push(')');
+    }
+    t.push(')');
+    t
 }
 
 /// How often each effect occurs, most frequent first (ties in text order).

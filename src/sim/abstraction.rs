@@ -46,7 +46,10 @@ pub fn relational_state(world: &World<'_>) -> Vec<String> {
         }
     }
     for (pred, args) in &scene.relations {
-        let names: Vec<&str> = args.iter().map(|&i| scene.objects[i].name.as_str()).collect();
+        let names: Vec<&str> = args
+            .iter()
+            .map(|&i| scene.objects[i].name.as_str())
+            .collect();
         atoms.push(format!("({pred} {})", names.join(" ")));
     }
     atoms.sort();

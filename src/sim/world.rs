@@ -147,6 +147,9 @@ pub struct Scene {
     /// Static relations between objects, `(pred args...)` by object index: `partOf`
     /// derived from the URDF trees, then the scenario's `(:relations ...)`.
     pub relations: Vec<(String, Vec<usize>)>,
+    /// Per configuration: every joint it sets, as (object, position set, position after
+    /// settling).
+    pub settled: Vec<Vec<(usize, f64, f64)>>,
     pub(crate) locks: Vec<LockRule>,
     pub(crate) blocks: Vec<BlockRule>,
     pub(crate) params: IntegrationParameters,
@@ -173,7 +176,10 @@ pub struct World<'s> {
 
 /// `(partOf a b)` for every object `a` whose link hangs, in its model's URDF tree, below
 /// the link of object `b` with no other object's link between them.
-fn part_of(scenario: &Scenario, models: &BTreeMap<String, LoadedModel>) -> Vec<(String, Vec<usize>)> {
+fn part_of(
+    scenario: &Scenario,
+    models: &BTreeMap<String, LoadedModel>,
+) -> Vec<(String, Vec<usize>)> {
     let mut out = Vec::new();
     for (a, o) in scenario.objects.iter().enumerate() {
         let Some(model) = models.get(&o.model.node) else {
@@ -422,6 +428,7 @@ impl Scene {
             seed,
             chain,
             relations,
+            settled: Vec::new(),
             locks,
             blocks,
             params,
@@ -435,11 +442,14 @@ impl Scene {
             steps: 0,
         };
         let mut prepared = Vec::new();
+        let mut settled = Vec::new();
         for c in &scenario.configs {
             let mut world = scene.world_from(&template);
+            let mut set = Vec::new();
             for j in &c.joints {
                 let i = scene.object_index(&j.object.node)?;
                 world.set_joint_position(i, j.position.get())?;
+                set.push((i, j.position.get()));
             }
             for p in &c.poses {
                 let i = scene.object_index(&p.object.node)?;
@@ -447,6 +457,11 @@ impl Scene {
                 world.set_position(i, Vector3::new(at[0].get(), at[1].get(), at[2].get()))?;
             }
             world.settle(SETTLE_SECONDS);
+            settled.push(
+                set.into_iter()
+                    .map(|(i, q)| (i, q, world.joint_position(i).unwrap_or(f64::NAN)))
+                    .collect(),
+            );
             prepared.push(Prepared {
                 physics: world.physics,
                 locks: world.locks,
@@ -454,6 +469,7 @@ impl Scene {
             });
         }
         scene.prepared = prepared;
+        scene.settled = settled;
         Ok(scene)
     }
 

@@ -184,6 +184,7 @@ fn token_name(r: Rule) -> String {
                 "configs",
                 "collect",
                 "tasks",
+                "expect",
             ];
             if sections.contains(&word) {
                 format!("`:{word}`")
@@ -377,6 +378,7 @@ fn is_keyword(r: Rule) -> bool {
             | Rule::kw_default
             | Rule::kw_deictic
             | Rule::kw_domain
+            | Rule::kw_expect
             | Rule::kw_lock
             | Rule::kw_locks
             | Rule::kw_model
@@ -1156,7 +1158,31 @@ const OBJECT_KEYS: &[&str] = &[
 ];
 const LOCK_KEYS: &[&str] = &[":while"];
 const BLOCK_KEYS: &[&str] = &[":blocks", ":region"];
-const CONFIG_KEYS: &[&str] = &[":joints", ":poses"];
+const CONFIG_KEYS: &[&str] = &[":joints", ":poses", ":unsettled", ":settle-tolerance"];
+const EFFECT_KEYS: &[&str] = &[
+    ":from",
+    ":object",
+    ":direction",
+    ":effect",
+    ":trials",
+    ":at-least",
+    ":seed",
+];
+const NEVER_KEYS: &[&str] = &[":from", ":object", ":effect", ":directions", ":seed"];
+const PLAN_KEYS: &[&str] = &[":task", ":model", ":trials", ":at-least", ":seed"];
+const SNAPSHOT_KEYS: &[&str] = &[
+    ":model",
+    ":strategy",
+    ":k",
+    ":seed",
+    ":experiences",
+    ":tolerance",
+    ":angle-tolerance",
+];
+/// The kinds of expectation, in the order the README lists them.
+pub const EXPECTATION_KINDS: &[&str] = &["effect", "never", "plan", "snapshot"];
+/// Trials of an expectation that gives none.
+pub const DEFAULT_TRIALS: u64 = 10;
 const COLLECT_KEYS: &[&str] = &[
     ":experiences",
     ":seed",
@@ -1186,6 +1212,7 @@ impl Builder {
             configs: Vec::new(),
             collect: None,
             tasks: Vec::new(),
+            expectations: Vec::new(),
             comments: Comments(leading),
             loc,
         };
@@ -1219,7 +1246,8 @@ impl Builder {
                 | Rule::locks
                 | Rule::blocks
                 | Rule::configs
-                | Rule::tasks => {
+                | Rule::tasks
+                | Rule::expects => {
                     for entry in children(item) {
                         if entry.as_rule() == Rule::COMMENT {
                             pending.push(comment_text(&entry));
@@ -1236,6 +1264,11 @@ impl Builder {
                             Rule::locks => s.locks.push(self.lock(entry, c)),
                             Rule::blocks => s.blocks.push(self.block(entry, c)),
                             Rule::configs => s.configs.push(self.config(entry, c)),
+                            Rule::expects => {
+                                if let Some(e) = self.expectation(entry, c) {
+                                    s.expectations.push(e);
+                                }
+                            }
                             _ => s.tasks.push(self.task(entry, c)),
                         }
                     }
@@ -1462,14 +1495,150 @@ impl Builder {
                 })
             })
             .unwrap_or_default();
+        let unsettled = self.p_flag(&mut props, ":unsettled");
+        let settle_tolerance = self.p_real(&mut props, ":settle-tolerance");
         props.finish(self, CONFIG_KEYS);
         Config {
             name,
             joints,
             poses,
+            unsettled,
+            settle_tolerance,
             comments,
             loc,
         }
+    }
+
+    fn expectation(&mut self, pair: Pair<'_, Rule>, comments: Comments) -> Option<Expectation> {
+        let loc = Loc(span_of(&pair));
+        let (heads, props) = self.item(pair);
+        let kind = heads.first().map(ident).unwrap_or_default();
+        let name = heads.get(1).map(ident).unwrap_or_default();
+        let mut props = self.props("an expectation", props.into_iter());
+        let trials = |b: &mut Self, props: &mut Props| {
+            b.p_int(props, ":trials")
+                .unwrap_or_else(|| Spanned::unspanned(DEFAULT_TRIALS))
+        };
+        let at_least = |b: &mut Self, props: &mut Props| {
+            b.p_real(props, ":at-least")
+                .unwrap_or_else(|| Spanned::unspanned(Real(1.0)))
+        };
+        let (body, keys) = match kind.node.as_str() {
+            "effect" | "never" => {
+                let from = self.p_name(&mut props, ":from");
+                let from = self.required(from, &name, "expectation", ":from", "CONFIG");
+                let object = self.p_name(&mut props, ":object");
+                let object = self.required(object, &name, "expectation", ":object", "o3");
+                let effect = self.p_formula(&mut props, ":effect");
+                let effect = self.required(
+                    effect,
+                    &name,
+                    "expectation",
+                    ":effect",
+                    "(and (jointOpen o3))",
+                );
+                let seed = self.p_int(&mut props, ":seed");
+                if kind.node == "effect" {
+                    let direction = self.p_vec3(&mut props, ":direction");
+                    let direction = self.required(
+                        direction,
+                        &name,
+                        "expectation",
+                        ":direction",
+                        "(0.0 0.0 -1.0)",
+                    );
+                    let body = Expect::Effect {
+                        from: from?,
+                        object: object?,
+                        direction: direction?,
+                        effect: effect?,
+                        trials: trials(self, &mut props),
+                        at_least: at_least(self, &mut props),
+                        seed,
+                    };
+                    (body, EFFECT_KEYS)
+                } else {
+                    let directions = self
+                        .p_int(&mut props, ":directions")
+                        .unwrap_or_else(|| Spanned::unspanned(DEFAULT_TRIALS));
+                    let body = Expect::Never {
+                        from: from?,
+                        object: object?,
+                        effect: effect?,
+                        directions,
+                        seed,
+                    };
+                    (body, NEVER_KEYS)
+                }
+            }
+            "plan" => {
+                let task = self.p_name(&mut props, ":task");
+                let task = self.required(task, &name, "expectation", ":task", "TASK");
+                let model = self.p_string(&mut props, ":model");
+                let model = self.required(model, &name, "expectation", ":model", "\"model.rules\"");
+                let body = Expect::Plan {
+                    task: task?,
+                    model: model?,
+                    trials: trials(self, &mut props),
+                    at_least: at_least(self, &mut props),
+                    seed: self.p_int(&mut props, ":seed"),
+                };
+                (body, PLAN_KEYS)
+            }
+            "snapshot" => {
+                let model = self.p_string(&mut props, ":model");
+                let model = self.required(
+                    model,
+                    &name,
+                    "expectation",
+                    ":model",
+                    "\"snapshots/model.rules\"",
+                );
+                let strategy = self.p_name(&mut props, ":strategy");
+                let strategy =
+                    self.required(strategy, &name, "expectation", ":strategy", "capel-simul");
+                let k = self.p_int(&mut props, ":k");
+                let k = self.required(k, &name, "expectation", ":k", "9");
+                let seed = self.p_int(&mut props, ":seed");
+                let seed = self.required(seed, &name, "expectation", ":seed", "1");
+                let body = Expect::Snapshot {
+                    model: model?,
+                    strategy: strategy?,
+                    k: k?,
+                    seed: seed?,
+                    experiences: self.p_int(&mut props, ":experiences"),
+                    tolerance: self.p_real(&mut props, ":tolerance"),
+                    angle_tolerance: self.p_real(&mut props, ":angle-tolerance"),
+                };
+                (body, SNAPSHOT_KEYS)
+            }
+            _ => {
+                self.problem(
+                    Problem::error(
+                        "capel::syntax::expectation",
+                        format!("`{}` is not a kind of expectation", kind.node),
+                        kind.span,
+                    )
+                    .label("unknown kind")
+                    .help(format!(
+                        "write `(KIND NAME ...)` with KIND one of {}",
+                        EXPECTATION_KINDS
+                            .iter()
+                            .map(|k| format!("`{k}`"))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    )),
+                );
+                return None;
+            }
+        };
+        props.finish(self, keys);
+        Some(Expectation {
+            name,
+            body,
+            comments,
+            loc,
+        })
     }
 
     fn collect(&mut self, pair: Pair<'_, Rule>, comments: Comments) -> CollectPlan {

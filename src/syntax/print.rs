@@ -503,6 +503,12 @@ impl Printer {
                     .collect();
                 let _ = write!(t, " :poses ({})", ps.join(" "));
             }
+            if c.unsettled {
+                t.push_str(" :unsettled");
+            }
+            if let Some(x) = &c.settle_tolerance {
+                let _ = write!(t, " :settle-tolerance {}", x.node);
+            }
             t.push(')');
             (&c.comments, t)
         });
@@ -541,6 +547,9 @@ impl Printer {
                 ),
             )
         });
+        self.section(":expect", &s.expectations, |e| {
+            (&e.comments, expectation(e))
+        });
         self.close();
     }
 
@@ -570,4 +579,94 @@ fn signature(name: &str, params: &[super::ast::Ident]) -> String {
     }
     s.push(')');
     s
+}
+
+/// `(KIND NAME PROPERTY...)`, properties in the order the AST documents them.
+fn expectation(e: &Expectation) -> String {
+    let mut t = format!("({} {}", e.body.kind(), e.name.node);
+    let seed = |t: &mut String, s: &Option<crate::syntax::Spanned<u64>>| {
+        if let Some(s) = s {
+            let _ = write!(t, " :seed {}", s.node);
+        }
+    };
+    match &e.body {
+        Expect::Effect {
+            from,
+            object,
+            direction,
+            effect,
+            trials,
+            at_least,
+            seed: s,
+        } => {
+            let _ = write!(
+                t,
+                " :from {} :object {} :direction {} :effect {} :trials {} :at-least {}",
+                from.node,
+                object.node,
+                vec3(&direction.node),
+                conj(effect),
+                trials.node,
+                at_least.node
+            );
+            seed(&mut t, s);
+        }
+        Expect::Never {
+            from,
+            object,
+            effect,
+            directions,
+            seed: s,
+        } => {
+            let _ = write!(
+                t,
+                " :from {} :object {} :effect {} :directions {}",
+                from.node,
+                object.node,
+                conj(effect),
+                directions.node
+            );
+            seed(&mut t, s);
+        }
+        Expect::Plan {
+            task,
+            model,
+            trials,
+            at_least,
+            seed: s,
+        } => {
+            let _ = write!(
+                t,
+                " :task {} :model \"{}\" :trials {} :at-least {}",
+                task.node, model.node, trials.node, at_least.node
+            );
+            seed(&mut t, s);
+        }
+        Expect::Snapshot {
+            model,
+            strategy,
+            k,
+            seed: s,
+            experiences,
+            tolerance,
+            angle_tolerance,
+        } => {
+            let _ = write!(
+                t,
+                " :model \"{}\" :strategy {} :k {} :seed {}",
+                model.node, strategy.node, k.node, s.node
+            );
+            if let Some(n) = experiences {
+                let _ = write!(t, " :experiences {}", n.node);
+            }
+            if let Some(x) = tolerance {
+                let _ = write!(t, " :tolerance {}", x.node);
+            }
+            if let Some(x) = angle_tolerance {
+                let _ = write!(t, " :angle-tolerance {}", x.node);
+            }
+        }
+    }
+    t.push(')');
+    t
 }

@@ -13,8 +13,8 @@ pub use model::{
     DefaultRule, DeicticRef, LearnedAction, Model, ModelHeader, Outcome, OutcomeEffect, Rule,
 };
 pub use scenario::{
-    Block, CollectPlan, Config, JointBound, JointSetting, Lock, ModelInstance, ObjectDecl,
-    PoseSetting, Relation, Scenario, Task,
+    Block, CollectPlan, Config, DEFAULT_SETTLE_TOLERANCE, Expect, Expectation, JointBound,
+    JointSetting, Lock, ModelInstance, ObjectDecl, PoseSetting, Relation, Scenario, Task,
 };
 
 use super::span::Spanned;

@@ -35,6 +35,8 @@ pub struct Scenario {
     pub configs: Vec<Config>,
     pub collect: Option<CollectPlan>,
     pub tasks: Vec<Task>,
+    /// What the furniture and its models must do (`capel test`).
+    pub expectations: Vec<Expectation>,
     /// Whole-line `;` comments written just before it, kept by the printer.
     pub comments: Comments,
     pub loc: Loc,
@@ -130,6 +132,12 @@ pub struct Config {
     pub name: Ident,
     pub joints: Vec<JointSetting>,
     pub poses: Vec<PoseSetting>,
+    /// `:unsettled`: the configuration is not expected to hold its joint values through
+    /// settling (`capel test` then skips its settle check).
+    pub unsettled: bool,
+    /// `:settle-tolerance T`: how far (radians or metres) a joint may move while the
+    /// configuration settles (default [`DEFAULT_SETTLE_TOLERANCE`]).
+    pub settle_tolerance: Option<Spanned<Real>>,
     /// Whole-line `;` comments written just before it, kept by the printer.
     pub comments: Comments,
     pub loc: Loc,
@@ -185,6 +193,81 @@ pub struct Task {
     /// Whole-line `;` comments written just before it, kept by the printer.
     pub comments: Comments,
     pub loc: Loc,
+}
+
+/// How far a joint may move while its configuration settles, by default.
+pub const DEFAULT_SETTLE_TOLERANCE: f64 = 0.01;
+
+/// `(effect NAME ...)`, `(never NAME ...)`, `(plan NAME ...)` or `(snapshot NAME ...)` in
+/// `(:expect ...)`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Expectation {
+    pub name: Ident,
+    pub body: Expect,
+    /// Whole-line `;` comments written just before it, kept by the printer.
+    pub comments: Comments,
+    pub loc: Loc,
+}
+
+/// What an expectation states.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Expect {
+    /// `(effect NAME :from CONFIG :object O :direction (x y z) :effect F :trials N
+    /// :at-least R [:seed S])`: pushing O along the direction (in O's frame, with the
+    /// scenario's noise) from CONFIG causes F in at least a fraction R of N trials. F
+    /// holds when every literal of F changed that way; `(and)` means nothing changed.
+    Effect {
+        from: Ident,
+        object: Ident,
+        direction: Spanned<[Real; 3]>,
+        effect: Conjunction,
+        trials: Spanned<u64>,
+        at_least: Spanned<Real>,
+        seed: Option<Spanned<u64>>,
+    },
+    /// `(never NAME :from CONFIG :object O :effect F :directions M [:seed S])`: none of M
+    /// directions uniform on the sphere causes F.
+    Never {
+        from: Ident,
+        object: Ident,
+        effect: Conjunction,
+        directions: Spanned<u64>,
+        seed: Option<Spanned<u64>>,
+    },
+    /// `(plan NAME :task T :model "FILE" :trials N :at-least R [:seed S])`: PRADA with the
+    /// model reaches the task's goal in the simulator in at least a fraction R of N
+    /// seeded executions.
+    Plan {
+        task: Ident,
+        model: Spanned<String>,
+        trials: Spanned<u64>,
+        at_least: Spanned<Real>,
+        seed: Option<Spanned<u64>>,
+    },
+    /// `(snapshot NAME :model "FILE" :strategy S :k K :seed S [:experiences N]
+    /// [:tolerance T] [:angle-tolerance D])`: the model learned from the scenario's
+    /// `:collect` plan equals the committed FILE under `capel diff`.
+    Snapshot {
+        model: Spanned<String>,
+        strategy: Ident,
+        k: Spanned<u64>,
+        seed: Spanned<u64>,
+        experiences: Option<Spanned<u64>>,
+        tolerance: Option<Spanned<Real>>,
+        angle_tolerance: Option<Spanned<Real>>,
+    },
+}
+
+impl Expect {
+    /// The keyword that introduces it.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Expect::Effect { .. } => "effect",
+            Expect::Never { .. } => "never",
+            Expect::Plan { .. } => "plan",
+            Expect::Snapshot { .. } => "snapshot",
+        }
+    }
 }
 
 impl Scenario {
