@@ -284,6 +284,58 @@ fn scenario() -> impl Strategy<Value = Scenario> {
         comments: Comments::default(),
         loc: Loc::default(),
     });
+    let expectation = (
+        name(),
+        name(),
+        name(),
+        ground_conj(),
+        (1u64..20, real(), prop::option::of(0u64..9)),
+        0u8..4,
+        comments(),
+    )
+        .prop_map(|(n, a, b, effect, (trials, x, seed), kind, cs)| {
+            let (trials, seed) = (sp(trials), seed.map(sp));
+            let body = match kind {
+                0 => Expect::Effect {
+                    from: sp(a),
+                    object: sp(b),
+                    direction: sp([x, Real(0.0), Real(-1.0)]),
+                    effect,
+                    trials,
+                    at_least: sp(Real(0.9)),
+                    seed,
+                },
+                1 => Expect::Never {
+                    from: sp(a),
+                    object: sp(b),
+                    effect,
+                    directions: trials,
+                    seed,
+                },
+                2 => Expect::Plan {
+                    task: sp(a),
+                    model: sp(format!("{b}.rules")),
+                    trials,
+                    at_least: sp(x),
+                    seed,
+                },
+                _ => Expect::Snapshot {
+                    model: sp(format!("snapshots/{b}.rules")),
+                    strategy: sp(a),
+                    k: trials,
+                    seed: sp(3),
+                    experiences: seed,
+                    tolerance: Some(sp(x)),
+                    angle_tolerance: None,
+                },
+            };
+            Expectation {
+                name: sp(n),
+                body,
+                comments: cs,
+                loc: Loc::default(),
+            }
+        });
     let lock = (name(), ground_conj()).prop_map(|(o, condition)| Lock {
         object: sp(o),
         condition,
@@ -298,9 +350,10 @@ fn scenario() -> impl Strategy<Value = Scenario> {
         prop::collection::vec(task, 0..3),
         prop::collection::vec(lock, 0..2),
         prop::option::of((any::<u16>(), real())),
+        prop::collection::vec(expectation, 0..3),
     )
         .prop_map(
-            |(n, domain, objects, configs, tasks, locks, collect)| Scenario {
+            |(n, domain, objects, configs, tasks, locks, collect, expectations)| Scenario {
                 name: sp(n),
                 domain: sp(domain),
                 models: vec![ModelInstance {
@@ -330,7 +383,7 @@ fn scenario() -> impl Strategy<Value = Scenario> {
                     loc: Loc::default(),
                 }),
                 tasks,
-                expectations: Vec::new(),
+                expectations,
                 comments: Comments::default(),
                 loc: Loc::default(),
             },
