@@ -142,6 +142,14 @@ pub struct Scene {
     pub experiences: u64,
     /// Dataset seed by default.
     pub seed: u64,
+    /// The probability that an experience continues from the previous one's end state.
+    pub chain: f64,
+    /// Static relations between objects, `(pred args...)` by object index: `partOf`
+    /// derived from the URDF trees, then the scenario's `(:relations ...)`.
+    pub relations: Vec<(String, Vec<usize>)>,
+    /// Per configuration: every joint it sets, as (object, position set, position after
+    /// settling).
+    pub settled: Vec<Vec<(usize, f64, f64)>>,
     pub(crate) locks: Vec<LockRule>,
     pub(crate) blocks: Vec<BlockRule>,
     pub(crate) params: IntegrationParameters,
@@ -164,6 +172,40 @@ pub struct World<'s> {
     hand: Option<(usize, RigidBodyHandle, ImpulseJointHandle)>,
     /// Physics steps taken since the scene was built (settling included).
     pub steps: u64,
+}
+
+/// `(partOf a b)` for every object `a` whose link hangs, in its model's URDF tree, below
+/// the link of object `b` with no other object's link between them.
+fn part_of(
+    scenario: &Scenario,
+    models: &BTreeMap<String, LoadedModel>,
+) -> Vec<(String, Vec<usize>)> {
+    let mut out = Vec::new();
+    for (a, o) in scenario.objects.iter().enumerate() {
+        let Some(model) = models.get(&o.model.node) else {
+            continue;
+        };
+        let owner = |link: &str| {
+            scenario
+                .objects
+                .iter()
+                .position(|p| p.model.node == o.model.node && p.link.node == link)
+                .filter(|&b| b != a)
+        };
+        let mut link = o.link.node.as_str();
+        // A URDF tree has fewer joints than links; the bound guards a malformed cycle.
+        for _ in 0..=model.robot.joints.len() {
+            let Some(j) = model.robot.joints.iter().find(|j| j.child.link == link) else {
+                break;
+            };
+            link = j.parent.link.as_str();
+            if let Some(b) = owner(link) {
+                out.push(("partOf".to_string(), vec![a, b]));
+                break;
+            }
+        }
+    }
+    out
 }
 
 struct LoadedModel {
@@ -308,6 +350,19 @@ impl Scene {
                         .join(", "),
                 })
         };
+        let mut relations = part_of(scenario, &models);
+        for r in &scenario.relations {
+            let args = r
+                .atom
+                .args
+                .iter()
+                .map(|t| index(&t.ident().node))
+                .collect::<Result<Vec<_>, _>>()?;
+            let rel = (r.atom.predicate.node.clone(), args);
+            if !relations.contains(&rel) {
+                relations.push(rel);
+            }
+        }
         let mut locks = Vec::new();
         for l in &scenario.locks {
             let object = index(&l.object.node)?;
@@ -351,6 +406,11 @@ impl Scene {
             .as_ref()
             .and_then(|c| c.seed.as_ref())
             .map_or(1, |n| n.node);
+        let chain = scenario
+            .collect
+            .as_ref()
+            .and_then(|c| c.chain.as_ref())
+            .map_or(0.0, |p| p.get());
         let params = IntegrationParameters {
             dt: TIME_STEP as Real,
             ..IntegrationParameters::default()
@@ -366,6 +426,9 @@ impl Scene {
             settings,
             experiences,
             seed,
+            chain,
+            relations,
+            settled: Vec::new(),
             locks,
             blocks,
             params,
@@ -379,11 +442,14 @@ impl Scene {
             steps: 0,
         };
         let mut prepared = Vec::new();
+        let mut settled = Vec::new();
         for c in &scenario.configs {
             let mut world = scene.world_from(&template);
+            let mut set = Vec::new();
             for j in &c.joints {
                 let i = scene.object_index(&j.object.node)?;
                 world.set_joint_position(i, j.position.get())?;
+                set.push((i, j.position.get()));
             }
             for p in &c.poses {
                 let i = scene.object_index(&p.object.node)?;
@@ -391,6 +457,11 @@ impl Scene {
                 world.set_position(i, Vector3::new(at[0].get(), at[1].get(), at[2].get()))?;
             }
             world.settle(SETTLE_SECONDS);
+            settled.push(
+                set.into_iter()
+                    .map(|(i, q)| (i, q, world.joint_position(i).unwrap_or(f64::NAN)))
+                    .collect(),
+            );
             prepared.push(Prepared {
                 physics: world.physics,
                 locks: world.locks,
@@ -398,6 +469,7 @@ impl Scene {
             });
         }
         scene.prepared = prepared;
+        scene.settled = settled;
         Ok(scene)
     }
 
