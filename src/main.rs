@@ -90,10 +90,13 @@ enum Command {
         domain: Option<PathBuf>,
     },
     /// Plan with a model from a scenario configuration (PRADA); `--execute` runs the plan
-    /// in the simulator, replanning after every step. Exit 0 on success.
+    /// in the simulator, replanning after every step. Exit 0 on success. `--replay RUN.json`
+    /// reruns the planning episodes of a `capel eval` run file (exit 0: all reproduced).
     Plan {
-        model: PathBuf,
-        scenario: PathBuf,
+        #[arg(required_unless_present = "replay")]
+        model: Option<PathBuf>,
+        #[arg(required_unless_present = "replay")]
+        scenario: Option<PathBuf>,
         /// A task of the scenario (start configuration, goal, action limit).
         #[arg(long)]
         task: Option<String>,
@@ -116,6 +119,16 @@ enum Command {
         /// A-PRADA: drop actions that do not add to the plan's value.
         #[arg(long)]
         shorten: bool,
+        /// The direction noise's stream: noise is drawn from `experience_rng(seed, stream)`.
+        #[arg(long, default_value_t = 0)]
+        stream: u64,
+        /// Rerun the planning episodes of a run file (`capel eval`'s `runs/*.json`), with
+        /// its model, scenario, seeds and PRADA settings.
+        #[arg(long, conflicts_with_all = ["model", "scenario", "goal", "from", "execute"])]
+        replay: Option<PathBuf>,
+        /// With `--replay`: only this repetition (0-based).
+        #[arg(long, requires = "replay")]
+        rep: Option<usize>,
         #[arg(long)]
         domain: Option<PathBuf>,
     },
@@ -167,6 +180,9 @@ enum Command {
         /// Threads (default: one per core).
         #[arg(long)]
         jobs: Option<usize>,
+        /// Repetitions of the planning test per run, each with its own noise stream.
+        #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u64).range(1..))]
+        planning_reps: u64,
         #[arg(long)]
         domain: Option<PathBuf>,
     },
@@ -366,8 +382,14 @@ fn main() -> ExitCode {
         })
         .map(|()| true),
         Command::Plan {
-            model,
-            scenario,
+            task,
+            replay: Some(run),
+            rep,
+            ..
+        } => commands::plan::run_replay(&run, rep, task.as_deref()),
+        Command::Plan {
+            model: Some(model),
+            scenario: Some(scenario),
             task,
             goal,
             from,
@@ -377,7 +399,9 @@ fn main() -> ExitCode {
             samples,
             discount,
             shorten,
+            stream,
             domain,
+            ..
         } => commands::plan::run(&commands::plan::PlanArgs {
             model: &model,
             scenario: &scenario,
@@ -393,7 +417,12 @@ fn main() -> ExitCode {
                 seed,
                 shorten,
             },
+            stream,
         }),
+        Command::Plan { .. } => Err(miette::miette!(
+            help = "pass `MODEL SCENARIO`, or `--replay RUN.json`",
+            "`capel plan` needs a model and a scenario"
+        )),
         Command::Export {
             ppddl: _,
             model,
@@ -424,6 +453,7 @@ fn main() -> ExitCode {
             strategies,
             experiences,
             jobs,
+            planning_reps,
             domain,
         } => commands::eval::run(&capel::eval::SweepArgs {
             scenarios,
@@ -436,6 +466,7 @@ fn main() -> ExitCode {
             strategies,
             experiences,
             jobs,
+            planning_reps: planning_reps as usize,
         })
         .map(|()| true),
         Command::Demo {

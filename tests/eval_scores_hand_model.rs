@@ -1,6 +1,6 @@
 //! The evaluation tests on hand-made models of box-handle: the hand-written model
 //! (directions picked by hand and checked in the simulator) plans and executes both tasks
-//! (planning success 1), a model whose every action pushes along (0, 0, 1) scores lower
+//! in all four planning repetitions (planning success 1), a model whose every action pushes along (0, 0, 1) scores lower
 //! on every test, and all rates lie in [0, 1].
 
 #![allow(
@@ -11,7 +11,7 @@
 
 use std::path::Path;
 
-use capel::eval::{cases, evaluate, task_sequences};
+use capel::eval::{EvalParams, cases, evaluate, task_sequences};
 use capel::load::{load_model, load_scenario};
 use capel::sim::Scene;
 use capel::syntax::{Real, Spanned};
@@ -67,16 +67,21 @@ fn hand_model_plans_perfectly_and_a_one_direction_model_does_not() {
         .iter()
         .map(|a| vec![a.direction.as_ref().unwrap().node.map(|r| r.get())])
         .collect();
-    let good = evaluate(&scene, &scenario, &domain, &model, Some(&clusters), 1).unwrap();
+    let params = EvalParams::default();
+    let good = evaluate(&scene, &scenario, &domain, &model, Some(&clusters), &params).unwrap();
+    // Both tasks in each of the four repetitions.
     assert_eq!(good.planning, 1.0, "{good:?}");
-    assert_eq!(good.tasks, 2);
+    assert_eq!(
+        (good.tasks, good.planning_reps, good.episodes.len()),
+        (2, 4, 4)
+    );
 
     let mut up = model.clone();
     for a in &mut up.actions {
         a.direction = Some(Spanned::unspanned([Real(0.0), Real(0.0), Real(1.0)]));
     }
     let up_clusters = vec![vec![[0.0, 0.0, 1.0]]; up.actions.len()];
-    let bad = evaluate(&scene, &scenario, &domain, &up, Some(&up_clusters), 1).unwrap();
+    let bad = evaluate(&scene, &scenario, &domain, &up, Some(&up_clusters), &params).unwrap();
     for s in [&good, &bad] {
         for r in [s.centroid, s.distribution.unwrap(), s.planning] {
             assert!((0.0..=1.0).contains(&r), "{s:?}");

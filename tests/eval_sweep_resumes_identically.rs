@@ -28,6 +28,7 @@ fn args(out: &Path) -> SweepArgs {
         experiences: Some(150),
         jobs: Some(2),
         shard: None,
+        planning_reps: 2,
     }
 }
 
@@ -57,7 +58,7 @@ fn tiny_sweep_writes_report_and_resumes_identically() {
     );
     for l in &lines[1..] {
         let f: Vec<&str> = l.split(',').collect();
-        for rate in &f[11..14] {
+        for rate in f[11..14].iter().chain(&f[15..17]) {
             let r: f64 = rate.parse().unwrap();
             assert!((0.0..=1.0).contains(&r), "rate {r} in {l}");
         }
@@ -76,6 +77,12 @@ fn tiny_sweep_writes_report_and_resumes_identically() {
         assert!(svg.contains("azimuth") && svg.contains("<circle"), "{s}");
         assert!(out.join(format!("fig6-box-handle-{s}.png")).exists());
     }
+    let svg = std::fs::read_to_string(out.join("reliability-box-handle.svg")).unwrap();
+    assert!(svg.contains("capel-simul") && svg.contains("ECE"), "{svg}");
+    assert!(
+        summary.contains("calibration, all runs pooled"),
+        "{summary}"
+    );
 
     // Kill one run (its file is gone) and restart: only that run runs again.
     let lost = out.join("runs/box-handle-d1-capel-simul-k6-i1.json");

@@ -1,13 +1,15 @@
 //! `capel plan MODEL.rules SCENARIO (--task NAME | --goal G) [--from CONFIG] [--execute]`:
 //! a PRADA plan from a scenario configuration and, with `--execute`, its execution in
-//! the simulator with replanning after every step.
+//! the simulator with replanning after every step; `capel plan --replay RUN.json` reruns
+//! the planning episodes a `capel eval` run file recorded and checks their outcome.
 
 use std::path::Path;
 
+use crate::eval::{Episode, StepRecord, read_run, replay};
 use crate::load::{load_model, load_scenario};
 use crate::plan::{GLit, Planner, PradaParams, plan, plan_and_execute};
 use crate::sim::{Scene, experience_rng, relational_state};
-use crate::syntax::ast::{Conjunction, Domain, Model, Scenario};
+use crate::syntax::ast::{Conjunction, Scenario};
 use crate::syntax::{
     DEFAULT_MAX_ACTIONS, Diagnostics, Problem, Span, parse_formula, print_conjunction,
 };
@@ -22,6 +24,8 @@ pub struct PlanArgs<'a> {
     pub from: Option<&'a str>,
     pub execute: bool,
     pub params: PradaParams,
+    /// The direction noise is drawn from `experience_rng(params.seed, stream)`.
+    pub stream: u64,
 }
 
 fn problem(code: &'static str, message: String, help: &str) -> Diagnostics {
@@ -76,25 +80,7 @@ pub fn task_of(
     Ok((config, g, max))
 }
 
-/// A planner for `model` over the scenario's objects (actions on its graspable ones).
-pub fn planner_for(model: &Model, domain: &Domain, scene: &Scene) -> Result<Planner, Diagnostics> {
-    let objects: Vec<&str> = scene.objects.iter().map(|o| o.name.as_str()).collect();
-    let graspable: Vec<&str> = scene
-        .graspable()
-        .into_iter()
-        .map(|i| scene.objects[i].name.as_str())
-        .collect();
-    Planner::new(model, domain, &objects, &graspable)
-}
-
-/// The learned directions by rule-set index.
-pub fn directions(model: &Model) -> Vec<Option<[f64; 3]>> {
-    model
-        .actions
-        .iter()
-        .map(|a| a.direction.as_ref().map(|d| d.node.map(|r| r.get())))
-        .collect()
-}
+pub use crate::eval::{directions, planner_for};
 
 /// Runs `capel plan`; `Ok(true)` when a plan with positive value exists (or, with
 /// `--execute`, when the goal was reached).
@@ -145,7 +131,7 @@ pub fn run(args: &PlanArgs<'_>) -> miette::Result<bool> {
         return Ok(true);
     }
     let dirs = directions(&model);
-    let mut rng = experience_rng(args.params.seed, 0);
+    let mut rng = experience_rng(args.params.seed, args.stream);
     let exec = plan_and_execute(
         &mut planner,
         &mut world,
@@ -156,13 +142,7 @@ pub fn run(args: &PlanArgs<'_>) -> miette::Result<bool> {
         &mut rng,
     )?;
     for (i, s) in exec.steps.iter().enumerate() {
-        let mut effect: Vec<String> = s.added.clone();
-        effect.extend(s.removed.iter().map(|a| format!("(not {a})")));
-        let effect = if effect.is_empty() {
-            "none".to_string()
-        } else {
-            effect.join(" ")
-        };
+        let effect = effect_text(&s.added, &s.removed);
         println!(
             "{:>2}. {:<10} predicted P(goal) {:.3}  effect: {effect}",
             i + 1,
@@ -187,4 +167,95 @@ pub fn run(args: &PlanArgs<'_>) -> miette::Result<bool> {
 /// The goal literals as planner literals, for callers that build their own planner.
 pub fn goal_literals(planner: &mut Planner, goal: &Conjunction) -> Result<Vec<GLit>, Diagnostics> {
     Ok(planner.goal(goal)?.0)
+}
+
+fn effect_text(added: &[String], removed: &[String]) -> String {
+    let mut effect: Vec<String> = added.to_vec();
+    effect.extend(removed.iter().map(|a| format!("(not {a})")));
+    if effect.is_empty() {
+        "none".to_string()
+    } else {
+        effect.join(" ")
+    }
+}
+
+fn print_steps(steps: &[StepRecord]) {
+    for (i, s) in steps.iter().enumerate() {
+        println!(
+            "      {:>2}. {:<10} effect: {}",
+            i + 1,
+            s.action,
+            effect_text(&s.added, &s.removed)
+        );
+    }
+}
+
+fn outcome(e: &Episode) -> String {
+    e.tasks
+        .iter()
+        .map(|t| {
+            let what = if !t.ran {
+                "not run".to_string()
+            } else if t.reached {
+                format!("reached in {}", t.steps.len())
+            } else {
+                format!("failed after {}", t.steps.len())
+            };
+            format!("{} {what}", t.task)
+        })
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// `capel plan --replay RUN.json [--rep I] [--task NAME]`: reruns the recorded planning
+/// episodes (those of repetition `rep` and of the sequence holding `task`, when given),
+/// prints each replayed task's steps and whether the outcome is the recorded one.
+/// `Ok(true)` when every replayed episode reproduced its record.
+pub fn run_replay(path: &Path, rep: Option<usize>, task: Option<&str>) -> miette::Result<bool> {
+    let run = read_run(path)?;
+    let replayed = replay(path, &run.replay, rep, task)?;
+    println!(
+        "{}: {} dataset {} {} K = {} init {}, planning {:.3} over {} repetitions",
+        path.display(),
+        run.scenario,
+        run.dataset,
+        run.strategy,
+        run.k,
+        run.init,
+        run.planning,
+        run.planning_reps
+    );
+    let mut same = 0;
+    for r in &replayed {
+        let e = &r.replayed;
+        println!(
+            "repetition {} from {} (--seed {} --stream {}):",
+            e.rep, e.from, e.prada_seed, e.stream
+        );
+        for t in &e.tasks {
+            let what = if !t.ran {
+                "not run (an earlier task failed)".to_string()
+            } else if t.reached {
+                format!("reached after {} actions", t.steps.len())
+            } else {
+                format!("not reached after {} actions", t.steps.len())
+            };
+            println!("  {}: {what}", t.task);
+            print_steps(&t.steps);
+        }
+        if r.same() {
+            same += 1;
+            println!("  reproduces the recorded outcome");
+        } else {
+            println!(
+                "  DIFFERS from the recorded outcome: {}",
+                outcome(&r.recorded)
+            );
+        }
+    }
+    println!(
+        "{same} of {} episodes reproduced their recorded outcome",
+        replayed.len()
+    );
+    Ok(same == replayed.len())
 }

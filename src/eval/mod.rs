@@ -26,25 +26,39 @@
 //! clusters are skipped.
 //!
 //! **Planning test (iv)**. Every task whose goal opens a joint (`(jointOpen o)`) is
-//! planned with PRADA (default settings, seed `seed`) and executed from its
-//! configuration, at most its `:max-actions`; the task whose goal closes the same joint
-//! (`(jointClosed o)`) then runs in the world the first left behind (opening, then
-//! closing and locking the same door, as in the paper). A closing task after a failed
-//! opening counts as failed; a task in no such pair runs alone from its configuration.
-//! The score is the fraction of tasks whose goal was reached.
+//! planned with PRADA (default settings) and executed from its configuration, at most
+//! its `:max-actions`; the task whose goal closes the same joint (`(jointClosed o)`)
+//! then runs in the world the first left behind (opening, then closing and locking the
+//! same door, as in the paper). A closing task after a failed opening counts as failed;
+//! a task in no such pair runs alone from its configuration. This is repeated
+//! `planning_reps` times, each repetition with its own PRADA seed and noise stream (see
+//! [`planning`]'s docs); the score is the fraction of tasks reached over all
+//! repetitions, i.e. the mean of the repetitions' scores.
+//!
+//! **Calibration** (see [`calibration`]). For every centroid-test execution and every
+//! case of its configuration: the model's probability of the case's change against
+//! whether it happened; Brier score and expected calibration error over 10 bins.
 
+mod calibration;
+mod planning;
+mod plots;
 mod report;
 mod sweep;
 
 use nalgebra::Vector3;
 use rand::Rng;
-use serde::{Deserialize, Serialize};
 
-use crate::plan::{Planner, PradaParams, plan_and_execute};
+use crate::plan::Planner;
 use crate::sim::{Scene, SimError, World, effect, execute, experience_rng, holds};
 use crate::syntax::ast::{Conjunction, Domain, Model, Scenario, Term};
 
-pub use report::{Summary, plot_fig5, read_runs, summarise, write_reports};
+pub use calibration::{BINS, Bin, Calibration, bin_of, predicted_change};
+pub use planning::{
+    Episode, PradaSettings, Replay, ReplayError, Replayed, StepRecord, TaskRecord, directions,
+    noise_stream, planner_for, prada_seed, read_run, replay,
+};
+pub use plots::{Fig6Point, azimuth_centre, plot_fig5, plot_fig6, plot_reliability};
+pub use report::{Summary, pooled_calibration, read_runs, summarise, write_reports};
 pub use sweep::{RunRecord, SweepArgs, merge, run_sweep};
 
 /// One state change to cause with a single action.
@@ -57,15 +71,39 @@ pub struct Case {
     pub becomes: bool,
 }
 
-/// Success rates of one model (all in [0, 1]).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+/// How to evaluate: the run's seed, the planning repetitions and PRADA's settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EvalParams {
+    pub seed: u64,
+    pub planning_reps: usize,
+    pub prada: PradaSettings,
+}
+
+impl Default for EvalParams {
+    fn default() -> Self {
+        EvalParams {
+            seed: 1,
+            planning_reps: 4,
+            prada: PradaSettings::default(),
+        }
+    }
+}
+
+/// Success rates of one model (all in [0, 1]), its calibration and planning episodes.
+#[derive(Clone, Debug, PartialEq)]
 pub struct Scores {
     pub centroid: f64,
     /// `None` when no clusters were given (a hand-written model).
     pub distribution: Option<f64>,
+    /// The mean over the repetitions.
     pub planning: f64,
     pub cases: usize,
+    /// Tasks per repetition.
     pub tasks: usize,
+    pub planning_reps: usize,
+    /// Over the centroid test's executions.
+    pub calibration: Calibration,
+    pub episodes: Vec<Episode>,
 }
 
 fn locked(world: &World<'_>, obj: usize) -> bool {
@@ -105,15 +143,18 @@ pub fn cases(scene: &Scene) -> Result<Vec<Case>, SimError> {
 }
 
 /// Executes `pick(config, k, rng)`'s direction for every configuration, action and
-/// graspable object and returns the fraction of `cases` some execution caused.
+/// graspable object and returns the fraction of `cases` some execution caused. With
+/// `calibrate`, every execution's prediction of every case of its configuration is
+/// recorded.
 fn one_action_test(
     scene: &Scene,
     cases: &[Case],
     k: usize,
     seed: u64,
     stream: u64,
+    mut calibrate: Option<(&mut Planner, &mut Calibration)>,
     mut pick: impl FnMut(usize, &mut rand_chacha::ChaCha12Rng) -> Option<[f64; 3]>,
-) -> Result<f64, SimError> {
+) -> miette::Result<f64> {
     if cases.is_empty() {
         return Ok(0.0);
     }
@@ -137,10 +178,31 @@ fn one_action_test(
                     &mut rng,
                 )?;
                 let (added, removed) = effect(&trace.before, &trace.after);
+                let mut predict = match calibrate.as_mut() {
+                    Some((planner, cal)) => {
+                        let state = planner.state(&trace.before)?;
+                        let ga = planner
+                            .symbols
+                            .object(&scene.objects[obj].name)
+                            .and_then(|o| planner.grounding.action_of(a, o));
+                        Some((planner, cal, state, ga))
+                    }
+                    None => None,
+                };
                 for (c, case) in cases.iter().enumerate() {
                     if case.config == config {
                         let list = if case.becomes { &added } else { &removed };
-                        done[c] |= list.contains(&case.atom);
+                        let happened = list.contains(&case.atom);
+                        done[c] |= happened;
+                        if let Some((planner, cal, state, ga)) = predict.as_mut() {
+                            let p = match *ga {
+                                Some(ga) => {
+                                    predicted_change(planner, state, ga, &case.atom, case.becomes)
+                                }
+                                None => 0.0,
+                            };
+                            cal.push(p, happened);
+                        }
                     }
                 }
             }
@@ -185,83 +247,36 @@ pub fn task_sequences(scenario: &Scenario) -> Vec<Vec<usize>> {
     out
 }
 
-fn planning_test(
-    scene: &Scene,
-    scenario: &Scenario,
-    domain: &Domain,
-    model: &Model,
-    seed: u64,
-) -> miette::Result<(f64, usize)> {
-    let objects: Vec<&str> = scene.objects.iter().map(|o| o.name.as_str()).collect();
-    let graspable: Vec<&str> = scene
-        .graspable()
-        .into_iter()
-        .map(|i| scene.objects[i].name.as_str())
-        .collect();
-    let mut planner = Planner::new(model, domain, &objects, &graspable)?;
-    let directions: Vec<Option<[f64; 3]>> = model
-        .actions
-        .iter()
-        .map(|a| a.direction.as_ref().map(|d| d.node.map(|r| r.get())))
-        .collect();
-    let prada = PradaParams {
-        seed,
-        ..PradaParams::default()
-    };
-    let (mut reached, mut tasks) = (0, 0);
-    for (s, seq) in task_sequences(scenario).iter().enumerate() {
-        let Some(first) = seq.first().map(|&i| &scenario.tasks[i]) else {
-            continue;
-        };
-        let mut world = scene.world(scene.config_index(&first.from.node)?)?;
-        let mut rng = experience_rng(seed, u64::MAX - s as u64);
-        let mut ok = true;
-        for &i in seq {
-            let task = &scenario.tasks[i];
-            tasks += 1;
-            if !ok {
-                continue;
-            }
-            let (goal, _) = planner.goal(&task.goal)?;
-            let e = plan_and_execute(
-                &mut planner,
-                &mut world,
-                &goal,
-                &directions,
-                task.max_actions.node as usize,
-                &prada,
-                &mut rng,
-            )?;
-            ok = e.reached;
-            reached += usize::from(ok);
-        }
-    }
-    let rate = if tasks == 0 {
-        0.0
-    } else {
-        reached as f64 / tasks as f64
-    };
-    Ok((rate, tasks))
-}
-
-/// The three tests of `model` on its scenario. `clusters[k]`: the commanded directions
-/// of the experiences of model action k (model order), for the distribution test.
+/// The tests of `model` on its scenario. `clusters[k]`: the commanded directions of the
+/// experiences of model action k (model order), for the distribution test.
 pub fn evaluate(
     scene: &Scene,
     scenario: &Scenario,
     domain: &Domain,
     model: &Model,
     clusters: Option<&[Vec<[f64; 3]>]>,
-    seed: u64,
+    params: &EvalParams,
 ) -> miette::Result<Scores> {
+    let seed = params.seed;
     let cases = cases(scene)?;
     let k = model.actions.len();
-    let centroid = one_action_test(scene, &cases, k, seed, 0, |a, _| {
-        model.actions[a]
-            .direction
-            .as_ref()
-            .map(|d| d.node.map(|r| r.get()))
-    })?;
+    let planner = planner_for(model, domain, scene)?;
+    let mut calibration = Calibration::default();
+    let mut predictor = planner.clone();
+    let centroid = one_action_test(
+        scene,
+        &cases,
+        k,
+        seed,
+        0,
+        Some((&mut predictor, &mut calibration)),
+        |a, _| {
+            model.actions[a]
+                .direction
+                .as_ref()
+                .map(|d| d.node.map(|r| r.get()))
+        },
+    )?;
     let distribution = match clusters {
         Some(cl) => Some(one_action_test(
             scene,
@@ -269,6 +284,7 @@ pub fn evaluate(
             k,
             seed,
             1 << 62,
+            None,
             |a, rng| {
                 let members = cl.get(a)?;
                 (!members.is_empty()).then(|| members[rng.random_range(0..members.len())])
@@ -276,12 +292,24 @@ pub fn evaluate(
         )?),
         None => None,
     };
-    let (planning, tasks) = planning_test(scene, scenario, domain, model, seed)?;
+    let dirs = directions(model);
+    let setting = planning::Setting {
+        scene,
+        scenario,
+        planner: &planner,
+        directions: &dirs,
+        prada: params.prada,
+    };
+    let (planning, tasks, episodes) =
+        planning::planning_test(&setting, seed, params.planning_reps)?;
     Ok(Scores {
         centroid,
         distribution,
         planning,
         cases: cases.len(),
         tasks,
+        planning_reps: params.planning_reps,
+        calibration,
+        episodes,
     })
 }

@@ -1,15 +1,14 @@
 //! The report: every run file of a sweep directory -> `runs.csv` (deterministic),
-//! `timings.csv`, `summary.md` (mean and standard error per scenario x strategy x K) and
-//! the Fig. 5 plots (`fig5-<scenario>.svg` and `.png`).
+//! `timings.csv`, `summary.md` (mean and standard error per scenario x strategy x K,
+//! pooled calibration per scenario x strategy), the Fig. 5 plots and the reliability
+//! diagrams (see [`super::plots`]).
 
 use std::path::Path;
-
-use plotters::prelude::*;
 
 use crate::cluster::Strategy;
 use crate::io::write_atomic;
 
-use super::RunRecord;
+use super::{Calibration, RunRecord, plot_fig5, plot_reliability};
 
 fn io_err(path: &Path, e: impl std::fmt::Display) -> miette::Report {
     miette::miette!(
@@ -19,7 +18,7 @@ fn io_err(path: &Path, e: impl std::fmt::Display) -> miette::Report {
     )
 }
 
-fn strategy_rank(s: &str) -> usize {
+pub(super) fn strategy_rank(s: &str) -> usize {
     Strategy::ALL
         .iter()
         .position(|x| x.name() == s)
@@ -96,6 +95,8 @@ pub struct Summary {
     pub runs: usize,
     /// loss, centroid, distribution, planning.
     pub stats: [Stat; 4],
+    /// Brier score and expected calibration error of the runs.
+    pub calibration: [Stat; 2],
 }
 
 /// Groups sorted runs by scenario, strategy and K.
@@ -130,6 +131,7 @@ pub fn summarise(runs: &[RunRecord]) -> Vec<Summary> {
                     col(|r| r.distribution),
                     col(|r| r.planning),
                 ],
+                calibration: [col(|r| r.brier), col(|r| r.ece)],
             }
         })
         .collect()
@@ -137,11 +139,11 @@ pub fn summarise(runs: &[RunRecord]) -> Vec<Summary> {
 
 fn runs_csv(runs: &[RunRecord]) -> String {
     let mut s = String::from(
-        "scenario,dataset,strategy,K,init,loss,loss_action,loss_likelihood,loss_penalty,loss_eff,iterations,centroid,distribution,planning\n",
+        "scenario,dataset,strategy,K,init,loss,loss_action,loss_likelihood,loss_penalty,loss_eff,iterations,centroid,distribution,planning,planning_reps,brier,ece,calibration_n\n",
     );
     for r in runs {
         s.push_str(&format!(
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
             r.scenario,
             r.dataset,
             r.strategy,
@@ -155,7 +157,11 @@ fn runs_csv(runs: &[RunRecord]) -> String {
             r.iterations,
             r.centroid,
             r.distribution,
-            r.planning
+            r.planning,
+            r.planning_reps,
+            r.brier,
+            r.ece,
+            r.calibration.n()
         ));
     }
     s
@@ -172,219 +178,77 @@ fn timings_csv(runs: &[RunRecord]) -> String {
     s
 }
 
-fn summary_md(summaries: &[Summary]) -> String {
+/// Per scenario, per strategy (in `Strategy::ALL` order): the runs and their pooled
+/// calibration.
+pub fn pooled_calibration(runs: &[RunRecord]) -> Vec<(String, Vec<(String, usize, Calibration)>)> {
+    let mut out: Vec<(String, Vec<(String, usize, Calibration)>)> = Vec::new();
+    for r in runs {
+        if out.last().is_none_or(|(s, _)| *s != r.scenario) {
+            out.push((r.scenario.clone(), Vec::new()));
+        }
+        let Some((_, rows)) = out.last_mut() else {
+            continue;
+        };
+        match rows.iter_mut().find(|(s, _, _)| *s == r.strategy) {
+            Some((_, n, c)) => {
+                *n += 1;
+                c.add(&r.calibration);
+            }
+            None => rows.push((r.strategy.clone(), 1, r.calibration.clone())),
+        }
+    }
+    for (_, rows) in &mut out {
+        rows.sort_by_key(|(s, _, _)| strategy_rank(s));
+    }
+    out
+}
+
+fn summary_md(
+    summaries: &[Summary],
+    pooled: &[(String, Vec<(String, usize, Calibration)>)],
+) -> String {
     let mut s = String::from(
         "# Evaluation summary\n\nMean ± standard error over datasets and initialisations \
-         (`runs` runs each). Success rates are fractions in [0, 1].\n",
+         (`runs` runs each). Success rates are fractions in [0, 1]; planning is each run's \
+         mean over its repetitions. Brier and ECE: the models' predicted probability of \
+         each case's change against the outcome, over the centroid test's executions \
+         (10 equal-width bins; README, Evaluation protocol).\n",
     );
     let mut scenario = None;
     for x in summaries {
         if scenario != Some(&x.scenario) {
             scenario = Some(&x.scenario);
             s.push_str(&format!(
-                "\n## {}\n\n| strategy | K | runs | loss | centroid | distribution | planning |\n|---|---|---|---|---|---|---|\n",
+                "\n## {}\n\n| strategy | K | runs | loss | centroid | distribution | planning | Brier | ECE |\n|---|---|---|---|---|---|---|---|---|\n",
                 x.scenario
             ));
         }
         let [l, c, d, p] = x.stats;
+        let [b, e] = x.calibration;
         s.push_str(&format!(
-            "| {} | {} | {} | {:.2} ± {:.2} | {:.3} ± {:.3} | {:.3} ± {:.3} | {:.3} ± {:.3} |\n",
-            x.strategy, x.k, x.runs, l.mean, l.se, c.mean, c.se, d.mean, d.se, p.mean, p.se
+            "| {} | {} | {} | {:.2} ± {:.2} | {:.3} ± {:.3} | {:.3} ± {:.3} | {:.3} ± {:.3} | {:.4} ± {:.4} | {:.4} ± {:.4} |\n",
+            x.strategy, x.k, x.runs, l.mean, l.se, c.mean, c.se, d.mean, d.se, p.mean, p.se, b.mean, b.se, e.mean, e.se
         ));
+    }
+    for (scenario, rows) in pooled {
+        s.push_str(&format!(
+            "\n## {scenario}: calibration, all runs pooled (`reliability-{scenario}.svg`)\n\n\
+             | strategy | runs | pairs | Brier | ECE |\n|---|---|---|---|---|\n"
+        ));
+        for (strategy, runs, c) in rows {
+            s.push_str(&format!(
+                "| {strategy} | {runs} | {} | {:.4} | {:.4} |\n",
+                c.n(),
+                c.brier(),
+                c.ece()
+            ));
+        }
     }
     s
 }
 
-const PANELS: [&str; 4] = [
-    "loss",
-    "centroid success",
-    "distribution success",
-    "planning success",
-];
-
-fn draw<DB: DrawingBackend>(
-    root: DrawingArea<DB, plotters::coord::Shift>,
-    scenario: &str,
-    summaries: &[&Summary],
-) -> Result<(), String> {
-    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
-    root.fill(&WHITE).map_err(err)?;
-    let root = root
-        .titled(
-            &format!("{scenario}: mean ± s.e. against K"),
-            ("sans-serif", 22),
-        )
-        .map_err(err)?;
-    let kmin = summaries.iter().map(|s| s.k).min().unwrap_or(5) as f64;
-    let kmax = summaries.iter().map(|s| s.k).max().unwrap_or(12) as f64;
-    let mut strategies: Vec<&str> = summaries.iter().map(|s| s.strategy.as_str()).collect();
-    strategies.sort_by_key(|s| strategy_rank(s));
-    strategies.dedup();
-    for (panel, area) in root.split_evenly((1, 4)).into_iter().enumerate() {
-        let (lo, hi) = if panel == 0 {
-            let lo = summaries
-                .iter()
-                .map(|s| s.stats[0].mean - s.stats[0].se)
-                .fold(f64::INFINITY, f64::min);
-            let hi = summaries
-                .iter()
-                .map(|s| s.stats[0].mean + s.stats[0].se)
-                .fold(f64::NEG_INFINITY, f64::max);
-            let pad = ((hi - lo) * 0.05).max(1.0);
-            (lo - pad, hi + pad)
-        } else {
-            (0.0, 1.05)
-        };
-        let mut chart = ChartBuilder::on(&area)
-            .caption(PANELS[panel], ("sans-serif", 16))
-            .margin(8)
-            .x_label_area_size(30)
-            .y_label_area_size(50)
-            .build_cartesian_2d(kmin - 0.5..kmax + 0.5, lo..hi)
-            .map_err(err)?;
-        chart
-            .configure_mesh()
-            .x_desc("K")
-            .x_labels(((kmax - kmin) as usize + 1).max(2))
-            .draw()
-            .map_err(err)?;
-        for (i, strategy) in strategies.iter().enumerate() {
-            let colour = Palette99::pick(i).to_rgba();
-            let pts: Vec<(f64, Stat)> = summaries
-                .iter()
-                .filter(|s| s.strategy == *strategy)
-                .map(|s| (s.k as f64, s.stats[panel]))
-                .collect();
-            let line = chart
-                .draw_series(LineSeries::new(
-                    pts.iter().map(|(k, s)| (*k, s.mean)),
-                    colour.stroke_width(2),
-                ))
-                .map_err(err)?;
-            if panel == 0 {
-                line.label(*strategy).legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
-                });
-            }
-            chart
-                .draw_series(pts.iter().map(|(k, s)| {
-                    PathElement::new(vec![(*k, s.mean - s.se), (*k, s.mean + s.se)], colour)
-                }))
-                .map_err(err)?;
-            chart
-                .draw_series(
-                    pts.iter()
-                        .map(|(k, s)| Circle::new((*k, s.mean), 3, colour.filled())),
-                )
-                .map_err(err)?;
-        }
-        if panel == 0 {
-            chart
-                .configure_series_labels()
-                .background_style(WHITE.mix(0.8))
-                .border_style(BLACK)
-                .draw()
-                .map_err(err)?;
-        }
-    }
-    root.present().map_err(err)
-}
-
-const SIZE: (u32, u32) = (1600, 420);
-
-/// Fig. 5 for one scenario as `<stem>.svg` and `<stem>.png`.
-pub fn plot_fig5(summaries: &[Summary], scenario: &str, stem: &Path) -> miette::Result<()> {
-    let rows: Vec<&Summary> = summaries
-        .iter()
-        .filter(|s| s.scenario == scenario)
-        .collect();
-    let svg = stem.with_extension("svg");
-    let mut text = String::new();
-    draw(
-        SVGBackend::with_string(&mut text, SIZE).into_drawing_area(),
-        scenario,
-        &rows,
-    )
-    .map_err(|e| io_err(&svg, e))?;
-    write_atomic(&svg, text.as_bytes()).map_err(|e| io_err(&svg, e))?;
-    let png = stem.with_extension("png");
-    let dir = png.parent().unwrap_or(Path::new("."));
-    let tmp = tempfile::Builder::new()
-        .suffix(".png")
-        .tempfile_in(dir)
-        .map_err(|e| io_err(&png, e))?;
-    draw(
-        BitMapBackend::new(tmp.path(), SIZE).into_drawing_area(),
-        scenario,
-        &rows,
-    )
-    .map_err(|e| io_err(&png, e))?;
-    tmp.persist(&png).map_err(|e| io_err(&png, e.error))?;
-    Ok(())
-}
-
-/// Draws Fig. 6: experiences in spherical coordinates of their commanded direction (azimuth
-/// and elevation in degrees), coloured by cluster, as `<stem>.svg` and `<stem>.png`.
-/// `points`: (direction, cluster) of the non-void experiences.
-fn draw6<DB: DrawingBackend>(
-    root: DrawingArea<DB, plotters::coord::Shift>,
-    points: &[([f64; 3], usize)],
-    title: &str,
-) -> Result<(), String> {
-    {
-        let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
-        root.fill(&WHITE).map_err(err)?;
-        let mut chart = ChartBuilder::on(&root)
-            .caption(title, ("sans-serif", 18))
-            .margin(10)
-            .x_label_area_size(35)
-            .y_label_area_size(45)
-            .build_cartesian_2d(-180.0..180.0, -90.0..90.0)
-            .map_err(err)?;
-        chart
-            .configure_mesh()
-            .x_desc("azimuth (deg)")
-            .y_desc("elevation (deg)")
-            .draw()
-            .map_err(err)?;
-        chart
-            .draw_series(points.iter().map(|(d, c)| {
-                let az = d[1].atan2(d[0]).to_degrees();
-                let el = d[2].clamp(-1.0, 1.0).asin().to_degrees();
-                Circle::new((az, el), 3, Palette99::pick(*c).to_rgba().filled())
-            }))
-            .map_err(err)?;
-        root.present().map_err(err)
-    }
-}
-
-/// Fig. 6 as `<stem>.svg` and `<stem>.png` (see [`draw6`]).
-pub fn plot_fig6(points: &[([f64; 3], usize)], title: &str, stem: &Path) -> miette::Result<()> {
-    let draw = |root| draw6(root, points, title);
-    let size = (700, 420);
-    let svg = stem.with_extension("svg");
-    let mut text = String::new();
-    draw(SVGBackend::with_string(&mut text, size).into_drawing_area())
-        .map_err(|e| io_err(&svg, e))?;
-    write_atomic(&svg, text.as_bytes()).map_err(|e| io_err(&svg, e))?;
-    let png = stem.with_extension("png");
-    let dir = png.parent().unwrap_or(Path::new("."));
-    let tmp = tempfile::Builder::new()
-        .suffix(".png")
-        .tempfile_in(dir)
-        .map_err(|e| io_err(&png, e))?;
-    draw6(
-        BitMapBackend::new(tmp.path(), size).into_drawing_area(),
-        points,
-        title,
-    )
-    .map_err(|e| io_err(&png, e))?;
-    tmp.persist(&png).map_err(|e| io_err(&png, e.error))?;
-    Ok(())
-}
-
-/// Rebuilds `runs.csv`, `timings.csv`, `summary.md` and `fig5-<scenario>.{svg,png}` in
-/// `dir` from the run files in `dir/runs/`.
+/// Rebuilds `runs.csv`, `timings.csv`, `summary.md`, `fig5-<scenario>.{svg,png}` and
+/// `reliability-<scenario>.{svg,png}` in `dir` from the run files in `dir/runs/`.
 pub fn write_reports(dir: &Path) -> miette::Result<()> {
     let runs = read_runs(dir)?;
     let write = |name: &str, text: String| {
@@ -394,11 +258,11 @@ pub fn write_reports(dir: &Path) -> miette::Result<()> {
     write("runs.csv", runs_csv(&runs))?;
     write("timings.csv", timings_csv(&runs))?;
     let summaries = summarise(&runs);
-    write("summary.md", summary_md(&summaries))?;
-    let mut scenarios: Vec<&str> = runs.iter().map(|r| r.scenario.as_str()).collect();
-    scenarios.dedup();
-    for s in scenarios {
+    let pooled = pooled_calibration(&runs);
+    write("summary.md", summary_md(&summaries, &pooled))?;
+    for (s, rows) in &pooled {
         plot_fig5(&summaries, s, &dir.join(format!("fig5-{s}")))?;
+        plot_reliability(rows, s, &dir.join(format!("reliability-{s}")))?;
     }
     Ok(())
 }

@@ -18,7 +18,10 @@ use crate::logic::{PredId, Symbols};
 use crate::rules::learn::LearnParams;
 use crate::sim::{Scene, collect};
 
-use super::evaluate;
+use crate::syntax::{parse_model, print_model};
+
+use super::plots::Fig6Point;
+use super::{Calibration, EvalParams, PradaSettings, Replay, evaluate, plot_fig6};
 
 /// What `capel eval` sweeps over.
 #[derive(Clone, Debug)]
@@ -37,6 +40,8 @@ pub struct SweepArgs {
     pub jobs: Option<usize>,
     /// `(i, n)`: run only the runs whose index in the full sweep is `i` mod `n`.
     pub shard: Option<(usize, usize)>,
+    /// Repetitions of the planning test per run.
+    pub planning_reps: usize,
 }
 
 /// One finished run, as stored in `DIR/runs/*.json`.
@@ -55,9 +60,17 @@ pub struct RunRecord {
     pub iterations: usize,
     pub centroid: f64,
     pub distribution: f64,
+    /// The mean over `planning_reps` repetitions.
     pub planning: f64,
+    pub planning_reps: usize,
+    /// Brier score and expected calibration error over the centroid test's executions.
+    pub brier: f64,
+    pub ece: f64,
+    pub calibration: Calibration,
     pub learn_seconds: f64,
     pub eval_seconds: f64,
+    /// The evaluated model and the planning episodes, for `capel plan --replay`.
+    pub replay: Replay,
 }
 
 impl RunRecord {
@@ -75,6 +88,7 @@ fn io_err(path: &Path, e: impl std::fmt::Display) -> miette::Report {
 }
 
 struct Prepared {
+    path: PathBuf,
     scene: Scene,
     scenario: crate::syntax::ast::Scenario,
     domain: crate::syntax::ast::Domain,
@@ -118,6 +132,7 @@ fn prepare(args: &SweepArgs, path: &Path) -> miette::Result<Prepared> {
         .filter_map(|t| symbols.predicate(&t.node))
         .collect();
     Ok(Prepared {
+        path: path.to_path_buf(),
         scene,
         scenario,
         domain,
@@ -138,7 +153,7 @@ struct Job {
     path: PathBuf,
 }
 
-fn run_one(p: &Prepared, job: &Job) -> miette::Result<RunRecord> {
+fn run_one(args: &SweepArgs, p: &Prepared, job: &Job) -> miette::Result<RunRecord> {
     let (examples, dirs) = &p.data[(job.dataset - 1) as usize];
     let input = Input::new(examples, dirs, &p.symbols, p.action, &p.types);
     let params = Params {
@@ -163,6 +178,10 @@ fn run_one(p: &Prepared, job: &Job) -> miette::Result<RunRecord> {
         &p.template,
         None,
     );
+    // Every test runs on the model as its text reads back, so that the run file's copy
+    // replays exactly.
+    let text = print_model(&model);
+    let model = parse_model(&text, &name)?;
     let learn_seconds = t.elapsed().as_secs_f64();
     let members = c.partition.members();
     let clusters: Vec<Vec<[f64; 3]>> = canonical_order(&c)
@@ -170,13 +189,18 @@ fn run_one(p: &Prepared, job: &Job) -> miette::Result<RunRecord> {
         .map(|&k| members[k].iter().map(|&e| dirs[e]).collect())
         .collect();
     let t = Instant::now();
+    let prada = PradaSettings::default();
     let s = evaluate(
         &p.scene,
         &p.scenario,
         &p.domain,
         &model,
         Some(&clusters),
-        job.init,
+        &EvalParams {
+            seed: job.init,
+            planning_reps: args.planning_reps,
+            prada,
+        },
     )?;
     Ok(RunRecord {
         scenario: p.scene.name.clone(),
@@ -193,8 +217,20 @@ fn run_one(p: &Prepared, job: &Job) -> miette::Result<RunRecord> {
         centroid: s.centroid,
         distribution: s.distribution.unwrap_or(0.0),
         planning: s.planning,
+        planning_reps: s.planning_reps,
+        brier: s.calibration.brier(),
+        ece: s.calibration.ece(),
+        calibration: s.calibration,
         learn_seconds,
         eval_seconds: t.elapsed().as_secs_f64(),
+        replay: Replay {
+            scenario: p.path.clone(),
+            domain: args.domain.clone(),
+            model: text,
+            seed: job.init,
+            prada,
+            episodes: s.episodes,
+        },
     })
 }
 
@@ -226,19 +262,31 @@ fn fig6(args: &SweepArgs, p: &Prepared) -> miette::Result<()> {
             for (i, &cl) in order.iter().enumerate() {
                 rank[cl] = i;
             }
-            let points: Vec<([f64; 3], usize)> = examples
+            let points: Vec<Fig6Point> = examples
                 .iter()
                 .enumerate()
                 .filter(|(_, ex)| !ex.is_void())
-                .map(|(e, _)| (dirs[e], rank[c.partition.assign[e]]))
+                .map(|(e, ex)| Fig6Point {
+                    direction: dirs[e],
+                    cluster: rank[c.partition.assign[e]],
+                    object_type: ex
+                        .args
+                        .first()
+                        .and_then(|&o| p.scene.object_index(p.symbols.object_name(o)).ok())
+                        .map(|i| p.scene.objects[i].ty.clone())
+                        .unwrap_or_default(),
+                })
                 .collect();
+            let centroids: Vec<[f64; 3]> =
+                order.iter().map(|&k| c.partition.centroids[k]).collect();
             let title = format!(
-                "{}, {}, K = {k}: non-void experiences by cluster",
+                "{}, {}, K = {k}: non-void experiences of dataset 1 by cluster",
                 p.scene.name,
                 strategy.name()
             );
-            super::report::plot_fig6(
+            plot_fig6(
                 &points,
+                &centroids,
                 &title,
                 &args
                     .out
@@ -247,6 +295,16 @@ fn fig6(args: &SweepArgs, p: &Prepared) -> miette::Result<()> {
         })
         .collect::<miette::Result<Vec<()>>>()?;
     Ok(())
+}
+
+/// A run without what may differ between slices of one sweep: timings and the paths
+/// the scenario and domain were given by.
+fn comparable(mut r: RunRecord) -> RunRecord {
+    r.learn_seconds = 0.0;
+    r.eval_seconds = 0.0;
+    r.replay.scenario = PathBuf::new();
+    r.replay.domain = None;
+    r
 }
 
 /// Copies the run files of every sweep directory in `dirs` into `out/runs/` and builds
@@ -278,17 +336,8 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> miette::Result<usize> {
             };
             let target = runs_dir.join(name);
             if let Ok(old) = std::fs::read(&target) {
-                let same = serde_json::from_slice::<RunRecord>(&old).is_ok_and(|o| {
-                    RunRecord {
-                        learn_seconds: 0.0,
-                        eval_seconds: 0.0,
-                        ..o
-                    } == RunRecord {
-                        learn_seconds: 0.0,
-                        eval_seconds: 0.0,
-                        ..run.clone()
-                    }
-                });
+                let same = serde_json::from_slice::<RunRecord>(&old)
+                    .is_ok_and(|o| comparable(o) == comparable(run.clone()));
                 if !same {
                     return Err(miette::miette!(
                         help = "merge slices of one sweep only (same scenarios, datasets and settings)",
@@ -371,7 +420,7 @@ pub fn run_sweep(args: &SweepArgs) -> miette::Result<usize> {
         }
         jobs.par_iter()
             .map(|job| {
-                let r = run_one(&prepared[job.scenario], job)?;
+                let r = run_one(args, &prepared[job.scenario], job)?;
                 let text = serde_json::to_string_pretty(&r)
                     .map_err(|e| miette::miette!("cannot serialise a run: {e}"))?;
                 write_atomic(&job.path, text.as_bytes()).map_err(|e| io_err(&job.path, e))?;
