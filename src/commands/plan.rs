@@ -5,7 +5,7 @@
 
 use std::path::Path;
 
-use crate::eval::{Episode, StepRecord, read_run, replay};
+use crate::eval::{Episode, StepRecord, TaskRecord, read_run, replay};
 use crate::load::{load_model, load_scenario};
 use crate::plan::{GLit, Planner, PradaParams, plan, plan_and_execute};
 use crate::sim::{Scene, experience_rng, relational_state};
@@ -190,19 +190,20 @@ fn print_steps(steps: &[StepRecord]) {
     }
 }
 
+fn status(t: &TaskRecord) -> String {
+    if !t.ran {
+        "not run (an earlier task failed)".to_string()
+    } else if t.reached {
+        format!("reached after {} actions", t.steps.len())
+    } else {
+        format!("not reached after {} actions", t.steps.len())
+    }
+}
+
 fn outcome(e: &Episode) -> String {
     e.tasks
         .iter()
-        .map(|t| {
-            let what = if !t.ran {
-                "not run".to_string()
-            } else if t.reached {
-                format!("reached in {}", t.steps.len())
-            } else {
-                format!("failed after {}", t.steps.len())
-            };
-            format!("{} {what}", t.task)
-        })
+        .map(|t| format!("{} {}", t.task, status(t)))
         .collect::<Vec<_>>()
         .join(", ")
 }
@@ -233,14 +234,7 @@ pub fn run_replay(path: &Path, rep: Option<usize>, task: Option<&str>) -> miette
             e.rep, e.from, e.prada_seed, e.stream
         );
         for t in &e.tasks {
-            let what = if !t.ran {
-                "not run (an earlier task failed)".to_string()
-            } else if t.reached {
-                format!("reached after {} actions", t.steps.len())
-            } else {
-                format!("not reached after {} actions", t.steps.len())
-            };
-            println!("  {}: {what}", t.task);
+            println!("  {}: {}", t.task, status(t));
             print_steps(&t.steps);
         }
         if r.same() {

@@ -58,7 +58,7 @@ pub use planning::{
     noise_stream, planner_for, prada_seed, read_run, replay,
 };
 pub use plots::{Fig6Point, azimuth_centre, plot_fig5, plot_fig6, plot_reliability};
-pub use report::{Summary, pooled_calibration, read_runs, summarise, write_reports};
+pub use report::{Pooled, Summary, pooled_calibration, read_runs, summarise, write_reports};
 pub use sweep::{RunRecord, SweepArgs, merge, run_sweep};
 
 /// One state change to cause with a single action.

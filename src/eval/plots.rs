@@ -14,8 +14,7 @@ use plotters::prelude::*;
 
 use crate::io::write_atomic;
 
-use super::calibration::Calibration;
-use super::report::{Stat, Summary, strategy_rank};
+use super::report::{Pooled, Stat, Summary, strategy_rank};
 
 type DrawResult<T, DB> = Result<T, DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
 
@@ -74,7 +73,7 @@ fn draw_marker<DB: DrawingBackend, CT: CoordTranslate>(
 where
     CT::From: Clone,
 {
-    let style = if shape / 5 % 2 == 0 {
+    let style = if (shape / 5).is_multiple_of(2) {
         colour.filled()
     } else {
         colour.stroke_width(2)
@@ -222,12 +221,12 @@ fn draw_fig5<DB: DrawingBackend>(
     // The K axis counts hundredths of K, so that ticks fall on integer K only.
     let kmin = ks.first().copied().unwrap_or(5) as i32 * 100;
     let kmax = ks.last().copied().unwrap_or(12) as i32 * 100;
-    // Strategies side by side within 0.6 of each K.
-    let width = 60.0 / strategies.len().max(1) as f64;
+    // Strategies side by side within 0.7 of each K.
+    let width = 70.0 / strategies.len().max(1) as f64;
     let offset =
         |i: usize| ((i as f64 - (strategies.len() as f64 - 1.0) / 2.0) * width).round() as i32;
     let cap = ((width * 0.3).min(6.0).round() as i32).max(2);
-    for (panel, area) in body.split_evenly((1, 4)).into_iter().enumerate() {
+    for (panel, area) in body.split_evenly((2, 2)).into_iter().enumerate() {
         let (lo, hi) = if panel == 0 {
             let lo = rows
                 .iter()
@@ -243,7 +242,7 @@ fn draw_fig5<DB: DrawingBackend>(
             (-0.03, 1.05)
         };
         let mut chart = ChartBuilder::on(&area)
-            .caption(PANELS[panel], ("sans-serif", 16))
+            .caption(PANELS[panel], ("sans-serif", 18))
             .margin(8)
             .x_label_area_size(35)
             .y_label_area_size(55)
@@ -288,7 +287,7 @@ fn draw_fig5<DB: DrawingBackend>(
                     .map_err(err)?;
             }
             for (k, s, _) in &pts {
-                draw_marker(chart.plotting_area(), (*k, s.mean), i, colour, 4).map_err(err)?;
+                draw_marker(chart.plotting_area(), (*k, s.mean), i, colour, 5).map_err(err)?;
             }
             if n_each {
                 chart
@@ -314,7 +313,7 @@ pub fn plot_fig5(summaries: &[Summary], scenario: &str, stem: &Path) -> miette::
         .collect();
     save(
         stem,
-        (1700, 480),
+        (1500, 1000),
         |root| draw_fig5(root, scenario, &rows),
         |root| draw_fig5(root, scenario, &rows),
     )
@@ -344,28 +343,47 @@ fn elevation(d: &[f64; 3]) -> f64 {
     }
 }
 
-/// The azimuth the plot centres on: opposite the middle of the widest azimuth gap
-/// without points, so that no group of points is cut at the plot's edges.
-pub fn azimuth_centre(azimuths: &[f64]) -> f64 {
-    let mut a: Vec<f64> = azimuths.iter().map(|x| x.rem_euclid(360.0)).collect();
-    a.sort_by(f64::total_cmp);
-    let (Some(&first), Some(&last)) = (a.first(), a.last()) else {
-        return 0.0;
-    };
-    // The gap from the last azimuth round to the first, then the gaps between neighbours.
-    let mut best = (first + 360.0 - last, last);
-    for w in a.windows(2) {
-        if w[1] - w[0] > best.0 {
-            best = (w[1] - w[0], w[0]);
+/// Signed shortest turn from azimuth `from` to `to`, in (-180, 180].
+fn turn(from: f64, to: f64) -> f64 {
+    let d = (to - from).rem_euclid(360.0);
+    if d > 180.0 { d - 360.0 } else { d }
+}
+
+/// The whole-degree azimuth the plot centres on, so that its edges (the centre ± 180)
+/// split as few clusters as possible: the edge is the whole degree crossed by the fewest
+/// shortest arcs from a point's cluster centroid to the point (ties: the edge farthest
+/// from every centroid, then the smallest). `points`: (azimuth, cluster); `centroids`:
+/// the clusters' azimuths.
+pub fn azimuth_centre(points: &[(f64, usize)], centroids: &[f64]) -> i32 {
+    let mut best: Option<(usize, f64, i32)> = None;
+    for edge in 0..360 {
+        let e = f64::from(edge);
+        let split = points
+            .iter()
+            .filter(|(az, k)| {
+                let Some(&c) = centroids.get(*k) else {
+                    return false;
+                };
+                let d = turn(c, *az);
+                let x = turn(c, e);
+                (d > 0.0 && x > 0.0 && x < d) || (d < 0.0 && x < 0.0 && x > d)
+            })
+            .count();
+        let clearance = centroids
+            .iter()
+            .map(|&c| turn(c, e).abs())
+            .fold(180.0, f64::min);
+        let better = match best {
+            None => true,
+            Some((s, c, _)) => split < s || (split == s && clearance > c),
+        };
+        if better {
+            best = Some((split, clearance, edge));
         }
     }
-    let cut = best.1 + best.0 / 2.0;
-    let centre = (cut + 180.0).rem_euclid(360.0);
-    if centre > 180.0 {
-        centre - 360.0
-    } else {
-        centre
-    }
+    let edge = best.map_or(180, |(_, _, e)| e);
+    let centre = (edge + 180) % 360;
+    if centre > 180 { centre - 360 } else { centre }
 }
 
 /// `az` shifted by whole turns into `[centre - 180, centre + 180)`.
@@ -383,19 +401,25 @@ fn draw_fig6<DB: DrawingBackend>(
     root.fill(&WHITE).map_err(err)?;
     let (w, _) = root.dim_in_pixel();
     let (plot, side) = root.split_horizontally(w.saturating_sub(190));
-    let mut all: Vec<f64> = points.iter().map(|p| azimuth(&p.direction)).collect();
-    all.extend(centroids.iter().map(azimuth));
-    let centre = azimuth_centre(&all);
+    let arcs: Vec<(f64, usize)> = points
+        .iter()
+        .map(|p| (azimuth(&p.direction), p.cluster))
+        .collect();
+    let centre = azimuth_centre(&arcs, &centroids.iter().map(azimuth).collect::<Vec<_>>());
+    // The azimuth axis counts tenths of degrees, with ticks every 45 degrees.
+    let lo = (centre - 180) * 10;
+    let ticks: Vec<i32> = (lo..=lo + 3600).filter(|x| x % 450 == 0).collect();
+    let x_of = |az: f64| (unwrap_azimuth(az, f64::from(centre)) * 10.0).round() as i32;
     let mut chart = ChartBuilder::on(&plot)
         .caption(title, ("sans-serif", 18))
         .margin(10)
         .x_label_area_size(40)
         .y_label_area_size(50)
-        .build_cartesian_2d(centre - 180.0..centre + 180.0, -90.0..90.0)
+        .build_cartesian_2d((lo..lo + 3600).with_key_points(ticks), -90.0..90.0)
         .map_err(err)?;
-    let wrap = |x: &f64| {
-        let v = (x + 180.0).rem_euclid(360.0) - 180.0;
-        format!("{}", v.round() as i64)
+    let wrap = |x: &i32| {
+        let v = (x / 10 + 180).rem_euclid(360) - 180;
+        format!("{v}")
     };
     chart
         .configure_mesh()
@@ -411,10 +435,7 @@ fn draw_fig6<DB: DrawingBackend>(
     let shape_of = |t: &str| types.iter().position(|x| *x == t).unwrap_or(0);
     let area = chart.plotting_area();
     for p in points {
-        let at = (
-            unwrap_azimuth(azimuth(&p.direction), centre),
-            elevation(&p.direction),
-        );
+        let at = (x_of(azimuth(&p.direction)), elevation(&p.direction));
         draw_marker(
             area,
             at,
@@ -425,7 +446,7 @@ fn draw_fig6<DB: DrawingBackend>(
         .map_err(err)?;
     }
     for (k, c) in centroids.iter().enumerate() {
-        let at = (unwrap_azimuth(azimuth(c), centre), elevation(c));
+        let at = (x_of(azimuth(c)), elevation(c));
         draw_centroid(area, at, cluster_colour(k)).map_err(err)?;
         area.draw(
             &(EmptyElement::at(at)
@@ -490,7 +511,7 @@ pub fn plot_fig6(
 fn draw_reliability<DB: DrawingBackend>(
     root: DrawingArea<DB, Shift>,
     scenario: &str,
-    rows: &[(String, usize, Calibration)],
+    rows: &[Pooled],
 ) -> Result<(), String> {
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     root.fill(&WHITE).map_err(err)?;
@@ -506,12 +527,14 @@ fn draw_reliability<DB: DrawingBackend>(
     let cols = rows.len().clamp(1, 3);
     let grid = rows.len().div_ceil(cols).max(1);
     let areas = root.split_evenly((grid, cols));
-    for (i, ((strategy, runs, cal), area)) in rows.iter().zip(areas).enumerate() {
+    for (i, (row, area)) in rows.iter().zip(areas).enumerate() {
+        let (strategy, runs, cal) = (&row.strategy, row.runs, &row.calibration);
         let colour = series_colour(i);
         let mut chart = ChartBuilder::on(&area)
             .caption(
                 format!(
-                    "{strategy} ({runs} runs): ECE {:.3}, Brier {:.3}",
+                    "{strategy} ({runs} run{}): ECE {:.3}, Brier {:.3}",
+                    if runs == 1 { "" } else { "s" },
                     cal.ece(),
                     cal.brier()
                 ),
@@ -554,36 +577,29 @@ fn draw_reliability<DB: DrawingBackend>(
                 PathElement::new(vec![(p, p), (p, y)], RGBColor(213, 94, 0).stroke_width(2))
             }))
             .map_err(err)?;
-        chart
-            .draw_series(LineSeries::new(
-                pts.iter().map(|&(p, y, _)| (p, y)),
-                colour.stroke_width(1),
-            ))
-            .map_err(err)?;
         for &(p, y, _) in &pts {
             draw_marker(chart.plotting_area(), (p, y), 0, colour, 4).map_err(err)?;
         }
-        chart
-            .draw_series(pts.iter().map(|&(p, y, n)| {
-                Text::new(
-                    format!("{n}"),
-                    (p, y),
-                    ("sans-serif", 11).into_font().color(&BLACK),
+        for &(p, y, n) in &pts {
+            chart
+                .plotting_area()
+                .draw(
+                    &(EmptyElement::at((p, y))
+                        + Text::new(
+                            format!("n={n}"),
+                            (if p > 0.8 { -52 } else { 6 }, 2),
+                            ("sans-serif", 12).into_font(),
+                        )),
                 )
-            }))
-            .map_err(err)?;
+                .map_err(err)?;
+        }
     }
     root.present().map_err(err)
 }
 
-/// The reliability diagram of one scenario, a panel per strategy: `(strategy, runs,
-/// pooled calibration)` in panel order. Points are the bins' mean prediction against the
+/// The reliability diagram of one scenario, a panel per strategy (in `rows` order). Points are the bins' mean prediction against the
 /// observed frequency; the red bars are the gaps the ECE averages.
-pub fn plot_reliability(
-    rows: &[(String, usize, Calibration)],
-    scenario: &str,
-    stem: &Path,
-) -> miette::Result<()> {
+pub fn plot_reliability(rows: &[Pooled], scenario: &str, stem: &Path) -> miette::Result<()> {
     let grid = rows.len().div_ceil(3).max(1) as u32;
     save(
         stem,
@@ -591,4 +607,34 @@ pub fn plot_reliability(
         |root| draw_reliability(root, scenario, rows),
         |root| draw_reliability(root, scenario, rows),
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_cluster_across_the_back_is_not_split_at_the_plot_edges() {
+        // Cluster 0 straddles ±180 degrees, cluster 1 sits at 0.
+        let mut points = Vec::new();
+        for a in [170.0, 175.0, 179.0, -179.0, -175.0, -170.0] {
+            points.push((a, 0));
+        }
+        for a in [-10.0, -5.0, 0.0, 5.0, 10.0] {
+            points.push((a, 1));
+        }
+        let centre = f64::from(azimuth_centre(&points, &[180.0, 0.0]));
+        let edge = centre + 180.0;
+        for (a, _) in &points {
+            assert!(turn(edge, *a).abs() >= 60.0, "{a} near edge {edge}");
+        }
+        // Drawn around the centre, the cluster at the back is one run of points.
+        let xs: Vec<f64> = points[..6]
+            .iter()
+            .map(|(a, _)| unwrap_azimuth(*a, centre))
+            .collect();
+        let span = xs.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
+            - xs.iter().cloned().fold(f64::INFINITY, f64::min);
+        assert!(span <= 20.0 + 1e-9, "{xs:?}");
+    }
 }

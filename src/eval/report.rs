@@ -178,10 +178,18 @@ fn timings_csv(runs: &[RunRecord]) -> String {
     s
 }
 
+/// The calibration of one strategy's runs on one scenario, pooled.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Pooled {
+    pub strategy: String,
+    pub runs: usize,
+    pub calibration: Calibration,
+}
+
 /// Per scenario, per strategy (in `Strategy::ALL` order): the runs and their pooled
 /// calibration.
-pub fn pooled_calibration(runs: &[RunRecord]) -> Vec<(String, Vec<(String, usize, Calibration)>)> {
-    let mut out: Vec<(String, Vec<(String, usize, Calibration)>)> = Vec::new();
+pub fn pooled_calibration(runs: &[RunRecord]) -> Vec<(String, Vec<Pooled>)> {
+    let mut out: Vec<(String, Vec<Pooled>)> = Vec::new();
     for r in runs {
         if out.last().is_none_or(|(s, _)| *s != r.scenario) {
             out.push((r.scenario.clone(), Vec::new()));
@@ -189,24 +197,25 @@ pub fn pooled_calibration(runs: &[RunRecord]) -> Vec<(String, Vec<(String, usize
         let Some((_, rows)) = out.last_mut() else {
             continue;
         };
-        match rows.iter_mut().find(|(s, _, _)| *s == r.strategy) {
-            Some((_, n, c)) => {
-                *n += 1;
-                c.add(&r.calibration);
+        match rows.iter_mut().find(|p| p.strategy == r.strategy) {
+            Some(p) => {
+                p.runs += 1;
+                p.calibration.add(&r.calibration);
             }
-            None => rows.push((r.strategy.clone(), 1, r.calibration.clone())),
+            None => rows.push(Pooled {
+                strategy: r.strategy.clone(),
+                runs: 1,
+                calibration: r.calibration.clone(),
+            }),
         }
     }
     for (_, rows) in &mut out {
-        rows.sort_by_key(|(s, _, _)| strategy_rank(s));
+        rows.sort_by_key(|p| strategy_rank(&p.strategy));
     }
     out
 }
 
-fn summary_md(
-    summaries: &[Summary],
-    pooled: &[(String, Vec<(String, usize, Calibration)>)],
-) -> String {
+fn summary_md(summaries: &[Summary], pooled: &[(String, Vec<Pooled>)]) -> String {
     let mut s = String::from(
         "# Evaluation summary\n\nMean ± standard error over datasets and initialisations \
          (`runs` runs each). Success rates are fractions in [0, 1]; planning is each run's \
@@ -235,9 +244,12 @@ fn summary_md(
             "\n## {scenario}: calibration, all runs pooled (`reliability-{scenario}.svg`)\n\n\
              | strategy | runs | pairs | Brier | ECE |\n|---|---|---|---|---|\n"
         ));
-        for (strategy, runs, c) in rows {
+        for p in rows {
+            let c = &p.calibration;
             s.push_str(&format!(
-                "| {strategy} | {runs} | {} | {:.4} | {:.4} |\n",
+                "| {} | {} | {} | {:.4} | {:.4} |\n",
+                p.strategy,
+                p.runs,
                 c.n(),
                 c.brier(),
                 c.ece()
