@@ -1,6 +1,7 @@
 //! Evaluation (paper Sec. VII-3): the centroid, distribution and planning tests of one
 //! learned model on its scenario ([`evaluate`]), and the sweep over scenarios, datasets,
-//! strategies, K and initialisations ([`sweep`]) that hands run files to [`report`].
+//! strategies, K and initialisations ([`run_sweep`]) that hands run files to the report
+//! ([`write_reports`]).
 //!
 //! # Protocol
 //!
@@ -32,10 +33,10 @@
 //! same door, as in the paper). A closing task after a failed opening counts as failed;
 //! a task in no such pair runs alone from its configuration. This is repeated
 //! `planning_reps` times, each repetition with its own PRADA seed and noise stream (see
-//! [`planning`]'s docs); the score is the fraction of tasks reached over all
+//! [`prada_seed`] and [`noise_stream`]); the score is the fraction of tasks reached over all
 //! repetitions, i.e. the mean of the repetitions' scores.
 //!
-//! **Calibration** (see [`calibration`]). For every centroid-test execution and every
+//! **Calibration** (see [`Calibration`] and [`predicted_change`]). For every centroid-test execution and every
 //! case of its configuration: the model's probability of the case's change against
 //! whether it happened; Brier score and expected calibration error over 10 bins.
 
