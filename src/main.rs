@@ -185,6 +185,10 @@ enum Command {
         /// Repetitions of the planning test per run, each with its own noise stream.
         #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u64).range(1..))]
         planning_reps: u64,
+        /// Which experiences each printed rule set is learned from: `nearest` (default) or
+        /// the cluster's `members` (Alg. 1 as written), see `capel learn --final`.
+        #[arg(long = "final", default_value = "nearest", value_parser = parse_final)]
+        final_models: capel::cluster::FinalModels,
         #[arg(long)]
         domain: Option<PathBuf>,
     },
@@ -507,6 +511,7 @@ fn main() -> ExitCode {
             experiences,
             jobs,
             planning_reps,
+            final_models,
             domain,
         } => commands::eval::run(&capel::eval::SweepArgs {
             scenarios,
@@ -520,6 +525,7 @@ fn main() -> ExitCode {
             experiences,
             jobs,
             planning_reps: planning_reps as usize,
+            final_models,
         })
         .map(|()| true),
         Command::Demo {

@@ -109,6 +109,7 @@ fn a_sweep_run_file_replays_through_the_command_line() {
         jobs: Some(2),
         shard: None,
         planning_reps: 2,
+        final_models: capel::cluster::FinalModels::Nearest,
     };
     assert_eq!(run_sweep(&args).unwrap(), 1);
     let file = out.join("runs/box-handle-d1-action-only-k6-i1.json");

@@ -29,6 +29,7 @@ fn args(out: &Path) -> SweepArgs {
         jobs: Some(2),
         shard: None,
         planning_reps: 2,
+        final_models: capel::cluster::FinalModels::Nearest,
     }
 }
 

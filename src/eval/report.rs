@@ -1,8 +1,9 @@
 //! The report: every run file of a sweep directory -> `runs.csv` (deterministic),
 //! `timings.csv`, `summary.md` (mean and standard error per scenario x strategy x K,
 //! pooled calibration per scenario x strategy), the Fig. 5 plots and the reliability
-//! diagrams (see [`super::plots`]).
+//! diagrams (see [`super::plots`]), and `effects.md` (effect counts of the datasets).
 
+use std::fmt::Write as _;
 use std::path::Path;
 
 use crate::cluster::Strategy;
@@ -261,6 +262,33 @@ fn summary_md(summaries: &[Summary], pooled: &[(String, Vec<Pooled>)]) -> String
 
 /// Rebuilds `runs.csv`, `timings.csv`, `summary.md`, `fig5-<scenario>.{svg,png}` and
 /// `reliability-<scenario>.{svg,png}` in `dir` from the run files in `dir/runs/`.
+/// How often each effect occurs in each dataset of `DIR/data/` (`None` without datasets,
+/// e.g. after `capel eval merge`).
+fn effects_md(dir: &Path) -> miette::Result<Option<String>> {
+    let data = dir.join("data");
+    let Ok(entries) = std::fs::read_dir(&data) else {
+        return Ok(None);
+    };
+    let mut files: Vec<std::path::PathBuf> = entries
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "jsonl"))
+        .collect();
+    files.sort_by(|a, b| crate::syntax::natural_cmp(&a.to_string_lossy(), &b.to_string_lossy()));
+    let mut t = String::from(
+        "# Effects in the datasets\n\nExperiences per relational effect (atoms made true, then `not` those made false; `(and)`: no change).\n",
+    );
+    for f in files {
+        let (exps, _) = crate::experience::read_experiences(&f)?;
+        let exps: Vec<crate::experience::Experience> = exps.into_iter().map(|(e, _)| e).collect();
+        let name = f.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_default();
+        let _ = write!(t, "\n## {name} ({} experiences)\n\n| experiences | effect |\n|---|---|\n", exps.len());
+        for (effect, n) in crate::experience::effect_counts(&exps) {
+            let _ = writeln!(t, "| {n} | `{effect}` |");
+        }
+    }
+    Ok(Some(t))
+}
+
 pub fn write_reports(dir: &Path) -> miette::Result<()> {
     let runs = read_runs(dir)?;
     let write = |name: &str, text: String| {
@@ -272,6 +300,9 @@ pub fn write_reports(dir: &Path) -> miette::Result<()> {
     let summaries = summarise(&runs);
     let pooled = pooled_calibration(&runs);
     write("summary.md", summary_md(&summaries, &pooled))?;
+    if let Some(text) = effects_md(dir)? {
+        write("effects.md", text)?;
+    }
     for (s, rows) in &pooled {
         plot_fig5(&summaries, s, &dir.join(format!("fig5-{s}")))?;
         plot_reliability(rows, s, &dir.join(format!("reliability-{s}")))?;

@@ -10,7 +10,7 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::cluster::{self, Input, Params, Strategy, canonical_order};
+use crate::cluster::{self, FinalModels, Input, Params, Strategy, canonical_order};
 use crate::experience::read_examples;
 use crate::io::write_atomic;
 use crate::load::load_scenario;
@@ -42,6 +42,8 @@ pub struct SweepArgs {
     pub shard: Option<(usize, usize)>,
     /// Repetitions of the planning test per run.
     pub planning_reps: usize,
+    /// Which experiences the evaluated rule sets are learned from.
+    pub final_models: FinalModels,
 }
 
 /// One finished run, as stored in `DIR/runs/*.json`.
@@ -159,6 +161,7 @@ fn run_one(args: &SweepArgs, p: &Prepared, job: &Job) -> miette::Result<RunRecor
     let params = Params {
         k: job.k,
         seed: job.init,
+        final_models: args.final_models,
         learn: LearnParams {
             seed: job.init,
             ..Default::default()

@@ -365,10 +365,10 @@ impl Context<'_> {
         let (config, goal, max) =
             crate::commands::plan::task_of(self.scenario, Some(task), None, None)?;
         let config = self.scene.config_index(&config)?;
-        let directions = crate::commands::plan::directions(&model);
+        let directions = crate::eval::directions(&model);
         let mut seen = Vec::new();
         for t in 0..trials {
-            let mut planner = crate::commands::plan::planner_for(&model, &domain, self.scene)?;
+            let mut planner = crate::eval::planner_for(&model, &domain, self.scene)?;
             let (goal, _) = planner.goal(&goal)?;
             let mut world = self.scene.world(config)?;
             let params = PradaParams {
