@@ -1,16 +1,29 @@
-//! Learning NID rule sets from 100, 300, 1,000 and 3,000 experiences of a synthetic push
-//! world (6 objects, 12 unary and binary predicates, 2 actions), sampled from four
-//! hand-written rules, two of them with deictic references. The scores are printed once
-//! per size, before timing.
+//! Learning NID rule sets with `alpha` chosen by 5-fold cross-validation (what
+//! `capel learn-rules` does by default):
+//!
+//! - `learn_push_world`: the push world of libPRADA's comparison (the first 100, 300 and
+//!   1,000 experiences of `train1000/data.jsonl` in the directory `$CAPEL_PUSH_WORLD`,
+//!   default `../shared/peer-push`; skipped when it is missing). Printed once per size
+//!   before timing: the time, rules, chosen alpha, cross-validated held-out
+//!   log-likelihood, and the log-likelihood (p_min 1e-10) of the experiences of
+//!   `train1000` not learned from.
+//! - `learn_synthetic`: 1,000 and 10,000 experiences of a synthetic push world (6
+//!   objects, 12 unary and binary predicates, 2 actions) sampled from four hand-written
+//!   rules, two with deictic references; the learned and refitted ground-truth scores
+//!   are printed.
 
 #![allow(
     clippy::unwrap_used,
     reason = "bench code: a failure should stop the run"
 )]
 
-use capel::logic::{Example, State, Symbols};
-use capel::rules::RuleSet;
-use capel::rules::learn::{LearnParams, learn_rule_set};
+use std::path::PathBuf;
+
+use capel::experience::read_examples;
+use capel::load::load_domain;
+use capel::logic::{ActionId, Example, State, Symbols};
+use capel::rules::learn::{AlphaSearch, LearnParams, SharedAlpha, learn_rule_sets_auto};
+use capel::rules::{EvalOptions, RuleSet, score_model};
 use capel::syntax::{parse_domain, parse_model};
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use rand::{Rng, SeedableRng};
@@ -111,47 +124,102 @@ fn experiences(w: &mut World, n: usize, seed: u64) -> Vec<Example> {
     out
 }
 
-/// Learns both actions' rule sets; returns the summed score and rule count.
-fn learn_all(w: &World, examples: &[Example], params: &LearnParams) -> (f64, usize) {
+/// Learns every action's rule set with a shared, cross-validated alpha.
+fn learn_all(
+    symbols: &Symbols,
+    actions: &[ActionId],
+    examples: &[Example],
+    params: &LearnParams,
+) -> SharedAlpha {
     let refs: Vec<&Example> = examples.iter().collect();
     let weights = vec![1.0; refs.len()];
-    let mut score = 0.0;
-    let mut rules = 0;
-    for rs in &w.truth {
-        let r = learn_rule_set(&refs, &weights, rs.action, &w.symbols, params);
-        score += r.score.total;
-        rules += r.rule_set.rules.len();
-    }
-    (score, rules)
+    learn_rule_sets_auto(&refs, &weights, actions, symbols, params, &AlphaSearch::default())
 }
 
-fn bench(c: &mut Criterion) {
-    let mut w = world();
+fn rules_of(r: &SharedAlpha) -> usize {
+    r.reports.iter().map(|x| x.rule_set.rules.len()).sum()
+}
+
+fn bench_push_world(c: &mut Criterion) {
+    let dir = std::env::var_os("CAPEL_PUSH_WORLD")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/peer-push"));
+    let path = dir.join("train1000/data.jsonl");
+    if !path.exists() {
+        eprintln!("{}: missing, push world skipped", path.display());
+        return;
+    }
+    let domain = load_domain(&dir.join("push.capel")).unwrap();
+    let mut symbols = Symbols::from_domain(&domain).unwrap();
+    let all = read_examples(&path, &mut symbols).unwrap().examples;
+    let actions: Vec<ActionId> = symbols.actions().map(|(a, _)| a).collect();
     let params = LearnParams::default();
     let mut group = c.benchmark_group("learn_push_world");
     group.sample_size(10);
-    for n in [100usize, 300, 1000, 3000] {
-        let examples = experiences(&mut w, n, n as u64);
-        let refs: Vec<&Example> = examples.iter().collect();
-        let weights = vec![1.0; refs.len()];
-        let mut truth_score = 0.0;
-        for rs in &w.truth {
-            let mut t = rs.clone();
-            t.refit(&refs, &weights, params.p_min);
-            truth_score += t.score(&refs, &weights, &params.score_params()).total;
-        }
+    for n in [100usize, 300, 1000] {
+        let train = all[..n].to_vec();
         let start = std::time::Instant::now();
-        let (score, rules) = learn_all(&w, &examples, &params);
+        let r = learn_all(&symbols, &actions, &train, &params);
+        let secs = start.elapsed().as_secs_f64();
+        let rest: Vec<&Example> = all[n..].iter().collect();
+        let held = if rest.is_empty() {
+            "none left".to_string()
+        } else {
+            let sets: Vec<RuleSet> = r.reports.iter().map(|x| x.rule_set.clone()).collect();
+            let s = score_model(&sets, &rest, &symbols, &EvalOptions::default());
+            format!(
+                "{:.1} on {} (zero {}, default {:.3})",
+                s.total.total_ll, s.total.experiences, s.total.zero, s.total.default_share
+            )
+        };
         eprintln!(
-            "n = {n}: learned score {score:.2} ({rules} rules) in {:.3} s; refitted truth {truth_score:.2}",
-            start.elapsed().as_secs_f64()
+            "push n = {n}: {secs:.3} s, {} rules, alpha {}, cv held-out ll {:.1}, later experiences {held}",
+            rules_of(&r),
+            r.alpha,
+            r.validation_ll.unwrap_or(f64::NAN)
         );
-        group.bench_with_input(BenchmarkId::from_parameter(n), &examples, |b, ex| {
-            b.iter(|| learn_all(&w, ex, &params))
+        group.bench_with_input(BenchmarkId::from_parameter(n), &train, |b, ex| {
+            b.iter(|| learn_all(&symbols, &actions, ex, &params))
         });
     }
     group.finish();
 }
 
-criterion_group!(benches, bench);
+fn bench_synthetic(c: &mut Criterion) {
+    let mut w = world();
+    let params = LearnParams::default();
+    let actions: Vec<ActionId> = w.truth.iter().map(|r| r.action).collect();
+    let mut group = c.benchmark_group("learn_synthetic");
+    group.sample_size(10);
+    for n in [1000usize, 10_000] {
+        let examples = experiences(&mut w, n, n as u64);
+        let refs: Vec<&Example> = examples.iter().collect();
+        let weights = vec![1.0; refs.len()];
+        let start = std::time::Instant::now();
+        let r = learn_all(&w.symbols, &actions, &examples, &params);
+        let secs = start.elapsed().as_secs_f64();
+        let score: f64 = r.reports.iter().map(|x| x.score.total).sum();
+        let mut truth_score = 0.0;
+        for rs in &w.truth {
+            let mut t = rs.clone();
+            t.refit(&refs, &weights, params.p_min);
+            let sp = capel::rules::ScoreParams {
+                alpha: r.alpha,
+                ..params.score_params()
+            };
+            truth_score += t.score(&refs, &weights, &sp).total;
+        }
+        eprintln!(
+            "synthetic n = {n}: {secs:.3} s, {} rules, alpha {}, score {score:.2}; refitted truth {truth_score:.2}",
+            rules_of(&r),
+            r.alpha
+        );
+        group.bench_with_input(BenchmarkId::from_parameter(n), &examples, |b, ex| {
+            b.iter(|| learn_all(&w.symbols, &actions, ex, &params))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench_push_world, bench_synthetic);
 criterion_main!(benches);

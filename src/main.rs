@@ -47,6 +47,8 @@ enum Command {
     LearnRules(LearnRulesArgs),
     /// Draw new after-states for experiences from a model (ground-truth generator).
     Sample(SampleArgs),
+    /// A model's log-likelihood on experiences, per action (Pasula semantics).
+    Score(ScoreArgs),
     /// Learn K actions (directions and NID rule sets) by clustering experiences (CAPEL).
     Learn(LearnArgs),
     /// Collect random experience in the simulator (JSON Lines, written atomically).
@@ -249,12 +251,26 @@ struct LearnRulesArgs {
     /// The domain file declaring the predicates and actions.
     #[arg(long)]
     domain: PathBuf,
-    /// Weight of the literal-count penalty.
-    #[arg(long, default_value_t = capel::rules::DEFAULT_ALPHA)]
-    alpha: f64,
+    /// Penalty per literal against the summed log-likelihood, or `auto`: chosen by
+    /// k-fold cross-validated held-out likelihood.
+    #[arg(long, default_value = "auto", value_parser = parse_alpha)]
+    alpha: AlphaArg,
+    /// Folds of `--alpha auto`.
+    #[arg(long, default_value_t = capel::rules::learn::AlphaSearch::default().folds)]
+    folds: usize,
     /// Probability the noise outcome gives any successor state.
     #[arg(long, default_value_t = capel::rules::DEFAULT_P_MIN)]
     p_min: f64,
+    /// The least noise probability of any learned rule or default rule.
+    #[arg(long, default_value_t = capel::rules::NOISE_FLOOR)]
+    noise_floor: f64,
+    /// How the search prices the default rule's experiences: `fitted`, `prada`, or
+    /// `auto` (chosen with alpha by held-out likelihood; needs `--alpha auto`).
+    #[arg(long, default_value = "auto", value_parser = parse_default_cost)]
+    default_cost: CostArg,
+    /// At most this many deictic references per rule.
+    #[arg(long, default_value_t = capel::rules::learn::LearnParams::default().max_refs)]
+    max_refs: usize,
     #[arg(long, default_value_t = 0)]
     seed: u64,
     /// The rule file to write.
@@ -277,6 +293,79 @@ struct SampleArgs {
     /// The experience file to write.
     #[arg(short, long)]
     output: PathBuf,
+}
+
+#[derive(Args)]
+struct ScoreArgs {
+    /// The model to score.
+    model: PathBuf,
+    /// Experiences, one JSON object a line.
+    data: PathBuf,
+    /// The model's domain file (otherwise found by name, see README).
+    #[arg(long)]
+    domain: Option<PathBuf>,
+    /// Penalty per context, restriction and outcome literal (default: the model's
+    /// `:alpha`, else 0.5).
+    #[arg(long)]
+    alpha: Option<f64>,
+    /// Noise probability scale (default: the model's `:p-min`, else 1e-10).
+    #[arg(long)]
+    p_min: Option<f64>,
+    /// Deictic references: `ordered` (capel's) or `joint` (libPRADA's).
+    #[arg(long, default_value = "ordered", value_parser = parse_binding)]
+    binding: capel::logic::Binding,
+    /// The default rule's experiences: `model` (its outcomes) or `prada` (libPRADA's learner).
+    #[arg(long, default_value = "model", value_parser = parse_default_pricing)]
+    default: capel::rules::DefaultPricing,
+    /// `text` or `json`.
+    #[arg(long, default_value = "text", value_parser = parse_format)]
+    format: commands::score::Format,
+}
+
+/// `--alpha auto` or a fixed value.
+#[derive(Clone, Copy, Debug)]
+struct AlphaArg(Option<f64>);
+
+fn parse_alpha(s: &str) -> Result<AlphaArg, String> {
+    if s == "auto" {
+        return Ok(AlphaArg(None));
+    }
+    s.parse::<f64>()
+        .ok()
+        .filter(|a| a.is_finite() && *a >= 0.0)
+        .map(|a| AlphaArg(Some(a)))
+        .ok_or_else(|| format!("`{s}` is neither `auto` nor a non-negative number"))
+}
+
+/// `--default-cost auto` or a fixed pricing.
+#[derive(Clone, Copy, Debug)]
+struct CostArg(Option<capel::rules::DefaultCost>);
+
+fn parse_default_cost(s: &str) -> Result<CostArg, String> {
+    if s == "auto" {
+        return Ok(CostArg(None));
+    }
+    capel::rules::DefaultCost::parse(s)
+        .map(|c| CostArg(Some(c)))
+        .ok_or_else(|| format!("unknown default cost `{s}`; use `auto`, `fitted` or `prada`"))
+}
+
+fn parse_binding(s: &str) -> Result<capel::logic::Binding, String> {
+    capel::logic::Binding::parse(s)
+        .ok_or_else(|| format!("unknown binding `{s}`; use `ordered` or `joint`"))
+}
+
+fn parse_default_pricing(s: &str) -> Result<capel::rules::DefaultPricing, String> {
+    capel::rules::DefaultPricing::parse(s)
+        .ok_or_else(|| format!("unknown default pricing `{s}`; use `model` or `prada`"))
+}
+
+fn parse_format(s: &str) -> Result<commands::score::Format, String> {
+    match s {
+        "text" => Ok(commands::score::Format::Text),
+        "json" => Ok(commands::score::Format::Json),
+        _ => Err(format!("unknown format `{s}`; use `text` or `json`")),
+    }
 }
 
 #[derive(Args)]
@@ -322,15 +411,32 @@ fn main() -> ExitCode {
         }
         Command::LearnRules(a) => {
             let params = capel::rules::learn::LearnParams {
-                alpha: a.alpha,
+                alpha: a.alpha.0.unwrap_or(capel::rules::DEFAULT_ALPHA),
                 p_min: a.p_min,
+                noise_floor: a.noise_floor,
+                default_cost: a.default_cost.0.unwrap_or_default(),
+                max_refs: a.max_refs,
                 seed: a.seed,
                 ..Default::default()
             };
+            let auto = a.alpha.0.is_none().then(|| {
+                let search = capel::rules::learn::AlphaSearch {
+                    folds: a.folds,
+                    ..Default::default()
+                };
+                match a.default_cost.0 {
+                    Some(c) => capel::rules::learn::AlphaSearch {
+                        costs: vec![c],
+                        ..search
+                    },
+                    None => search,
+                }
+            });
             commands::learn_rules::run(&commands::learn_rules::LearnRulesArgs {
                 data: &a.data,
                 domain: &a.domain,
                 params,
+                auto,
                 out: &a.output,
             })
             .map(|()| true)
@@ -357,6 +463,17 @@ fn main() -> ExitCode {
             })
             .map(|()| true)
         }
+        Command::Score(a) => commands::score::run(&commands::score::ScoreArgs {
+            model: &a.model,
+            data: &a.data,
+            domain: a.domain.as_deref(),
+            alpha: a.alpha,
+            p_min: a.p_min,
+            binding: a.binding,
+            default: a.default,
+            format: a.format,
+        })
+        .map(|()| true),
         Command::Sample(a) => commands::sample::run(&commands::sample::SampleArgs {
             model: &a.model,
             from: &a.from,

@@ -12,7 +12,7 @@ use std::path::Path;
 
 use capel::commands::{learn_rules, sample};
 use capel::experience::write_experiences;
-use capel::rules::learn::LearnParams;
+use capel::rules::learn::{AlphaSearch, LearnParams};
 
 fn learn(data: &Path, out: &Path, seed: u64) -> Vec<u8> {
     learn_rules::run(&learn_rules::LearnRulesArgs {
@@ -22,6 +22,7 @@ fn learn(data: &Path, out: &Path, seed: u64) -> Vec<u8> {
             seed,
             ..LearnParams::default()
         },
+        auto: Some(AlphaSearch::default()),
         out,
     })
     .unwrap();
@@ -78,6 +79,20 @@ fn same_inputs_same_bytes() {
         Some(600)
     );
     assert!(!model.actions[0].rules.is_empty());
+    // The chosen alpha is a grid value or half or twice one, with its validation
+    // likelihood and pricing.
+    let alpha = model.header.alpha.as_ref().unwrap().node.0;
+    let grid = AlphaSearch::default().grid;
+    assert!(
+        grid.iter().any(|&g| [g / 2.0, g, g * 2.0].contains(&alpha)),
+        "{alpha}"
+    );
+    assert_eq!(
+        model.header.folds.as_ref().map(|f| f.node),
+        Some(AlphaSearch::default().folds as u64)
+    );
+    assert!(model.header.default_cost.is_some());
+    assert!(model.header.validation_ll.as_ref().unwrap().node.0 < 0.0);
 }
 
 #[test]
@@ -93,6 +108,7 @@ fn bad_lines_are_diagnostics_not_panics() {
         data: &data,
         domain: &common::fixture("furniture-lite.capel"),
         params: LearnParams::default(),
+        auto: None,
         out: &dir.path().join("m.rules"),
     })
     .unwrap_err();

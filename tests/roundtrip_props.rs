@@ -166,8 +166,10 @@ fn model() -> impl Strategy<Value = Model> {
         prop::option::of(real()),
         prop::collection::vec(learned_action(), 0..3),
         comments(),
+        prop::option::of(any::<u8>()),
+        prop::option::of(real()),
     )
-        .prop_map(|(n, domain, strategy, k, loss, alpha, actions, cs)| Model {
+        .prop_map(|(n, domain, strategy, k, loss, alpha, actions, cs, folds, validation)| Model {
             name: sp(n),
             header: ModelHeader {
                 domain: sp(domain),
@@ -175,6 +177,8 @@ fn model() -> impl Strategy<Value = Model> {
                 k: k.map(|k| sp(u64::from(k))),
                 loss: loss.map(sp),
                 alpha: alpha.map(sp),
+                folds: folds.map(|f| sp(u64::from(f))),
+                validation_ll: validation.map(sp),
                 ..ModelHeader::default()
             },
             actions,

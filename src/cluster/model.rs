@@ -73,6 +73,7 @@ pub fn to_model(
             loss_likelihood: real(c.loss.likelihood),
             loss_penalty: real(c.loss.penalty),
             loss_eff: real(c.loss.eff),
+            ..ModelHeader::default()
         },
         actions,
         comments: Comments::default(),

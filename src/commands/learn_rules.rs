@@ -1,5 +1,9 @@
 //! `capel learn-rules DATA.jsonl --domain DOMAIN`: one rule set per relational action
 //! symbol, learned from all experiences (no clustering), written in canonical syntax.
+//! With `--alpha auto` (the default) one alpha for all actions is chosen by k-fold
+//! cross-validation (the actions' held-out log-likelihoods summed per grid value) and
+//! recorded in the header with `:folds` and `:validation-ll`, together with the pricing
+//! of the default rule's examples (`:default-cost`, chosen the same way unless given).
 
 use std::path::Path;
 
@@ -7,7 +11,7 @@ use crate::experience::read_examples;
 use crate::io::write_atomic;
 use crate::load::load_domain;
 use crate::logic::{Example, Symbols};
-use crate::rules::learn::{LearnParams, learn_rule_set};
+use crate::rules::learn::{AlphaSearch, LearnParams, learn_rule_set, learn_rule_sets_auto};
 use crate::syntax::ast::{Comments, File, Model, ModelHeader};
 use crate::syntax::{Diagnostics, Loc, Real, Spanned, print_checked};
 
@@ -16,7 +20,10 @@ use crate::syntax::{Diagnostics, Loc, Real, Spanned, print_checked};
 pub struct LearnRulesArgs<'a> {
     pub data: &'a Path,
     pub domain: &'a Path,
+    /// `params.alpha` is used when `auto` is `None`.
     pub params: LearnParams,
+    /// Choose alpha by cross-validation over this grid.
+    pub auto: Option<AlphaSearch>,
     pub out: &'a Path,
 }
 
@@ -33,17 +40,36 @@ pub fn learn_model(args: &LearnRulesArgs<'_>) -> Result<Model, Diagnostics> {
     let data = read_examples(args.data, &mut symbols)?;
     let refs: Vec<&Example> = data.examples.iter().collect();
     let weights = vec![1.0; refs.len()];
+    let action_ids: Vec<_> = symbols
+        .actions()
+        .map(|(a, _)| a)
+        .filter(|&a| refs.iter().any(|e| e.action == a))
+        .collect();
+    let mut alpha = args.params.alpha;
+    let mut cost = args.params.default_cost;
+    let mut validation = None;
+    let mut folds = None;
+    let reports = match &args.auto {
+        Some(search) => {
+            let shared =
+                learn_rule_sets_auto(&refs, &weights, &action_ids, &symbols, &args.params, search);
+            alpha = shared.alpha;
+            cost = shared.default_cost;
+            validation = shared.validation_ll;
+            folds = (shared.folds > 0).then_some(shared.folds as u64);
+            shared.reports
+        }
+        None => action_ids
+            .iter()
+            .map(|&a| learn_rule_set(&refs, &weights, a, &symbols, &args.params))
+            .collect(),
+    };
     let mut actions = Vec::new();
     let (mut ll, mut penalty) = (0.0, 0.0);
-    let action_ids: Vec<_> = symbols.actions().map(|(a, _)| a).collect();
-    for action in action_ids {
+    for (&action, report) in action_ids.iter().zip(&reports) {
         let count = refs.iter().filter(|e| e.action == action).count();
-        if count == 0 {
-            continue;
-        }
-        let report = learn_rule_set(&refs, &weights, action, &symbols, &args.params);
         ll += report.score.log_likelihood;
-        penalty += args.params.alpha * report.score.literals as f64;
+        penalty += alpha * report.score.literals as f64;
         let mut la = report.rule_set.to_ast(&symbols);
         la.experiences = Some(Spanned::unspanned(count as u64));
         actions.push(la);
@@ -63,11 +89,14 @@ pub fn learn_model(args: &LearnRulesArgs<'_>) -> Result<Model, Diagnostics> {
             data: Some(Spanned::unspanned(args.data.display().to_string())),
             strategy: Some(Spanned::unspanned("rules".to_string())),
             seed: Some(Spanned::unspanned(args.params.seed)),
-            alpha: real(args.params.alpha),
+            alpha: real(alpha),
             p_min: real(args.params.p_min),
             loss: real(-ll + penalty),
             loss_likelihood: real(-ll),
             loss_penalty: real(penalty),
+            folds: folds.map(Spanned::unspanned),
+            validation_ll: validation.and_then(real),
+            default_cost: Some(Spanned::unspanned(cost.name().to_string())),
             ..ModelHeader::default()
         },
         actions,

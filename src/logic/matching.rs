@@ -1,11 +1,58 @@
 //! Matching: binding a rule's variables in an example (action arguments, then each
 //! deictic reference to the one object its restriction picks out), testing conjunctions,
 //! and testing whether an outcome explains the successor state.
+//!
+//! Two semantics of deictic references ([`Binding`]):
+//!
+//! - **ordered-unique** (capel's, [`bind`]): references are bound in order, each to the one
+//!   object not yet bound (distinct from the action arguments and earlier references) that
+//!   satisfies its own restriction; the context is tested afterwards and does not help
+//!   to pick an object. A reference means "the object that ...", whatever the rest of the
+//!   rule says, and every reference names a different object.
+//! - **joint-unique** (libPRADA's, Lang's `calcSubstitutions_context`, [`bind_joint`]):
+//!   the restrictions and the context form one conjunction; the rule applies when
+//!   exactly one assignment of the deictic variables to objects other than the action
+//!   arguments satisfies it. Two deictic variables may name the same object, and a
+//!   context literal can make a reference unique that its restriction alone does not.
+//!
+//! capel learns, plans and prints with ordered-unique semantics: a reference is then
+//! checkable on its own (the planner grounds it once per state, the learner keeps one
+//! binding table per list of references), and a rule's meaning does not change when a
+//! context literal is dropped. Joint-unique binding is there to score libPRADA's rules
+//! as libPRADA reads them (`capel score --binding joint`).
 
 use super::example::Example;
 use super::literal::Lit;
 use super::state::State;
 use super::symbols::ObjId;
+
+/// How deictic references are bound (see the module docs).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Binding {
+    /// Each reference in order, unique under its own restriction (capel's).
+    #[default]
+    Ordered,
+    /// The one assignment of all deictic variables under which restrictions and context
+    /// hold (libPRADA's).
+    Joint,
+}
+
+impl Binding {
+    pub fn parse(s: &str) -> Option<Binding> {
+        match s {
+            "ordered" => Some(Binding::Ordered),
+            "joint" => Some(Binding::Joint),
+            _ => None,
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Binding::Ordered => "ordered",
+            Binding::Joint => "joint",
+        }
+    }
+}
 
 /// Whether every literal holds in `state` under `sub`.
 #[inline]
@@ -91,6 +138,75 @@ pub fn bind(refs: &[Vec<Lit>], ex: &Example, sub: &mut Vec<ObjId>) -> bool {
         }
     }
     true
+}
+
+/// Joint-unique binding: `sub` gets the action arguments and then the only assignment of
+/// the `refs.len()` deictic variables to objects other than the action arguments (two
+/// variables may share an object) under which every restriction and `context` hold in
+/// the before-state. `false` when there is none or more than one.
+pub fn bind_joint(refs: &[Vec<Lit>], context: &[Lit], ex: &Example, sub: &mut Vec<ObjId>) -> bool {
+    sub.clear();
+    sub.extend_from_slice(&ex.args);
+    let arity = ex.args.len();
+    // Literals by the last variable they need: each is tested as soon as it can be.
+    let mut by_level: Vec<Vec<Lit>> = vec![Vec::new(); refs.len() + 1];
+    for &l in refs.iter().flatten().chain(context) {
+        let level = l
+            .max_var()
+            .map_or(0, |v| (v as usize + 1).saturating_sub(arity));
+        match by_level.get_mut(level) {
+            Some(ls) => ls.push(l),
+            // A variable beyond the references is never bound.
+            None => return false,
+        }
+    }
+    if !holds_all(&by_level[0], &ex.before, sub) {
+        return false;
+    }
+    let candidates: Vec<ObjId> = ex
+        .objects
+        .iter()
+        .copied()
+        .filter(|o| !ex.args.contains(o))
+        .collect();
+    let mut found: Option<Vec<ObjId>> = None;
+    let mut count = 0;
+    joint_search(&by_level, 1, &candidates, ex, sub, &mut found, &mut count);
+    match (count, found) {
+        (1, Some(f)) => {
+            *sub = f;
+            true
+        }
+        _ => false,
+    }
+}
+
+fn joint_search(
+    by_level: &[Vec<Lit>],
+    level: usize,
+    candidates: &[ObjId],
+    ex: &Example,
+    sub: &mut Vec<ObjId>,
+    found: &mut Option<Vec<ObjId>>,
+    count: &mut usize,
+) {
+    if level == by_level.len() {
+        *count += 1;
+        if *count == 1 {
+            *found = Some(sub.clone());
+        }
+        return;
+    }
+    for &o in candidates {
+        sub.push(o);
+        if holds_all(&by_level[level], &ex.before, sub) {
+            joint_search(by_level, level + 1, candidates, ex, sub, found, count);
+        }
+        sub.pop();
+        if *count > 1 {
+            return;
+        }
+    }
 }
 
 /// Whether the outcome whose changes are `changes` turns `ex.before` into `ex.after`
@@ -196,6 +312,34 @@ mod tests {
         ];
         assert_eq!(resolve_reference(&negated, &e, &mut sub), Some(ObjId(3)));
         assert_eq!(sub, vec![ObjId(0)]);
+    }
+
+    #[test]
+    fn ordered_and_joint_binding_differ() {
+        const BALL: PredId = PredId(2);
+        // x = o0 is the action argument; o1 is a blocked plane, o2 a plane, o3 a ball.
+        let e = ex(&[(PLANE, 1), (BLOCKED, 1), (PLANE, 2), (BALL, 3)], &[]);
+        let mut sub = Vec::new();
+        // `(?y (plane ?y))` with context `(blocked ?y)`: ordered-unique needs the
+        // restriction alone to pick one plane (two qualify); joint-unique takes the one
+        // assignment under which restriction and context hold.
+        let refs = [vec![Lit::vars(PLANE, &[1])]];
+        let context = [Lit::vars(BLOCKED, &[1])];
+        assert!(!bind(&refs, &e, &mut sub));
+        assert!(bind_joint(&refs, &context, &e, &mut sub));
+        assert_eq!(sub, vec![ObjId(0), ObjId(1)]);
+        // Two references to a ball: ordered-unique names two different objects (there
+        // is one ball, so the second fails); joint-unique lets both name the same ball.
+        let balls = [vec![Lit::vars(BALL, &[1])], vec![Lit::vars(BALL, &[2])]];
+        assert!(!bind(&balls, &e, &mut sub));
+        assert!(bind_joint(&balls, &[], &e, &mut sub));
+        assert_eq!(sub, vec![ObjId(0), ObjId(3), ObjId(3)]);
+        // Where each restriction is unique on its own, both agree.
+        let one = [vec![Lit::vars(PLANE, &[1]), Lit::vars(BLOCKED, &[1])]];
+        assert!(bind(&one, &e, &mut sub));
+        let ordered = sub.clone();
+        assert!(bind_joint(&one, &[], &e, &mut sub));
+        assert_eq!(sub, ordered);
     }
 
     #[test]

@@ -5,8 +5,8 @@
 /// Outcomes of one rule are tracked as bits of a `u64`.
 pub const MAX_OUTCOMES: usize = 64;
 
-const EM_MAX_ITERATIONS: usize = 2000;
-const EM_TOLERANCE: f64 = 1e-12;
+const EM_MAX_ITERATIONS: usize = 300;
+const EM_TOLERANCE: f64 = 1e-10;
 
 /// The examples a rule covers, grouped by which of its outcomes explain them (bit `j`:
 /// outcome `j`); the noise outcome explains every example.
@@ -41,10 +41,17 @@ fn pattern_probability(mask: u64, probs: &[f64], noise: f64, p_min: f64) -> f64 
     p
 }
 
-/// The maximum-likelihood probabilities of `k` outcomes and the noise outcome.
-/// With no weight at all, everything goes to noise.
+/// The maximum-likelihood probabilities of `k` outcomes and the noise outcome, noise at
+/// least [`NOISE_FLOOR`](crate::rules::NOISE_FLOOR). With no weight at all, everything
+/// goes to noise.
 pub fn fit_mixture(patterns: &[Pattern], k: usize, p_min: f64) -> (Vec<f64>, f64) {
+    fit_mixture_floor(patterns, k, p_min, crate::rules::NOISE_FLOOR)
+}
+
+/// [`fit_mixture`] with noise probability at least `floor` (the constrained maximum).
+pub fn fit_mixture_floor(patterns: &[Pattern], k: usize, p_min: f64, floor: f64) -> (Vec<f64>, f64) {
     let k = k.min(MAX_OUTCOMES);
+    let floor = floor.clamp(0.0, 1.0);
     let total: f64 = patterns.iter().map(|p| p.weight.max(0.0)).sum();
     if total <= 0.0 {
         return (vec![0.0; k], 1.0);
@@ -52,15 +59,23 @@ pub fn fit_mixture(patterns: &[Pattern], k: usize, p_min: f64) -> (Vec<f64>, f64
     let overlapping = patterns
         .iter()
         .any(|p| p.weight > 0.0 && p.mask.count_ones() > 1);
-    if !overlapping && let Some(fit) = closed_form(patterns, k, p_min, total) {
+    if !overlapping && let Some(fit) = closed_form(patterns, k, p_min, total, floor) {
         return fit;
     }
-    em(patterns, k, p_min, total)
+    em(patterns, k, p_min, total, floor)
 }
 
 /// Lagrange conditions with disjoint outcomes: `p_noise = W_0 / (W (1 - k' p_min))` and
-/// `p_j = W_j / W - p_noise p_min`, where `k'` counts outcomes with weight.
-fn closed_form(patterns: &[Pattern], k: usize, p_min: f64, total: f64) -> Option<(Vec<f64>, f64)> {
+/// `p_j = W_j / W - p_noise p_min`, where `k'` counts outcomes with weight. When that
+/// noise is below `floor`, noise is `floor` and `p_j = W_j / l - floor p_min` with
+/// `l = (W - W_0) / (1 - floor + k' floor p_min)`.
+fn closed_form(
+    patterns: &[Pattern],
+    k: usize,
+    p_min: f64,
+    total: f64,
+    floor: f64,
+) -> Option<(Vec<f64>, f64)> {
     let mut w = vec![0.0; k];
     let mut w0 = 0.0;
     for pat in patterns.iter().filter(|p| p.weight > 0.0) {
@@ -75,11 +90,20 @@ fn closed_form(patterns: &[Pattern], k: usize, p_min: f64, total: f64) -> Option
     if denom <= 0.0 {
         return None;
     }
-    let noise = w0 / (total * denom);
+    let mut noise = w0 / (total * denom);
+    let mut scale = total;
+    if noise < floor {
+        noise = floor;
+        let explained = total - w0;
+        if explained <= 0.0 {
+            return None;
+        }
+        scale = explained / (1.0 - floor + used * floor * p_min);
+    }
     let mut probs = Vec::with_capacity(k);
     for &wj in &w {
         let p = if wj > 0.0 {
-            wj / total - noise * p_min
+            wj / scale - noise * p_min
         } else {
             0.0
         };
@@ -93,7 +117,10 @@ fn closed_form(patterns: &[Pattern], k: usize, p_min: f64, total: f64) -> Option
 
 /// Expectation-maximisation for mixture weights: monotone, and the objective is concave,
 /// so it converges to the global maximum.
-fn em(patterns: &[Pattern], k: usize, p_min: f64, total: f64) -> (Vec<f64>, f64) {
+/// With a floor, a step whose noise falls below it fixes noise at the floor and shares
+/// `1 - floor` among the outcomes in proportion to their EM update (the EM step of the
+/// problem with noise fixed).
+fn em(patterns: &[Pattern], k: usize, p_min: f64, total: f64, floor: f64) -> (Vec<f64>, f64) {
     let live: Vec<Pattern> = patterns
         .iter()
         .copied()
@@ -119,6 +146,13 @@ fn em(patterns: &[Pattern], k: usize, p_min: f64, total: f64) -> (Vec<f64>, f64)
         *p /= total;
     }
     noise /= total;
+    if noise < floor {
+        let rest: f64 = probs.iter().sum();
+        if rest > 0.0 {
+            probs.iter_mut().for_each(|p| *p *= (1.0 - floor) / rest);
+        }
+        noise = floor;
+    }
     let mut next = vec![0.0; k];
     for _ in 0..EM_MAX_ITERATIONS {
         next.iter_mut().for_each(|x| *x = 0.0);
@@ -137,17 +171,22 @@ fn em(patterns: &[Pattern], k: usize, p_min: f64, total: f64) -> (Vec<f64>, f64)
             }
             next_noise += r * noise * p_min;
         }
-        let sum: f64 = next.iter().sum::<f64>() + next_noise;
+        let outcomes: f64 = next.iter().sum::<f64>();
+        let mut sum = outcomes + next_noise;
         if sum <= 0.0 {
             break;
         }
+        let mut v = next_noise / sum;
+        if v < floor && outcomes > 0.0 {
+            sum = outcomes / (1.0 - floor);
+            v = floor;
+        }
         let mut change: f64 = 0.0;
         for j in 0..k {
-            let v = next[j] / sum;
-            change = change.max((v - probs[j]).abs());
-            probs[j] = v;
+            let p = next[j] / sum;
+            change = change.max((p - probs[j]).abs());
+            probs[j] = p;
         }
-        let v = next_noise / sum;
         change = change.max((v - noise).abs());
         noise = v;
         if change < EM_TOLERANCE {
@@ -167,15 +206,19 @@ mod tests {
 
     #[test]
     fn closed_form_is_the_weighted_fraction() {
-        let (p, n) = fit_mixture(&[pat(1, 3.0), pat(2, 1.0)], 2, 1e-6);
+        let (p, n) = fit_mixture_floor(&[pat(1, 3.0), pat(2, 1.0)], 2, 1e-6, 0.0);
         assert!((p[0] - 0.75).abs() < 1e-9 && (p[1] - 0.25).abs() < 1e-9 && n == 0.0);
+        // With a floor the noise takes it and the rest shares what is left.
+        let (p, n) = fit_mixture_floor(&[pat(1, 3.0), pat(2, 1.0)], 2, 1e-6, 0.01);
+        assert!((n - 0.01).abs() < 1e-12 && (p[0] - 0.75 * 0.99).abs() < 1e-6, "{p:?} {n}");
+        assert!((p.iter().sum::<f64>() + n - 1.0).abs() < 1e-12);
     }
 
     #[test]
     fn closed_form_agrees_with_em() {
         let pats = [pat(1, 5.0), pat(2, 2.0), pat(0, 1.0)];
         let (pc, nc) = fit_mixture(&pats, 2, 0.01);
-        let (pe, ne) = em(&pats, 2, 0.01, 8.0);
+        let (pe, ne) = em(&pats, 2, 0.01, 8.0, crate::rules::NOISE_FLOOR);
         assert!(
             (pc[0] - pe[0]).abs() < 1e-6 && (pc[1] - pe[1]).abs() < 1e-6 && (nc - ne).abs() < 1e-6
         );
@@ -186,7 +229,9 @@ mod tests {
     #[test]
     fn overlap_gives_mass_to_the_shared_outcome() {
         // Outcome 0 explains everything; outcome 1 only a subset: all mass to 0.
-        let (p, n) = fit_mixture(&[pat(0b11, 4.0), pat(0b01, 4.0)], 2, 1e-6);
+        let (p, n) = fit_mixture_floor(&[pat(0b11, 4.0), pat(0b01, 4.0)], 2, 1e-6, 0.0);
         assert!(p[0] > 0.999 && p[1] < 1e-3 && n < 1e-6, "{p:?} {n}");
+        let (p, n) = fit_mixture(&[pat(0b11, 4.0), pat(0b01, 4.0)], 2, 1e-6);
+        assert!(n >= crate::rules::NOISE_FLOOR && p[0] > 0.99, "{p:?} {n}");
     }
 }

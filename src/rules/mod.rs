@@ -4,6 +4,7 @@
 
 mod convert;
 mod error;
+mod evaluate;
 mod fit;
 pub mod learn;
 mod outcome;
@@ -14,8 +15,11 @@ mod score;
 
 pub use convert::var_name;
 pub use error::RuleError;
-pub use fit::{MAX_OUTCOMES, Pattern, fit_mixture, mixture_log_likelihood};
+pub use evaluate::{
+    ActionScore, DefaultPricing, EvalOptions, ModelScore, experience_likelihood, score_model,
+};
+pub use fit::{MAX_OUTCOMES, Pattern, fit_mixture, fit_mixture_floor, mixture_log_likelihood};
 pub use outcome::Outcome;
 pub use rule::Rule;
 pub use rule_set::{Coverage, DefaultRule, RuleSet};
-pub use score::{DEFAULT_ALPHA, DEFAULT_P_MIN, Score, ScoreParams};
+pub use score::{DEFAULT_ALPHA, DEFAULT_P_MIN, DefaultCost, NOISE_FLOOR, Score, ScoreParams};

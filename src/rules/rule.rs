@@ -1,7 +1,7 @@
 //! One NID rule: an action with variables, deictic references, a context and outcomes
 //! plus the noise outcome.
 
-use crate::logic::{ActionId, Example, Lit, ObjId, Substitution, bind, holds_all};
+use crate::logic::{ActionId, Binding, Example, Lit, ObjId, Substitution, bind, bind_joint, holds_all};
 
 use super::fit::{MAX_OUTCOMES, Pattern, fit_mixture};
 use super::outcome::Outcome;
@@ -72,6 +72,26 @@ impl Rule {
             return None;
         }
         holds_all(&self.context, &ex.before, &sub).then_some(Substitution(sub))
+    }
+
+    /// [`Rule::bind`] under either semantics of deictic references.
+    pub fn bind_with(&self, ex: &Example, binding: Binding) -> Option<Substitution> {
+        match binding {
+            Binding::Ordered => self.bind(ex),
+            Binding::Joint => {
+                if ex.action != self.action || ex.args.len() != self.arity {
+                    return None;
+                }
+                let mut sub = Vec::with_capacity(self.var_count());
+                bind_joint(&self.deictic, &self.context, ex, &mut sub).then_some(Substitution(sub))
+            }
+        }
+    }
+
+    /// Literals in the outcomes (noise excluded): with [`Rule::literal_count`], the
+    /// rule's complexity as Pasula et al. and libPRADA count it.
+    pub fn outcome_literal_count(&self) -> usize {
+        self.outcomes.iter().map(|o| o.changes.len()).sum()
     }
 
     pub fn covers(&self, ex: &Example) -> bool {

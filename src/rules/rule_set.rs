@@ -1,10 +1,10 @@
 //! A rule set for one action symbol: its rules and the default rule, which takes every
 //! example that no rule, or more than one, covers (unique coverage).
 
-use crate::logic::{ActionId, Example, Substitution};
+use crate::logic::{ActionId, Binding, Example, Substitution};
 
 use super::rule::Rule;
-use super::score::{Score, ScoreParams};
+use super::score::{DefaultCost, NOISE_FLOOR, Score, ScoreParams};
 
 /// The default rule predicts no change (`no_change`) or noise (`noise`).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -29,17 +29,63 @@ impl DefaultRule {
     }
 
     /// The maximum-likelihood fit to `void` weight of unchanged examples and `changed`
-    /// weight of the others: `p = (W_v (1 - m) - W_c m) / ((1 - m) W)`, clamped.
+    /// weight of the others with noise at least [`NOISE_FLOOR`].
     pub fn fit(void: f64, changed: f64, p_min: f64) -> Self {
+        Self::fit_floor(void, changed, p_min, NOISE_FLOOR)
+    }
+
+    /// The maximum-likelihood fit with noise at least `floor`:
+    /// `p = (W_v (1 - m) - W_c m) / ((1 - m) W)`, clamped to `[0, 1 - floor]` (the
+    /// log-likelihood is concave in `p`, so the clamped value is the constrained optimum).
+    pub fn fit_floor(void: f64, changed: f64, p_min: f64, floor: f64) -> Self {
         let total = void + changed;
+        let cap = (1.0 - floor).clamp(0.0, 1.0);
         if total <= 0.0 || p_min >= 1.0 {
-            return DefaultRule::default();
+            return DefaultRule {
+                no_change: cap,
+                noise: 1.0 - cap,
+            };
         }
-        let p =
-            ((void * (1.0 - p_min) - changed * p_min) / ((1.0 - p_min) * total)).clamp(0.0, 1.0);
+        let p = ((void * (1.0 - p_min) - changed * p_min) / ((1.0 - p_min) * total)).clamp(0.0, cap);
         DefaultRule {
             no_change: p,
             noise: 1.0 - p,
+        }
+    }
+
+    /// The default rule the learner fits to `void` and `changed` weight, and what its
+    /// examples cost in the learner's score (see [`DefaultCost`]).
+    pub fn fit_priced(void: f64, changed: f64, params: &ScoreParams) -> (Self, f64) {
+        let p_min = params.p_min;
+        match params.default_cost {
+            DefaultCost::Fitted => {
+                let d = Self::fit_floor(void, changed, p_min, params.noise_floor);
+                (d, d.log_likelihood(void, changed, p_min))
+            }
+            DefaultCost::Prada => {
+                let total = void + changed;
+                let cap = (1.0 - params.noise_floor).clamp(0.0, 1.0);
+                let p = if total > 0.0 {
+                    (void / total).clamp(0.0, cap)
+                } else {
+                    cap
+                };
+                let m = p_min / 10.0;
+                let mut ll = 0.0;
+                if void > 0.0 {
+                    ll += void * (p * 100.0 * m).ln();
+                }
+                if changed > 0.0 {
+                    ll += changed * ((1.0 - p) * m).ln();
+                }
+                (
+                    DefaultRule {
+                        no_change: p,
+                        noise: 1.0 - p,
+                    },
+                    ll,
+                )
+            }
         }
     }
 
@@ -84,9 +130,14 @@ impl RuleSet {
 
     /// The rule that uniquely covers `ex`, or the default rule.
     pub fn coverage(&self, ex: &Example) -> Coverage {
+        self.coverage_with(ex, Binding::Ordered)
+    }
+
+    /// [`RuleSet::coverage`] under either semantics of deictic references.
+    pub fn coverage_with(&self, ex: &Example, binding: Binding) -> Coverage {
         let mut found = None;
         for (index, rule) in self.rules.iter().enumerate() {
-            if let Some(sub) = rule.bind(ex) {
+            if let Some(sub) = rule.bind_with(ex, binding) {
                 if found.is_some() {
                     return Coverage::Default;
                 }
@@ -114,17 +165,49 @@ impl RuleSet {
         self.rules.iter().map(Rule::literal_count).sum()
     }
 
-    /// The score on weighted examples (`weights[i]` for `examples[i]`; examples of other
-    /// actions are skipped).
+    /// Literals in every outcome (noise excluded).
+    pub fn outcome_literal_count(&self) -> usize {
+        self.rules.iter().map(Rule::outcome_literal_count).sum()
+    }
+
+    /// The learner's score on weighted examples (`weights[i]` for `examples[i]`;
+    /// examples of other actions are skipped): the default rule's examples priced as
+    /// `params.default_cost` says, every context, restriction and outcome literal
+    /// charged `alpha`.
     pub fn score(&self, examples: &[&Example], weights: &[f64], params: &ScoreParams) -> Score {
         let mut ll = 0.0;
+        let (mut void, mut changed) = (0.0, 0.0);
         for (ex, &w) in examples.iter().zip(weights) {
             if ex.action != self.action || w <= 0.0 {
                 continue;
             }
-            ll += w * self.log_likelihood(ex, params.p_min);
+            match self.coverage(ex) {
+                Coverage::Rule { index, sub } => {
+                    ll += w * self.rules[index].likelihood(ex, sub.objects(), params.p_min).ln();
+                }
+                Coverage::Default if ex.is_void() => void += w,
+                Coverage::Default => changed += w,
+            }
         }
-        Score::new(ll, self.literal_count(), params.alpha)
+        ll += match params.default_cost {
+            DefaultCost::Fitted => self.default.log_likelihood(void, changed, params.p_min),
+            DefaultCost::Prada => {
+                let m = params.p_min / 10.0;
+                let mut d = 0.0;
+                if void > 0.0 {
+                    d += void * (self.default.no_change * 100.0 * m).ln();
+                }
+                if changed > 0.0 {
+                    d += changed * (self.default.noise * m).ln();
+                }
+                d
+            }
+        };
+        Score::new(
+            ll,
+            self.literal_count() + self.outcome_literal_count(),
+            params.alpha,
+        )
     }
 
     /// Refits every probability (rules and default) to weighted examples under unique
@@ -217,11 +300,13 @@ mod tests {
             &ScoreParams {
                 alpha: 0.5,
                 p_min: 0.01,
+                ..ScoreParams::default()
             },
         );
-        assert_eq!(s.literals, 2);
+        // Two context literals and one outcome literal.
+        assert_eq!(s.literals, 3);
         assert!((s.log_likelihood - 3.0 * (0.6f64 + 0.001).ln()).abs() < 1e-12);
-        assert!((s.total - (s.log_likelihood - 1.0)).abs() < 1e-12);
+        assert!((s.total - (s.log_likelihood - 1.5)).abs() < 1e-12);
     }
 
     #[test]

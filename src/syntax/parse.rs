@@ -876,6 +876,9 @@ const MODEL_KEYS: &[&str] = &[
     ":loss-likelihood",
     ":loss-penalty",
     ":loss-eff",
+    ":folds",
+    ":validation-ll",
+    ":default-cost",
 ];
 const ACTION_KEYS: &[&str] = &[":template", ":direction", ":experiences"];
 
@@ -921,6 +924,9 @@ impl Builder {
             loss_likelihood: self.p_real(&mut props, ":loss-likelihood"),
             loss_penalty: self.p_real(&mut props, ":loss-penalty"),
             loss_eff: self.p_real(&mut props, ":loss-eff"),
+            folds: self.p_int(&mut props, ":folds"),
+            validation_ll: self.p_real(&mut props, ":validation-ll"),
+            default_cost: self.p_name(&mut props, ":default-cost"),
         };
         props.finish(self, MODEL_KEYS);
         let _ = head_span;

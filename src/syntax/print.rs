@@ -361,6 +361,15 @@ impl Printer {
                 self.line(2, format!("{key} {}", x.node));
             }
         }
+        if let Some(x) = &h.folds {
+            self.line(2, format!(":folds {}", x.node));
+        }
+        if let Some(x) = &h.validation_ll {
+            self.line(2, format!(":validation-ll {}", x.node));
+        }
+        if let Some(x) = &h.default_cost {
+            self.line(2, format!(":default-cost {}", x.node));
+        }
         for a in &m.actions {
             self.action(a);
         }

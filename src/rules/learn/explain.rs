@@ -8,7 +8,14 @@ use crate::logic::{Example, Lit, ObjId, resolve_reference};
 use super::search::{Base, Cand};
 use super::workspace::{Workspace, tuples};
 
-/// References and context of the most specific rule that covers `ex`.
+/// References and context of the most specific rule that covers `ex`. References go
+/// first to the objects that changed (restricted by every positive literal over them
+/// and the variables bound before), then to objects reached through a relation (a true
+/// atom of arity two or more) from a bound object: the action's argument, a changed
+/// object or an earlier such reference (knob -> its door -> the door's latch). A reached
+/// object is restricted by the relations that reach it, plus its positive unary
+/// literals, then its negative ones, as far as needed to pick it out; its other
+/// literals go to the context, where the search can test them.
 pub(crate) fn most_specific(
     ex: &Example,
     preds: &[(crate::logic::PredId, usize)],
@@ -28,24 +35,7 @@ pub(crate) fn most_specific(
         if refs.len() >= max_refs || sub.contains(&o) {
             continue;
         }
-        let new_var = sub.len();
-        sub.push(o);
-        let mut pos = Vec::new();
-        let mut neg = Vec::new();
-        for &(p, arity) in preds {
-            for t in tuples(new_var + 1, arity) {
-                if !t.contains(&(new_var as u8)) {
-                    continue;
-                }
-                let l = Lit::vars(p, &t);
-                if l.holds(&ex.before, &sub) {
-                    pos.push(l);
-                } else {
-                    neg.push(l.negated());
-                }
-            }
-        }
-        sub.pop();
+        let (pos, neg) = literals_of(ex, preds, &sub, o);
         let mut restriction = pos;
         if restriction.is_empty() || resolve_reference(&restriction, ex, &mut sub) != Some(o) {
             restriction.extend(neg);
@@ -56,6 +46,31 @@ pub(crate) fn most_specific(
         restriction.sort_unstable();
         refs.push(restriction);
         sub.push(o);
+    }
+    // Objects reached through relations, breadth first from the bound variables.
+    let mut from = 0;
+    while from < sub.len() && refs.len() < max_refs {
+        let anchor = sub[from];
+        from += 1;
+        let mut reached: Vec<ObjId> = ex
+            .before
+            .atoms()
+            .iter()
+            .filter(|a| a.args().count() >= 2 && a.args().any(|o| o == anchor))
+            .flat_map(|a| a.args())
+            .filter(|o| !sub.contains(o))
+            .collect();
+        reached.sort_unstable();
+        reached.dedup();
+        for o in reached {
+            if refs.len() >= max_refs || sub.contains(&o) {
+                continue;
+            }
+            if let Some(r) = relational_restriction(ex, preds, &mut sub, o) {
+                refs.push(r);
+                sub.push(o);
+            }
+        }
     }
     let in_refs = |l: Lit| {
         refs.iter()
@@ -77,6 +92,63 @@ pub(crate) fn most_specific(
     }
     context.sort_unstable();
     (refs, context)
+}
+
+/// The literals over a new variable bound to `o` (and the variables of `sub`) that
+/// hold in `ex`'s before-state, and the negations of those that do not.
+fn literals_of(
+    ex: &Example,
+    preds: &[(crate::logic::PredId, usize)],
+    sub: &[ObjId],
+    o: ObjId,
+) -> (Vec<Lit>, Vec<Lit>) {
+    let new_var = sub.len();
+    let mut bound = sub.to_vec();
+    bound.push(o);
+    let mut pos = Vec::new();
+    let mut neg = Vec::new();
+    for &(p, arity) in preds {
+        for t in tuples(new_var + 1, arity) {
+            if !t.contains(&(new_var as u8)) {
+                continue;
+            }
+            let l = Lit::vars(p, &t);
+            if l.holds(&ex.before, &bound) {
+                pos.push(l);
+            } else {
+                neg.push(l.negated());
+            }
+        }
+    }
+    (pos, neg)
+}
+
+/// The restriction of a reference to `o`, reached through a relation: the true
+/// relations between `o` and bound variables, then `o`'s positive unary literals, then
+/// its negative ones, until it picks out `o` alone. `None` when even all of them do not.
+fn relational_restriction(
+    ex: &Example,
+    preds: &[(crate::logic::PredId, usize)],
+    sub: &mut Vec<ObjId>,
+    o: ObjId,
+) -> Option<Vec<Lit>> {
+    let (pos, neg) = literals_of(ex, preds, sub, o);
+    let unary = |l: &Lit| l.args().count() == 1;
+    let mut restriction: Vec<Lit> = pos.iter().copied().filter(|l| !unary(l)).collect();
+    for extra in [
+        pos.iter().copied().filter(unary).collect::<Vec<_>>(),
+        neg.iter().copied().filter(unary).collect(),
+    ] {
+        if !restriction.is_empty() && resolve_reference(&restriction, ex, sub) == Some(o) {
+            break;
+        }
+        restriction.extend(extra);
+    }
+    if resolve_reference(&restriction, ex, sub) != Some(o) {
+        return None;
+    }
+    restriction.sort_unstable();
+    Some(restriction)
 }
 
 /// The score of the current rule set with `c` integrated: `c` replaces every rule it
@@ -103,13 +175,14 @@ pub(crate) fn trim(
         let t = cur.t;
         let bits: Vec<_> = cur.context.iter().map(|&l| ws.lit_bits(t, l)).collect();
         let n = cur.context.len();
-        let mut suffix = vec![ws.table(t).valid.clone(); n + 1];
+        let valid = ws.valid_active(t);
+        let mut suffix = vec![valid.clone(); n + 1];
         for j in (0..n).rev() {
             let mut s = suffix[j + 1].clone();
             s.and_with(&bits[j]);
             suffix[j] = s;
         }
-        let mut prefix = ws.table(t).valid.clone();
+        let mut prefix = valid;
         for j in 0..n {
             let mut cov = prefix.clone();
             cov.and_with(&suffix[j + 1]);

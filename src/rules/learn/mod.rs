@@ -6,7 +6,30 @@
 //! and prices moving one example with [`Fitted::score_with`] / [`Fitted::score_without`];
 //! the pieces are public too: [`RuleSet::coverage`], [`RuleSet::log_likelihood`],
 //! [`Rule::refit`], [`induce_outcomes`] and [`explain_example`].
+//!
+//! **Final models with a chosen alpha.** [`learn_rule_set_auto`]`(examples, weights,
+//! action, symbols, &params, &AlphaSearch::default())` learns one action's rule set
+//! with `alpha` chosen by 5-fold cross-validated held-out likelihood over
+//! [`AlphaSearch::grid`] and returns an [`AutoReport`]: the [`LearnReport`] (its
+//! `rule_set`), the chosen `alpha`, `validation_ll` (the held-out weighted
+//! log-likelihood at that alpha, summed over the folds) and the whole `curve`.
+//! `examples` may hold other actions' examples (they are skipped); `weights[i]` weighs
+//! `examples[i]` (CAPEL's `sim_action`) in the training likelihood and in the held-out
+//! score, and an example of weight 0 takes no part at all. `params.alpha` is ignored
+//! (used only with fewer than two weighted examples); `params.seed` fixes the folds and
+//! the search, so the result is deterministic. For several actions sharing one alpha
+//! (one `:alpha` in a model header) use [`learn_rule_sets_auto`], which sums the
+//! actions' held-out curves before choosing; [`AlphaSelection`] is the step between.
+//!
+//! **Learned semantics.** Every fitted noise probability is at least
+//! [`LearnParams::noise_floor`] (default [`crate::rules::NOISE_FLOOR`]). Deictic
+//! references are ordered-unique ([`crate::logic::Binding`]); ExplainExamples refers to
+//! the changed objects and to objects reached through relations from bound ones (see
+//! `explain.rs`). The search charges `alpha` per context, restriction and outcome
+//! literal; [`LearnParams::default_cost`] chooses how the default rule's examples are
+//! priced.
 
+mod auto;
 mod bits;
 mod explain;
 mod incremental;
@@ -18,18 +41,28 @@ use crate::logic::{ActionId, Example, ObjId, Symbols};
 
 use super::rule::Rule;
 use super::rule_set::RuleSet;
-use super::score::{DEFAULT_ALPHA, DEFAULT_P_MIN, Score, ScoreParams};
+use super::score::{DEFAULT_ALPHA, DEFAULT_P_MIN, DefaultCost, NOISE_FLOOR, Score, ScoreParams};
 
+pub use auto::{
+    AlphaSearch, AlphaSelection, AutoReport, SharedAlpha, best_of, learn_rule_set_auto,
+    learn_rule_sets_auto,
+};
 pub use incremental::{Edit, Fitted};
 pub use outcomes::lifted_change;
 
 /// Learner settings.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LearnParams {
-    /// Weight of the literal-count penalty.
+    /// Weight of the literal-count penalty, per literal against the summed weighted
+    /// log-likelihood (see [`crate::rules::ScoreParams`]); [`learn_rule_set_auto`]
+    /// chooses it instead.
     pub alpha: f64,
     /// Probability the noise outcome gives any successor state.
     pub p_min: f64,
+    /// The least noise probability of a learned rule or default rule.
+    pub noise_floor: f64,
+    /// How the search prices the examples left to the default rule.
+    pub default_cost: DefaultCost,
     /// Orders the examples ExplainExamples visits (which decides ties).
     pub seed: u64,
     /// At most this many deictic references per rule.
@@ -43,8 +76,10 @@ impl Default for LearnParams {
         LearnParams {
             alpha: DEFAULT_ALPHA,
             p_min: DEFAULT_P_MIN,
+            noise_floor: NOISE_FLOOR,
+            default_cost: DefaultCost::Fitted,
             seed: 0,
-            max_refs: 2,
+            max_refs: 3,
             max_steps: 200,
         }
     }
@@ -55,6 +90,8 @@ impl LearnParams {
         ScoreParams {
             alpha: self.alpha,
             p_min: self.p_min,
+            noise_floor: self.noise_floor,
+            default_cost: self.default_cost,
         }
     }
 }
@@ -92,6 +129,18 @@ pub fn learn_rule_set(
     symbols: &Symbols,
     params: &LearnParams,
 ) -> LearnReport {
+    let mut ws = workspace_for(examples, weights, action, symbols, params);
+    learn_in(&mut ws, action, params)
+}
+
+/// The workspace of `action`'s examples (with their weights, missing ones 1).
+fn workspace_for<'a>(
+    examples: &[&'a Example],
+    weights: &[f64],
+    action: ActionId,
+    symbols: &Symbols,
+    params: &LearnParams,
+) -> workspace::Workspace<'a> {
     let mut exs = Vec::new();
     let mut w = Vec::new();
     let arity = symbols.action_arity(action);
@@ -102,9 +151,13 @@ pub fn learn_rule_set(
         }
     }
     let preds: Vec<_> = symbols.predicates().collect();
-    let mut ws = workspace::Workspace::new(exs, w, arity, preds, params.score_params());
-    let initial_score = search::score_of(&ws, &[]);
-    let found = search::run(&mut ws, params.seed, params.max_refs, params.max_steps);
+    workspace::Workspace::new(exs, w, arity, preds, params.score_params())
+}
+
+/// The search on the workspace's active examples at its `alpha`.
+fn learn_in(ws: &mut workspace::Workspace<'_>, action: ActionId, params: &LearnParams) -> LearnReport {
+    let initial_score = search::score_of(ws, &[]);
+    let found = search::run(ws, params.seed, params.max_refs, params.max_steps);
     let mut rules = Vec::with_capacity(found.rules.len());
     let mut covered = bits::Bits::zeros(ws.n());
     let mut ll = 0.0;
@@ -113,13 +166,10 @@ pub fn learn_rule_set(
         covered.or_with(&c.cov);
         ll += c.fit.ll;
         lits += c.literal_count();
-        let mut rule = Rule::new(action, arity, c.refs.clone(), c.context.clone());
-        rule.outcomes = c.fit.outcomes.clone();
-        rule.noise = c.fit.noise;
-        rules.push(rule);
+        rules.push(c.to_rule(action, ws.arity));
     }
     let (default, dll) = ws.default_fit(&covered);
-    let score = Score::new(ll + dll, lits, params.alpha);
+    let score = Score::new(ll + dll, lits, ws.params.alpha);
     LearnReport {
         rule_set: RuleSet {
             action,
@@ -165,3 +215,4 @@ pub fn explain_example(ex: &Example, symbols: &Symbols, params: &LearnParams) ->
     }
     rule
 }
+

@@ -5,7 +5,7 @@
 use std::collections::BTreeMap;
 
 use crate::logic::{Example, Lit, ObjId, outcome_explains};
-use crate::rules::fit::{MAX_OUTCOMES, Pattern, fit_mixture, mixture_log_likelihood};
+use crate::rules::fit::{MAX_OUTCOMES, Pattern, fit_mixture_floor, mixture_log_likelihood};
 use crate::rules::outcome::Outcome;
 use crate::rules::score::ScoreParams;
 
@@ -26,6 +26,15 @@ pub(crate) struct Fit {
     /// Weight of the covered examples without, and with, a change.
     pub void: f64,
     pub changed: f64,
+    /// The penalties `alpha` for which outcome induction returns this same fit.
+    pub alpha_range: (f64, f64),
+}
+
+impl Fit {
+    /// Literals in the outcomes (charged by the rule-set score).
+    pub fn literal_count(&self) -> usize {
+        self.outcomes.iter().map(|o| o.changes.len()).sum()
+    }
 }
 
 /// A covered example: its weight and the group (distinct lifted change) it belongs to.
@@ -106,19 +115,28 @@ pub(crate) fn induce_rows(covered: &[(&Example, &[ObjId], f64)], params: &ScoreP
     } else {
         (1u64 << outcomes.len()) - 1
     };
-    let (mut probs, mut noise, mut score) = evaluate(&rows, &masks, active, &outcomes, params);
+    let alpha = params.alpha;
+    let (mut probs, mut noise, mut ll, mut lits) = evaluate(&rows, &masks, active, &outcomes, params);
+    // The alphas for which every decision below comes out the same, so that the fit
+    // can be reused for them (cross-validation tries several alphas on one coverage).
+    let mut range = (f64::NEG_INFINITY, f64::INFINITY);
 
     if outcomes.len() <= MAX_SEARCH_OUTCOMES && outcomes.len() >= 2 {
         loop {
-            let mut best: Option<(f64, Move)> = None;
+            let score = ll - alpha * lits;
+            // Every trial's (log-likelihood, outcome literals), and the best.
+            let mut trials: Vec<(f64, f64)> = Vec::new();
+            let mut best: Option<(f64, usize, Move)> = None;
             let act: Vec<usize> = (0..outcomes.len())
                 .filter(|&j| active >> j & 1 == 1)
                 .collect();
             for &j in &act {
-                let (_, _, s) = evaluate(&rows, &masks, active & !(1 << j), &outcomes, params);
+                let (_, _, tl, tk) = evaluate(&rows, &masks, active & !(1 << j), &outcomes, params);
+                let s = tl - alpha * tk;
                 if s > score + EPS && best.as_ref().is_none_or(|b| s > b.0) {
-                    best = Some((s, Move::Remove(j)));
+                    best = Some((s, trials.len(), Move::Remove(j)));
                 }
+                trials.push((tl, tk));
             }
             if outcomes.len() < MAX_SEARCH_OUTCOMES {
                 for (ai, &a) in act.iter().enumerate() {
@@ -141,18 +159,22 @@ pub(crate) fn induce_rows(covered: &[(&Example, &[ObjId], f64)], params: &ScoreP
                             .zip(&col)
                             .map(|(&m, &c)| if c { m | 1 << j } else { m })
                             .collect();
-                        let (_, _, s) = evaluate(&rows, &trial, active | 1 << j, &outcomes, params);
+                        let (_, _, tl, tk) =
+                            evaluate(&rows, &trial, active | 1 << j, &outcomes, params);
+                        let s = tl - alpha * tk;
                         let union = outcomes.pop().unwrap_or_default();
                         if s > score + EPS && best.as_ref().is_none_or(|b| s > b.0) {
-                            best = Some((s, Move::Add(union, col)));
+                            best = Some((s, trials.len(), Move::Add(union, col)));
                         }
+                        trials.push((tl, tk));
                     }
                 }
             }
+            narrow(&mut range, alpha, (ll, lits), &trials, best.as_ref().map(|b| b.1));
             match best {
                 None => break,
-                Some((_, Move::Remove(j))) => active &= !(1 << j),
-                Some((_, Move::Add(union, col))) => {
+                Some((_, _, Move::Remove(j))) => active &= !(1 << j),
+                Some((_, _, Move::Add(union, col))) => {
                     let j = outcomes.len();
                     outcomes.push(union);
                     for (m, c) in masks.iter_mut().zip(col) {
@@ -163,7 +185,7 @@ pub(crate) fn induce_rows(covered: &[(&Example, &[ObjId], f64)], params: &ScoreP
                     active |= 1 << j;
                 }
             }
-            (probs, noise, score) = evaluate(&rows, &masks, active, &outcomes, params);
+            (probs, noise, ll, lits) = evaluate(&rows, &masks, active, &outcomes, params);
         }
     }
 
@@ -193,6 +215,50 @@ pub(crate) fn induce_rows(covered: &[(&Example, &[ObjId], f64)], params: &ScoreP
         ll,
         void,
         changed,
+        alpha_range: range,
+    }
+}
+
+/// Narrows `range` to the alphas under which one step of the outcome search decides as
+/// it did at `alpha`: the chosen trial (index `chosen`) beats every other trial and the
+/// current outcomes by the search's margin, or, with none chosen, no trial beats the
+/// current outcomes. Each condition is linear in alpha. A tie at `alpha` itself leaves
+/// only `alpha`.
+fn narrow(
+    range: &mut (f64, f64),
+    alpha: f64,
+    current: (f64, f64),
+    trials: &[(f64, f64)],
+    chosen: Option<usize>,
+) {
+    const MARGIN: f64 = 1e-12;
+    // Requires `d - a k > 0`.
+    let mut need = |d: f64, k: f64| {
+        if k > 0.0 {
+            range.1 = range.1.min(d / k);
+        } else if k < 0.0 {
+            range.0 = range.0.max(d / k);
+        } else if d <= 0.0 {
+            *range = (alpha, alpha);
+        }
+    };
+    match chosen.and_then(|c| trials.get(c).map(|t| (c, *t))) {
+        Some((c, (lc, kc))) => {
+            need(lc - current.0 - EPS - MARGIN, kc - current.1);
+            for (i, &(li, ki)) in trials.iter().enumerate() {
+                if i != c {
+                    need(lc - li - MARGIN, kc - ki);
+                }
+            }
+        }
+        None => {
+            for &(li, ki) in trials {
+                need(current.0 - li + EPS - MARGIN, current.1 - ki);
+            }
+        }
+    }
+    if !(range.0 <= alpha && alpha <= range.1) {
+        *range = (alpha, alpha);
     }
 }
 
@@ -232,15 +298,17 @@ fn patterns(rows: &[Row<'_>], masks: &[u64], active: u64) -> Vec<Pattern> {
         .collect()
 }
 
+/// The fitted probabilities and noise of the active outcomes, their log-likelihood
+/// and their number of literals.
 fn evaluate(
     rows: &[Row<'_>],
     masks: &[u64],
     active: u64,
     outcomes: &[Vec<Lit>],
     params: &ScoreParams,
-) -> (Vec<f64>, f64, f64) {
+) -> (Vec<f64>, f64, f64, f64) {
     let pats = patterns(rows, masks, active);
-    let (probs, noise) = fit_mixture(&pats, outcomes.len(), params.p_min);
+    let (probs, noise) = fit_mixture_floor(&pats, outcomes.len(), params.p_min, params.noise_floor);
     let ll = mixture_log_likelihood(&pats, &probs, noise, params.p_min);
     let lits: usize = outcomes
         .iter()
@@ -248,5 +316,5 @@ fn evaluate(
         .filter(|&(j, _)| active >> j & 1 == 1)
         .map(|(_, o)| o.len())
         .sum();
-    (probs, noise, ll - params.alpha * lits as f64)
+    (probs, noise, ll, lits as f64)
 }

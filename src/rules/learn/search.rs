@@ -11,6 +11,7 @@ use rand_chacha::ChaCha8Rng;
 
 use crate::logic::Lit;
 use crate::rules::DefaultRule;
+use crate::rules::score::ScoreParams;
 
 use super::Operator;
 use super::bits::Bits;
@@ -59,8 +60,17 @@ impl Cand {
         })
     }
 
+    /// Context, restriction and outcome literals: what the penalty charges.
     pub fn literal_count(&self) -> usize {
-        self.context.len() + self.refs.iter().map(Vec::len).sum::<usize>()
+        self.context.len() + self.refs.iter().map(Vec::len).sum::<usize>() + self.fit.literal_count()
+    }
+
+    /// The candidate as a rule of `action`.
+    pub fn to_rule(&self, action: crate::logic::ActionId, arity: usize) -> crate::rules::Rule {
+        let mut rule = crate::rules::Rule::new(action, arity, self.refs.clone(), self.context.clone());
+        rule.outcomes = self.fit.outcomes.clone();
+        rule.noise = self.fit.noise;
+        rule
     }
 
     fn nvars(&self, ws: &Workspace<'_>) -> usize {
@@ -100,8 +110,7 @@ pub(crate) struct Base {
     sum_changed: f64,
     total_void: f64,
     total_changed: f64,
-    alpha: f64,
-    p_min: f64,
+    params: ScoreParams,
 }
 
 impl Base {
@@ -136,8 +145,7 @@ impl Base {
             sum_changed,
             total_void,
             total_changed,
-            alpha: ws.params.alpha,
-            p_min: ws.params.p_min,
+            params: ws.params,
         }
     }
 
@@ -176,8 +184,8 @@ impl Base {
         }
         let dv = (self.total_void - void).max(0.0);
         let dc = (self.total_changed - changed).max(0.0);
-        let d = DefaultRule::fit(dv, dc, self.p_min);
-        ll + d.log_likelihood(dv, dc, self.p_min) - self.alpha * lits
+        let (_, dll) = DefaultRule::fit_priced(dv, dc, &self.params);
+        ll + dll - self.params.alpha * lits
     }
 
     /// Which rules `remove` plus the overlap with `add` takes away, as a keep mask.
@@ -212,7 +220,6 @@ struct Best {
 pub(crate) fn run(ws: &mut Workspace<'_>, seed: u64, max_refs: usize, max_steps: usize) -> Search {
     let mut order: Vec<usize> = (0..ws.n()).collect();
     order.shuffle(&mut ChaCha8Rng::seed_from_u64(seed));
-    let mut explain_key: Vec<Option<RuleKey>> = vec![None; ws.n()];
 
     let mut rules: Vec<Cand> = Vec::new();
     let mut score = score_of(ws, &[]);
@@ -255,11 +262,11 @@ pub(crate) fn run(ws: &mut Workspace<'_>, seed: u64, max_refs: usize, max_steps:
             if covered.get(i) || ws.void.get(i) || ws.w[i] <= 0.0 {
                 continue;
             }
-            let key = match &explain_key[i] {
+            let key = match &ws.explain_keys[i] {
                 Some(k) => k.clone(),
                 None => {
                     let k = most_specific(ws.exs[i], &ws.preds, max_refs);
-                    explain_key[i] = Some(k.clone());
+                    ws.explain_keys[i] = Some(k.clone());
                     k
                 }
             };

@@ -12,6 +12,7 @@ use crate::rules::score::ScoreParams;
 
 use super::bits::Bits;
 use super::outcomes::{Fit, induce};
+use super::search::RuleKey;
 
 /// The Fx hash (rustc's): the caches are keyed by integers and bit sets built here, so
 /// SipHash's flooding resistance buys nothing and costs a tenth of the run time.
@@ -68,10 +69,16 @@ pub(crate) struct Workspace<'a> {
     pub preds: Vec<(PredId, usize)>,
     pub params: ScoreParams,
     pub void: Bits,
+    /// The examples rules are learned from (all but a held-out fold); binding tables
+    /// and literal bits span every example, coverages only these.
+    active: Bits,
+    /// Per example, the most specific rule ExplainExamples builds from it.
+    pub explain_keys: Vec<Option<RuleKey>>,
     tables: Vec<Table>,
     table_index: FxMap<Vec<Vec<Lit>>, usize>,
     lit_bits: FxMap<(usize, Lit), Rc<Bits>>,
-    fits: FxMap<(usize, Bits), Rc<Fit>>,
+    /// Fits by coverage; a coverage's examples and weights are the same in every fold.
+    fits: FxMap<(usize, Bits), Vec<Rc<Fit>>>,
     universes: FxMap<usize, Rc<Vec<Lit>>>,
 }
 
@@ -90,7 +97,10 @@ impl<'a> Workspace<'a> {
                 void.set(i);
             }
         }
+        let active = positive(&w);
         Workspace {
+            explain_keys: vec![None; n],
+            active,
             exs,
             w,
             arity,
@@ -107,6 +117,36 @@ impl<'a> Workspace<'a> {
 
     pub fn n(&self) -> usize {
         self.exs.len()
+    }
+
+    /// Learn from the examples in `active` with weights `w` and penalty `alpha` next.
+    /// Binding tables and literal bits are kept; outcome fits too, which is right when
+    /// every example either keeps its weight or is inactive in every run that may read
+    /// them (a coverage then always means the same weighted rows), as in
+    /// cross-validation, where a held-out example has weight 0 only while inactive.
+    pub fn restart(&mut self, active: Bits, w: Vec<f64>, alpha: f64) {
+        self.active = active;
+        self.w = w;
+        self.params.alpha = alpha;
+    }
+
+    /// The examples where table `t` binds every reference, among the active ones.
+    pub fn valid_active(&self, t: usize) -> Bits {
+        let mut b = self.tables[t].valid.clone();
+        b.and_with(&self.active);
+        b
+    }
+
+    /// The examples, active or not, that a rule with references `t` and this context
+    /// covers.
+    pub fn coverage_all(&mut self, t: usize, context: &[Lit]) -> Bits {
+        self.ensure_all(t);
+        let mut cov = self.tables[t].valid.clone();
+        for &l in context {
+            let b = self.lit_bits(t, l);
+            cov.and_with(&b);
+        }
+        cov
     }
 
     pub fn table(&self, t: usize) -> &Table {
@@ -221,25 +261,28 @@ impl<'a> Workspace<'a> {
         rc
     }
 
-    /// The examples a rule with references `t` and this context covers.
+    /// The active examples a rule with references `t` and this context covers.
     pub fn coverage(&mut self, t: usize, context: &[Lit]) -> Bits {
-        self.ensure_all(t);
-        let mut cov = self.tables[t].valid.clone();
-        for &l in context {
-            let b = self.lit_bits(t, l);
-            cov.and_with(&b);
-        }
+        let mut cov = self.coverage_all(t, context);
+        cov.and_with(&self.active);
         cov
     }
 
-    /// The outcomes induced for (and fitted to) the examples in `cov`.
+    /// The outcomes induced for (and fitted to) the examples in `cov`. A fit is reused
+    /// for every alpha in its [`Fit::alpha_range`].
     pub fn fit(&mut self, t: usize, cov: &Bits) -> Rc<Fit> {
-        if let Some(f) = self.fits.get(&(t, cov.clone())) {
+        let alpha = self.params.alpha;
+        let key = (t, cov.clone());
+        if let Some(fs) = self.fits.get(&key)
+            && let Some(f) = fs
+                .iter()
+                .find(|f| f.alpha_range.0 <= alpha && alpha <= f.alpha_range.1)
+        {
             return f.clone();
         }
         self.ensure(t, cov);
         let fit = Rc::new(induce(self, t, cov));
-        self.fits.insert((t, cov.clone()), fit.clone());
+        self.fits.entry(key).or_default().push(fit.clone());
         fit
     }
 
@@ -255,9 +298,7 @@ impl<'a> Workspace<'a> {
                 changed += self.w[i];
             }
         }
-        let d = DefaultRule::fit(void, changed, self.params.p_min);
-        let ll = d.log_likelihood(void, changed, self.params.p_min);
-        (d, ll)
+        DefaultRule::fit_priced(void, changed, &self.params)
     }
 
     /// Every positive atom over `nvars` distinct variables, in a fixed order.
@@ -276,6 +317,18 @@ impl<'a> Workspace<'a> {
         self.universes.insert(nvars, rc.clone());
         rc
     }
+}
+
+/// The examples with positive weight: the only ones rules are learned from (a weight-0
+/// example takes no part in coverage and overlap either).
+pub(crate) fn positive(w: &[f64]) -> Bits {
+    let mut b = Bits::zeros(w.len());
+    for (i, &x) in w.iter().enumerate() {
+        if x > 0.0 {
+            b.set(i);
+        }
+    }
+    b
 }
 
 /// All `arity`-tuples of distinct variables below `nvars`.

@@ -52,6 +52,12 @@ pub struct ModelHeader {
     pub loss_likelihood: Option<Spanned<Real>>,
     pub loss_penalty: Option<Spanned<Real>>,
     pub loss_eff: Option<Spanned<Real>>,
+    /// When `:alpha` was chosen by cross-validation: the number of folds, and the
+    /// held-out log-likelihood at that alpha (summed over folds and actions).
+    pub folds: Option<Spanned<u64>>,
+    pub validation_ll: Option<Spanned<Real>>,
+    /// How the learner priced the default rule's examples (`fitted` or `prada`).
+    pub default_cost: Option<Ident>,
 }
 
 /// `(action c3 :direction (x y z) :experiences 57 RULE... DEFAULT)`.
