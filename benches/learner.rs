@@ -133,7 +133,14 @@ fn learn_all(
 ) -> SharedAlpha {
     let refs: Vec<&Example> = examples.iter().collect();
     let weights = vec![1.0; refs.len()];
-    learn_rule_sets_auto(&refs, &weights, actions, symbols, params, &AlphaSearch::default())
+    learn_rule_sets_auto(
+        &refs,
+        &weights,
+        actions,
+        symbols,
+        params,
+        &AlphaSearch::default(),
+    )
 }
 
 fn rules_of(r: &SharedAlpha) -> usize {

@@ -23,7 +23,10 @@ fn edits_agree_with_refitting_and_fit_the_example() {
     };
     let report = learn_rule_set(&refs, &weights, truth.action, &symbols, &params);
     let fitted = Fitted::new(report.rule_set.clone(), &refs, &weights, &symbols, params);
-    assert!((fitted.score() - report.score.total).abs() < 1e-3);
+    // `Fitted` charges CAPEL's PEN (context and restriction literals); the learner's
+    // score charges outcome literals too.
+    let pen = params.alpha * report.rule_set.literal_count() as f64;
+    assert!((fitted.score() - (report.score.log_likelihood - pen)).abs() < 1e-3);
 
     // Removing an example: at least as good as refitting the rule set without it.
     for i in [0, 7, 123] {
@@ -137,8 +140,12 @@ fn the_default_rule_alone_prices_a_new_rule() {
     let voids: Vec<&Example> = refs.iter().copied().filter(|e| e.is_void()).collect();
     empty.refit(&voids, &vec![1.0; voids.len()], params.p_min);
     let fitted = Fitted::new(empty, &voids, &weights, &symbols, params);
+    // No change is certain but for the noise floor.
+    let n = voids.len() as f64;
+    let floor = capel::rules::NOISE_FLOOR;
+    let certain = n * (1.0 - floor + floor * params.p_min).ln();
     assert!(
-        fitted.score().abs() < 1e-9,
+        (fitted.score() - certain).abs() < 1e-9,
         "only unchanged examples: {}",
         fitted.score()
     );
@@ -146,11 +153,11 @@ fn the_default_rule_alone_prices_a_new_rule() {
     let (s, edit) = fitted.score_with(opened, 1.0);
     assert!(matches!(edit, Edit::NewRule(_)), "{edit:?}");
     // Calling it noise would cost the default rule's fit with one changed example.
-    let n = voids.len() as f64;
     let noise =
         capel::rules::DefaultRule::fit(n, 1.0, params.p_min).log_likelihood(n, 1.0, params.p_min);
     assert!(s > noise + 5.0, "new rule {s}, noise {noise}");
     let (s, edit) = fitted.score_without(0);
     assert_eq!(edit, Edit::Refit);
-    assert!(s.abs() < 1e-9);
+    let fewer = (n - 1.0) * (1.0 - floor + floor * params.p_min).ln();
+    assert!((s - fewer).abs() < 1e-9, "{s} {fewer}");
 }

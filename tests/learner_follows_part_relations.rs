@@ -60,7 +60,12 @@ impl World {
         for (&[frame, door, knob, latch], &(door_open, latch_open)) in
             self.cabinets.iter().zip(open)
         {
-            for (o, t) in [(frame, "frame"), (door, "door"), (knob, "knob"), (latch, "latch")] {
+            for (o, t) in [
+                (frame, "frame"),
+                (door, "door"),
+                (knob, "knob"),
+                (latch, "latch"),
+            ] {
                 atoms.push(self.atom(t, &[o]));
             }
             atoms.push(self.atom("partOf", &[knob, door]));
@@ -168,9 +173,10 @@ fn the_learned_model_names_the_knobs_door_through_part_of() {
         let door = w.cabinets[c][1];
         let door_var = sub.var_of(door).unwrap();
         assert!(
-            rule.deictic.iter().flatten().any(|l| l.pred() == part_of
-                && l.mentions_var(0)
-                && l.mentions_var(door_var)),
+            rule.deictic
+                .iter()
+                .flatten()
+                .any(|l| l.pred() == part_of && l.mentions_var(0) && l.mentions_var(door_var)),
             "cabinet {c}: the door is not reached through partOf\n{printed}"
         );
 

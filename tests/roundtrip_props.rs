@@ -169,22 +169,24 @@ fn model() -> impl Strategy<Value = Model> {
         prop::option::of(any::<u8>()),
         prop::option::of(real()),
     )
-        .prop_map(|(n, domain, strategy, k, loss, alpha, actions, cs, folds, validation)| Model {
-            name: sp(n),
-            header: ModelHeader {
-                domain: sp(domain),
-                strategy: strategy.map(sp),
-                k: k.map(|k| sp(u64::from(k))),
-                loss: loss.map(sp),
-                alpha: alpha.map(sp),
-                folds: folds.map(|f| sp(u64::from(f))),
-                validation_ll: validation.map(sp),
-                ..ModelHeader::default()
+        .prop_map(
+            |(n, domain, strategy, k, loss, alpha, actions, cs, folds, validation)| Model {
+                name: sp(n),
+                header: ModelHeader {
+                    domain: sp(domain),
+                    strategy: strategy.map(sp),
+                    k: k.map(|k| sp(u64::from(k))),
+                    loss: loss.map(sp),
+                    alpha: alpha.map(sp),
+                    folds: folds.map(|f| sp(u64::from(f))),
+                    validation_ll: validation.map(sp),
+                    ..ModelHeader::default()
+                },
+                actions,
+                comments: cs,
+                loc: Loc::default(),
             },
-            actions,
-            comments: cs,
-            loc: Loc::default(),
-        })
+        )
 }
 
 fn domain() -> impl Strategy<Value = Domain> {

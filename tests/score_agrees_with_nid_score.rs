@@ -54,7 +54,14 @@ fn nid(rules: &Path, data: &Path, extra: &[&str]) -> Option<serde_json::Value> {
     }
 }
 
-fn ours(model: &Path, data: &Path, alpha: f64, p_min: f64, b: Binding, d: DefaultPricing) -> ModelScore {
+fn ours(
+    model: &Path,
+    data: &Path,
+    alpha: f64,
+    p_min: f64,
+    b: Binding,
+    d: DefaultPricing,
+) -> ModelScore {
     score::score(&score::ScoreArgs {
         model,
         data,
@@ -68,6 +75,17 @@ fn ours(model: &Path, data: &Path, alpha: f64, p_min: f64, b: Binding, d: Defaul
     .unwrap()
 }
 
+/// A scoring case: name, model, alpha, p_min, binding, pricing, nid_score.py options.
+type Case<'a> = (
+    &'a str,
+    &'a Path,
+    f64,
+    f64,
+    Binding,
+    DefaultPricing,
+    Vec<&'a str>,
+);
+
 fn close(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1.0)
 }
@@ -78,8 +96,16 @@ fn assert_agree(what: &str, s: &ModelScore, n: &serde_json::Value) {
     let u = |k: &str| n[k].as_u64().unwrap() as usize;
     assert_eq!(t.experiences, u("experiences"), "{what}: experiences");
     assert_eq!(t.rules, u("rules"), "{what}: rules");
-    assert_eq!(t.context_literals, u("ctx_literals"), "{what}: context literals");
-    assert_eq!(t.outcome_literals, u("out_literals"), "{what}: outcome literals");
+    assert_eq!(
+        t.context_literals,
+        u("ctx_literals"),
+        "{what}: context literals"
+    );
+    assert_eq!(
+        t.outcome_literals,
+        u("out_literals"),
+        "{what}: outcome literals"
+    );
     assert_eq!(t.zero, u("zero"), "{what}: zero");
     for (ours, key) in [
         (t.total_ll, "total_ll"),
@@ -107,8 +133,16 @@ fn scores_agree_on_learned_and_translated_models() {
     .unwrap();
     let hand = push("train100-libprada-hand.rules");
 
-    let cases: [(&str, &Path, f64, f64, Binding, DefaultPricing, Vec<&str>); 6] = [
-        ("learned", &learned, 0.5, 1e-10, Binding::Ordered, DefaultPricing::Model, vec![]),
+    let cases: [Case<'_>; 6] = [
+        (
+            "learned",
+            &learned,
+            0.5,
+            1e-10,
+            Binding::Ordered,
+            DefaultPricing::Model,
+            vec![],
+        ),
         (
             "learned, prada default",
             &learned,
@@ -170,7 +204,14 @@ fn scores_agree_on_learned_and_translated_models() {
 
     // The translation gives what libPRADA's own file gives, up to its printed
     // probabilities (the noise outcome took their rounding error of <= 0.001).
-    let joint = ours(&hand, &data, 0.5, 1e-10, Binding::Joint, DefaultPricing::Model);
+    let joint = ours(
+        &hand,
+        &data,
+        0.5,
+        1e-10,
+        Binding::Joint,
+        DefaultPricing::Model,
+    );
     let Some(native) = nid(&push("train100-libprada.rules"), &data, &[]) else {
         return;
     };

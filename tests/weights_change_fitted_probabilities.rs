@@ -76,8 +76,11 @@ fn probabilities_are_weighted_fractions() {
             });
     let unweighted = p_open(&learn(&d, &vec![1.0; d.examples.len()]).0);
     let weighted = p_open(&learn(&d, &weights).0);
-    assert!((unweighted - n_open / (n_open + n_stay)).abs() < 1e-6);
-    let expected = 3.0 * n_open / (3.0 * n_open + n_stay);
+    // Every covered example is explained, so the noise sits at its floor and the
+    // outcomes share the rest.
+    let rest = 1.0 - capel::rules::NOISE_FLOOR;
+    assert!((unweighted - rest * n_open / (n_open + n_stay)).abs() < 1e-6);
+    let expected = rest * 3.0 * n_open / (3.0 * n_open + n_stay);
     assert!(
         (weighted - expected).abs() < 1e-6,
         "weighted {weighted}, expected {expected}"
@@ -96,8 +99,11 @@ fn zero_weight_removes_examples() {
         .collect();
     let (rs, score) = learn(&d, &weights);
     assert!(rs.rules.is_empty(), "{rs:?}");
-    assert!(rs.default.no_change > 0.999);
-    assert!(score.log_likelihood.abs() < 1e-6);
+    let floor = capel::rules::NOISE_FLOOR;
+    assert!((rs.default.no_change - (1.0 - floor)).abs() < 1e-12);
+    let n = weights.iter().sum::<f64>();
+    let p_min = capel::rules::DEFAULT_P_MIN;
+    assert!((score.log_likelihood - n * (1.0 - floor + floor * p_min).ln()).abs() < 1e-6);
 }
 
 #[test]

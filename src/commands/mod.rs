@@ -13,5 +13,5 @@ pub mod learn_rules;
 pub mod plan;
 pub mod render;
 pub mod sample;
-pub mod score;
 mod scene;
+pub mod score;

@@ -58,7 +58,11 @@ pub fn score(args: &ScoreArgs<'_>) -> Result<ModelScore, Diagnostics> {
     }
     let data = read_examples(args.data, &mut symbols)?;
     let refs: Vec<&Example> = data.examples.iter().collect();
-    if !refs.is_empty() && !refs.iter().any(|e| sets.iter().any(|s| s.action == e.action)) {
+    if !refs.is_empty()
+        && !refs
+            .iter()
+            .any(|e| sets.iter().any(|s| s.action == e.action))
+    {
         let names: Vec<String> = model
             .actions
             .iter()

@@ -122,7 +122,13 @@ impl Acc {
                 .sum()
         });
         let penalty = alpha * (ctx + out) as f64;
-        let frac = |k: usize| if self.n == 0 { 0.0 } else { k as f64 / self.n as f64 };
+        let frac = |k: usize| {
+            if self.n == 0 {
+                0.0
+            } else {
+                k as f64 / self.n as f64
+            }
+        };
         ActionScore {
             action,
             experiences: self.n,
@@ -166,7 +172,8 @@ pub fn experience_likelihood(
             (explained + rule.noise * opts.p_min, explained > 0.0, false)
         }
         _ => {
-            let (no_change, noise) = rs.map_or((1.0, 0.0), |r| (r.default.no_change, r.default.noise));
+            let (no_change, noise) =
+                rs.map_or((1.0, 0.0), |r| (r.default.no_change, r.default.noise));
             match opts.default {
                 DefaultPricing::Prada => {
                     let lik = if ex.is_void() {

@@ -49,7 +49,12 @@ pub fn fit_mixture(patterns: &[Pattern], k: usize, p_min: f64) -> (Vec<f64>, f64
 }
 
 /// [`fit_mixture`] with noise probability at least `floor` (the constrained maximum).
-pub fn fit_mixture_floor(patterns: &[Pattern], k: usize, p_min: f64, floor: f64) -> (Vec<f64>, f64) {
+pub fn fit_mixture_floor(
+    patterns: &[Pattern],
+    k: usize,
+    p_min: f64,
+    floor: f64,
+) -> (Vec<f64>, f64) {
     let k = k.min(MAX_OUTCOMES);
     let floor = floor.clamp(0.0, 1.0);
     let total: f64 = patterns.iter().map(|p| p.weight.max(0.0)).sum();
@@ -210,7 +215,10 @@ mod tests {
         assert!((p[0] - 0.75).abs() < 1e-9 && (p[1] - 0.25).abs() < 1e-9 && n == 0.0);
         // With a floor the noise takes it and the rest shares what is left.
         let (p, n) = fit_mixture_floor(&[pat(1, 3.0), pat(2, 1.0)], 2, 1e-6, 0.01);
-        assert!((n - 0.01).abs() < 1e-12 && (p[0] - 0.75 * 0.99).abs() < 1e-6, "{p:?} {n}");
+        assert!(
+            (n - 0.01).abs() < 1e-12 && (p[0] - 0.75 * 0.99).abs() < 1e-6,
+            "{p:?} {n}"
+        );
         assert!((p.iter().sum::<f64>() + n - 1.0).abs() < 1e-12);
     }
 

@@ -1,7 +1,9 @@
 //! One NID rule: an action with variables, deictic references, a context and outcomes
 //! plus the noise outcome.
 
-use crate::logic::{ActionId, Binding, Example, Lit, ObjId, Substitution, bind, bind_joint, holds_all};
+use crate::logic::{
+    ActionId, Binding, Example, Lit, ObjId, Substitution, bind, bind_joint, holds_all,
+};
 
 use super::fit::{MAX_OUTCOMES, Pattern, fit_mixture};
 use super::outcome::Outcome;

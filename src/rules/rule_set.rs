@@ -46,7 +46,8 @@ impl DefaultRule {
                 noise: 1.0 - cap,
             };
         }
-        let p = ((void * (1.0 - p_min) - changed * p_min) / ((1.0 - p_min) * total)).clamp(0.0, cap);
+        let p =
+            ((void * (1.0 - p_min) - changed * p_min) / ((1.0 - p_min) * total)).clamp(0.0, cap);
         DefaultRule {
             no_change: p,
             noise: 1.0 - p,
@@ -183,7 +184,9 @@ impl RuleSet {
             }
             match self.coverage(ex) {
                 Coverage::Rule { index, sub } => {
-                    ll += w * self.rules[index].likelihood(ex, sub.objects(), params.p_min).ln();
+                    ll += w * self.rules[index]
+                        .likelihood(ex, sub.objects(), params.p_min)
+                        .ln();
                 }
                 Coverage::Default if ex.is_void() => void += w,
                 Coverage::Default => changed += w,

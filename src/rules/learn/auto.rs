@@ -249,7 +249,14 @@ impl<'a> AlphaSelection<'a> {
             }
             let (default, _) = self.ws.default_fit(&covered);
             let held = &self.folds[f].2;
-            total += held_out_ll(&mut self.ws, &found.rules, default, held, &self.w_all, self.action);
+            total += held_out_ll(
+                &mut self.ws,
+                &found.rules,
+                default,
+                held,
+                &self.w_all,
+                self.action,
+            );
         }
         total
     }

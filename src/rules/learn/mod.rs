@@ -155,7 +155,11 @@ fn workspace_for<'a>(
 }
 
 /// The search on the workspace's active examples at its `alpha`.
-fn learn_in(ws: &mut workspace::Workspace<'_>, action: ActionId, params: &LearnParams) -> LearnReport {
+fn learn_in(
+    ws: &mut workspace::Workspace<'_>,
+    action: ActionId,
+    params: &LearnParams,
+) -> LearnReport {
     let initial_score = search::score_of(ws, &[]);
     let found = search::run(ws, params.seed, params.max_refs, params.max_steps);
     let mut rules = Vec::with_capacity(found.rules.len());
@@ -215,4 +219,3 @@ pub fn explain_example(ex: &Example, symbols: &Symbols, params: &LearnParams) ->
     }
     rule
 }
-

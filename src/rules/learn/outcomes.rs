@@ -116,7 +116,8 @@ pub(crate) fn induce_rows(covered: &[(&Example, &[ObjId], f64)], params: &ScoreP
         (1u64 << outcomes.len()) - 1
     };
     let alpha = params.alpha;
-    let (mut probs, mut noise, mut ll, mut lits) = evaluate(&rows, &masks, active, &outcomes, params);
+    let (mut probs, mut noise, mut ll, mut lits) =
+        evaluate(&rows, &masks, active, &outcomes, params);
     // The alphas for which every decision below comes out the same, so that the fit
     // can be reused for them (cross-validation tries several alphas on one coverage).
     let mut range = (f64::NEG_INFINITY, f64::INFINITY);
@@ -170,7 +171,13 @@ pub(crate) fn induce_rows(covered: &[(&Example, &[ObjId], f64)], params: &ScoreP
                     }
                 }
             }
-            narrow(&mut range, alpha, (ll, lits), &trials, best.as_ref().map(|b| b.1));
+            narrow(
+                &mut range,
+                alpha,
+                (ll, lits),
+                &trials,
+                best.as_ref().map(|b| b.1),
+            );
             match best {
                 None => break,
                 Some((_, _, Move::Remove(j))) => active &= !(1 << j),

@@ -62,12 +62,15 @@ impl Cand {
 
     /// Context, restriction and outcome literals: what the penalty charges.
     pub fn literal_count(&self) -> usize {
-        self.context.len() + self.refs.iter().map(Vec::len).sum::<usize>() + self.fit.literal_count()
+        self.context.len()
+            + self.refs.iter().map(Vec::len).sum::<usize>()
+            + self.fit.literal_count()
     }
 
     /// The candidate as a rule of `action`.
     pub fn to_rule(&self, action: crate::logic::ActionId, arity: usize) -> crate::rules::Rule {
-        let mut rule = crate::rules::Rule::new(action, arity, self.refs.clone(), self.context.clone());
+        let mut rule =
+            crate::rules::Rule::new(action, arity, self.refs.clone(), self.context.clone());
         rule.outcomes = self.fit.outcomes.clone();
         rule.noise = self.fit.noise;
         rule
