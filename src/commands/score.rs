@@ -138,16 +138,24 @@ pub fn to_text(s: &ModelScore) -> String {
     out
 }
 
-/// Runs `capel score`: prints the score on stdout.
+/// Runs `capel score`: prints the score on stdout (a closed pipe ends it quietly).
 pub fn run(args: &ScoreArgs<'_>) -> miette::Result<()> {
     let s = score(args)?;
-    match args.format {
-        Format::Text => print!("{}", to_text(&s)),
+    let text = match args.format {
+        Format::Text => to_text(&s),
         Format::Json => {
-            let text = serde_json::to_string_pretty(&s)
+            let mut t = serde_json::to_string_pretty(&s)
                 .map_err(|e| miette::miette!("cannot serialise the score: {e}"))?;
-            println!("{text}");
+            t.push('\n');
+            t
         }
+    };
+    use std::io::Write as _;
+    match std::io::stdout().lock().write_all(text.as_bytes()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(miette::miette!(
+            help = "check where the output goes",
+            "cannot write the score: {e}"
+        )),
+        _ => Ok(()),
     }
-    Ok(())
 }
