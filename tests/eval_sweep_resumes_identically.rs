@@ -30,6 +30,7 @@ fn args(out: &Path) -> SweepArgs {
         shard: None,
         planning_reps: 2,
         final_models: capel::cluster::FinalModels::Nearest,
+        final_alpha: Some(1e-5),
     }
 }
 

@@ -25,7 +25,7 @@ pub use model::{canonical_order, to_model};
 pub use partition::{Loss, Partition, Weighting};
 
 use crate::logic::{ActionId, Example, PredId, Symbols};
-use crate::rules::learn::LearnParams;
+use crate::rules::learn::{AlphaSearch, LearnParams, learn_weighted_sets_auto};
 
 /// A 3D direction.
 pub type V3 = [f64; 3];
@@ -124,6 +124,13 @@ pub struct Params {
     pub learn: LearnParams,
     /// Which experiences the final (printed) rule sets are learned from.
     pub final_models: FinalModels,
+    /// The rule learner's alpha for the final [`FinalModels::Nearest`] rule sets: `None`
+    /// chooses one alpha (and default-rule pricing) for all of them by cross-validated
+    /// held-out likelihood (`rules::learn::learn_weighted_sets_auto`). By default the
+    /// clustering's alpha: on box-handle (K = 9, 15 runs) the cross-validated alpha (4)
+    /// gave rules whose contexts name no state, and planning success fell from 0.68 to
+    /// 0.03.
+    pub final_alpha: Option<f64>,
 }
 
 impl Default for Params {
@@ -137,6 +144,7 @@ impl Default for Params {
             max_iterations: 30,
             learn: LearnParams::default(),
             final_models: FinalModels::Nearest,
+            final_alpha: Some(LearnParams::default().alpha),
         }
     }
 }
@@ -194,8 +202,12 @@ pub struct Clustering {
     /// The loss of Eq. 2 of the clustering, its rule sets learned on the members.
     pub loss: Loss,
     /// The loss of Eq. 2 of the final rule sets on the experiences they were learned from
-    /// (equal to `loss` for [`FinalModels::Members`]).
+    /// (equal to `loss` for [`FinalModels::Members`]), with `final_alpha`.
     pub final_loss: Loss,
+    /// The alpha of the final rule sets, and when it was chosen by cross-validation the
+    /// selection's folds, held-out log-likelihood and default-rule pricing.
+    pub final_alpha: f64,
+    pub final_selection: Option<(usize, f64, crate::rules::DefaultCost)>,
     /// Iterations run, over all phases.
     pub iterations: usize,
     /// The objective after every accepted iteration of the last phase that uses it.
@@ -241,20 +253,64 @@ pub fn run(input: &Input<'_>, params: &Params, strategy: Strategy) -> Clustering
     }
     part.update_rule_sets(input, params);
     let loss = part.loss(input, params);
-    let final_loss = match params.final_models {
-        FinalModels::Members => loss,
+    let (final_loss, final_alpha, final_selection) = match params.final_models {
+        FinalModels::Members => (loss, params.learn.alpha, None),
         FinalModels::Nearest => {
             let mut nearest = part.clone();
             assign_by_action(&mut nearest, input);
-            nearest.update_rule_sets(input, params);
+            let mut final_params = *params;
+            let selection = match params.final_alpha {
+                Some(alpha) => {
+                    final_params.learn.alpha = alpha;
+                    nearest.update_rule_sets(input, &final_params);
+                    None
+                }
+                None => {
+                    let exs: Vec<&Example> = input.examples.iter().collect();
+                    let weights: Vec<Vec<f64>> = (0..nearest.k())
+                        .map(|c| {
+                            (0..exs.len())
+                                .map(|e| {
+                                    if nearest.assign[e] == c {
+                                        nearest.weight(input, c, e)
+                                    } else {
+                                        0.0
+                                    }
+                                })
+                                .collect()
+                        })
+                        .collect();
+                    let sets: Vec<(ActionId, &[f64])> =
+                        weights.iter().map(|w| (input.action, w.as_slice())).collect();
+                    let shared = learn_weighted_sets_auto(
+                        &exs,
+                        &sets,
+                        input.symbols,
+                        &params.learn,
+                        &AlphaSearch::default(),
+                    );
+                    final_params.learn.alpha = shared.alpha;
+                    final_params.learn.default_cost = shared.default_cost;
+                    nearest.rule_sets = shared.reports.into_iter().map(|r| r.rule_set).collect();
+                    shared
+                        .validation_ll
+                        .map(|v| (shared.folds, v, shared.default_cost))
+                }
+            };
             part.rule_sets = nearest.rule_sets.clone();
-            nearest.loss(input, params)
+            (
+                nearest.loss(input, &final_params),
+                final_params.learn.alpha,
+                selection,
+            )
         }
     };
     Clustering {
         partition: part,
         loss,
         final_loss,
+        final_alpha,
+        final_selection,
         iterations,
         trace,
     }

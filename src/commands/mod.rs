@@ -15,3 +15,4 @@ pub mod render;
 pub mod sample;
 mod scene;
 pub mod test;
+pub mod score;

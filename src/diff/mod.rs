@@ -160,6 +160,10 @@ fn header(d: &mut ModelDiff, a: &Model, b: &Model) {
             real(&ha.final_loss_likelihood),
             real(&hb.final_loss_likelihood),
         ),
+        (":final-alpha", real(&ha.final_alpha), real(&hb.final_alpha)),
+        (":folds", int(&ha.folds), int(&hb.folds)),
+        (":validation-ll", real(&ha.validation_ll), real(&hb.validation_ll)),
+        (":default-cost", name(&ha.default_cost), name(&hb.default_cost)),
     ];
     for (key, x, y) in fields {
         if x != y {

@@ -44,6 +44,8 @@ pub struct SweepArgs {
     pub planning_reps: usize,
     /// Which experiences the evaluated rule sets are learned from.
     pub final_models: FinalModels,
+    /// Their alpha (`None`: chosen by cross-validation).
+    pub final_alpha: Option<f64>,
 }
 
 /// One finished run, as stored in `DIR/runs/*.json`.
@@ -162,6 +164,7 @@ fn run_one(args: &SweepArgs, p: &Prepared, job: &Job) -> miette::Result<RunRecor
         k: job.k,
         seed: job.init,
         final_models: args.final_models,
+        final_alpha: args.final_alpha,
         learn: LearnParams {
             seed: job.init,
             ..Default::default()

@@ -883,6 +883,10 @@ const MODEL_KEYS: &[&str] = &[
     ":final",
     ":final-loss",
     ":final-loss-likelihood",
+    ":final-alpha",
+    ":folds",
+    ":validation-ll",
+    ":default-cost",
 ];
 const ACTION_KEYS: &[&str] = &[":template", ":direction", ":experiences"];
 
@@ -931,6 +935,10 @@ impl Builder {
             final_models: self.p_name(&mut props, ":final"),
             final_loss: self.p_real(&mut props, ":final-loss"),
             final_loss_likelihood: self.p_real(&mut props, ":final-loss-likelihood"),
+            final_alpha: self.p_real(&mut props, ":final-alpha"),
+            folds: self.p_int(&mut props, ":folds"),
+            validation_ll: self.p_real(&mut props, ":validation-ll"),
+            default_cost: self.p_name(&mut props, ":default-cost"),
         };
         props.finish(self, MODEL_KEYS);
         let _ = head_span;

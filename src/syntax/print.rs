@@ -367,10 +367,20 @@ impl Printer {
         for (key, v) in [
             (":final-loss", &h.final_loss),
             (":final-loss-likelihood", &h.final_loss_likelihood),
+            (":final-alpha", &h.final_alpha),
         ] {
             if let Some(x) = v {
                 self.line(2, format!("{key} {}", x.node));
             }
+        }
+        if let Some(x) = &h.folds {
+            self.line(2, format!(":folds {}", x.node));
+        }
+        if let Some(x) = &h.validation_ll {
+            self.line(2, format!(":validation-ll {}", x.node));
+        }
+        if let Some(x) = &h.default_cost {
+            self.line(2, format!(":default-cost {}", x.node));
         }
         for a in &m.actions {
             self.action(a);

@@ -59,6 +59,15 @@ pub struct ModelHeader {
     /// from, and its likelihood term.
     pub final_loss: Option<Spanned<Real>>,
     pub final_loss_likelihood: Option<Spanned<Real>>,
+    /// The rule learner's alpha for the printed rule sets when it differs from the
+    /// clustering's `:alpha` (chosen by cross-validation: `:folds`, `:validation-ll`).
+    pub final_alpha: Option<Spanned<Real>>,
+    /// When `:alpha` was chosen by cross-validation: the number of folds, and the
+    /// held-out log-likelihood at that alpha (summed over folds and actions).
+    pub folds: Option<Spanned<u64>>,
+    pub validation_ll: Option<Spanned<Real>>,
+    /// How the learner priced the default rule's examples (`fitted` or `prada`).
+    pub default_cost: Option<Ident>,
 }
 
 /// `(action c3 :direction (x y z) :experiences 57 RULE... DEFAULT)`.
