@@ -12,6 +12,7 @@ pub mod eval;
 pub mod experience;
 pub mod export;
 pub mod io;
+pub mod libprada;
 pub mod load;
 pub mod logic;
 pub mod plan;

@@ -119,13 +119,14 @@ enum Command {
         #[arg(long)]
         domain: Option<PathBuf>,
     },
-    /// Export a model as a PPDDL domain (and, with a scenario and task, a problem).
+    /// Export a model as a PPDDL domain (and, with a scenario, a problem per task or for
+    /// `--task`).
     Export {
         /// Write PPDDL (the only format).
         #[arg(long, required = true)]
         ppddl: bool,
         model: PathBuf,
-        #[arg(long, requires = "task")]
+        #[arg(long)]
         scenario: Option<PathBuf>,
         #[arg(long, requires = "scenario")]
         task: Option<String>,
@@ -184,6 +185,19 @@ enum Command {
         /// Keep the dataset and the model in this directory.
         #[arg(short = 'o', long)]
         output: Option<PathBuf>,
+    },
+    /// Convert between capel files and libPRADA's formats (rules, experiences, symbols),
+    /// the direction from the input's content.
+    Convert {
+        input: PathBuf,
+        #[arg(short = 'o', long)]
+        output: PathBuf,
+        /// The capel domain (needed to read libPRADA rules).
+        #[arg(long)]
+        domain: Option<PathBuf>,
+        /// Also write libPRADA's `symbols.dat` here (capel model or experiences in).
+        #[arg(long)]
+        symbols: Option<PathBuf>,
     },
     /// Semantic diff of two models: exit 0 when equal, 1 when different, 2 on error.
     Diff {
@@ -475,6 +489,13 @@ fn main() -> ExitCode {
             output,
             domain,
         } => commands::render::run(&scenario, domain.as_deref(), config.as_deref(), &output)
+            .map(|()| true),
+        Command::Convert {
+            input,
+            output,
+            domain,
+            symbols,
+        } => commands::convert::run(&input, &output, domain.as_deref(), symbols.as_deref())
             .map(|()| true),
         Command::Diff {
             a,

@@ -23,6 +23,7 @@ pub fn check_file(file: &File, domain: Option<&Domain>, path: &Path, src: &Sourc
     let mut c = Checker {
         src: src.clone(),
         problems: Vec::new(),
+        libprada: false,
     };
     match file {
         File::Domain(d) => c.domain(d),
@@ -43,6 +44,8 @@ pub fn check_file(file: &File, domain: Option<&Domain>, path: &Path, src: &Sourc
 struct Checker {
     src: Source,
     problems: Vec<Problem>,
+    /// Checking a model read from libPRADA (`:strategy libprada`).
+    libprada: bool,
 }
 
 impl Checker {

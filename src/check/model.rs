@@ -16,10 +16,16 @@ pub const STRATEGIES: &[&str] = &[
     "effect-only",
     "random",
     "rules",
+    "libprada",
 ];
 
 /// Probabilities must sum to one within this, after the printer's rounding.
 const SUM_TOLERANCE: f64 = 1e-6;
+
+/// A model read from libPRADA (`:strategy libprada`) keeps libPRADA's printed
+/// probabilities, three significant digits each (below 0.001 printed as 0): they sum to
+/// one within this per outcome.
+const LIBPRADA_TOLERANCE_PER_OUTCOME: f64 = 1e-3;
 
 impl Checker {
     pub(super) fn model(&mut self, m: &Model, d: &Domain) {
@@ -37,9 +43,15 @@ impl Checker {
             );
         }
         self.unique("action", m.actions.iter().map(|a| &a.name));
+        self.libprada = m
+            .header
+            .strategy
+            .as_ref()
+            .is_some_and(|s| s.node == "libprada");
         for a in &m.actions {
             self.learned_action(a, d);
         }
+        self.libprada = false;
     }
 
     fn learned_action(&mut self, a: &LearnedAction, d: &Domain) {
@@ -281,7 +293,12 @@ impl Checker {
                 );
             }
         }
-        if !os.is_empty() && (sum - 1.0).abs() > SUM_TOLERANCE {
+        let tolerance = if self.libprada {
+            SUM_TOLERANCE + LIBPRADA_TOLERANCE_PER_OUTCOME * os.len() as f64
+        } else {
+            SUM_TOLERANCE
+        };
+        if !os.is_empty() && (sum - 1.0).abs() > tolerance {
             let span = os
                 .first()
                 .map(|o| o.loc.0)

@@ -1,9 +1,10 @@
-//! `capel export --ppddl MODEL.rules [--scenario S --task T] -o DIR`: the model as a
-//! PPDDL domain (`DIR/domain.pddl`) and, with a task, its problem (`DIR/problem.pddl`).
+//! `capel export --ppddl MODEL.rules [--scenario S [--task T]] -o DIR`: the model as a
+//! PPDDL domain (`DIR/domain.pddl`) and, with a scenario, the problem of `--task`
+//! (`DIR/problem.pddl`) or of every task (`DIR/problem-<task>.pddl`).
 
 use std::path::Path;
 
-use crate::export::{ppddl_domain, ppddl_domain_name, ppddl_problem};
+use crate::export::{Task, ppddl_domain, ppddl_domain_name, ppddl_problem};
 use crate::io::write_atomic;
 use crate::load::{load_model, load_scenario};
 use crate::sim::{Scene, relational_state};
@@ -38,29 +39,45 @@ pub fn run(
         Ok::<(), miette::Report>(())
     };
     write("domain.pddl", &ppddl_domain(&m, &d))?;
-    match (scenario, task) {
-        (Some(s), Some(t)) => {
-            let (sc, _, _) = load_scenario(s, domain)?;
-            let (config, goal, _) = task_of(&sc, Some(t), None, None)?;
-            let scene = Scene::load(&sc, s)?;
-            let world = scene.world(scene.config_index(&config)?)?;
-            let objects: Vec<&str> = scene.objects.iter().map(|o| o.name.as_str()).collect();
-            let text = ppddl_problem(
-                t,
-                &ppddl_domain_name(&m, &d),
-                &objects,
-                &relational_state(&world),
-                &goal,
-            );
-            write("problem.pddl", &text)?;
-        }
-        (None, None) => {}
-        _ => {
+    let Some(s) = scenario else {
+        if task.is_some() {
             return Err(miette::miette!(
-                help = "give both `--scenario S` and `--task T`, or neither",
-                "a problem needs a scenario and a task"
+                help = "give the scenario that defines the task: `--scenario S --task T`",
+                "a problem needs a scenario"
             ));
         }
+        return Ok(());
+    };
+    let (sc, _, _) = load_scenario(s, domain)?;
+    let scene = Scene::load(&sc, s)?;
+    let names: Vec<String> = match task {
+        Some(t) => vec![t.to_string()],
+        None => sc.tasks.iter().map(|t| t.name.node.clone()).collect(),
+    };
+    for t in &names {
+        let (config, goal, max_actions) = task_of(&sc, Some(t), None, None)?;
+        let world = scene.world(scene.config_index(&config)?)?;
+        let exported = Task {
+            name: t.clone(),
+            objects: scene.objects.iter().map(|o| o.name.clone()).collect(),
+            graspable: scene
+                .graspable()
+                .into_iter()
+                .map(|i| scene.objects[i].name.clone())
+                .collect(),
+            atoms: relational_state(&world),
+            goal,
+            max_actions,
+        };
+        let file = if task.is_some() {
+            "problem.pddl".to_string()
+        } else {
+            format!("problem-{t}.pddl")
+        };
+        write(
+            &file,
+            &ppddl_problem(&exported, &d, &ppddl_domain_name(&m, &d)),
+        )?;
     }
     Ok(())
 }

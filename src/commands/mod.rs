@@ -3,6 +3,7 @@
 pub mod act;
 pub mod check;
 pub mod collect;
+pub mod convert;
 pub mod demo;
 pub mod diff;
 pub mod eval;

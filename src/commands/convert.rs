@@ -1,0 +1,165 @@
+//! `capel convert IN -o OUT [--domain D] [--symbols S]`: between capel's files and
+//! libPRADA's formats, the direction from IN's content (see [`crate::libprada`]):
+//!
+//! | IN | OUT |
+//! |---|---|
+//! | capel model (`.rules`) | libPRADA rules (`--symbols S`: also its `symbols.dat`) |
+//! | libPRADA rules | capel model over `--domain D` (required) |
+//! | capel experiences (`.jsonl`) | libPRADA state-action-state data (`--symbols S` with `--domain D`: also `symbols.dat`) |
+//! | libPRADA data | capel experiences |
+//! | capel domain (`.capel`) | libPRADA `symbols.dat` |
+//! | libPRADA `symbols.dat` | capel domain named after OUT |
+//!
+//! What a conversion cannot keep exactly is printed as a note on standard error.
+
+use std::path::Path;
+
+use crate::experience::{read_experiences, to_jsonl};
+use crate::io::write_atomic;
+use crate::libprada::{
+    Kind, detect, domain_to_symbols, experiences_to_sas, model_to_prada, prada_to_model,
+    sas_to_experiences, symbols_to_domain,
+};
+use crate::load::{load_domain, load_model, read_text};
+use crate::syntax::ast::{Domain, File};
+use crate::syntax::{Diagnostics, Problem, Span, print_checked, source};
+
+fn problem(code: &'static str, message: String, help: &str) -> miette::Report {
+    miette::Report::new(Diagnostics::from(
+        Problem::error(code, message, Span::default()).help(help),
+    ))
+}
+
+fn write(path: &Path, text: &str) -> miette::Result<()> {
+    write_atomic(path, text.as_bytes()).map_err(|e| {
+        problem(
+            "capel::convert::write",
+            format!("cannot write `{}`: {e}", path.display()),
+            "check that the directory exists and is writable",
+        )
+    })?;
+    eprintln!("wrote {}", path.display());
+    Ok(())
+}
+
+fn stem(path: &Path) -> String {
+    path.file_stem()
+        .and_then(|s| s.to_str())
+        .filter(|s| crate::commands::learn_rules::valid_name(s))
+        .unwrap_or("converted")
+        .to_string()
+}
+
+fn notes(notes: &[String]) {
+    for n in notes {
+        eprintln!("note: {n}");
+    }
+}
+
+fn need_domain(domain: Option<&Path>, what: &str) -> miette::Result<Domain> {
+    match domain {
+        Some(d) => Ok(load_domain(d)?),
+        None => Err(problem(
+            "capel::convert::domain",
+            format!("{what} needs a capel domain"),
+            "pass `--domain DOMAIN.capel` (a libPRADA `symbols.dat` converts to one: `capel convert symbols.dat -o push.capel`)",
+        )),
+    }
+}
+
+/// Runs `capel convert`.
+pub fn run(
+    input: &Path,
+    out: &Path,
+    domain: Option<&Path>,
+    symbols: Option<&Path>,
+) -> miette::Result<()> {
+    let text = read_text(input)?;
+    let kind = detect(&text).ok_or_else(|| {
+        problem(
+            "capel::convert::kind",
+            format!(
+                "`{}` is neither a capel nor a libPRADA file",
+                input.display()
+            ),
+            "convert a capel model, domain or experiences, or libPRADA rules, data or symbols",
+        )
+    })?;
+    match kind {
+        Kind::CapelModel => {
+            let (m, d) = load_model(input, domain)?;
+            let (prada, n) = model_to_prada(&m)?;
+            notes(&n);
+            write(out, &prada)?;
+            if let Some(s) = symbols {
+                let arity = d.actions.first().map_or(1, |a| a.arity());
+                let actions: Vec<(String, usize)> = m
+                    .actions
+                    .iter()
+                    .map(|a| {
+                        let n = d.action(&a.name.node).map_or(arity, |t| t.arity());
+                        (a.name.node.clone(), n)
+                    })
+                    .collect();
+                write(s, &domain_to_symbols(&d, &actions))?;
+            }
+        }
+        Kind::PradaRules => {
+            let d = need_domain(domain, "reading libPRADA rules")?;
+            let (m, n) = prada_to_model(&text, &d, &stem(out))?;
+            notes(&n);
+            let path = out.display().to_string();
+            let file = File::Model(m);
+            let printed = print_checked(&file, &path).map_err(Diagnostics::from)?;
+            let diags = crate::check::check_file(&file, Some(&d), out, &source(&path, &printed));
+            diags.into_result(())?;
+            write(out, &printed)?;
+        }
+        Kind::CapelExperiences => {
+            let d = domain.map(load_domain).transpose()?;
+            let template = d
+                .as_ref()
+                .and_then(|d| d.actions.first())
+                .map_or("push".to_string(), |a| a.name.node.clone());
+            let (exps, _) = read_experiences(input)?;
+            let exps: Vec<_> = exps.into_iter().map(|(e, _)| e).collect();
+            write(out, &experiences_to_sas(&exps, &template)?)?;
+            if let Some(s) = symbols {
+                let d = need_domain(domain, "writing `symbols.dat` for experiences")?;
+                let actions: Vec<(String, usize)> = d
+                    .actions
+                    .iter()
+                    .map(|a| (a.name.node.clone(), a.arity()))
+                    .collect();
+                write(s, &domain_to_symbols(&d, &actions))?;
+            }
+        }
+        Kind::PradaExperiences => {
+            let exps = sas_to_experiences(&text)?;
+            let jsonl = to_jsonl(&exps).map_err(|e| {
+                problem(
+                    "capel::convert::json",
+                    format!("cannot write experiences as JSON: {e}"),
+                    "report this as a bug",
+                )
+            })?;
+            write(out, &jsonl)?;
+        }
+        Kind::CapelDomain => {
+            let d = load_domain(input)?;
+            let actions: Vec<(String, usize)> = d
+                .actions
+                .iter()
+                .map(|a| (a.name.node.clone(), a.arity()))
+                .collect();
+            write(out, &domain_to_symbols(&d, &actions))?;
+        }
+        Kind::PradaSymbols => {
+            let d = symbols_to_domain(&text, &stem(out))?;
+            let path = out.display().to_string();
+            let printed = print_checked(&File::Domain(d), &path).map_err(Diagnostics::from)?;
+            write(out, &printed)?;
+        }
+    }
+    Ok(())
+}
