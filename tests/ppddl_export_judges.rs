@@ -286,6 +286,22 @@ fn latches_problems() -> Vec<Problem> {
     ]
 }
 
+/// Where the exports go: `CAPEL_JUDGE_DIR` when set (to look at them), else a
+/// temporary directory.
+fn work_dir() -> (Option<tempfile::TempDir>, PathBuf) {
+    match std::env::var_os("CAPEL_JUDGE_DIR") {
+        Some(d) => {
+            std::fs::create_dir_all(&d).unwrap();
+            (None, PathBuf::from(d))
+        }
+        None => {
+            let t = tempfile::tempdir().unwrap();
+            let p = t.path().to_path_buf();
+            (Some(t), p)
+        }
+    }
+}
+
 fn run_judge(manifest: &Value, dir: &Path) -> (String, bool) {
     let path = dir.join("manifest.json");
     std::fs::write(&path, serde_json::to_string(manifest).unwrap()).unwrap();
@@ -312,11 +328,12 @@ fn hand_models_step_to_their_goals_in_pddlgym_and_fast_downward_agrees() {
     if !judges_available() {
         return;
     }
-    let dir = tempfile::tempdir().unwrap();
+    let (_keep, dir) = work_dir();
+    let dir = dir.join("hand");
     let furniture = read_domain(&root().join("domains/furniture/domain.capel"));
     let types = |d: &Domain| d.types.iter().map(|t| t.node.clone()).collect::<Vec<_>>();
     let (bh, bh_solved) = export(
-        &dir.path().join("box-handle-hand"),
+        &dir.join("box-handle-hand"),
         "box-handle-hand",
         &read_model(&root().join("tests/fixtures/rules/box-handle-hand.rules")),
         &furniture,
@@ -325,7 +342,7 @@ fn hand_models_step_to_their_goals_in_pddlgym_and_fast_downward_agrees() {
     );
     let rel = read_domain(&root().join("tests/fixtures/export/latches-rel.capel"));
     let (lt, lt_solved) = export(
-        &dir.path().join("latches-hand"),
+        &dir.join("latches-hand"),
         "latches-hand",
         &read_model(&root().join("tests/fixtures/export/latches-hand.rules")),
         &rel,
@@ -337,7 +354,7 @@ fn hand_models_step_to_their_goals_in_pddlgym_and_fast_downward_agrees() {
         (2, 3),
         "capel solves every hand-written task"
     );
-    let (stdout, ok) = run_judge(&json!({"exports": [bh, lt]}), dir.path());
+    let (stdout, ok) = run_judge(&json!({"exports": [bh, lt]}), &dir);
     assert!(ok, "a judge failed:\n{stdout}");
     let s = summary(&stdout);
     assert_eq!(s["problems"], 5);
@@ -391,7 +408,8 @@ fn exports_of_learned_models_parse_step_and_plan_like_capel() {
     if !judges_available() {
         return;
     }
-    let dir = tempfile::tempdir().unwrap();
+    let (_keep, dir) = work_dir();
+    let dir = dir.join("learned");
     let domain_path = root().join("domains/furniture/domain.capel");
     let domain = read_domain(&domain_path);
     let types: Vec<String> = domain.types.iter().map(|t| t.node.clone()).collect();
@@ -406,7 +424,7 @@ fn exports_of_learned_models_parse_step_and_plan_like_capel() {
     let mut solved = 0;
     for sc in &scenarios {
         let stem = sc.file_stem().unwrap().to_str().unwrap().to_string();
-        let data = dir.path().join(format!("{stem}.jsonl"));
+        let data = dir.join(format!("{stem}.jsonl"));
         capel(&[
             "collect",
             sc.to_str().unwrap(),
@@ -415,7 +433,7 @@ fn exports_of_learned_models_parse_step_and_plan_like_capel() {
         ]);
         for seed in 1..=MODELS_PER_SCENARIO {
             let name = format!("{stem}-s{seed}");
-            let rules = dir.path().join(format!("{name}.rules"));
+            let rules = dir.join(format!("{name}.rules"));
             capel(&[
                 "learn",
                 data.to_str().unwrap(),
@@ -431,7 +449,7 @@ fn exports_of_learned_models_parse_step_and_plan_like_capel() {
             let model = read_model(&rules);
             let problems = scenario_problems(sc, false);
             let (e, n) = export(
-                &dir.path().join(&name),
+                &dir.join(&name),
                 &name,
                 &model,
                 &domain,
@@ -443,7 +461,7 @@ fn exports_of_learned_models_parse_step_and_plan_like_capel() {
             keep.push((name, model, problems));
         }
     }
-    let (stdout, ok) = run_judge(&json!({"exports": exports}), dir.path());
+    let (stdout, ok) = run_judge(&json!({"exports": exports}), &dir);
     let s = summary(&stdout);
     eprintln!(
         "{} exports, {} problems, {solved} solved by capel, summary {s}",

@@ -27,9 +27,10 @@ import warnings
 warnings.filterwarnings("ignore")
 
 import numpy as np  # noqa: E402
-from pddlgym.core import _select_operator, get_successor_state, get_successor_states  # noqa: E402
+from pddlgym.core import (  # noqa: E402
+    _compute_new_state_from_lifted_effects, _select_operator, get_successor_state)
 from pddlgym.parser import PDDLDomainParser, PDDLProblemParser  # noqa: E402
-from pddlgym.structs import State  # noqa: E402
+from pddlgym.structs import LiteralConjunction, ProbabilisticEffect, State  # noqa: E402
 from pddlgym.inference import check_goal  # noqa: E402
 
 TOL = 1e-6
@@ -85,6 +86,26 @@ class Gym:
         return sorted("(" + " ".join([lit.predicate.name] + [v.name for v in lit.variables]) + ")"
                       for lit in state.literals if lit.predicate.name not in HIDDEN)
 
+    def outcomes(self, state, action):
+        """The successor distribution pddlgym steps with: its operator's parsed
+        probabilistic effect, each outcome (pddlgym adds the implicit no change) applied
+        with pddlgym's own effect semantics. (pddlgym's `get_successor_states` splits
+        conjunctive outcomes into single literals, so it is not used.)"""
+        op, assignment = _select_operator(state, action, self.domain, inference_mode="csp",
+                                          require_unique_assignment=False)
+        effects = op.effects.literals if isinstance(op.effects, LiteralConjunction) else [op.effects]
+        plain = [e for e in effects if not isinstance(e, ProbabilisticEffect)]
+        dists = [[(1.0, [])]]
+        for e in effects:
+            if isinstance(e, ProbabilisticEffect):
+                dists.append([(float(p), o.literals if isinstance(o, LiteralConjunction) else [o])
+                              for o, p in zip(e.literals, e.probabilities)])
+        out = [(1.0, list(plain))]
+        for d in dists:
+            out = [(p * q, lits + more) for p, lits in out for q, more in d]
+        return [(p, state.with_literals(_compute_new_state_from_lifted_effects(
+            lits, assignment, set(state.literals)))) for p, lits in out if p > 0]
+
     def ground(self, state, action, obj):
         """Applicable ground operators of capel action `action` on object `obj`."""
         out = []
@@ -133,16 +154,10 @@ def compare_case(gym, case):
     if not ops:
         got = {tuple(lower_atoms(case["state"])): 1.0}
     else:
-        dist = get_successor_states(state, ops[0], gym.domain, return_probs=True,
-                                    inference_mode="csp")
         got = {}
-        for s, p in dist.items():
+        for p, s in gym.outcomes(state, ops[0]):
             key = tuple(gym.atoms(s))
-            got[key] = got.get(key, 0.0) + float(p)
-        rest = 1.0 - sum(got.values())
-        if rest > TOL:  # pddlgym's implicit no change
-            key = tuple(lower_atoms(case["state"]))
-            got[key] = got.get(key, 0.0) + rest
+            got[key] = got.get(key, 0.0) + p
     keys = set(want) | set(got)
     bad = [k for k in keys if abs(want.get(k, 0.0) - got.get(k, 0.0)) > TOL]
     if bad:
@@ -155,6 +170,8 @@ def step_to_goal(gym, plan, seed=0):
     np.random.seed(seed)
     state = gym.init
     for action, obj in plan:
+        if check_goal(state, gym.problem.goal):
+            break
         ops = gym.ground(state, action, obj)
         if len(ops) != 1:
             return f"step {action}({obj}): {len(ops)} operators apply"
@@ -260,7 +277,7 @@ def main():
             rec["wrong_cases"] = len(wrong)
             plan = [tuple(s) for s in pr.get("plan") or []]
             if pr.get("step"):
-                msg = step_to_goal(gym, plan)
+                msg = step_to_goal(gym, plan[: pr["goal_step"] or len(plan)])
                 summary["stepped"] += 1
                 if msg:
                     failures.append(f"{label}: pddlgym: {msg}")
