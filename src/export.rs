@@ -146,6 +146,16 @@ fn type_choices(var: &str, lits: &[&Literal], types: &[&str]) -> Option<Vec<Opti
     }
 }
 
+/// The choices with "any object" spelled out as every type: the export types every
+/// variable (pddlgym evaluates quantified preconditions only over flat types).
+fn concrete(choices: Vec<Option<String>>, types: &[&str]) -> Vec<Option<String>> {
+    if choices.iter().any(Option::is_none) {
+        types.iter().map(|t| Some((*t).to_string())).collect()
+    } else {
+        choices
+    }
+}
+
 /// Every combination of one choice per variable.
 fn product(choices: &[Vec<Option<String>>]) -> Vec<Vec<Option<String>>> {
     let mut out: Vec<Vec<Option<String>>> = vec![Vec::new()];
@@ -197,12 +207,238 @@ fn effects(
     out
 }
 
+/// A rule's literals and variables as the export needs them.
+struct RuleView<'a> {
+    /// capel variable names in binding order.
+    vars: Vec<String>,
+    arity: usize,
+    /// Deictic restrictions, by reference.
+    refs: Vec<Vec<&'a Literal>>,
+    /// Restrictions and context.
+    pre: Vec<&'a Literal>,
+}
+
+impl<'a> RuleView<'a> {
+    fn new(r: &'a crate::syntax::ast::Rule) -> Self {
+        let vars: Vec<String> = r.bound_variables().iter().map(|v| v.to_string()).collect();
+        let refs: Vec<Vec<&Literal>> = r
+            .deictic
+            .iter()
+            .map(|d| d.restriction.literals.iter().collect())
+            .collect();
+        let mut pre: Vec<&Literal> = refs.iter().flatten().copied().collect();
+        pre.extend(r.context.literals.iter());
+        RuleView {
+            vars,
+            arity: r.action.args.len(),
+            refs,
+            pre,
+        }
+    }
+}
+
+/// Writes formulas over one rule with its variables renamed (`map[i]` for variable
+/// `i`, PPDDL text such as `?x` or `?q2`).
+struct Writer<'a> {
+    types: &'a [&'a str],
+    typed: bool,
+}
+
+impl Writer<'_> {
+    fn is_type(&self, l: &Literal) -> bool {
+        self.typed && self.types.contains(&l.atom.predicate.node.as_str())
+    }
+
+    fn lit(&self, l: &Literal, view: &RuleView<'_>, map: &[String]) -> String {
+        let mut s = format!("({}", l.atom.predicate.node);
+        for t in &l.atom.args {
+            s.push(' ');
+            match t {
+                Term::Var(v) => match view.vars.iter().position(|x| *x == v.node) {
+                    Some(i) => s.push_str(&map[i]),
+                    None => s.push_str(&format!("?{}", v.node)),
+                },
+                Term::Const(c) => s.push_str(&c.node),
+            }
+        }
+        s.push(')');
+        if l.positive { s } else { format!("(not {s})") }
+    }
+
+    fn typed_var(&self, name: &str, ty: &Option<String>) -> String {
+        if self.typed {
+            format!("{name} - {}", ty.as_deref().unwrap_or("object"))
+        } else {
+            name.to_string()
+        }
+    }
+
+    /// `(not (= a b))` for every pair of `vars` whose types may coincide.
+    fn distinct(&self, vars: &[(String, Option<String>)], out: &mut Vec<String>) {
+        for i in 0..vars.len() {
+            for j in i + 1..vars.len() {
+                let (ti, tj) = (&vars[i].1, &vars[j].1);
+                if ti.is_some() && tj.is_some() && ti != tj {
+                    continue; // different types: distinct already
+                }
+                out.push(format!("(not (= {} {}))", vars[i].0, vars[j].0));
+            }
+        }
+    }
+
+    /// The literal `l` negated.
+    fn neg(&self, l: &Literal, view: &RuleView<'_>, map: &[String]) -> String {
+        let flipped = Literal {
+            positive: !l.positive,
+            atom: l.atom.clone(),
+        };
+        self.lit(&flipped, view, map)
+    }
+
+    /// For reference `j` of `view`, one `(forall (?u - T) (or ...))` per type `T` the
+    /// restriction allows: every object of type `T` other than the ones bound so far and
+    /// the reference's own falsifies the restriction. With `negate`, instead the
+    /// `(exists ...)` that some other object satisfies it (one per type).
+    fn unique_ref(
+        &self,
+        view: &RuleView<'_>,
+        j: usize,
+        map: &[String],
+        u: &str,
+        negate: bool,
+        out: &mut Vec<String>,
+    ) {
+        let v = view.arity + j;
+        let r = &view.refs[j];
+        let mut inner = map.to_vec();
+        inner[v] = u.to_string();
+        let choices = if self.typed {
+            type_choices(&view.vars[v], r, self.types).map(|c| concrete(c, self.types))
+        } else {
+            Some(vec![None])
+        };
+        let Some(choices) = choices else { return };
+        let lits: Vec<&&Literal> = r.iter().filter(|l| !self.is_type(l)).collect();
+        for ty in choices {
+            let var = self.typed_var(u, &ty);
+            if negate {
+                let mut body: Vec<String> = (0..=v)
+                    .map(|b| format!("(not (= {u} {}))", map[b]))
+                    .collect();
+                body.extend(lits.iter().map(|l| self.lit(l, view, &inner)));
+                out.push(format!("(exists ({var}) {})", and(&body)));
+            } else {
+                let mut alt: Vec<String> = (0..=v).map(|b| format!("(= {u} {})", map[b])).collect();
+                alt.extend(lits.iter().map(|l| self.neg(l, view, &inner)));
+                out.push(format!("(forall ({var}) (or {}))", alt.join(" ")));
+            }
+        }
+    }
+
+    /// The deictic references of `view` pick out exactly one object each (`prefix`
+    /// names the quantified variables).
+    fn unique(&self, view: &RuleView<'_>, map: &[String], prefix: &str, out: &mut Vec<String>) {
+        for j in 0..view.refs.len() {
+            self.unique_ref(view, j, map, &format!("?{prefix}{}", j + 1), false, out);
+        }
+    }
+
+    /// Rule `other` of the same action covers no example with action arguments `args`
+    /// (typed): for every typing of its deictic variables, every binding falsifies one
+    /// of its restrictions or context literals, or leaves a reference ambiguous. `None`
+    /// when it covers every state.
+    fn excludes(
+        &self,
+        other: &RuleView<'_>,
+        args: &[(String, Option<String>)],
+        out: &mut Vec<String>,
+    ) -> Option<()> {
+        // Its type literals on the action arguments.
+        for (i, (_, ty)) in args.iter().enumerate().take(other.arity) {
+            if !self.typed {
+                break;
+            }
+            let Some(choices) = type_choices(&other.vars[i], &other.pre, self.types) else {
+                return Some(()); // contradictory: it never covers
+            };
+            if !choices.iter().any(|c| c.is_none() || c == ty) {
+                return Some(());
+            }
+        }
+        let mut map: Vec<String> = args.iter().map(|(n, _)| n.clone()).collect();
+        let deictic: Vec<String> = (0..other.refs.len())
+            .map(|j| format!("?q{}", j + 1))
+            .collect();
+        map.extend(deictic.iter().cloned());
+        let choices: Option<Vec<Vec<Option<String>>>> = if self.typed {
+            (other.arity..other.vars.len())
+                .map(|v| {
+                    type_choices(&other.vars[v], &other.pre, self.types)
+                        .map(|c| concrete(c, self.types))
+                })
+                .collect()
+        } else {
+            Some(vec![vec![None]; other.refs.len()])
+        };
+        let Some(choices) = choices else {
+            return Some(());
+        };
+        for variant in product(&choices) {
+            let mut alt = Vec::new();
+            let all: Vec<(String, Option<String>)> = args
+                .iter()
+                .cloned()
+                .chain(deictic.iter().cloned().zip(variant.iter().cloned()))
+                .collect();
+            for i in 0..all.len() {
+                for k in (i + 1).max(args.len())..all.len() {
+                    let (ti, tk) = (&all[i].1, &all[k].1);
+                    if ti.is_none() || tk.is_none() || ti == tk {
+                        alt.push(format!("(= {} {})", all[i].0, all[k].0));
+                    }
+                }
+            }
+            alt.extend(
+                other
+                    .pre
+                    .iter()
+                    .filter(|l| !self.is_type(l))
+                    .map(|l| self.neg(l, other, &map)),
+            );
+            for j in 0..other.refs.len() {
+                self.unique_ref(other, j, &map, &format!("?qu{}", j + 1), true, &mut alt);
+            }
+            if alt.is_empty() {
+                return None;
+            }
+            if deictic.is_empty() {
+                out.push(format!("(or {})", alt.join(" ")));
+            } else {
+                let params: Vec<String> = deictic
+                    .iter()
+                    .zip(&variant)
+                    .map(|(q, t)| self.typed_var(q, t))
+                    .collect();
+                out.push(format!(
+                    "(forall ({}) (or {}))",
+                    params.join(" "),
+                    alt.join(" ")
+                ));
+            }
+        }
+        Some(())
+    }
+}
+
 /// The PPDDL domain of `model` over `domain`'s types and predicates.
 pub fn ppddl_domain(model: &Model, domain: &Domain) -> String {
     let model = &crate::syntax::canonical_model(model);
     let types: Vec<&str> = domain.types.iter().map(|t| t.node.as_str()).collect();
     let typed = !types.is_empty();
-    let any = |t: &Option<String>| t.clone().unwrap_or_else(|| "object".to_string());
+    let w = Writer {
+        types: &types,
+        typed,
+    };
     let mut s = String::new();
     let _ = writeln!(
         s,
@@ -210,34 +446,31 @@ pub fn ppddl_domain(model: &Model, domain: &Domain) -> String {
         model.name.node, domain.name.node
     );
     for line in [
-        "; Preconditions: the action's objects are graspable, all variables name distinct",
-        "; objects, the deictic restrictions and the context hold. Noise outcomes and the",
-        "; rest of each rule's probability are no change. Not expressed: that a deictic",
-        "; reference picks out exactly one object, and that two rules of one action covering",
-        "; a state leave it unchanged (capel's default rule).",
+        "; Preconditions are what capel's grounding requires of a rule instance: the action's",
+        "; objects are graspable, all variables name distinct objects, each deictic reference",
+        "; picks out exactly one object (no other satisfies its restriction), the context",
+        "; holds, and no other rule of the action covers the state (capel's default rule, no",
+        "; change, takes states two rules cover). Noise outcomes and the rest of each rule's",
+        "; probability are no change.",
     ] {
         let _ = writeln!(s, "{line}");
     }
     let _ = writeln!(s, "(define (domain {})", ppddl_domain_name(model, domain));
     let _ = writeln!(
         s,
-        "  (:requirements :strips{} :equality :negative-preconditions :probabilistic-effects :rewards)",
+        "  (:requirements :strips{} :equality :negative-preconditions :disjunctive-preconditions :quantified-preconditions :probabilistic-effects :rewards)",
         if typed { " :typing" } else { "" }
     );
     if typed {
-        let _ = writeln!(s, "  (:types {} - object)", types.join(" "));
+        // Flat types (every parameter and quantified variable has a domain type);
+        // `object`, the predicates' argument type, is listed for readers that want every
+        // type declared.
+        let _ = writeln!(s, "  (:types {} object)", types.join(" "));
     }
-    let param = |name: &str, ty: &str| {
-        if typed {
-            format!("?{name} - {ty}")
-        } else {
-            format!("?{name}")
-        }
-    };
-    let mut preds: Vec<String> = vec![format!("({GRASPABLE} {})", param("o", "object"))];
+    let mut preds: Vec<String> = vec![format!("({GRASPABLE} {})", w.typed_var("?o", &None))];
     for p in &domain.predicates {
         let params: Vec<String> = (0..p.arity())
-            .map(|i| param(&format!("a{i}"), "object"))
+            .map(|i| w.typed_var(&format!("?a{i}"), &None))
             .collect();
         preds.push(
             format!("({} {})", p.name.node, params.join(" "))
@@ -247,33 +480,32 @@ pub fn ppddl_domain(model: &Model, domain: &Domain) -> String {
     }
     let _ = writeln!(s, "  (:predicates {})", preds.join(" "));
     for a in &model.actions {
+        let views: Vec<RuleView<'_>> = a.rules.iter().map(RuleView::new).collect();
         for (ri, r) in a.rules.iter().enumerate() {
+            let view = &views[ri];
             let rule_name = format!("{}-r{}", ppddl_name(&a.name.node), ri + 1);
-            // Variables in binding order, named as the learner names them.
-            let names: Vec<(String, String)> = r
-                .bound_variables()
-                .iter()
-                .enumerate()
-                .map(|(i, v)| (v.to_string(), var_name(i)))
+            let map: Vec<String> = (0..view.vars.len())
+                .map(|i| format!("?{}", var_name(i)))
                 .collect();
-            let arity = r.action.args.len();
-            let mut pre: Vec<&Literal> = Vec::new();
-            for d in &r.deictic {
-                pre.extend(d.restriction.literals.iter());
-            }
-            pre.extend(r.context.literals.iter());
+            let names: Vec<(String, String)> = view
+                .vars
+                .iter()
+                .cloned()
+                .zip(map.iter().map(|m| m[1..].to_string()))
+                .collect();
             let effects = effects(r, &names, &types);
             if effects.is_empty() {
                 let _ = writeln!(s, "  ; {rule_name}: predicts no change, not exported");
                 continue;
             }
             let choices: Option<Vec<Vec<Option<String>>>> = if typed {
-                names
-                    .iter()
-                    .map(|(v, _)| type_choices(v, &pre, &types))
+                (0..view.vars.len())
+                    .map(|v| {
+                        type_choices(&view.vars[v], &view.pre, &types).map(|c| concrete(c, &types))
+                    })
                     .collect()
             } else {
-                Some(vec![vec![None]; names.len()])
+                Some(vec![vec![None]; view.vars.len()])
             };
             let Some(choices) = choices else {
                 let _ = writeln!(
@@ -283,10 +515,6 @@ pub fn ppddl_domain(model: &Model, domain: &Domain) -> String {
                 continue;
             };
             let variants = product(&choices);
-            let mut body: Vec<String> = Vec::new();
-            for (n, _) in names.iter().take(arity) {
-                body.push(format!("({GRASPABLE} {})", term(&Term::var(n), &names)));
-            }
             let effect = format!(
                 "(and (probabilistic {}))",
                 effects
@@ -295,37 +523,50 @@ pub fn ppddl_domain(model: &Model, domain: &Domain) -> String {
                     .collect::<Vec<_>>()
                     .join(" ")
             );
-            for (vi, variant) in variants.iter().enumerate() {
+            let mut written = 0;
+            for variant in &variants {
+                let typed_vars: Vec<(String, Option<String>)> =
+                    map.iter().cloned().zip(variant.iter().cloned()).collect();
+                let mut conds: Vec<String> = (0..view.arity)
+                    .map(|i| format!("({GRASPABLE} {})", map[i]))
+                    .collect();
+                w.distinct(&typed_vars, &mut conds);
+                conds.extend(
+                    view.pre
+                        .iter()
+                        .filter(|l| !w.is_type(l))
+                        .map(|l| w.lit(l, view, &map)),
+                );
+                w.unique(view, &map, "u", &mut conds);
+                let args = &typed_vars[..view.arity];
+                let mut possible = true;
+                for (oi, other) in views.iter().enumerate() {
+                    if oi != ri && w.excludes(other, args, &mut conds).is_none() {
+                        possible = false;
+                    }
+                }
+                if !possible {
+                    continue; // another rule always covers these states too
+                }
+                written += 1;
                 let name = if variants.len() == 1 {
                     rule_name.clone()
                 } else {
-                    format!("{rule_name}-t{}", vi + 1)
+                    format!("{rule_name}-t{written}")
                 };
-                let params: Vec<String> = names
-                    .iter()
-                    .zip(variant)
-                    .map(|((_, n), t)| param(n, &any(t)))
-                    .collect();
-                let mut conds = body.clone();
-                for i in 0..names.len() {
-                    for j in i + 1..names.len() {
-                        let (ti, tj) = (&variant[i], &variant[j]);
-                        if ti.is_some() && tj.is_some() && ti != tj {
-                            continue; // different types: distinct already
-                        }
-                        conds.push(format!("(not (= ?{} ?{}))", names[i].1, names[j].1));
-                    }
-                }
-                for l in &pre {
-                    if typed && types.contains(&l.atom.predicate.node.as_str()) {
-                        continue; // the parameter types say it
-                    }
-                    conds.push(literal(l, &names));
-                }
+                let params: Vec<String> =
+                    typed_vars.iter().map(|(n, t)| w.typed_var(n, t)).collect();
                 let _ = writeln!(s, "  (:action {name}");
                 let _ = writeln!(s, "    :parameters ({})", params.join(" "));
                 let _ = writeln!(s, "    :precondition {}", and(&conds));
                 let _ = writeln!(s, "    :effect {effect})");
+            }
+            if written == 0 {
+                let _ = writeln!(
+                    s,
+                    "  ; {rule_name}: another rule of `{}` covers every state it does, not exported",
+                    a.name.node
+                );
             }
         }
     }

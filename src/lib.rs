@@ -19,3 +19,4 @@ pub mod plan;
 pub mod rules;
 pub mod sim;
 pub mod syntax;
+pub mod urdf_inertia;

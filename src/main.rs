@@ -199,6 +199,14 @@ enum Command {
         #[arg(long)]
         symbols: Option<PathBuf>,
     },
+    /// Check URDF inertias against the collision geometry (exit 1 on a mismatch), or
+    /// rewrite them with `--write`.
+    UrdfInertia {
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        #[arg(long)]
+        write: bool,
+    },
     /// Semantic diff of two models: exit 0 when equal, 1 when different, 2 on error.
     Diff {
         a: PathBuf,
@@ -497,6 +505,7 @@ fn main() -> ExitCode {
             symbols,
         } => commands::convert::run(&input, &output, domain.as_deref(), symbols.as_deref())
             .map(|()| true),
+        Command::UrdfInertia { files, write } => commands::urdf_inertia::run(&files, write),
         Command::Diff {
             a,
             b,

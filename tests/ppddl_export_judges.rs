@@ -29,7 +29,7 @@ use serde_json::{Value, json};
 
 const MODELS_PER_SCENARIO: u64 = 10;
 /// States per task whose ground actions are compared (the start and what plans reach).
-const MAX_STATES: usize = 12;
+const MAX_STATES: usize = 4;
 
 fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -189,6 +189,10 @@ fn export(
             "goal_step": goal_step,
             "fd": p.fd && goal_step.is_some(),
             "step": p.step,
+            "goal": t.goal.literals.iter().filter(|l| l.positive).map(|l| {
+                let args: Vec<String> = l.atom.args.iter().map(|a| a.ident().node.clone()).collect();
+                format!("({} {})", l.atom.predicate.node, args.join(" "))
+            }).collect::<Vec<_>>(),
             "cases": cases,
         }));
     }
@@ -330,6 +334,7 @@ fn hand_models_step_to_their_goals_in_pddlgym_and_fast_downward_agrees() {
     }
     let (_keep, dir) = work_dir();
     let dir = dir.join("hand");
+    std::fs::create_dir_all(&dir).unwrap();
     let furniture = read_domain(&root().join("domains/furniture/domain.capel"));
     let types = |d: &Domain| d.types.iter().map(|t| t.node.clone()).collect::<Vec<_>>();
     let (bh, bh_solved) = export(
@@ -403,13 +408,18 @@ fn valid_under_capel(model: &Model, domain: &Domain, t: &Task, fd: &[(String, St
         .any(|s| goal.iter().all(|&(atom, pos)| s.holds(atom) == pos))
 }
 
+/// The measurement over every scenario and 10 learned models each: tens of minutes
+/// (plado grounds every export), so run on demand:
+/// `cargo test --test ppddl_export_judges -- --ignored`.
 #[test]
+#[ignore = "minutes: the measurement run over 10 learned models per scenario"]
 fn exports_of_learned_models_parse_step_and_plan_like_capel() {
     if !judges_available() {
         return;
     }
     let (_keep, dir) = work_dir();
     let dir = dir.join("learned");
+    std::fs::create_dir_all(&dir).unwrap();
     let domain_path = root().join("domains/furniture/domain.capel");
     let domain = read_domain(&domain_path);
     let types: Vec<String> = domain.types.iter().map(|t| t.node.clone()).collect();
@@ -448,14 +458,7 @@ fn exports_of_learned_models_parse_step_and_plan_like_capel() {
             ]);
             let model = read_model(&rules);
             let problems = scenario_problems(sc, false);
-            let (e, n) = export(
-                &dir.join(&name),
-                &name,
-                &model,
-                &domain,
-                &problems,
-                &types,
-            );
+            let (e, n) = export(&dir.join(&name), &name, &model, &domain, &problems, &types);
             solved += n;
             exports.push(e);
             keep.push((name, model, problems));

@@ -1,6 +1,7 @@
-//! The PPDDL export of a model and a task parses with an independent PPDDL parser
-//! (pddlgym, installed by `.ci/run`), which sees one operator per rule with
-//! probabilistic effects. Outside CI the test is skipped when pddlgym is missing.
+//! The PPDDL export's form, without third-party tools (they judge it in
+//! `ppddl_export_judges.rs`): capel's grounding semantics as preconditions, typed
+//! parameters, top-level `and` effects with decimal probabilities, no no-op actions, and
+//! a problem with a reward, a metric and the horizon.
 
 #![allow(
     clippy::unwrap_used,
@@ -9,94 +10,95 @@
 )]
 
 use std::path::Path;
-use std::process::Command;
 
-use capel::export::{ppddl_domain, ppddl_domain_name, ppddl_problem};
+use capel::export::{Task, decimal, ppddl_domain, ppddl_domain_name, ppddl_problem};
 use capel::syntax::{parse_domain, parse_formula, parse_model};
 
-fn pddlgym_available() -> bool {
-    Command::new("python3")
-        .args(["-c", "import pddlgym.parser"])
-        .output()
-        .is_ok_and(|o| o.status.success())
-}
-
-#[test]
-fn exported_box_handle_model_parses_with_pddlgym() {
+fn furniture() -> capel::syntax::ast::Domain {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let domain = parse_domain(
+    parse_domain(
         &std::fs::read_to_string(root.join("domains/furniture/domain.capel")).unwrap(),
         "d",
     )
-    .unwrap();
+    .unwrap()
+}
+
+#[test]
+fn box_handle_export_states_capel_semantics() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let domain = furniture();
     let model = parse_model(
         &std::fs::read_to_string(root.join("tests/fixtures/rules/box-handle-hand.rules")).unwrap(),
         "m",
     )
     .unwrap();
     let text = ppddl_domain(&model, &domain);
-    assert!(text.contains("(:action c1-r1"), "{text}");
+    assert!(text.contains(":typing :equality"), "{text}");
     assert!(
-        text.contains("(probabilistic 0.8 (and (not (jointClosed ?y)) (jointOpen ?y)))"),
+        text.contains("(:types frame plane handle knob latch1 latch2 box object)"),
         "{text}"
     );
-    let atoms: Vec<String> = [
-        "(frame o1)",
-        "(plane o2)",
-        "(handle o3)",
-        "(box o4)",
-        "(joint o2)",
-        "(joint o3)",
-        "(jointClosed o2)",
-        "(jointClosed o3)",
-        "(blocked o2)",
-        "(blocking o4)",
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .collect();
-    let goal = parse_formula("(jointOpen o2)", "goal").unwrap();
-    let problem = ppddl_problem(
-        "open-door",
-        &ppddl_domain_name(&model, &domain),
-        &["o1", "o2", "o3", "o4"],
-        &atoms,
-        &goal,
-    );
-
-    if !pddlgym_available() {
-        assert!(
-            std::env::var_os("CI").is_none(),
-            "pddlgym must be installed in CI (.ci/run does it)"
-        );
-        eprintln!("skipped: python3 cannot import pddlgym (pip install pddlgym)");
-        return;
-    }
-    let dir = tempfile::tempdir().unwrap();
-    let (d, p) = (
-        dir.path().join("domain.pddl"),
-        dir.path().join("problem.pddl"),
-    );
-    std::fs::write(&d, &text).unwrap();
-    std::fs::write(&p, &problem).unwrap();
-    let script = root.join("tests/ppddl_parse.py");
-    let out = Command::new("python3")
-        .arg(&script)
-        .arg(&d)
-        .arg(&p)
-        .output()
-        .unwrap();
-    let stdout = String::from_utf8_lossy(&out.stdout);
+    // c1: the handle pulls the one door open.
     assert!(
-        out.status.success(),
-        "pddlgym rejected the export:\n{stdout}\n{}",
-        String::from_utf8_lossy(&out.stderr)
+        text.contains("(:action c1-r1\n    :parameters (?x - handle ?y - plane)"),
+        "{text}"
     );
-    // Six actions with one rule each; every operator has a probabilistic effect.
-    assert!(stdout.contains("operators 6"), "{stdout}");
-    assert!(stdout.contains("probabilistic 6"), "{stdout}");
-    assert!(stdout.contains("objects 4"), "{stdout}");
-    assert!(stdout.contains("goal and[jointopen(o2"), "{stdout}");
-    // Outcome probabilities survive, the noise folded into the implicit no change.
-    assert!(stdout.contains("outcomes c1-r1 0.8000 0.2000"), "{stdout}");
+    assert!(text.contains("(graspable ?x)"), "{text}");
+    assert!(
+        text.contains("(forall (?u1 - plane) (or (= ?u1 ?x) (= ?u1 ?y)))"),
+        "the door must be the only plane: {text}"
+    );
+    assert!(
+        text.contains(
+            ":effect (and (probabilistic 0.8 (and (not (jointClosed ?y)) (jointOpen ?y)))))"
+        ),
+        "{text}"
+    );
+    // c5: the box's reference `blocked` is untyped: one action per type it may have,
+    // each with the distinct-object precondition where the types may coincide.
+    assert!(
+        text.contains("(:action c5-r1-t7\n    :parameters (?x - box ?y - box)"),
+        "{text}"
+    );
+    assert!(text.contains("(not (= ?x ?y))"), "{text}");
+    assert!(!text.contains(":effect (and)"), "no no-op actions: {text}");
+    assert!(!text.contains("e-"), "decimal probabilities only: {text}");
+}
+
+#[test]
+fn probabilities_are_plain_decimals() {
+    assert_eq!(decimal(1.0), "1.0");
+    assert_eq!(decimal(0.8), "0.8");
+    assert_eq!(decimal(5e-4), "0.0005");
+    assert_eq!(decimal(1.234e-7), "0.0000001234");
+}
+
+#[test]
+fn problem_has_types_graspable_objects_reward_metric_and_horizon() {
+    let domain = furniture();
+    let model = parse_model(
+        "(model m :domain furniture (action push (rule :action (push ?x) :context (and (handle ?x) (jointClosed ?x)) :outcomes ((1.0 (and (jointOpen ?x) (not (jointClosed ?x))))))))",
+        "m",
+    )
+    .unwrap();
+    let task = Task {
+        name: "open-handle".into(),
+        objects: vec!["o1".into(), "o3".into()],
+        graspable: vec!["o3".into()],
+        atoms: ["(frame o1)", "(handle o3)", "(jointClosed o3)"]
+            .map(String::from)
+            .to_vec(),
+        goal: parse_formula("(jointOpen o3)", "goal").unwrap(),
+        max_actions: 4,
+    };
+    let text = ppddl_problem(&task, &domain, &ppddl_domain_name(&model, &domain));
+    assert!(text.starts_with("; horizon: at most 4 actions"), "{text}");
+    assert!(text.contains("(:objects o1 - frame o3 - handle)"), "{text}");
+    assert!(
+        text.contains("(:init (graspable o3) (jointClosed o3))"),
+        "{text}"
+    );
+    assert!(text.contains("(:goal (and (jointOpen o3)))"), "{text}");
+    assert!(text.contains("(:goal-reward 1)"), "{text}");
+    assert!(text.contains("(:metric maximize (reward))"), "{text}");
 }

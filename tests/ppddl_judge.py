@@ -4,13 +4,17 @@ usage: ppddl_judge.py MANIFEST.json
 
 The manifest lists exports, each a domain file and problems. For every export:
   parse   pddlgym and plado parse the domain with each problem (plado also grounds it);
-  cases   pddlgym's successor distribution of every listed ground action (capel's
-          `ck(o)`: the exported operators of ck whose first argument is o, in the listed
-          state) equals capel's (`successors`: probability per successor state, within
-          1e-6; capel's default rule is no applicable operator);
-  step    (when asked) pddlgym steps the problem to its goal with capel's plan: each
-          step is applied (pddlgym samples its outcome) until the state changes, at most
-          50 times, and the goal must hold after the last step;
+  cases   plado's successor distribution of every listed ground action (capel's
+          `ck(o)`: the exported actions of ck whose first argument is o that plado's
+          grounder finds applicable in the listed state) equals capel's (`successors`:
+          probability per successor state, within 1e-6; capel's default rule is no
+          applicable action). plado, not pddlgym, because pddlgym evaluates quantified
+          preconditions by calling SWI-Prolog once per ground action (seconds per case);
+  step    (when asked) plado steps the problem to its goal with capel's plan: each
+          step is applied (its outcome sampled) until the state changes, at most 50
+          times, and the goal must hold after the last step; pddlgym does the same, its
+          result recorded but not judged (its Prolog evaluation of the quantified
+          preconditions finds no applicable operator where plado and capel find one);
   fd      (when a capel plan is given) Fast Downward (unified-planning's
           `fast-downward-opt`) plans on the all-outcomes determinisation (one classical
           action per probabilistic outcome); the plan must not be longer than capel's
@@ -27,10 +31,9 @@ import warnings
 warnings.filterwarnings("ignore")
 
 import numpy as np  # noqa: E402
-from pddlgym.core import (  # noqa: E402
-    _compute_new_state_from_lifted_effects, _select_operator, get_successor_state)
+from pddlgym.core import _select_operator, get_successor_state  # noqa: E402
 from pddlgym.parser import PDDLDomainParser, PDDLProblemParser  # noqa: E402
-from pddlgym.structs import LiteralConjunction, ProbabilisticEffect, State  # noqa: E402
+from pddlgym.structs import State  # noqa: E402
 from pddlgym.inference import check_goal  # noqa: E402
 
 TOL = 1e-6
@@ -86,26 +89,6 @@ class Gym:
         return sorted("(" + " ".join([lit.predicate.name] + [v.name for v in lit.variables]) + ")"
                       for lit in state.literals if lit.predicate.name not in HIDDEN)
 
-    def outcomes(self, state, action):
-        """The successor distribution pddlgym steps with: its operator's parsed
-        probabilistic effect, each outcome (pddlgym adds the implicit no change) applied
-        with pddlgym's own effect semantics. (pddlgym's `get_successor_states` splits
-        conjunctive outcomes into single literals, so it is not used.)"""
-        op, assignment = _select_operator(state, action, self.domain, inference_mode="csp",
-                                          require_unique_assignment=False)
-        effects = op.effects.literals if isinstance(op.effects, LiteralConjunction) else [op.effects]
-        plain = [e for e in effects if not isinstance(e, ProbabilisticEffect)]
-        dists = [[(1.0, [])]]
-        for e in effects:
-            if isinstance(e, ProbabilisticEffect):
-                dists.append([(float(p), o.literals if isinstance(o, LiteralConjunction) else [o])
-                              for o, p in zip(e.literals, e.probabilities)])
-        out = [(1.0, list(plain))]
-        for d in dists:
-            out = [(p * q, lits + more) for p, lits in out for q, more in d]
-        return [(p, state.with_literals(_compute_new_state_from_lifted_effects(
-            lits, assignment, set(state.literals)))) for p, lits in out if p > 0]
-
     def ground(self, state, action, obj):
         """Applicable ground operators of capel action `action` on object `obj`."""
         out = []
@@ -122,7 +105,7 @@ class Gym:
             for combo in product(rest):
                 lit = pred(o, *combo)
                 sel, assignment = _select_operator(state, lit, self.domain,
-                                                   inference_mode="csp",
+                                                   inference_mode="infer",
                                                    require_unique_assignment=False)
                 if assignment is not None:
                     out.append(lit)
@@ -142,30 +125,6 @@ def lower_atoms(atoms):
     return sorted(a.lower() for a in atoms)
 
 
-def compare_case(gym, case):
-    state = gym.state(case["state"])
-    ops = gym.ground(state, case["action"], case["object"])
-    want = {}
-    for p, atoms in case["successors"]:
-        key = tuple(lower_atoms(atoms))
-        want[key] = want.get(key, 0.0) + p
-    if len(ops) > 1:
-        return f"{case['action']}({case['object']}): {len(ops)} operators apply ({', '.join(map(str, ops))}), capel applies one rule or none"
-    if not ops:
-        got = {tuple(lower_atoms(case["state"])): 1.0}
-    else:
-        got = {}
-        for p, s in gym.outcomes(state, ops[0]):
-            key = tuple(gym.atoms(s))
-            got[key] = got.get(key, 0.0) + p
-    keys = set(want) | set(got)
-    bad = [k for k in keys if abs(want.get(k, 0.0) - got.get(k, 0.0)) > TOL]
-    if bad:
-        return (f"{case['action']}({case['object']}) in {' '.join(case['state'])}: capel "
-                f"{sorted(want.items())} pddlgym {sorted(got.items())}")
-    return None
-
-
 def step_to_goal(gym, plan, seed=0):
     np.random.seed(seed)
     state = gym.init
@@ -176,7 +135,7 @@ def step_to_goal(gym, plan, seed=0):
         if len(ops) != 1:
             return f"step {action}({obj}): {len(ops)} operators apply"
         for _ in range(50):
-            nxt = get_successor_state(state, ops[0], gym.domain, inference_mode="csp")
+            nxt = get_successor_state(state, ops[0], gym.domain, inference_mode="infer")
             if nxt.literals != state.literals:
                 state = nxt
                 break
@@ -189,12 +148,123 @@ def step_to_goal(gym, plan, seed=0):
 
 # ------------------------------------------------------------------ plado
 
-def plado_parse(domain_file, problem_file):
-    from plado.parser import parse_and_normalize
-    from plado.semantics.task import Task
-    d, p = parse_and_normalize(domain_file, problem_file)
-    t = Task(d, p)
-    return len(t.actions)
+class Plado:
+    """plado's grounded semantics of an export: applicable ground actions (datalog) and
+    their successors, for comparing every ground action with capel's."""
+
+    def __init__(self, domain_file, problem_file):
+        from plado.parser import parse_and_normalize
+        from plado.semantics.applicable_actions_generator import ApplicableActionsGenerator
+        from plado.semantics.successor_generator import SuccessorGenerator
+        from plado.semantics.task import State as PState, Task
+        d, p = parse_and_normalize(domain_file, problem_file)
+        self.task = Task(d, p)
+        self.applicable = ApplicableActionsGenerator(self.task)
+        self.successors = SuccessorGenerator(self.task)
+        self.PState = PState
+        self.fluent = {self.task.predicates[i].name.lower(): i
+                       for i in range(self.task.num_fluent_predicates)}
+        self.obj = {o.lower(): i for i, o in enumerate(self.task.objects)}
+        self.cache = {}
+        self.goal_atoms = set()
+
+    def set_goal(self, literals):
+        """The goal's positive atoms, `(jointopen o2)` (the exported goals are conjunctions
+        of positive literals)."""
+        self.goal_atoms = {l.lower() for l in literals}
+
+    def ground_actions(self, atoms):
+        """The applicable ground actions of a state, computed once per state."""
+        key = tuple(sorted(atoms))
+        if key not in self.cache:
+            st = self.state(atoms)
+            self.cache[key] = (st, list(self.applicable(st)))
+        return self.cache[key]
+
+    def state(self, atoms):
+        st = self.PState(self.task.num_fluent_predicates, len(self.task.functions))
+        for a in atoms:
+            pred, *args = a.strip("()").lower().split()
+            if pred in self.fluent:
+                st.atoms[self.fluent[pred]].add(tuple(self.obj[x] for x in args))
+        for f in range(len(self.task.functions)):
+            st.fluents[f] = dict(self.task.initial_state.fluents[f])
+        return st
+
+    def atoms(self, st):
+        out = []
+        for name, i in self.fluent.items():
+            for args in st.atoms[i]:
+                out.append("(" + " ".join([name] + [self.task.objects[x].lower() for x in args]) + ")")
+        return tuple(sorted(out))
+
+    def step_to_goal(self, plan, seed=0):
+        """Samples plado's successors along capel's plan (each step repeated until the
+        state changes, at most 50 times); `None` when the goal holds at the end."""
+        rng = np.random.default_rng(seed)
+        atoms = list(self.atoms(self.task.initial_state))
+        goal = self.goal_atoms
+        for action, obj in plan:
+            if goal <= set(atoms):
+                break
+            case = dict(state=atoms, action=action, object=obj, successors=[])
+            st, applicable = self.ground_actions(atoms)
+            o = self.obj[obj.lower()]
+            pat = re.escape(action.lower()) + r"-r\d+(-t\d+)?"
+            ops = [(i, a) for i, a in applicable
+                   if re.fullmatch(pat, self.task.actions[i].name.lower()) and a[0] == o]
+            if len(ops) != 1:
+                return f"step {action}({obj}): {len(ops)} ground actions apply"
+            succ = self.successors(st, ops[0])
+            probs = np.array([float(p) for _, p in succ])
+            for _ in range(50):
+                k = rng.random()
+                acc, nxt = 0.0, None
+                for (s2, _), p in zip(succ, probs):
+                    acc += p
+                    if k < acc:
+                        nxt = list(self.atoms(s2))
+                        break
+                if nxt is not None and sorted(nxt) != sorted(atoms):
+                    atoms = nxt
+                    break
+            else:
+                return f"step {action}({obj}) changed nothing in 50 tries"
+        if not goal <= set(atoms):
+            return "goal not reached: " + " ".join(atoms)
+        return None
+
+    def compare(self, case):
+        st, applicable = self.ground_actions(case["state"])
+        o = self.obj[case["object"].lower()]
+        pat = re.escape(case["action"].lower()) + r"-r\d+(-t\d+)?"
+        ops = [(i, args) for i, args in applicable
+               if re.fullmatch(pat, self.task.actions[i].name.lower()) and args[0] == o]
+        keep = lambda atoms: tuple(sorted(a for a in (x.lower() for x in atoms)
+                                          if a.strip("()").split()[0] in self.fluent))
+        want = {}
+        for p, atoms in case["successors"]:
+            k = keep(atoms)
+            want[k] = want.get(k, 0.0) + p
+        if len(ops) > 1:
+            names = [self.task.actions[i].name for i, _ in ops]
+            return f"{case['action']}({case['object']}): {len(ops)} ground actions apply ({', '.join(names)}), capel applies one rule or none"
+        got = {}
+        if not ops:
+            got[keep(case["state"])] = 1.0
+        else:
+            for succ, p in self.successors(st, ops[0]):
+                k = self.atoms(succ)
+                got[k] = got.get(k, 0.0) + float(p)
+            rest = 1.0 - sum(got.values())
+            if rest > TOL:  # the implicit no change
+                k = keep(case["state"])
+                got[k] = got.get(k, 0.0) + rest
+        bad = [k for k in set(want) | set(got) if abs(want.get(k, 0.0) - got.get(k, 0.0)) > TOL]
+        if bad:
+            return (f"{case['action']}({case['object']}) in {' '.join(case['state'])}: capel "
+                    f"{sorted(want.items())} plado {sorted(got.items())}")
+        return None
 
 
 # ------------------------------------------------------------------ Fast Downward
@@ -263,13 +333,14 @@ def main():
             try:
                 gym = Gym(ex["domain"], pr["file"])
                 rec["pddlgym_operators"] = len(gym.domain.operators)
-                rec["plado_actions"] = plado_parse(ex["domain"], pr["file"])
+                pl = Plado(ex["domain"], pr["file"])
+                rec["plado_actions"] = len(pl.task.actions)
             except Exception as e:  # a rejection: report it, go on with the next
                 summary["rejected"] += 1
                 failures.append(f"{label}: rejected: {type(e).__name__}: {e}")
                 print(json.dumps(rec | {"rejected": str(e)}))
                 continue
-            wrong = [m for m in (compare_case(gym, c) for c in pr.get("cases", [])) if m]
+            wrong = [m for m in (pl.compare(c) for c in pr.get("cases", [])) if m]
             summary["cases"] += len(pr.get("cases", []))
             if wrong:
                 summary["wrong_steps"] += 1
@@ -277,11 +348,19 @@ def main():
             rec["wrong_cases"] = len(wrong)
             plan = [tuple(s) for s in pr.get("plan") or []]
             if pr.get("step"):
-                msg = step_to_goal(gym, plan[: pr["goal_step"] or len(plan)])
+                steps = plan[: pr["goal_step"] or len(plan)]
+                pl.set_goal(pr["goal"])
+                msg = pl.step_to_goal(steps)
                 summary["stepped"] += 1
                 if msg:
-                    failures.append(f"{label}: pddlgym: {msg}")
-                rec["stepped"] = msg or "goal"
+                    failures.append(f"{label}: plado: {msg}")
+                rec["plado_stepped"] = msg or "goal"
+                # pddlgym evaluates the quantified preconditions with SWI-Prolog; its
+                # result is recorded, not judged (see README: pddlgym 0.0.7 finds no
+                # applicable operator under `forall (or (= ..) (not ..))`).
+                msg = step_to_goal(gym, steps)
+                summary["pddlgym_stepped_to_goal"] = summary.get("pddlgym_stepped_to_goal", 0) + (msg is None)
+                rec["pddlgym_stepped"] = msg or "goal"
             if plan and pr.get("fd"):
                 summary["fd_compared"] += 1
                 fd = fd_plan(ex["domain"], pr["file"])

@@ -5,7 +5,7 @@
     <inertial>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <mass value="2.0"/>
-      <inertia ixx="0.012067" ixy="0" ixz="0" iyy="0.012067" iyz="0" izz="0.013333"/>
+      <inertia ixx="0.0120667" ixy="0" ixz="0" iyy="0.0120667" iyz="0" izz="0.0133333"/>
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>

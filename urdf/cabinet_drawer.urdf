@@ -6,7 +6,7 @@
     <inertial>
       <origin xyz="-0.2 0 0.15" rpy="0 0 0"/>
       <mass value="10.0"/>
-      <inertia ixx="0.2833" ixy="0" ixz="0" iyy="0.2083" iyz="0" izz="0.3417"/>
+      <inertia ixx="0.283333" ixy="0" ixz="0" iyy="0.208333" iyz="0" izz="0.341667"/>
     </inertial>
     <visual>
       <origin xyz="-0.2 0 0.15" rpy="0 0 0"/>
@@ -21,7 +21,7 @@
     <inertial>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <mass value="2.0"/>
-      <inertia ixx="0.042" ixy="0" ixz="0" iyy="0.0067" iyz="0" izz="0.0353"/>
+      <inertia ixx="0.0419333" ixy="0" ixz="0" iyy="0.00673333" iyz="0" izz="0.0353333"/>
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
@@ -36,7 +36,7 @@
     <inertial>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <mass value="0.1"/>
-      <inertia ixx="2.67e-05" ixy="0" ixz="0" iyy="2.67e-05" iyz="0" izz="2.67e-05"/>
+      <inertia ixx="0.0000266667" ixy="0" ixz="0" iyy="0.0000266667" iyz="0" izz="0.0000266667"/>
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
@@ -51,7 +51,7 @@
     <inertial>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <mass value="0.1"/>
-      <inertia ixx="3.3e-05" ixy="0" ixz="0" iyy="3.3e-05" iyz="0" izz="2e-05"/>
+      <inertia ixx="0.0000333333" ixy="0" ixz="0" iyy="0.0000333333" iyz="0" izz="0.00000666667"/>
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>

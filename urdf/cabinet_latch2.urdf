@@ -5,7 +5,7 @@
     <inertial>
       <origin xyz="-0.2 0 0.3" rpy="0 0 0"/>
       <mass value="10.0"/>
-      <inertia ixx="0.4613333" ixy="0" ixz="0" iyy="0.4333333" iyz="0" izz="0.2946667"/>
+      <inertia ixx="0.461333" ixy="0" ixz="0" iyy="0.433333" iyz="0" izz="0.294667"/>
     </inertial>
     <visual>
       <origin xyz="-0.2 0 0.3" rpy="0 0 0"/>
@@ -37,7 +37,7 @@
     <inertial>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <mass value="0.1"/>
-      <inertia ixx="2.67e-05" ixy="0" ixz="0" iyy="2.67e-05" iyz="0" izz="2.67e-05"/>
+      <inertia ixx="0.0000266667" ixy="0" ixz="0" iyy="0.0000266667" iyz="0" izz="0.0000266667"/>
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
@@ -53,7 +53,7 @@
     <inertial>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <mass value="0.1"/>
-      <inertia ixx="2e-05" ixy="0" ixz="0" iyy="3.3e-05" iyz="0" izz="3.3e-05"/>
+      <inertia ixx="0.0000154406" ixy="0.0000125296" ixz="0" iyy="0.0000245594" iyz="0" izz="0.0000333333"/>
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="0 0 -0.6109"/>

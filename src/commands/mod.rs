@@ -15,3 +15,4 @@ pub mod plan;
 pub mod render;
 pub mod sample;
 mod scene;
+pub mod urdf_inertia;

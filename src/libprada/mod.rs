@@ -105,7 +105,7 @@ pub fn detect(text: &str) -> Option<Kind> {
     if first.starts_with('{') {
         return Some(Kind::CapelExperiences);
     }
-    if body.iter().any(|l| *l == "ACTION:") {
+    if body.contains(&"ACTION:") {
         return Some(Kind::PradaRules);
     }
     let symbol_line = |l: &&str| {
@@ -220,7 +220,7 @@ impl Objects {
             ));
         }
         let mut sorted = names.to_vec();
-        sorted.sort_by(|a, b| natural(a).cmp(&natural(b)));
+        sorted.sort_by_key(|a| natural(a));
         Ok(Objects {
             pairs: sorted.into_iter().zip(10u32..).collect(),
             explicit: true,
