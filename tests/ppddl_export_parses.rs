@@ -62,7 +62,11 @@ fn box_handle_export_states_capel_semantics() {
     );
     assert!(text.contains("(not (= ?x ?y))"), "{text}");
     assert!(!text.contains(":effect (and)"), "no no-op actions: {text}");
-    assert!(!text.contains("e-"), "decimal probabilities only: {text}");
+    let exponent = text
+        .as_bytes()
+        .windows(3)
+        .any(|w| w[0].is_ascii_digit() && w[1] == b'e' && (w[2] == b'-' || w[2].is_ascii_digit()));
+    assert!(!exponent, "decimal probabilities only: {text}");
 }
 
 #[test]
