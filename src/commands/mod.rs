@@ -3,6 +3,7 @@
 pub mod act;
 pub mod check;
 pub mod collect;
+pub mod convert;
 pub mod demo;
 pub mod diff;
 pub mod eval;
@@ -14,5 +15,6 @@ pub mod plan;
 pub mod render;
 pub mod sample;
 mod scene;
-pub mod test;
 pub mod score;
+pub mod test;
+pub mod urdf_inertia;
