@@ -280,8 +280,10 @@ pub fn run(input: &Input<'_>, params: &Params, strategy: Strategy) -> Clustering
                                 .collect()
                         })
                         .collect();
-                    let sets: Vec<(ActionId, &[f64])> =
-                        weights.iter().map(|w| (input.action, w.as_slice())).collect();
+                    let sets: Vec<(ActionId, &[f64])> = weights
+                        .iter()
+                        .map(|w| (input.action, w.as_slice()))
+                        .collect();
                     let shared = learn_weighted_sets_auto(
                         &exs,
                         &sets,

@@ -76,11 +76,13 @@ pub fn to_model(
             final_models: word(params.final_models.name()),
             final_loss: real(c.final_loss.total()),
             final_loss_likelihood: real(c.final_loss.likelihood),
-            final_alpha: (c.final_alpha != params.learn.alpha).then(|| Spanned::unspanned(Real(c.final_alpha))),
+            final_alpha: (c.final_alpha != params.learn.alpha)
+                .then(|| Spanned::unspanned(Real(c.final_alpha))),
             folds: c.final_selection.map(|s| Spanned::unspanned(s.0 as u64)),
             validation_ll: c.final_selection.map(|s| Spanned::unspanned(Real(s.1))),
-            default_cost: c.final_selection.map(|s| Spanned::unspanned(s.2.name().to_string())),
-            ..ModelHeader::default()
+            default_cost: c
+                .final_selection
+                .map(|s| Spanned::unspanned(s.2.name().to_string())),
         },
         actions,
         comments: Comments::default(),

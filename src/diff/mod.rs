@@ -162,8 +162,16 @@ fn header(d: &mut ModelDiff, a: &Model, b: &Model) {
         ),
         (":final-alpha", real(&ha.final_alpha), real(&hb.final_alpha)),
         (":folds", int(&ha.folds), int(&hb.folds)),
-        (":validation-ll", real(&ha.validation_ll), real(&hb.validation_ll)),
-        (":default-cost", name(&ha.default_cost), name(&hb.default_cost)),
+        (
+            ":validation-ll",
+            real(&ha.validation_ll),
+            real(&hb.validation_ll),
+        ),
+        (
+            ":default-cost",
+            name(&ha.default_cost),
+            name(&hb.default_cost),
+        ),
     ];
     for (key, x, y) in fields {
         if x != y {

@@ -280,8 +280,15 @@ fn effects_md(dir: &Path) -> miette::Result<Option<String>> {
     for f in files {
         let (exps, _) = crate::experience::read_experiences(&f)?;
         let exps: Vec<crate::experience::Experience> = exps.into_iter().map(|(e, _)| e).collect();
-        let name = f.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_default();
-        let _ = write!(t, "\n## {name} ({} experiences)\n\n| experiences | effect |\n|---|---|\n", exps.len());
+        let name = f
+            .file_stem()
+            .map(|s| s.to_string_lossy().to_string())
+            .unwrap_or_default();
+        let _ = write!(
+            t,
+            "\n## {name} ({} experiences)\n\n| experiences | effect |\n|---|---|\n",
+            exps.len()
+        );
         for (effect, n) in crate::experience::effect_counts(&exps) {
             let _ = writeln!(t, "| {n} | `{effect}` |");
         }

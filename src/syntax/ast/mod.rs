@@ -32,6 +32,10 @@ impl Comments {
 
 /// One parsed file: which kind it is follows from its first keyword.
 #[derive(Clone, Debug, PartialEq)]
+#[expect(
+    clippy::large_enum_variant,
+    reason = "one value per file read; boxing the model would cost every user a deref"
+)]
 pub enum File {
     Domain(Domain),
     Model(Model),
