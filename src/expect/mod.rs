@@ -219,6 +219,28 @@ impl Context<'_> {
         out
     }
 
+    /// Trial `t`: a fresh copy of `config`, then `obj` pushed along the direction
+    /// `direction` draws (or returns), noise from the stream (`seed`, `t`).
+    fn trial(
+        &self,
+        config: usize,
+        obj: usize,
+        seed: u64,
+        t: u64,
+        direction: impl FnOnce(&mut rand_chacha::ChaCha12Rng) -> [f64; 3],
+    ) -> Result<crate::sim::Trace, ExpectError> {
+        let mut world = self.scene.world(config)?;
+        let mut rng = experience_rng(seed, t);
+        let [x, y, z] = direction(&mut rng);
+        Ok(execute(
+            &mut world,
+            obj,
+            Vector3::new(x, y, z),
+            &self.scene.settings,
+            &mut rng,
+        )?)
+    }
+
     fn seed(&self, seed: Option<&crate::syntax::Spanned<u64>>) -> u64 {
         seed.map_or(self.scene.seed, |s| s.node)
     }
@@ -241,15 +263,7 @@ impl Context<'_> {
                 let d = direction.node.map(|x| x.get());
                 let mut seen = Vec::new();
                 for t in 0..trials.node {
-                    let mut world = self.scene.world(config)?;
-                    let mut rng = experience_rng(seed, t);
-                    let tr = execute(
-                        &mut world,
-                        obj,
-                        Vector3::new(d[0], d[1], d[2]),
-                        &self.scene.settings,
-                        &mut rng,
-                    )?;
+                    let tr = self.trial(config, obj, seed, t, |_| d)?;
                     out.successes += u64::from(matches(expected, &tr.before, &tr.after));
                     seen.push(effect_text(&tr.before, &tr.after));
                 }
@@ -274,16 +288,12 @@ impl Context<'_> {
                 let seed = self.seed(seed.as_ref());
                 let mut seen = Vec::new();
                 for t in 0..directions.node {
-                    let mut world = self.scene.world(config)?;
-                    let mut rng = experience_rng(seed, t);
-                    let [x, y, z]: [f64; 3] = UnitSphere.sample(&mut rng);
-                    let tr = execute(
-                        &mut world,
-                        obj,
-                        Vector3::new(x, y, z),
-                        &self.scene.settings,
-                        &mut rng,
-                    )?;
+                    let mut drawn = [0.0; 3];
+                    let tr = self.trial(config, obj, seed, t, |rng| {
+                        drawn = UnitSphere.sample(rng);
+                        drawn
+                    })?;
+                    let [x, y, z] = drawn;
                     let happened = matches(unwanted, &tr.before, &tr.after);
                     out.successes += u64::from(!happened);
                     if happened {
