@@ -67,8 +67,17 @@ fn scenario_files_round_trip() {
 #[test]
 fn project_domains_are_canonical_and_check_clean() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("domains/furniture");
-    for entry in std::fs::read_dir(&dir).unwrap() {
-        let path = entry.unwrap().path();
+    let mut paths: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    // Learned-model snapshots (`capel test`) are project files too.
+    paths.extend(
+        std::fs::read_dir(dir.join("snapshots"))
+            .unwrap()
+            .map(|e| e.unwrap().path()),
+    );
+    for path in paths.into_iter().filter(|p| p.is_file()) {
         let text = std::fs::read_to_string(&path).unwrap();
         let name = relative(&path);
         let diags = check_paths(std::slice::from_ref(&path), None);
