@@ -32,6 +32,11 @@ const FILES: &[(&str, &str)] = &[
         include_str!("../../urdf/cabinet_handle.urdf"),
     ),
     ("urdf/box.urdf", include_str!("../../urdf/box.urdf")),
+    // The scenario's `plan` expectations name it; `capel check` wants it present.
+    (
+        "tests/fixtures/rules/box-handle-hand.rules",
+        include_str!("../../tests/fixtures/rules/box-handle-hand.rules"),
+    ),
 ];
 
 #[derive(Clone, Debug)]
