@@ -88,10 +88,19 @@ fn rotation(rpy: &[f64; 3]) -> Rotation3<f64> {
 /// The inertial of every link with an `<inertial>` and colliders.
 pub fn compute(path: &Path) -> Result<Vec<Inertial>, InertiaError> {
     let p = path.display().to_string();
-    let robot = urdf_rs::read_file(path).map_err(|e| InertiaError::Read {
-        path: p.clone(),
+    compute_robot(&read(path, &p)?, &p)
+}
+
+fn read(path: &Path, p: &str) -> Result<urdf_rs::Robot, InertiaError> {
+    urdf_rs::read_file(path).map_err(|e| InertiaError::Read {
+        path: p.to_string(),
         message: e.to_string(),
-    })?;
+    })
+}
+
+/// [`compute`] on a URDF already read from `p`.
+fn compute_robot(robot: &urdf_rs::Robot, p: &str) -> Result<Vec<Inertial>, InertiaError> {
+    let p = p.to_string();
     let mut out = Vec::new();
     for link in &robot.links {
         if link.collision.is_empty() {
@@ -194,12 +203,9 @@ pub struct Mismatch {
 /// whose tensor breaks the triangle inequality.
 pub fn check(path: &Path) -> Result<Vec<Mismatch>, InertiaError> {
     let p = path.display().to_string();
-    let robot = urdf_rs::read_file(path).map_err(|e| InertiaError::Read {
-        path: p.clone(),
-        message: e.to_string(),
-    })?;
+    let robot = read(path, &p)?;
     let mut out = Vec::new();
-    for want in compute(path)? {
+    for want in compute_robot(&robot, &p)? {
         let Some(link) = robot.links.iter().find(|l| l.name == want.link) else {
             continue;
         };
