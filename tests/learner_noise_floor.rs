@@ -69,7 +69,7 @@ fn prada_pricing_leaves_the_default_rule_less() {
             .iter()
             .filter(|e| {
                 let rs = sets.iter().find(|s| s.action == e.action).unwrap();
-                rs.coverage(e) == Coverage::Default
+                matches!(rs.coverage(e), Coverage::Default { .. })
             })
             .count();
         to_default as f64 / examples.len() as f64

@@ -158,8 +158,18 @@ pub struct Input<'a> {
     pub action: ActionId,
     /// Effect class per example (`None`: void).
     classes: Vec<Option<EffectClass>>,
-    /// Group per example: equal before-states and arguments share a group.
+    /// Coverage group per example: equal before-states and arguments share a group.
     groups: Vec<usize>,
+}
+
+impl Input<'_> {
+    /// The experiences with their coverage groups, for the edit engine.
+    pub(crate) fn pool(&self) -> crate::rules::learn::edits::Pool<'_> {
+        crate::rules::learn::edits::Pool {
+            examples: self.examples,
+            groups: &self.groups,
+        }
+    }
 }
 
 impl<'a> Input<'a> {
@@ -172,16 +182,7 @@ impl<'a> Input<'a> {
         types: &[PredId],
     ) -> Self {
         let classes = examples.iter().map(|ex| effect_class(ex, types)).collect();
-        let mut index = std::collections::HashMap::new();
-        let groups = examples
-            .iter()
-            .map(|ex| {
-                let n = index.len();
-                *index
-                    .entry((ex.before.clone(), ex.args.clone()))
-                    .or_insert(n)
-            })
-            .collect();
+        let groups = crate::rules::learn::edits::coverage_groups(examples);
         Input {
             examples,
             directions,

@@ -21,7 +21,7 @@ fn holds(goal: &Goal, s: &State) -> bool {
 pub fn successors(rs: &RuleSet, object: ObjId, s: &State) -> Vec<(f64, State)> {
     let ex = Example::new(rs.action, vec![object], s.clone(), s.clone());
     match rs.coverage(&ex) {
-        Coverage::Default => vec![(1.0, s.clone())],
+        Coverage::Default { .. } => vec![(1.0, s.clone())],
         Coverage::Rule { index, sub } => {
             let rule = &rs.rules[index];
             let mut out = Vec::new();

@@ -159,7 +159,9 @@ pub fn experience_likelihood(
     ex: &Example,
     opts: &EvalOptions,
 ) -> (f64, bool, bool) {
-    let covered = rs.map_or(Coverage::Default, |r| r.coverage_with(ex, opts.binding));
+    let covered = rs.map_or(Coverage::Default { ambiguous: false }, |r| {
+        r.coverage_with(ex, opts.binding)
+    });
     match (covered, rs) {
         (Coverage::Rule { index, sub }, Some(r)) => {
             let rule = &r.rules[index];

@@ -108,8 +108,8 @@ impl DefaultRule {
 pub enum Coverage {
     /// Exactly one rule covers it, under this substitution.
     Rule { index: usize, sub: Substitution },
-    /// No rule or several cover it.
-    Default,
+    /// The default rule: no rule covers it, or several do (`ambiguous`).
+    Default { ambiguous: bool },
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -140,19 +140,19 @@ impl RuleSet {
         for (index, rule) in self.rules.iter().enumerate() {
             if let Some(sub) = rule.bind_with(ex, binding) {
                 if found.is_some() {
-                    return Coverage::Default;
+                    return Coverage::Default { ambiguous: true };
                 }
                 found = Some(Coverage::Rule { index, sub });
             }
         }
-        found.unwrap_or(Coverage::Default)
+        found.unwrap_or(Coverage::Default { ambiguous: false })
     }
 
     /// `P(s' | s, a)` under the covering rule (or the default rule).
     pub fn likelihood(&self, ex: &Example, p_min: f64) -> f64 {
         match self.coverage(ex) {
             Coverage::Rule { index, sub } => self.rules[index].likelihood(ex, sub.objects(), p_min),
-            Coverage::Default => self.default.likelihood(ex, p_min),
+            Coverage::Default { .. } => self.default.likelihood(ex, p_min),
         }
     }
 
@@ -188,8 +188,8 @@ impl RuleSet {
                         .likelihood(ex, sub.objects(), params.p_min)
                         .ln();
                 }
-                Coverage::Default if ex.is_void() => void += w,
-                Coverage::Default => changed += w,
+                Coverage::Default { .. } if ex.is_void() => void += w,
+                Coverage::Default { .. } => changed += w,
             }
         }
         ll += match params.default_cost {
@@ -225,8 +225,8 @@ impl RuleSet {
             }
             match self.coverage(ex) {
                 Coverage::Rule { index, sub } => covered[index].push((ex, sub, w)),
-                Coverage::Default if ex.is_void() => void += w,
-                Coverage::Default => changed += w,
+                Coverage::Default { .. } if ex.is_void() => void += w,
+                Coverage::Default { .. } => changed += w,
             }
         }
         for (rule, cov) in self.rules.iter_mut().zip(&covered) {
@@ -284,7 +284,7 @@ mod tests {
         assert!((rs.likelihood(&opened, 0.01) - (0.6 + 0.1 * 0.01)).abs() < 1e-12);
         rs.rules
             .push(rule(vec![Lit::vars(OPEN, &[0]).negated()], 0.3));
-        assert_eq!(rs.coverage(&opened), Coverage::Default);
+        assert_eq!(rs.coverage(&opened), Coverage::Default { ambiguous: true });
         // The default rule predicts no change, so the change is noise.
         assert!((rs.likelihood(&opened, 0.01) - 0.5 * 0.01).abs() < 1e-12);
     }

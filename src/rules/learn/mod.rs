@@ -3,8 +3,8 @@
 //! [`RuleSet`] (and its score and search trace) to the printer or to CAPEL.
 //!
 //! CAPEL learns per cluster with [`learn_rule_set`] (members and their weights `w_e`),
-//! and prices moving one example with [`Fitted::score_with`] / [`Fitted::score_without`];
-//! the pieces are public too: [`RuleSet::coverage`], [`RuleSet::log_likelihood`],
+//! and prices moving one example with the edit engine of [`edits`] ([`edits::Indexed`]:
+//! the exact score change of one edit, without relearning); the pieces are public too: [`RuleSet::coverage`], [`RuleSet::log_likelihood`],
 //! [`Rule::refit`], [`induce_outcomes`] and [`explain_example`].
 //!
 //! **Final models with a chosen alpha.** [`learn_rule_set_auto`]`(examples, weights,
@@ -31,8 +31,8 @@
 
 mod auto;
 mod bits;
+pub mod edits;
 mod explain;
-mod incremental;
 mod outcomes;
 mod search;
 mod workspace;
@@ -47,7 +47,6 @@ pub use auto::{
     AlphaSearch, AlphaSelection, AutoReport, SharedAlpha, best_of, learn_rule_set_auto,
     learn_rule_sets_auto, learn_weighted_sets_auto,
 };
-pub use incremental::{Edit, Fitted};
 pub use outcomes::lifted_change;
 
 /// Learner settings.

@@ -1,0 +1,591 @@
+//! Pricing one-example edits of a fixed rule set without relearning: the engine behind
+//! CAPEL's assignment step (paper Eq. 7), which asks what adding an experience to a
+//! cluster, or removing it from its cluster, does to the cluster's score.
+//!
+//! An [`Indexed`] rule set knows which rule covers which member and by which of its
+//! outcomes (a bit mask), so the log-likelihood after an edit is one mixture refit of
+//! the rule it touches ([`fit_mixture`]) and one default-rule fit. Each price is the
+//! exact change a full refit of the edited rule set gives (`tests/edit_prices_match_
+//! refitting.rs` checks it against [`RuleSet::refit`] and [`RuleSet::score`]):
+//!
+//! - adding, when a rule covers e: refit that rule with e ([`Addition::Refit`]); or, when
+//!   no outcome explains e, give the rule an outcome for e's change
+//!   ([`Addition::NewOutcome`], which also explains the members it matches) and refit;
+//! - adding, when no rule covers e: the default rule takes it ([`Addition::Default`]); or
+//!   a new rule, the most specific one for e, with one outcome per distinct change of the
+//!   members it takes; or an existing rule without the context literals e violates
+//!   (both [`Addition::Coverage`], prepared once per coverage group by
+//!   [`Indexed::coverage_edits`]);
+//! - removing: refit the rule (or the default rule) that covered e without it.
+//!
+//! Edits that change coverage move the other members they reach: a member no rule
+//! covered joins the edited rule, a member another rule covered becomes doubly covered
+//! and falls to the default rule (unique coverage). Members with the same before-state
+//! and arguments (one coverage group, [`coverage_groups`]) are covered alike, so
+//! coverage is computed once per group and edit. Costs are `-Δ log-likelihood + alpha ·
+//! Δ literals`, literals as [`RuleSet::literal_count`] counts them (CAPEL's PEN).
+
+use std::collections::{BTreeMap, HashMap};
+
+use crate::logic::{Example, Lit, ObjId, outcome_explains};
+use crate::rules::fit::{MAX_OUTCOMES, Pattern, fit_mixture, mixture_log_likelihood};
+use crate::rules::outcome::Outcome;
+use crate::rules::rule::Rule;
+use crate::rules::rule_set::{Coverage, DefaultRule, RuleSet};
+
+use super::outcomes::lifted_change;
+
+/// Experiences and their coverage groups ([`coverage_groups`]).
+#[derive(Clone, Copy)]
+pub struct Pool<'a> {
+    pub examples: &'a [Example],
+    pub groups: &'a [usize],
+}
+
+/// Group per example: examples with equal before-states and arguments share a group
+/// (numbered in order of first appearance), so every rule covers them alike.
+pub fn coverage_groups(examples: &[Example]) -> Vec<usize> {
+    let mut index = HashMap::new();
+    examples
+        .iter()
+        .map(|ex| {
+            let n = index.len();
+            *index
+                .entry((ex.before.clone(), ex.args.clone()))
+                .or_insert(n)
+        })
+        .collect()
+}
+
+/// How a member is covered by the rule set.
+#[derive(Clone, Debug)]
+enum Cover {
+    /// The default rule: no rule covers it, or several do (`ambiguous`).
+    Default { ambiguous: bool },
+    /// Exactly one rule, under `sub`, explained by the outcomes in `mask`.
+    One {
+        rule: usize,
+        sub: Vec<ObjId>,
+        mask: u64,
+    },
+}
+
+fn cover_of(rs: &RuleSet, ex: &Example) -> Cover {
+    match rs.coverage(ex) {
+        Coverage::Rule { index, sub } => Cover::One {
+            rule: index,
+            mask: rs.rules[index].outcome_mask(ex, sub.objects()),
+            sub: sub.0,
+        },
+        Coverage::Default { ambiguous } => Cover::Default { ambiguous },
+    }
+}
+
+/// Members of one coverage group and lifted change, covered by one rule.
+#[derive(Clone, Debug)]
+struct Entry {
+    /// A member of the entry (they share before-state, arguments and change).
+    rep: usize,
+    sub: Vec<ObjId>,
+    mask: u64,
+    weight: f64,
+}
+
+/// A rule's covered weight by outcome pattern, and its members by group and change.
+#[derive(Clone, Debug, Default)]
+struct RuleStats {
+    patterns: BTreeMap<u64, f64>,
+    entries: BTreeMap<(usize, Option<Vec<Lit>>), Entry>,
+    outcomes: usize,
+    ll: f64,
+}
+
+/// The weighted log-likelihood of patterns after refitting (`k` outcomes + noise).
+fn refit_ll(patterns: &BTreeMap<u64, f64>, k: usize, p_min: f64) -> f64 {
+    let pats: Vec<Pattern> = patterns
+        .iter()
+        .filter(|(_, w)| **w > 1e-12)
+        .map(|(&mask, &weight)| Pattern { mask, weight })
+        .collect();
+    if pats.is_empty() {
+        return 0.0;
+    }
+    let (probs, noise) = fit_mixture(&pats, k, p_min);
+    mixture_log_likelihood(&pats, &probs, noise, p_min)
+}
+
+fn default_ll(void: f64, changed: f64, p_min: f64) -> f64 {
+    let (void, changed) = (void.max(0.0), changed.max(0.0));
+    DefaultRule::fit(void, changed, p_min).log_likelihood(void, changed, p_min)
+}
+
+/// Which of `outcomes` explain `ex` under `sub`, as a mask.
+fn mask_over(outcomes: &[Vec<Lit>], ex: &Example, sub: &[ObjId]) -> u64 {
+    outcomes
+        .iter()
+        .take(MAX_OUTCOMES)
+        .enumerate()
+        .filter(|(_, o)| outcome_explains(o, ex, sub))
+        .fold(0, |m, (j, _)| m | 1 << j)
+}
+
+/// A rule set indexed by its members' coverage, ready for pricing edits.
+pub struct Indexed<'a> {
+    rule_set: &'a RuleSet,
+    p_min: f64,
+    members: Vec<usize>,
+    weights: Vec<f64>,
+    cover: Vec<Cover>,
+    rules: Vec<RuleStats>,
+    void: f64,
+    changed: f64,
+    /// Member positions by coverage group.
+    groups: BTreeMap<usize, Vec<usize>>,
+    /// Position of each member experience in `members`.
+    position: HashMap<usize, usize>,
+}
+
+/// An edit that changes coverage, prepared for one coverage group of uncovered
+/// experiences ([`Indexed::coverage_edits`]).
+#[derive(Clone, Debug)]
+pub struct CoverageEdit {
+    pub kind: CoverageKind,
+    reach: Reach,
+}
+
+#[derive(Clone, Debug)]
+pub enum CoverageKind {
+    /// A new rule; its outcomes are one per distinct change of the members it takes.
+    NewRule { rule: Rule },
+    /// Rule `replaces` becomes `rule`, which lacks `dropped` of its context literals.
+    DropLiterals {
+        rule: Rule,
+        replaces: usize,
+        dropped: usize,
+    },
+}
+
+/// What a coverage edit does to the other members.
+#[derive(Clone, Debug, Default)]
+struct Reach {
+    /// Members that join the edited rule (no rule covered them), by group and change,
+    /// with their masks: over `outcomes` for a new rule, over the rule's own outcomes
+    /// when literals are dropped.
+    joined: Vec<Entry>,
+    /// A new rule's outcomes: the distinct changes of the joined members, sorted.
+    outcomes: Vec<Vec<Lit>>,
+    /// Weight moving out of the default rule (void, changed) and into it.
+    default_out: (f64, f64),
+    default_in: (f64, f64),
+    /// Log-likelihood change of the rules that lose members (refit without them).
+    displaced_ll: f64,
+    /// The substitution under which the edited rule covers the group.
+    sub: Vec<ObjId>,
+}
+
+/// One way to add an experience, with its cost.
+#[derive(Clone, Debug)]
+pub enum Addition<'e> {
+    /// The covering rule refitted with it.
+    Refit { rule: usize },
+    /// The covering rule gets an outcome for the experience's change.
+    NewOutcome { rule: usize, change: Vec<Lit> },
+    /// The default rule takes it.
+    Default,
+    /// A coverage edit.
+    Coverage(&'e CoverageEdit),
+}
+
+/// An addition and its cost (`-Δ log-likelihood + alpha · Δ literals`).
+#[derive(Clone, Debug)]
+pub struct Priced<'e> {
+    pub addition: Addition<'e>,
+    pub cost: f64,
+}
+
+impl<'a> Indexed<'a> {
+    /// Indexes `rule_set` on `members` of `pool` with their `weights`; the prices are
+    /// relative to the rule set refitted on them.
+    pub fn new(
+        rule_set: &'a RuleSet,
+        pool: Pool<'_>,
+        members: &[usize],
+        weights: Vec<f64>,
+        p_min: f64,
+    ) -> Self {
+        let mut v = Indexed {
+            rule_set,
+            p_min,
+            members: members.to_vec(),
+            weights,
+            cover: Vec::with_capacity(members.len()),
+            rules: rule_set
+                .rules
+                .iter()
+                .map(|r| RuleStats {
+                    outcomes: r.outcomes.len(),
+                    ..RuleStats::default()
+                })
+                .collect(),
+            void: 0.0,
+            changed: 0.0,
+            groups: BTreeMap::new(),
+            position: HashMap::new(),
+        };
+        for (pos, &e) in members.iter().enumerate() {
+            let ex = &pool.examples[e];
+            let w = v.weights[pos];
+            let cover = cover_of(rule_set, ex);
+            match &cover {
+                Cover::One { rule, sub, mask } => {
+                    let st = &mut v.rules[*rule];
+                    *st.patterns.entry(*mask).or_insert(0.0) += w;
+                    let key = (pool.groups[e], lifted_change(ex, sub));
+                    st.entries
+                        .entry(key)
+                        .or_insert_with(|| Entry {
+                            rep: e,
+                            sub: sub.clone(),
+                            mask: *mask,
+                            weight: 0.0,
+                        })
+                        .weight += w;
+                }
+                Cover::Default { .. } if ex.is_void() => v.void += w,
+                Cover::Default { .. } => v.changed += w,
+            }
+            v.cover.push(cover);
+            v.groups.entry(pool.groups[e]).or_default().push(pos);
+            v.position.insert(e, pos);
+        }
+        for st in &mut v.rules {
+            st.ll = refit_ll(&st.patterns, st.outcomes, p_min);
+        }
+        v
+    }
+
+    pub fn rule_set(&self) -> &RuleSet {
+        self.rule_set
+    }
+
+    /// Δ log-likelihood of removing member `e` (refitting what covered it); `None`
+    /// when `e` is not a member.
+    pub fn removal(&self, e: usize, pool: Pool<'_>) -> Option<f64> {
+        let &pos = self.position.get(&e)?;
+        let w = self.weights[pos];
+        Some(match &self.cover[pos] {
+            Cover::One { rule, mask, .. } => {
+                let st = &self.rules[*rule];
+                let mut pats = st.patterns.clone();
+                *pats.entry(*mask).or_insert(0.0) -= w;
+                refit_ll(&pats, st.outcomes, self.p_min) - st.ll
+            }
+            Cover::Default { .. } => {
+                let (v, c) = if pool.examples[e].is_void() {
+                    (self.void - w, self.changed)
+                } else {
+                    (self.void, self.changed - w)
+                };
+                default_ll(v, c, self.p_min) - default_ll(self.void, self.changed, self.p_min)
+            }
+        })
+    }
+
+    /// The coverage edits for the coverage group of `rep`, when no rule covers it
+    /// (uniquely or not, the edits are empty otherwise): the most specific rule
+    /// `explained` for it, and every rule without the context literals `rep` violates.
+    pub fn coverage_edits(
+        &self,
+        rep: usize,
+        explained: Option<&Rule>,
+        pool: Pool<'_>,
+    ) -> Vec<CoverageEdit> {
+        let ex = &pool.examples[rep];
+        let mut out = Vec::new();
+        if !matches!(
+            self.rule_set.coverage(ex),
+            Coverage::Default { ambiguous: false }
+        ) {
+            return out;
+        }
+        if let Some(rule) = explained
+            && let Some(reach) = self.reach(rule, None, ex, pool)
+        {
+            out.push(CoverageEdit {
+                kind: CoverageKind::NewRule { rule: rule.clone() },
+                reach,
+            });
+        }
+        for (i, r) in self.rule_set.rules.iter().enumerate() {
+            let mut sub = Vec::new();
+            if !crate::logic::bind(&r.deictic, ex, &mut sub) {
+                continue;
+            }
+            let kept: Vec<Lit> = r
+                .context
+                .iter()
+                .copied()
+                .filter(|l| l.holds(&ex.before, &sub))
+                .collect();
+            let dropped = r.context.len() - kept.len();
+            if dropped == 0 {
+                continue;
+            }
+            let mut general = Rule::new(r.action, r.arity, r.deictic.clone(), kept);
+            general.outcomes = r.outcomes.clone();
+            general.noise = r.noise;
+            if let Some(reach) = self.reach(&general, Some(i), ex, pool) {
+                out.push(CoverageEdit {
+                    kind: CoverageKind::DropLiterals {
+                        rule: general,
+                        replaces: i,
+                        dropped,
+                    },
+                    reach,
+                });
+            }
+        }
+        out
+    }
+
+    /// The coverage change of `candidate` (replacing rule `replaces`, or added), for
+    /// the coverage group of `rep`.
+    fn reach(
+        &self,
+        candidate: &Rule,
+        replaces: Option<usize>,
+        rep: &Example,
+        pool: Pool<'_>,
+    ) -> Option<Reach> {
+        let sub_e = candidate.bind(rep)?;
+        let mut r = Reach {
+            sub: sub_e.0,
+            ..Reach::default()
+        };
+        let mut joined: BTreeMap<(usize, Option<Vec<Lit>>), Entry> = BTreeMap::new();
+        let mut losing: BTreeMap<usize, BTreeMap<u64, f64>> = BTreeMap::new();
+        for (&group, positions) in &self.groups {
+            let first = &pool.examples[self.members[positions[0]]];
+            let Some(sub) = candidate.bind(first) else {
+                continue;
+            };
+            for &pos in positions {
+                let e = self.members[pos];
+                let ex = &pool.examples[e];
+                let w = self.weights[pos];
+                let (into, gone) = if ex.is_void() {
+                    (&mut r.default_in.0, &mut r.default_out.0)
+                } else {
+                    (&mut r.default_in.1, &mut r.default_out.1)
+                };
+                match &self.cover[pos] {
+                    Cover::Default { ambiguous: false } => {
+                        *gone += w;
+                        let key = (group, lifted_change(ex, sub.objects()));
+                        joined
+                            .entry(key)
+                            .or_insert_with(|| Entry {
+                                rep: e,
+                                sub: sub.0.clone(),
+                                mask: 0,
+                                weight: 0.0,
+                            })
+                            .weight += w;
+                    }
+                    Cover::One { rule, mask, .. } if Some(*rule) != replaces => {
+                        *into += w;
+                        *losing.entry(*rule).or_default().entry(*mask).or_insert(0.0) += w;
+                    }
+                    _ => {}
+                }
+            }
+        }
+        for (rule, lost) in losing {
+            let st = &self.rules[rule];
+            let mut pats = st.patterns.clone();
+            for (m, w) in lost {
+                *pats.entry(m).or_insert(0.0) -= w;
+            }
+            r.displaced_ll += refit_ll(&pats, st.outcomes, self.p_min) - st.ll;
+        }
+        if replaces.is_none() {
+            let mut outs: Vec<Vec<Lit>> = joined.keys().filter_map(|k| k.1.clone()).collect();
+            outs.sort_unstable();
+            outs.dedup();
+            r.outcomes = outs;
+        }
+        r.joined = joined
+            .into_values()
+            .map(|mut entry| {
+                let ex = &pool.examples[entry.rep];
+                entry.mask = if replaces.is_none() {
+                    mask_over(&r.outcomes, ex, &entry.sub)
+                } else {
+                    candidate.outcome_mask(ex, &entry.sub)
+                };
+                entry
+            })
+            .collect();
+        Some(r)
+    }
+
+    /// Every way to add experience `e` (not a member) with weight `w`, priced; the
+    /// coverage edits are those of `e`'s coverage group.
+    pub fn additions<'e>(
+        &self,
+        e: usize,
+        w: f64,
+        edits: &'e [CoverageEdit],
+        pool: Pool<'_>,
+        alpha: f64,
+    ) -> Vec<Priced<'e>> {
+        let ex = &pool.examples[e];
+        let p_min = self.p_min;
+        let mut out = Vec::new();
+        match cover_of(self.rule_set, ex) {
+            Cover::One { rule, sub, mask } => {
+                let st = &self.rules[rule];
+                let mut pats = st.patterns.clone();
+                *pats.entry(mask).or_insert(0.0) += w;
+                out.push(Priced {
+                    addition: Addition::Refit { rule },
+                    cost: -(refit_ll(&pats, st.outcomes, p_min) - st.ll),
+                });
+                if mask == 0
+                    && st.outcomes < MAX_OUTCOMES
+                    && let Some(change) = lifted_change(ex, &sub)
+                {
+                    let bit = 1u64 << st.outcomes;
+                    let mut pats: BTreeMap<u64, f64> = BTreeMap::new();
+                    for entry in st.entries.values() {
+                        let explained =
+                            outcome_explains(&change, &pool.examples[entry.rep], &entry.sub);
+                        let m = entry.mask | if explained { bit } else { 0 };
+                        *pats.entry(m).or_insert(0.0) += entry.weight;
+                    }
+                    *pats.entry(bit).or_insert(0.0) += w;
+                    let cost = -(refit_ll(&pats, st.outcomes + 1, p_min) - st.ll);
+                    out.push(Priced {
+                        addition: Addition::NewOutcome { rule, change },
+                        cost,
+                    });
+                }
+            }
+            Cover::Default { ambiguous } => {
+                let (v, c) = if ex.is_void() {
+                    (self.void + w, self.changed)
+                } else {
+                    (self.void, self.changed + w)
+                };
+                let d0 = default_ll(self.void, self.changed, p_min);
+                out.push(Priced {
+                    addition: Addition::Default,
+                    cost: -(default_ll(v, c, p_min) - d0),
+                });
+                if ambiguous {
+                    return out;
+                }
+                for edit in edits {
+                    let reach = &edit.reach;
+                    let v = self.void - reach.default_out.0 + reach.default_in.0;
+                    let c = self.changed - reach.default_out.1 + reach.default_in.1;
+                    let dd = default_ll(v, c, p_min) - d0;
+                    let (rule_ll, lits) = match &edit.kind {
+                        CoverageKind::NewRule { rule } => (
+                            self.new_rule_ll(reach, ex, w, pool),
+                            rule.literal_count() as f64,
+                        ),
+                        CoverageKind::DropLiterals {
+                            rule,
+                            replaces,
+                            dropped,
+                        } => {
+                            let st = &self.rules[*replaces];
+                            let mut pats = st.patterns.clone();
+                            for entry in &reach.joined {
+                                *pats.entry(entry.mask).or_insert(0.0) += entry.weight;
+                            }
+                            *pats.entry(rule.outcome_mask(ex, &reach.sub)).or_insert(0.0) += w;
+                            (
+                                refit_ll(&pats, st.outcomes, p_min) - st.ll,
+                                -(*dropped as f64),
+                            )
+                        }
+                    };
+                    out.push(Priced {
+                        addition: Addition::Coverage(edit),
+                        cost: -(rule_ll + dd + reach.displaced_ll) + alpha * lits,
+                    });
+                }
+            }
+        }
+        out
+    }
+
+    /// The log-likelihood of a new rule on the members it takes and `ex` (weight `w`),
+    /// with one outcome per distinct change (`ex`'s last when it is new), refitted.
+    fn new_rule_ll(&self, reach: &Reach, ex: &Example, w: f64, pool: Pool<'_>) -> f64 {
+        let outcomes = new_rule_outcomes(reach, ex);
+        let extra = outcomes.len() > reach.outcomes.len() && reach.outcomes.len() < MAX_OUTCOMES;
+        let bit = 1u64 << reach.outcomes.len().min(MAX_OUTCOMES - 1);
+        let mut pats: BTreeMap<u64, f64> = BTreeMap::new();
+        for entry in &reach.joined {
+            let mut m = entry.mask;
+            if extra
+                && outcome_explains(
+                    &outcomes[reach.outcomes.len()],
+                    &pool.examples[entry.rep],
+                    &entry.sub,
+                )
+            {
+                m |= bit;
+            }
+            *pats.entry(m).or_insert(0.0) += entry.weight;
+        }
+        *pats
+            .entry(mask_over(&outcomes, ex, &reach.sub))
+            .or_insert(0.0) += w;
+        refit_ll(&pats, outcomes.len(), self.p_min)
+    }
+
+    /// The rule set after `addition` of experience `e`, its probabilities not refitted
+    /// (what the price assumes; [`RuleSet::refit`] on the members and `e` then gives
+    /// the priced log-likelihood).
+    pub fn apply(&self, addition: &Addition<'_>, e: usize, pool: Pool<'_>) -> RuleSet {
+        let mut rs = self.rule_set.clone();
+        match addition {
+            Addition::Refit { .. } | Addition::Default => {}
+            Addition::NewOutcome { rule, change } => {
+                rs.rules[*rule]
+                    .outcomes
+                    .push(Outcome::new(change.clone(), 0.0));
+            }
+            Addition::Coverage(edit) => match &edit.kind {
+                CoverageKind::NewRule { rule } => {
+                    let mut rule = rule.clone();
+                    rule.outcomes = new_rule_outcomes(&edit.reach, &pool.examples[e])
+                        .into_iter()
+                        .take(MAX_OUTCOMES)
+                        .map(|c| Outcome::new(c, 0.0))
+                        .collect();
+                    rs.rules.push(rule);
+                }
+                CoverageKind::DropLiterals { rule, replaces, .. } => {
+                    rs.rules[*replaces] = rule.clone();
+                }
+            },
+        }
+        rs
+    }
+}
+
+/// A new rule's outcomes: the joined members' distinct changes, then `ex`'s when new.
+fn new_rule_outcomes(reach: &Reach, ex: &Example) -> Vec<Vec<Lit>> {
+    let mut outs = reach.outcomes.clone();
+    if let Some(c) = lifted_change(ex, &reach.sub)
+        && reach.outcomes.binary_search(&c).is_err()
+    {
+        outs.push(c);
+    }
+    outs
+}
