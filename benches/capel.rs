@@ -6,7 +6,7 @@
     reason = "bench code: a failure should stop the run"
 )]
 
-#[path = "../tests/capel_world/mod.rs"]
+#[path = "../tests/support/capel_world.rs"]
 mod capel_world;
 
 use capel::cluster::{Params, Strategy};

@@ -3,7 +3,7 @@
 
 #![allow(clippy::unwrap_used, reason = "a bench fails loudly")]
 
-#[path = "../tests/sim_common/mod.rs"]
+#[path = "../tests/support/sim.rs"]
 mod common;
 
 use std::time::Instant;

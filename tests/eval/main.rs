@@ -1,0 +1,9 @@
+//! The paper's evaluation: planning tests, calibration, replay and resumable sweeps.
+
+#[path = "../support/mod.rs"]
+mod support;
+
+mod eval_calibration;
+mod eval_replay;
+mod eval_scores_hand_model;
+mod eval_sweep_resumes_identically;

@@ -1,0 +1,11 @@
+//! The simulator: URDF cabinets in rapier, mechanisms, force-controlled actions, collection and rendering.
+
+#[path = "../support/mod.rs"]
+mod support;
+
+mod box_blocks_door;
+mod collect_is_deterministic;
+mod collected_data_actuates_every_mechanism;
+mod handle_unlocks_door;
+mod latch_needs_axis_alignment;
+mod render_draws_the_scene;

@@ -1,0 +1,14 @@
+//! Helpers shared by the test crates: learner fixtures and ground truth (`learner`),
+//! the shipped furniture scenes (`sim`), and synthetic CAPEL worlds (`capel_world`).
+
+#![allow(
+    dead_code,
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::panic,
+    reason = "test helpers fail loudly; each test crate uses some of them"
+)]
+
+pub mod capel_world;
+pub mod learner;
+pub mod sim;

@@ -1,0 +1,10 @@
+//! The file formats: parsing, diagnostics, the canonical printer, round trips and the model diff.
+
+#[path = "../support/mod.rs"]
+mod support;
+
+mod diagnostics;
+mod golden_formats;
+mod learned_rules_round_trip;
+mod model_diff;
+mod roundtrip_props;
