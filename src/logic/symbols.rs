@@ -25,6 +25,72 @@ struct Named {
     arity: usize,
 }
 
+/// The id of an entry of a table of named symbols.
+trait TableId: Copy {
+    fn new(index: u16) -> Self;
+    fn index(self) -> usize;
+}
+
+impl TableId for PredId {
+    fn new(index: u16) -> Self {
+        PredId(index)
+    }
+    fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+impl TableId for ActionId {
+    fn new(index: u16) -> Self {
+        ActionId(index)
+    }
+    fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+/// Declares `name` with `arity` in one table of named symbols (predicates or actions):
+/// the existing id when the arity agrees, a new one otherwise.
+fn declare<Id: TableId>(
+    table: &mut Vec<Named>,
+    index: &mut HashMap<String, Id>,
+    name: &str,
+    arity: usize,
+    what: &'static str,
+) -> Result<Id, LogicError> {
+    if let Some(&id) = index.get(name) {
+        let expected = table[id.index()].arity;
+        if expected != arity {
+            return Err(LogicError::Arity {
+                name: name.to_string(),
+                expected,
+                found: arity,
+            });
+        }
+        return Ok(id);
+    }
+    if arity > MAX_ARITY {
+        return Err(LogicError::ArityLimit {
+            name: name.to_string(),
+            arity,
+            max: MAX_ARITY,
+        });
+    }
+    if table.len() >= MAX_SYMBOLS {
+        return Err(LogicError::TooMany {
+            what,
+            max: MAX_SYMBOLS,
+        });
+    }
+    let id = Id::new(table.len() as u16);
+    table.push(Named {
+        name: name.to_string(),
+        arity,
+    });
+    index.insert(name.to_string(), id);
+    Ok(id)
+}
+
 /// The symbol table of one learning problem.
 #[derive(Clone, Debug, Default)]
 pub struct Symbols {
@@ -58,72 +124,24 @@ impl Symbols {
 
     /// Declares a predicate (idempotent when the arity agrees).
     pub fn add_predicate(&mut self, name: &str, arity: usize) -> Result<PredId, LogicError> {
-        if let Some(&id) = self.pred_index.get(name) {
-            let expected = self.preds[id.0 as usize].arity;
-            if expected != arity {
-                return Err(LogicError::Arity {
-                    name: name.to_string(),
-                    expected,
-                    found: arity,
-                });
-            }
-            return Ok(id);
-        }
-        if arity > MAX_ARITY {
-            return Err(LogicError::ArityLimit {
-                name: name.to_string(),
-                arity,
-                max: MAX_ARITY,
-            });
-        }
-        if self.preds.len() >= MAX_SYMBOLS {
-            return Err(LogicError::TooMany {
-                what: "predicates",
-                max: MAX_SYMBOLS,
-            });
-        }
-        let id = PredId(self.preds.len() as u16);
-        self.preds.push(Named {
-            name: name.to_string(),
+        declare(
+            &mut self.preds,
+            &mut self.pred_index,
+            name,
             arity,
-        });
-        self.pred_index.insert(name.to_string(), id);
-        Ok(id)
+            "predicates",
+        )
     }
 
     /// Declares an action symbol (idempotent when the arity agrees).
     pub fn add_action(&mut self, name: &str, arity: usize) -> Result<ActionId, LogicError> {
-        if let Some(&id) = self.action_index.get(name) {
-            let expected = self.actions[id.0 as usize].arity;
-            if expected != arity {
-                return Err(LogicError::Arity {
-                    name: name.to_string(),
-                    expected,
-                    found: arity,
-                });
-            }
-            return Ok(id);
-        }
-        if arity > MAX_ARITY {
-            return Err(LogicError::ArityLimit {
-                name: name.to_string(),
-                arity,
-                max: MAX_ARITY,
-            });
-        }
-        if self.actions.len() >= MAX_SYMBOLS {
-            return Err(LogicError::TooMany {
-                what: "actions",
-                max: MAX_SYMBOLS,
-            });
-        }
-        let id = ActionId(self.actions.len() as u16);
-        self.actions.push(Named {
-            name: name.to_string(),
+        declare(
+            &mut self.actions,
+            &mut self.action_index,
+            name,
             arity,
-        });
-        self.action_index.insert(name.to_string(), id);
-        Ok(id)
+            "actions",
+        )
     }
 
     /// The object named `name`, interned on first use.

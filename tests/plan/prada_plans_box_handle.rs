@@ -9,7 +9,8 @@
 
 use std::path::Path;
 
-use capel::plan::{Planner, PradaParams, expectimax, first_action_value, plan};
+use capel::logic::State;
+use capel::plan::{GLit, Planner, PradaParams, expectimax, first_action_value, plan};
 use capel::syntax::{parse_domain, parse_formula, parse_model};
 
 const OBJECTS: [&str; 4] = ["o1", "o2", "o3", "o4"];
@@ -45,13 +46,8 @@ fn atoms(extra: &[&str]) -> Vec<String> {
     v
 }
 
-fn names(p: &Planner, plan: &capel::plan::Plan) -> Vec<String> {
-    plan.steps.iter().map(|s| p.describe(s.action)).collect()
-}
-
-#[test]
-fn opening_the_blocked_locked_door_moves_the_box_opens_the_handle_and_pulls() {
-    let mut p = planner();
+/// The task of the paper's Fig. 1: the door locked by its handle and blocked by the box.
+fn open_the_locked_blocked_door(p: &mut Planner) -> (State, Vec<GLit>) {
     let start = p
         .state(&atoms(&[
             "(jointClosed o2)",
@@ -63,6 +59,17 @@ fn opening_the_blocked_locked_door_moves_the_box_opens_the_handle_and_pulls() {
     let (goal, _) = p
         .goal(&parse_formula("(jointOpen o2)", "goal").unwrap())
         .unwrap();
+    (start, goal)
+}
+
+fn names(p: &Planner, plan: &capel::plan::Plan) -> Vec<String> {
+    plan.steps.iter().map(|s| p.describe(s.action)).collect()
+}
+
+#[test]
+fn opening_the_blocked_locked_door_moves_the_box_opens_the_handle_and_pulls() {
+    let mut p = planner();
+    let (start, goal) = open_the_locked_blocked_door(&mut p);
     let plan = plan(
         &p.grounding,
         &p.belief(&start),
@@ -217,17 +224,7 @@ fn a_goal_no_rule_reaches_has_value_zero() {
 #[test]
 fn planning_is_deterministic_and_a_prada_shortens() {
     let mut p = planner();
-    let start = p
-        .state(&atoms(&[
-            "(jointClosed o2)",
-            "(jointClosed o3)",
-            "(blocked o2)",
-            "(blocking o4)",
-        ]))
-        .unwrap();
-    let (goal, _) = p
-        .goal(&parse_formula("(jointOpen o2)", "goal").unwrap())
-        .unwrap();
+    let (start, goal) = open_the_locked_blocked_door(&mut p);
     let params = PradaParams {
         seed: 11,
         ..PradaParams::default()

@@ -9,11 +9,12 @@
 
 use std::path::{Path, PathBuf};
 
+use capel::diff::{Tolerance, diff_models};
 use capel::experience::Experience;
 use capel::logic::{Example, State, Symbols};
 use capel::rules::RuleSet;
-use capel::syntax::ast::{Conjunction, Domain, LearnedAction, OutcomeEffect};
-use capel::syntax::{parse_domain, parse_model, print_literal};
+use capel::syntax::ast::{Conjunction, Domain, LearnedAction, Model, ModelHeader, OutcomeEffect};
+use capel::syntax::{Real, Spanned, parse_domain, parse_model};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -106,82 +107,52 @@ pub fn sampled_examples(rs: &RuleSet, symbols: &mut Symbols, n: usize, seed: u64
         .collect()
 }
 
-/// `(context, deictic restrictions, [(changes, probability)])` of each rule, printed;
-/// noise is folded into the no-change outcome (sampling's noise changes nothing).
-pub type RuleShape = (String, Vec<String>, Vec<(String, f64)>);
-
-/// A conjunction's literals, printed and sorted.
-fn sorted(c: &Conjunction) -> String {
-    let mut lits: Vec<String> = c.literals.iter().map(print_literal).collect();
-    lits.sort();
-    lits.join(" ")
-}
-
-pub fn shapes(la: &LearnedAction) -> Vec<RuleShape> {
-    let mut out: Vec<RuleShape> = la
-        .rules
-        .iter()
-        .map(|r| {
-            let mut outcomes: Vec<(String, f64)> = Vec::new();
-            let mut noise = 0.0;
-            for o in &r.outcomes {
-                match &o.effect {
-                    OutcomeEffect::Noise => noise += o.probability.get(),
-                    OutcomeEffect::Changes(c) => outcomes.push((sorted(c), o.probability.get())),
-                }
-            }
-            match outcomes.iter_mut().find(|(c, _)| c.is_empty()) {
-                Some(o) => o.1 += noise,
-                None => outcomes.push((String::new(), noise)),
-            }
-            outcomes.retain(|(_, p)| *p > 0.0);
-            outcomes.sort_by(|a, b| a.0.cmp(&b.0));
-            let mut refs: Vec<String> = r.deictic.iter().map(|d| sorted(&d.restriction)).collect();
-            refs.sort();
-            (sorted(&r.context), refs, outcomes)
-        })
-        .collect();
-    out.sort_by(|a, b| (&a.0, &a.1).cmp(&(&b.0, &b.1)));
-    out
-}
-
 /// Asserts the learned action has the same rules (contexts, references, outcomes) as
-/// the ground truth, with every probability within `tol`.
+/// the ground truth, with every probability within `tol`, by `capel diff`'s semantics.
+/// Noise is folded into the no-change outcome first: sampled ground truth's noise
+/// changes nothing, so the two are indistinguishable in the data.
 pub fn assert_same_rules(learned: &LearnedAction, truth: &LearnedAction, tol: f64) {
-    let l = shapes(learned);
-    let t = shapes(truth);
-    let text = |s: &[RuleShape]| format!("{s:#?}");
-    assert_eq!(
-        l.len(),
-        t.len(),
-        "rule count differs:\nlearned {}\ntruth {}",
-        text(&l),
-        text(&t)
-    );
-    for (lr, tr) in l.iter().zip(&t) {
-        assert_eq!(
-            (&lr.0, &lr.1),
-            (&tr.0, &tr.1),
-            "contexts differ:\nlearned {}\ntruth {}",
-            text(&l),
-            text(&t)
-        );
-        let names = |r: &RuleShape| r.2.iter().map(|o| o.0.clone()).collect::<Vec<_>>();
-        assert_eq!(
-            names(lr),
-            names(tr),
-            "outcomes differ:\nlearned {}\ntruth {}",
-            text(&l),
-            text(&t)
-        );
-        for (lo, to) in lr.2.iter().zip(&tr.2) {
-            assert!(
-                (lo.1 - to.1).abs() <= tol,
-                "probability of {} is {}, truth {}",
-                lo.0,
-                lo.1,
-                to.1
-            );
+    let model = |la: &LearnedAction| Model {
+        name: la.name.clone(),
+        header: ModelHeader::default(),
+        actions: vec![noise_as_no_change(la)],
+        comments: Default::default(),
+        loc: Default::default(),
+    };
+    let tol = Tolerance {
+        probability: tol,
+        ..Tolerance::default()
+    };
+    let d = diff_models(&model(learned), &model(truth), tol);
+    assert!(d.is_empty(), "learned rules differ from the truth:\n{d}");
+}
+
+fn noise_as_no_change(la: &LearnedAction) -> LearnedAction {
+    let mut la = la.clone();
+    for r in &mut la.rules {
+        let noise: f64 = r
+            .outcomes
+            .iter()
+            .filter(|o| matches!(o.effect, OutcomeEffect::Noise))
+            .map(|o| o.probability.get())
+            .sum();
+        r.outcomes
+            .retain(|o| !matches!(o.effect, OutcomeEffect::Noise));
+        match r
+            .outcomes
+            .iter_mut()
+            .find(|o| matches!(&o.effect, OutcomeEffect::Changes(c) if c.literals.is_empty()))
+        {
+            Some(o) => o.probability = Spanned::unspanned(Real(o.probability.get() + noise)),
+            None if noise > 0.0 => {
+                let mut o = r.outcomes[0].clone();
+                o.effect = OutcomeEffect::Changes(Conjunction::default());
+                o.probability = Spanned::unspanned(Real(noise));
+                r.outcomes.push(o);
+            }
+            None => {}
         }
+        r.outcomes.retain(|o| o.probability.get() > 0.0);
     }
+    la
 }
