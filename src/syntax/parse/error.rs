@@ -1,0 +1,192 @@
+//! Syntax errors: pest's error turned into one [`Problem`] with readable token names.
+
+use super::grammar::{CapelParser, Rule as G};
+use crate::syntax::diagnostics::{Problem, Source};
+use crate::syntax::span::Span;
+use pest::Parser as _;
+
+/// A readable name for a grammar rule in "expected ..." messages.
+fn token_name(r: G) -> String {
+    let fixed = match r {
+        G::name => "a name",
+        G::variable => "a variable (`?x`)",
+        G::number => "a number",
+        G::integer => "a whole number",
+        G::string | G::string_body => "a quoted string",
+        G::keyword | G::property => "a `:keyword`",
+        G::vector3 => "three numbers `(x y z)`",
+        G::atom => "an atom `(pred ...)`",
+        G::negation => "`(not ...)`",
+        G::literal => "a literal",
+        G::conjunction => "`(and ...)`",
+        G::formula => "a formula",
+        G::noise => "`noise`",
+        G::outcome => "an outcome `(p CHANGES)`",
+        G::deictic_ref => "a deictic reference `(?y RESTRICTION)`",
+        G::rule => "`(rule ...)`",
+        G::default_rule => "`(default ...)`",
+        G::learned_action => "`(action ...)`",
+        G::predicate_decl => "a predicate `(name ?arg ...)`",
+        G::types => "`(:types ...)`",
+        G::predicates => "`(:predicates ...)`",
+        G::action_decl => "`(:action ...)`",
+        G::domain => "`(domain ...)`",
+        G::model => "`(model ...)`",
+        G::scenario => "`(scenario ...)`",
+        G::list => "a list `( ... )`",
+        G::EOI => "end of file",
+        G::action_clause => "`:action`",
+        G::deictic_clause => "`:deictic`",
+        G::context_clause => "`:context`",
+        G::outcomes_clause => "`:outcomes`",
+        G::model_instance => "a model `(name \"file.urdf\" ...)`",
+        G::object_decl => "an object `(name type ...)`",
+        _ => "",
+    };
+    if !fixed.is_empty() {
+        return fixed.to_string();
+    }
+    let raw = format!("{r:?}");
+    match raw.strip_prefix("kw_") {
+        Some("action_key") => "`:action`".to_string(),
+        Some(word) => {
+            let sections = [
+                "types",
+                "predicates",
+                "deictic",
+                "context",
+                "outcomes",
+                "models",
+                "objects",
+                "relations",
+                "locks",
+                "blocks",
+                "configs",
+                "collect",
+                "tasks",
+                "expect",
+            ];
+            if sections.contains(&word) {
+                format!("`:{word}`")
+            } else {
+                format!("`{word}`")
+            }
+        }
+        None => format!("`{}`", raw.replace('_', " ")),
+    }
+}
+
+/// Parses again with pest's error detail on, which also records the literal tokens
+/// (`)`, `:action`) that were expected. It costs time, so only failing inputs pay it.
+pub(super) fn detailed_error(start: G, text: &str) -> pest::error::Error<G> {
+    pest::set_error_detail(true);
+    let result = CapelParser::parse(start, text);
+    pest::set_error_detail(false);
+    match result {
+        Err(e) => e,
+        // INVARIANT: the same input failed a moment ago; report a generic error if not.
+        Ok(_) => pest::error::Error::new_from_pos(
+            pest::error::ErrorVariant::CustomError {
+                message: "syntax error".to_string(),
+            },
+            pest::Position::from_start(text),
+        ),
+    }
+}
+
+pub(super) fn syntax_error(e: pest::error::Error<G>, src: &Source) -> Problem {
+    let literals: Vec<String> = e
+        .parse_attempts()
+        .map(|a| {
+            a.expected_tokens()
+                .into_iter()
+                .map(|t| t.to_string())
+                // Parentheses and `:keywords`; words and number pieces are named by rules.
+                .filter(|t| t == "(" || t == ")" || (t.starts_with(':') && t.len() > 1))
+                .map(|t| format!("`{t}`"))
+                .collect()
+        })
+        .unwrap_or_default();
+    let span = match e.location {
+        pest::error::InputLocation::Pos(p) => Span::new(p, p),
+        pest::error::InputLocation::Span((a, b)) => Span::new(a, b),
+    };
+    let text = src.inner();
+    // Point at the whole offending token, not just its first byte.
+    let end = text[span.start.min(text.len())..]
+        .char_indices()
+        .find(|&(i, c)| c.is_whitespace() || (i > 0 && (c == '(' || c == ')')))
+        .map(|(i, c)| span.start + if i == 0 { c.len_utf8() } else { i })
+        .unwrap_or(text.len());
+    let span = Span::new(
+        span.start.min(text.len()),
+        end.max(span.start).min(text.len()),
+    );
+    let found = if span.start >= text.len() {
+        "end of file".to_string()
+    } else {
+        format!("`{}`", &text[span.start..span.end])
+    };
+    match e.variant {
+        pest::error::ErrorVariant::ParsingError {
+            positives,
+            negatives,
+        } => {
+            let mut expected: Vec<String> = positives
+                .into_iter()
+                .filter(|r| !matches!(r, G::COMMENT | G::WHITESPACE | G::comment_text))
+                .map(token_name)
+                .collect();
+            expected.extend(literals);
+            expected.sort();
+            expected.dedup();
+            let list = match expected.len() {
+                0 => String::new(),
+                1 => expected[0].clone(),
+                _ => {
+                    let (last, rest) = expected
+                        .split_last()
+                        .map(|(l, r)| (l.clone(), r.to_vec()))
+                        .unwrap_or_default();
+                    format!("{} or {last}", rest.join(", "))
+                }
+            };
+            let unexpected: Vec<String> = negatives.into_iter().map(token_name).collect();
+            let message = if list.is_empty() {
+                format!("unexpected {found}")
+            } else {
+                format!("expected {list}, found {found}")
+            };
+            let mut p = Problem::error("capel::syntax", message, span)
+                .label(if list.is_empty() {
+                    "not expected here".to_string()
+                } else {
+                    format!("expected {list}")
+                })
+                .in_source(src);
+            p = p.help(if !unexpected.is_empty() {
+                format!("{} cannot appear here", unexpected.join(", "))
+            } else if found == "end of file" {
+                "a `(` is missing its `)`".to_string()
+            } else {
+                syntax_help(&found)
+            });
+            p
+        }
+        pest::error::ErrorVariant::CustomError { message } => {
+            Problem::error("capel::syntax", message, span)
+                .label("here")
+                .in_source(src)
+        }
+    }
+}
+
+fn syntax_help(found: &str) -> String {
+    if found.starts_with("`?") {
+        "variables appear as arguments of atoms and in `:deictic` references".to_string()
+    } else if found == "`)`" {
+        "a form is missing something before its `)`; see README.md for the file formats".to_string()
+    } else {
+        "see README.md, section \"File formats\", for what may appear here".to_string()
+    }
+}

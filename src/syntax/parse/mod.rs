@@ -1,0 +1,238 @@
+//! Step one: text -> pest pairs -> spanned AST. The only module that touches pest.
+//!
+//! Syntax errors come from pest (one per file: pest stops at the first) and are mapped in
+//! [`error`]; errors found while building the AST (unknown or repeated properties, values
+//! of the wrong shape, missing clauses) are all collected and reported together. The
+//! builder files mirror `ast/`: [`formula`], [`domain`], [`model`], [`scenario`], with
+//! the `:key value` engine they share in [`property`].
+
+mod domain;
+mod error;
+mod formula;
+mod model;
+mod property;
+mod scenario;
+
+use pest::Parser as _;
+use pest::iterators::Pair;
+
+use super::ast::{Comments, Conjunction, File, Ident};
+use super::diagnostics::{Diagnostics, Problem, Source, source};
+use super::span::{Loc, Span, Spanned};
+
+use error::{detailed_error, syntax_error};
+
+pub use scenario::DEFAULT_MAX_ACTIONS;
+
+/// The parser pest derives from `grammar/capel.pest`. Its `Rule` enum names grammar
+/// rules; it is used as `G` here so that it never meets the AST's rules.
+mod grammar {
+    #[derive(pest_derive::Parser)]
+    #[grammar = "../grammar/capel.pest"]
+    pub struct CapelParser;
+}
+
+use grammar::{CapelParser, Rule as G};
+
+/// Parses one file of any kind. `path` names the file in diagnostics.
+pub fn parse_file(text: &str, path: &str) -> Result<File, Diagnostics> {
+    let src = source(path, text);
+    let mut pairs = match CapelParser::parse(G::file, text) {
+        Ok(pairs) => pairs,
+        Err(_) => return Err(syntax_error(detailed_error(G::file, text), &src).into()),
+    };
+    let mut b = Builder::new(src.clone());
+    let mut file = None;
+    let mut comments = Vec::new();
+    if let Some(file_pair) = pairs.next() {
+        for item in file_pair.into_inner() {
+            match item.as_rule() {
+                G::COMMENT => comments.push(comment_text(&item)),
+                G::domain => file = Some(File::Domain(b.domain(item, take(&mut comments)))),
+                G::model => file = Some(File::Model(b.model(item, take(&mut comments)))),
+                G::scenario => file = Some(File::Scenario(b.scenario(item, take(&mut comments)))),
+                _ => {}
+            }
+        }
+    }
+    let diagnostics = Diagnostics::new(b.problems);
+    match file {
+        Some(file) => diagnostics.into_result(file),
+        None => Err(
+            Problem::error("capel::syntax", "empty file", Span::default())
+                .in_source(&src)
+                .into(),
+        ),
+    }
+}
+
+/// Parses a file that must be a domain.
+pub fn parse_domain(text: &str, path: &str) -> Result<super::ast::Domain, Diagnostics> {
+    match parse_file(text, path)? {
+        File::Domain(d) => Ok(d),
+        other => Err(wrong_kind(&other, "domain", text, path)),
+    }
+}
+
+/// Parses a file that must be a model (rule file).
+pub fn parse_model(text: &str, path: &str) -> Result<super::ast::Model, Diagnostics> {
+    match parse_file(text, path)? {
+        File::Model(m) => Ok(m),
+        other => Err(wrong_kind(&other, "model", text, path)),
+    }
+}
+
+/// Parses a file that must be a scenario.
+pub fn parse_scenario(text: &str, path: &str) -> Result<super::ast::Scenario, Diagnostics> {
+    match parse_file(text, path)? {
+        File::Scenario(s) => Ok(s),
+        other => Err(wrong_kind(&other, "scenario", text, path)),
+    }
+}
+
+/// Parses a goal or condition: a conjunction or a single literal, e.g. from `--goal`.
+pub fn parse_formula(text: &str, path: &str) -> Result<Conjunction, Diagnostics> {
+    let src = source(path, text);
+    let mut pairs = match CapelParser::parse(G::formula_input, text) {
+        Ok(pairs) => pairs,
+        Err(_) => return Err(syntax_error(detailed_error(G::formula_input, text), &src).into()),
+    };
+    let mut b = Builder::new(src);
+    let formula = pairs
+        .next()
+        .and_then(|p| p.into_inner().find(|p| p.as_rule() == G::formula));
+    let conj = formula.map(|f| b.formula(f)).unwrap_or_default();
+    Diagnostics::new(b.problems).into_result(conj)
+}
+
+fn wrong_kind(file: &File, expected: &str, text: &str, path: &str) -> Diagnostics {
+    let src = source(path, text);
+    Problem::error(
+        "capel::syntax::kind",
+        format!("expected a {expected} file, found a {} file", file.kind()),
+        file.name().span,
+    )
+    .label(format!("this is a {}", file.kind()))
+    .help(format!("pass a file that starts with `({expected} ...`"))
+    .in_source(&src)
+    .into()
+}
+
+/// Builds the AST of one file from its pairs, collecting every problem it finds.
+struct Builder {
+    src: Source,
+    problems: Vec<Problem>,
+}
+
+impl Builder {
+    fn new(src: Source) -> Self {
+        Builder {
+            src,
+            problems: Vec::new(),
+        }
+    }
+
+    fn problem(&mut self, p: Problem) {
+        self.problems.push(p.in_source(&self.src));
+    }
+}
+
+/// A form `(KEYWORD NAME PROPERTY... CHILD...)` taken apart: its location, name and
+/// property pairs, and its other children each with the comments written before it.
+struct Form<'a> {
+    loc: Loc,
+    name: Ident,
+    props: Vec<Pair<'a, G>>,
+    children: Vec<(Vec<String>, Pair<'a, G>)>,
+}
+
+impl<'a> Form<'a> {
+    fn of(pair: Pair<'a, G>) -> Self {
+        let mut form = Form {
+            loc: Loc(span_of(&pair)),
+            name: Ident::default(),
+            props: Vec::new(),
+            children: Vec::new(),
+        };
+        let mut pending = Vec::new();
+        for item in children(pair) {
+            match item.as_rule() {
+                G::COMMENT => pending.push(comment_text(&item)),
+                G::name if form.name.node.is_empty() => form.name = ident(&item),
+                G::property => form.props.push(item),
+                _ => form.children.push((std::mem::take(&mut pending), item)),
+            }
+        }
+        form
+    }
+}
+
+/// The comments gathered so far, handed to the item that follows them.
+fn take(v: &mut Vec<String>) -> Comments {
+    Comments(std::mem::take(v))
+}
+
+fn comment_text(pair: &Pair<'_, G>) -> String {
+    let text = pair
+        .clone()
+        .into_inner()
+        .next()
+        .map(|p| p.as_str())
+        .unwrap_or("");
+    text.strip_prefix(' ')
+        .unwrap_or(text)
+        .trim_end()
+        .to_string()
+}
+
+fn span_of(pair: &Pair<'_, G>) -> Span {
+    pair.as_span().into()
+}
+
+fn ident(pair: &Pair<'_, G>) -> Ident {
+    Spanned::new(pair.as_str().to_string(), span_of(pair))
+}
+
+/// A variable's name without its `?`.
+fn variable(pair: &Pair<'_, G>) -> Ident {
+    Spanned::new(pair.as_str()[1..].to_string(), span_of(pair))
+}
+
+/// The children of a pair without keywords (fixed words carry no content).
+fn children<'a>(pair: Pair<'a, G>) -> impl Iterator<Item = Pair<'a, G>> {
+    pair.into_inner().filter(|p| !is_keyword(p.as_rule()))
+}
+
+/// The fixed words of the grammar (`kw_*` rules).
+fn is_keyword(r: G) -> bool {
+    matches!(
+        r,
+        G::kw_action
+            | G::kw_action_key
+            | G::kw_and
+            | G::kw_block
+            | G::kw_blocks
+            | G::kw_collect
+            | G::kw_config
+            | G::kw_configs
+            | G::kw_context
+            | G::kw_default
+            | G::kw_deictic
+            | G::kw_domain
+            | G::kw_expect
+            | G::kw_lock
+            | G::kw_locks
+            | G::kw_model
+            | G::kw_models
+            | G::kw_not
+            | G::kw_objects
+            | G::kw_outcomes
+            | G::kw_predicates
+            | G::kw_relations
+            | G::kw_rule
+            | G::kw_scenario
+            | G::kw_task
+            | G::kw_tasks
+            | G::kw_types
+    )
+}
