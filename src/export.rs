@@ -177,7 +177,7 @@ fn product(choices: &[Vec<Option<String>>]) -> Vec<Vec<Option<String>>> {
 /// probabilities sum to at most 1 (an excess of the printed rounding is taken from the
 /// largest).
 fn effects(
-    r: &crate::syntax::ast::Rule,
+    r: &crate::syntax::ast::RuleDecl,
     names: &[(String, String)],
     types: &[&str],
 ) -> Vec<(f64, String)> {
@@ -219,7 +219,7 @@ struct RuleView<'a> {
 }
 
 impl<'a> RuleView<'a> {
-    fn new(r: &'a crate::syntax::ast::Rule) -> Self {
+    fn new(r: &'a crate::syntax::ast::RuleDecl) -> Self {
         let vars: Vec<String> = r.bound_variables().iter().map(|v| v.to_string()).collect();
         let refs: Vec<Vec<&Literal>> = r
             .deictic

@@ -68,7 +68,7 @@ fn conj(vars: Vec<String>) -> impl Strategy<Value = Conjunction> {
     prop::collection::vec(literal(vars), 0..4).prop_map(Conjunction::new)
 }
 
-fn outcomes(vars: Vec<String>) -> impl Strategy<Value = Vec<Outcome>> {
+fn outcomes(vars: Vec<String>) -> impl Strategy<Value = Vec<OutcomeDecl>> {
     (
         prop::collection::vec(conj(vars), 1..4),
         any::<bool>(),
@@ -77,19 +77,19 @@ fn outcomes(vars: Vec<String>) -> impl Strategy<Value = Vec<Outcome>> {
         .prop_map(|(changes, noise, weights)| {
             let n = changes.len() + usize::from(noise);
             let ps = round_distribution(&weights[..n]);
-            let mut os: Vec<Outcome> = changes
+            let mut os: Vec<OutcomeDecl> = changes
                 .into_iter()
                 .zip(&ps)
-                .map(|(c, p)| Outcome::new(*p, OutcomeEffect::Changes(c)))
+                .map(|(c, p)| OutcomeDecl::new(*p, OutcomeEffect::Changes(c)))
                 .collect();
             if noise {
-                os.push(Outcome::new(ps[n - 1], OutcomeEffect::Noise));
+                os.push(OutcomeDecl::new(ps[n - 1], OutcomeEffect::Noise));
             }
             os
         })
 }
 
-fn rule(action: String) -> impl Strategy<Value = capel::syntax::ast::Rule> {
+fn rule(action: String) -> impl Strategy<Value = capel::syntax::ast::RuleDecl> {
     let args = prop::collection::vec(name(), 0..3).prop_map(|mut v| {
         v.dedup();
         v
@@ -114,7 +114,7 @@ fn rule(action: String) -> impl Strategy<Value = capel::syntax::ast::Rule> {
                 .collect::<Vec<_>>();
             let action = Atom::new(&action, args.iter().map(|a| Term::var(a)).collect());
             (deictic, conj(all.clone()), outcomes(all)).prop_map(
-                move |(deictic, context, outcomes)| capel::syntax::ast::Rule {
+                move |(deictic, context, outcomes)| capel::syntax::ast::RuleDecl {
                     name: rname.clone().map(sp),
                     action: action.clone(),
                     deictic,
@@ -132,7 +132,7 @@ fn learned_action() -> impl Strategy<Value = LearnedAction> {
     name().prop_flat_map(|n| {
         (
             prop::collection::vec(rule(n.clone()), 0..3),
-            prop::option::of(outcomes(vec![]).prop_map(|os| DefaultRule {
+            prop::option::of(outcomes(vec![]).prop_map(|os| DefaultRuleDecl {
                 outcomes: os,
                 loc: Loc::default(),
             })),

@@ -3,7 +3,8 @@
 
 use super::{Checker, list, plural};
 use crate::syntax::ast::{
-    Conjunction, DefaultRule, Domain, LearnedAction, Model, Outcome, OutcomeEffect, Rule, Term,
+    Conjunction, DefaultRuleDecl, Domain, LearnedAction, Model, OutcomeDecl, OutcomeEffect,
+    RuleDecl, Term,
 };
 use crate::syntax::{Problem, Span};
 
@@ -139,7 +140,7 @@ impl Checker {
         );
     }
 
-    fn rule(&mut self, r: &Rule, a: &LearnedAction, arity: Option<usize>, d: &Domain) {
+    fn rule(&mut self, r: &RuleDecl, a: &LearnedAction, arity: Option<usize>, d: &Domain) {
         let act = &r.action;
         if !act.predicate.node.is_empty() && act.predicate.node != a.name.node {
             self.report(
@@ -274,7 +275,7 @@ impl Checker {
         }
     }
 
-    fn default_rule(&mut self, def: &DefaultRule) {
+    fn default_rule(&mut self, def: &DefaultRuleDecl) {
         for o in &def.outcomes {
             if let OutcomeEffect::Changes(c) = &o.effect
                 && !c.is_empty()
@@ -292,7 +293,7 @@ impl Checker {
 
     /// Probabilities in [0, 1] summing to one; one noise outcome at most; no outcome that
     /// both adds and deletes a literal; no two outcomes with the same changes.
-    fn outcomes(&mut self, os: &[Outcome], head: Span, is_default: bool) {
+    fn outcomes(&mut self, os: &[OutcomeDecl], head: Span, is_default: bool) {
         let mut sum = 0.0;
         for o in os {
             let p = o.probability.node.quantized();
@@ -348,7 +349,7 @@ impl Checker {
                 }),
             );
         }
-        let noises: Vec<&Outcome> = os.iter().filter(|o| o.is_noise()).collect();
+        let noises: Vec<&OutcomeDecl> = os.iter().filter(|o| o.is_noise()).collect();
         if let Some(second) = noises.get(1) {
             self.report(
                 Problem::error("capel::check::outcome", "two noise outcomes", second.loc.0)

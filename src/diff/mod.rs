@@ -14,7 +14,7 @@ use std::fmt;
 pub use assignment::assign;
 
 use crate::syntax::ast::{
-    Conjunction, LearnedAction, Literal, Model, Outcome, OutcomeEffect, Rule, Term,
+    Conjunction, LearnedAction, Literal, Model, OutcomeDecl, OutcomeEffect, RuleDecl, Term,
 };
 use crate::syntax::{Real, print_literal};
 
@@ -312,12 +312,12 @@ fn action(d: &mut ModelDiff, x: &LearnedAction, y: &LearnedAction, tol: Toleranc
     }
 }
 
-fn keyed_rules(a: &LearnedAction) -> BTreeMap<String, &Rule> {
+fn keyed_rules(a: &LearnedAction) -> BTreeMap<String, &RuleDecl> {
     a.rules.iter().map(|r| (rule_key(r), r)).collect()
 }
 
 /// Variables of a rule renamed to `?v1, ?v2, ...` in binding order.
-fn renaming(r: &Rule) -> BTreeMap<String, String> {
+fn renaming(r: &RuleDecl) -> BTreeMap<String, String> {
     r.bound_variables()
         .into_iter()
         .enumerate()
@@ -348,7 +348,7 @@ fn renamed_set(c: &Conjunction, names: &BTreeMap<String, String>) -> Vec<String>
     v
 }
 
-fn rule_key(r: &Rule) -> String {
+fn rule_key(r: &RuleDecl) -> String {
     let names = renaming(r);
     let deictic: Vec<String> = r
         .deictic
@@ -371,7 +371,7 @@ fn rule_key(r: &Rule) -> String {
 }
 
 /// A rule as the diff names it, in its own file's variable names.
-fn rule_label(r: &Rule) -> String {
+fn rule_label(r: &RuleDecl) -> String {
     let mut s = crate::syntax::print_atom(&r.action);
     if !r.deictic.is_empty() {
         let refs: Vec<String> = r
@@ -394,7 +394,7 @@ fn rule_label(r: &Rule) -> String {
     s
 }
 
-fn outcome_key(o: &Outcome, names: &BTreeMap<String, String>) -> String {
+fn outcome_key(o: &OutcomeDecl, names: &BTreeMap<String, String>) -> String {
     match &o.effect {
         OutcomeEffect::Noise => "noise".to_string(),
         OutcomeEffect::Changes(c) => {
@@ -406,17 +406,23 @@ fn outcome_key(o: &Outcome, names: &BTreeMap<String, String>) -> String {
 fn outcomes(
     d: &mut ModelDiff,
     scope: &str,
-    oa: &[Outcome],
-    ra: &Rule,
-    ob: &[Outcome],
-    rb: &Rule,
+    oa: &[OutcomeDecl],
+    ra: &RuleDecl,
+    ob: &[OutcomeDecl],
+    rb: &RuleDecl,
     tol: Tolerance,
 ) {
     let (na, nb) = (renaming(ra), renaming(rb));
     compare_outcomes(d, scope, oa, &na, ob, &nb, tol);
 }
 
-fn outcomes_plain(d: &mut ModelDiff, scope: &str, oa: &[Outcome], ob: &[Outcome], tol: Tolerance) {
+fn outcomes_plain(
+    d: &mut ModelDiff,
+    scope: &str,
+    oa: &[OutcomeDecl],
+    ob: &[OutcomeDecl],
+    tol: Tolerance,
+) {
     let none = BTreeMap::new();
     compare_outcomes(d, scope, oa, &none, ob, &none, tol);
 }
@@ -424,19 +430,19 @@ fn outcomes_plain(d: &mut ModelDiff, scope: &str, oa: &[Outcome], ob: &[Outcome]
 fn compare_outcomes(
     d: &mut ModelDiff,
     scope: &str,
-    oa: &[Outcome],
+    oa: &[OutcomeDecl],
     na: &BTreeMap<String, String>,
-    ob: &[Outcome],
+    ob: &[OutcomeDecl],
     nb: &BTreeMap<String, String>,
     tol: Tolerance,
 ) {
-    let keyed = |os: &[Outcome], names: &BTreeMap<String, String>| -> BTreeMap<String, f64> {
+    let keyed = |os: &[OutcomeDecl], names: &BTreeMap<String, String>| -> BTreeMap<String, f64> {
         os.iter()
             .map(|o| (outcome_key(o, names), o.probability.node.quantized()))
             .collect()
     };
     let (ka, kb) = (keyed(oa, na), keyed(ob, nb));
-    let label = |o: &Outcome| match &o.effect {
+    let label = |o: &OutcomeDecl| match &o.effect {
         OutcomeEffect::Noise => "noise".to_string(),
         OutcomeEffect::Changes(c) => crate::syntax::print_conjunction(c),
     };

@@ -6,8 +6,8 @@ use std::fmt::Write as _;
 use super::{LibpradaError, PLit, parse_lits, var_char};
 use crate::rules::var_name;
 use crate::syntax::ast::{
-    Atom, Comments, Conjunction, DefaultRule, DeicticRef, Domain, LearnedAction, Literal, Model,
-    ModelHeader, Outcome, OutcomeEffect, Rule, Term,
+    Atom, Comments, Conjunction, DefaultRuleDecl, DeicticRef, Domain, LearnedAction, Literal,
+    Model, ModelHeader, OutcomeDecl, OutcomeEffect, RuleDecl, Term,
 };
 use crate::syntax::{Loc, Real, Spanned, canonical_model, parse_model, print_model};
 
@@ -196,7 +196,7 @@ fn is_var(a: &str) -> bool {
 /// to 1 only within libPRADA's printed precision, which `:strategy libprada` allows),
 /// outcomes with the same changes merged (their probabilities add, as in the
 /// likelihood). Returns the outcomes and a note when something was changed.
-fn outcomes_ast(outs: &[(f64, Vec<Literal>)], noise: f64) -> (Vec<Outcome>, Option<String>) {
+fn outcomes_ast(outs: &[(f64, Vec<Literal>)], noise: f64) -> (Vec<OutcomeDecl>, Option<String>) {
     let mut merged: Vec<(f64, Vec<Literal>)> = Vec::new();
     let mut note = None;
     for (p, lits) in outs {
@@ -219,18 +219,18 @@ fn outcomes_ast(outs: &[(f64, Vec<Literal>)], noise: f64) -> (Vec<Outcome>, Opti
             ));
         }
     }
-    let mut out: Vec<Outcome> = merged
+    let mut out: Vec<OutcomeDecl> = merged
         .into_iter()
-        .map(|(p, l)| Outcome::new(p, OutcomeEffect::Changes(Conjunction::new(l))))
+        .map(|(p, l)| OutcomeDecl::new(p, OutcomeEffect::Changes(Conjunction::new(l))))
         .collect();
-    out.push(Outcome::new(noise, OutcomeEffect::Noise));
+    out.push(OutcomeDecl::new(noise, OutcomeEffect::Noise));
     (out, note)
 }
 
-fn default_ast(b: &Block) -> DefaultRule {
+fn default_ast(b: &Block) -> DefaultRuleDecl {
     let no_change: f64 = b.outcomes.iter().map(|(p, _)| p).sum();
     let (outcomes, _) = outcomes_ast(&[(no_change, Vec::new())], b.noise);
-    DefaultRule {
+    DefaultRuleDecl {
         outcomes,
         loc: Loc::default(),
     }
@@ -385,7 +385,7 @@ pub fn prada_to_model(
         if let Some(n) = note {
             notes.push(format!("{label}: {n}"));
         }
-        let rule = Rule {
+        let rule = RuleDecl {
             name: None,
             action: Atom::new(
                 &action.pred,
@@ -583,7 +583,7 @@ pub fn model_to_prada(model: &Model) -> Result<(String, Vec<String>), LibpradaEr
             }
             let mut outcomes = Vec::new();
             let mut noise = 0.0;
-            let has_noise = r.outcomes.iter().any(Outcome::is_noise);
+            let has_noise = r.outcomes.iter().any(OutcomeDecl::is_noise);
             for o in &r.outcomes {
                 match &o.effect {
                     OutcomeEffect::Noise => noise += o.probability.node.get(),

@@ -47,7 +47,7 @@ fn conj(lits: &[Lit], symbols: &Symbols) -> Conjunction {
 
 /// `[(p, Some(changes))..., (p_noise, None)]`, rounded to printed precision, without
 /// outcomes that round to zero (noise is always kept).
-fn outcomes_to_ast(outcomes: &[(f64, Option<Conjunction>)]) -> Vec<ast::Outcome> {
+fn outcomes_to_ast(outcomes: &[(f64, Option<Conjunction>)]) -> Vec<ast::OutcomeDecl> {
     let probs: Vec<f64> = outcomes.iter().map(|(p, _)| p.max(0.0)).collect();
     let rounded = round_distribution(&probs);
     let mut out: Vec<(f64, ast::OutcomeEffect)> = outcomes
@@ -69,17 +69,17 @@ fn outcomes_to_ast(outcomes: &[(f64, Option<Conjunction>)]) -> Vec<ast::Outcome>
         an.cmp(&bn).then(b.0.total_cmp(&a.0))
     });
     out.into_iter()
-        .map(|(p, e)| ast::Outcome::new(p, e))
+        .map(|(p, e)| ast::OutcomeDecl::new(p, e))
         .collect()
 }
 
 impl Rule {
-    pub fn to_ast(&self, symbols: &Symbols) -> ast::Rule {
+    pub fn to_ast(&self, symbols: &Symbols) -> ast::RuleDecl {
         self.to_ast_as(symbols, symbols.action_name(self.action))
     }
 
     /// The rule with its action written as `name` (a learned action `c3`, say).
-    pub fn to_ast_as(&self, symbols: &Symbols, name: &str) -> ast::Rule {
+    pub fn to_ast_as(&self, symbols: &Symbols, name: &str) -> ast::RuleDecl {
         let action = Atom::new(
             name,
             (0..self.arity).map(|i| Term::var(&var_name(i))).collect(),
@@ -100,7 +100,7 @@ impl Rule {
             .map(|o| (o.probability, Some(conj(&o.changes, symbols))))
             .collect();
         outcomes.push((self.noise, None));
-        ast::Rule {
+        ast::RuleDecl {
             name: None,
             action,
             deictic,
@@ -141,7 +141,7 @@ impl RuleSet {
                 .iter()
                 .map(|r| r.to_ast_as(symbols, name))
                 .collect(),
-            default: Some(ast::DefaultRule {
+            default: Some(ast::DefaultRuleDecl {
                 outcomes: default,
                 loc: Loc::default(),
             }),
@@ -213,7 +213,7 @@ impl RuleSet {
 }
 
 fn rule_from_ast(
-    r: &ast::Rule,
+    r: &ast::RuleDecl,
     id: crate::logic::ActionId,
     name: &str,
     symbols: &mut Symbols,

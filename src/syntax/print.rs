@@ -116,7 +116,7 @@ fn term_key(args: &[Term]) -> Vec<(bool, &str)> {
         .collect()
 }
 
-fn sort_outcomes(os: &mut [Outcome]) {
+fn sort_outcomes(os: &mut [OutcomeDecl]) {
     for o in os.iter_mut() {
         if let OutcomeEffect::Changes(c) = &mut o.effect {
             sort_conj(c);
@@ -135,7 +135,7 @@ fn sort_outcomes(os: &mut [Outcome]) {
     });
 }
 
-fn rule_key(r: &super::ast::Rule) -> (String, String, String, String) {
+fn rule_key(r: &super::ast::RuleDecl) -> (String, String, String, String) {
     let deictic: Vec<String> = r
         .deictic
         .iter()
@@ -216,7 +216,7 @@ pub fn conj(c: &Conjunction) -> String {
     s
 }
 
-fn outcome_text(o: &Outcome) -> String {
+fn outcome_text(o: &OutcomeDecl) -> String {
     match &o.effect {
         OutcomeEffect::Noise => format!("({} noise)", o.probability.node),
         OutcomeEffect::Changes(c) => format!("({} {})", o.probability.node, conj(c)),
@@ -411,7 +411,7 @@ impl Printer {
         self.close();
     }
 
-    fn rule(&mut self, r: &super::ast::Rule) {
+    fn rule(&mut self, r: &super::ast::RuleDecl) {
         self.comments(4, &r.comments);
         match &r.name {
             Some(n) => self.line(4, format!("(rule {}", n.node)),

@@ -10,7 +10,8 @@ mod scenario;
 pub use domain::{ActionDecl, Domain, PredicateDecl};
 pub use formula::{Atom, Conjunction, Ident, Literal, Term};
 pub use model::{
-    DefaultRule, DeicticRef, LearnedAction, Model, ModelHeader, Outcome, OutcomeEffect, Rule,
+    DefaultRuleDecl, DeicticRef, LearnedAction, Model, ModelHeader, OutcomeDecl, OutcomeEffect,
+    RuleDecl,
 };
 pub use scenario::{
     Block, CollectPlan, Config, DEFAULT_SETTLE_TOLERANCE, Expect, Expectation, JointBound,

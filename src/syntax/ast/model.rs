@@ -81,8 +81,8 @@ pub struct LearnedAction {
     pub direction: Option<Spanned<[Real; 3]>>,
     /// How many experiences the action's cluster holds.
     pub experiences: Option<Spanned<u64>>,
-    pub rules: Vec<Rule>,
-    pub default: Option<DefaultRule>,
+    pub rules: Vec<RuleDecl>,
+    pub default: Option<DefaultRuleDecl>,
     /// Whole-line `;` comments written just before it, kept by the printer.
     pub comments: Comments,
     pub loc: Loc,
@@ -90,7 +90,7 @@ pub struct LearnedAction {
 
 /// One NID rule.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Rule {
+pub struct RuleDecl {
     /// An optional name, `(rule open-handle :action ...)`.
     pub name: Option<Ident>,
     /// `(c3 ?x)`: the action symbol and its argument variables.
@@ -100,7 +100,7 @@ pub struct Rule {
     pub deictic: Vec<DeicticRef>,
     pub context: Conjunction,
     /// The outcomes, the noise outcome (if any) among them.
-    pub outcomes: Vec<Outcome>,
+    pub outcomes: Vec<OutcomeDecl>,
     /// Whole-line `;` comments written just before it, kept by the printer.
     pub comments: Comments,
     pub loc: Loc,
@@ -117,7 +117,7 @@ pub struct DeicticRef {
 /// `(0.59 (and (jointOpen ?y) (not (jointClosed ?y))))`: a probability and the literals
 /// that change (`(and)` is the no-change outcome).
 #[derive(Clone, Debug, PartialEq)]
-pub struct Outcome {
+pub struct OutcomeDecl {
     pub probability: Spanned<Real>,
     pub effect: OutcomeEffect,
     pub loc: Loc,
@@ -132,12 +132,12 @@ pub enum OutcomeEffect {
 /// `(default :outcomes ((0.97 (and)) (0.03 noise)))`: the rule for examples that no
 /// rule, or more than one, covers. It predicts no change or noise.
 #[derive(Clone, Debug, PartialEq)]
-pub struct DefaultRule {
-    pub outcomes: Vec<Outcome>,
+pub struct DefaultRuleDecl {
+    pub outcomes: Vec<OutcomeDecl>,
     pub loc: Loc,
 }
 
-impl Rule {
+impl RuleDecl {
     /// The number of literals in context and deictic restrictions (the PEN term).
     pub fn literal_count(&self) -> usize {
         self.context.literals.len()
@@ -157,9 +157,9 @@ impl Rule {
     }
 }
 
-impl Outcome {
+impl OutcomeDecl {
     pub fn new(probability: f64, effect: OutcomeEffect) -> Self {
-        Outcome {
+        OutcomeDecl {
             probability: Spanned::unspanned(Real(probability)),
             effect,
             loc: Loc::default(),
@@ -171,7 +171,7 @@ impl Outcome {
     }
 }
 
-impl Rule {
+impl RuleDecl {
     /// The rule's variables in binding order: action arguments, then deictic references.
     pub fn bound_variables(&self) -> Vec<&str> {
         let mut vars: Vec<&str> = Vec::new();

@@ -5,8 +5,8 @@ use pest::iterators::Pair;
 
 use super::{Builder, Form, G, children, ident, span_of, take, variable};
 use crate::syntax::ast::{
-    Atom, Comments, Conjunction, DefaultRule, DeicticRef, Ident, LearnedAction, Model, ModelHeader,
-    Outcome, OutcomeEffect, Rule,
+    Atom, Comments, Conjunction, DefaultRuleDecl, DeicticRef, Ident, LearnedAction, Model,
+    ModelHeader, OutcomeDecl, OutcomeEffect, RuleDecl,
 };
 use crate::syntax::diagnostics::Problem;
 use crate::syntax::real::Real;
@@ -95,7 +95,7 @@ impl Builder {
         let form = Form::of(pair);
         let (loc, name) = (form.loc, form.name);
         let mut rules = Vec::new();
-        let mut default: Option<DefaultRule> = None;
+        let mut default: Option<DefaultRuleDecl> = None;
         // A comment before the default rule goes to the rule after it.
         let mut pending = Vec::new();
         for (leading, item) in form.children {
@@ -140,13 +140,13 @@ impl Builder {
         a
     }
 
-    fn rule(&mut self, pair: Pair<'_, G>, comments: Comments) -> Rule {
+    fn rule(&mut self, pair: Pair<'_, G>, comments: Comments) -> RuleDecl {
         let span = span_of(&pair);
         let mut name = None;
         let mut action: Option<Atom> = None;
         let mut deictic: Option<Vec<DeicticRef>> = None;
         let mut context: Option<Conjunction> = None;
-        let mut outcomes: Option<Vec<Outcome>> = None;
+        let mut outcomes: Option<Vec<OutcomeDecl>> = None;
         let mut seen: Vec<(&'static str, Span)> = Vec::new();
         for item in children(pair) {
             let clause = match item.as_rule() {
@@ -225,7 +225,7 @@ impl Builder {
             );
             Vec::new()
         });
-        Rule {
+        RuleDecl {
             name,
             action,
             deictic: deictic.unwrap_or_default(),
@@ -254,7 +254,7 @@ impl Builder {
         }
     }
 
-    fn outcomes(&mut self, pair: Pair<'_, G>) -> Vec<Outcome> {
+    fn outcomes(&mut self, pair: Pair<'_, G>) -> Vec<OutcomeDecl> {
         let mut out = Vec::new();
         for o in children(pair).filter(|p| p.as_rule() == G::outcome) {
             let loc = Loc(span_of(&o));
@@ -268,7 +268,7 @@ impl Builder {
                     _ => {}
                 }
             }
-            out.push(Outcome {
+            out.push(OutcomeDecl {
                 probability,
                 effect,
                 loc,
@@ -277,12 +277,12 @@ impl Builder {
         out
     }
 
-    fn default_rule(&mut self, pair: Pair<'_, G>) -> DefaultRule {
+    fn default_rule(&mut self, pair: Pair<'_, G>) -> DefaultRuleDecl {
         let loc = Loc(span_of(&pair));
         let outcomes = children(pair)
             .find(|p| p.as_rule() == G::outcomes_clause)
             .map(|o| self.outcomes(o))
             .unwrap_or_default();
-        DefaultRule { outcomes, loc }
+        DefaultRuleDecl { outcomes, loc }
     }
 }
