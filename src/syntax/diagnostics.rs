@@ -6,16 +6,134 @@
 use std::fmt;
 use std::sync::Arc;
 
-use miette::{Diagnostic, LabeledSpan, NamedSource, Severity, SourceCode};
+use miette::{
+    Diagnostic, LabeledSpan, MietteError, MietteSpanContents, Severity, SourceCode, SourceSpan,
+    SpanContents,
+};
 
 use super::span::Span;
 
 /// The text of one file, shared by all problems found in it.
-pub type Source = Arc<NamedSource<String>>;
+pub type Source = Arc<SourceFile>;
 
 /// Makes the shared source of a file for its diagnostics.
 pub fn source(path: &str, text: &str) -> Source {
-    Arc::new(NamedSource::new(path, text.to_string()).with_language("lisp"))
+    Arc::new(SourceFile {
+        name: path.to_string(),
+        text: text.to_string(),
+    })
+}
+
+/// Lines longer than this many bytes are shown cut around the span.
+const LONG_LINE: usize = 1_000;
+/// How much of a long line is shown: bytes before the span's start, and in all.
+const SHOWN_BEFORE: usize = 60;
+const SHOWN: usize = 200;
+
+/// A named file text for miette. A long line (a 1 MB JSON line, a fuzzed file) is shown
+/// as a window around the span: miette cannot draw a label past column 65,535, and a
+/// megabyte of context helps no one. The problem's span itself is kept whole.
+#[derive(Debug)]
+pub struct SourceFile {
+    name: String,
+    text: String,
+}
+
+impl SourceFile {
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    pub fn inner(&self) -> &String {
+        &self.text
+    }
+
+    /// The part of a long line shown for `span`: `None` when the lines the span touches
+    /// are short enough to show whole.
+    fn window(&self, span: Span) -> Option<(usize, usize)> {
+        let text = &self.text;
+        let start = span.start.min(text.len());
+        let end = span.end.clamp(start, text.len());
+        let line_start = text[..start].rfind('\n').map_or(0, |i| i + 1);
+        let line_end = text[end..].find('\n').map_or(text.len(), |i| end + i);
+        let longest = text[line_start..line_end]
+            .split('\n')
+            .map(str::len)
+            .max()
+            .unwrap_or(0);
+        if longest <= LONG_LINE {
+            return None;
+        }
+        let first_end = text[start..].find('\n').map_or(text.len(), |i| start + i);
+        let from = floor_char(text, start.saturating_sub(SHOWN_BEFORE).max(line_start));
+        let to = ceil_char(text, (from + SHOWN).min(first_end).max(start));
+        Some((from, to))
+    }
+
+    /// `span` as drawn: cut to the window of a long line.
+    fn shown(&self, span: Span) -> Span {
+        match self.window(span) {
+            Some((_, to)) => Span::new(span.start, span.end.clamp(span.start, to)),
+            None => span,
+        }
+    }
+}
+
+fn floor_char(text: &str, mut i: usize) -> usize {
+    while !text.is_char_boundary(i) {
+        i -= 1;
+    }
+    i
+}
+
+fn ceil_char(text: &str, mut i: usize) -> usize {
+    while !text.is_char_boundary(i) {
+        i += 1;
+    }
+    i
+}
+
+impl SourceCode for SourceFile {
+    fn read_span<'a>(
+        &'a self,
+        span: &SourceSpan,
+        context_lines_before: usize,
+        context_lines_after: usize,
+    ) -> Result<Box<dyn SpanContents<'a> + 'a>, MietteError> {
+        let asked = Span::new(span.offset(), span.offset() + span.len());
+        let whole = |before, after| {
+            self.text
+                .read_span(span, before, after)
+                .map(|c| (c.data(), *c.span(), c.line(), c.column(), c.line_count()))
+        };
+        let (data, at, line, column, line_count) = match self.window(asked) {
+            None => {
+                let contents = whole(context_lines_before, context_lines_after)?;
+                // A long line among the context lines: show the span's lines alone.
+                if contents
+                    .0
+                    .split(|&b| b == b'\n')
+                    .any(|l| l.len() > LONG_LINE)
+                {
+                    whole(0, 0)?
+                } else {
+                    contents
+                }
+            }
+            Some((from, to)) => {
+                let start = asked.start.min(self.text.len());
+                let line_start = self.text[..start].rfind('\n').map_or(0, |i| i + 1);
+                let line = self.text[..line_start].matches('\n').count();
+                let column = self.text[line_start..start].chars().count();
+                let data = &self.text.as_bytes()[from..to];
+                (data, (from, to - from).into(), line, column, 0)
+            }
+        };
+        let contents =
+            MietteSpanContents::new_named(self.name.clone(), data, at, line, column, line_count)
+                .with_language("lisp");
+        Ok(Box::new(contents))
+    }
 }
 
 /// One error in one file.
@@ -117,10 +235,11 @@ impl Diagnostic for Problem {
     }
 
     fn labels(&self) -> Option<Box<dyn Iterator<Item = LabeledSpan> + '_>> {
-        self.src.as_ref()?;
+        let src = self.src.as_ref()?;
         let label = (!self.label.is_empty()).then(|| self.label.clone());
         Some(Box::new(std::iter::once(LabeledSpan::new_with_span(
-            label, self.span,
+            label,
+            src.shown(self.span),
         ))))
     }
 }
