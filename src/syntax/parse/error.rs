@@ -1,6 +1,7 @@
 //! Syntax errors: pest's error turned into one [`Problem`] with readable token names.
 
 use super::grammar::{CapelParser, Rule as G};
+use super::nesting::unclosed_at;
 use crate::syntax::diagnostics::{Problem, Source};
 use crate::syntax::span::Span;
 use pest::Parser as _;
@@ -151,6 +152,12 @@ pub(super) fn syntax_error(e: pest::error::Error<G>, src: &Source) -> Problem {
                     format!("{} or {last}", rest.join(", "))
                 }
             };
+            if expected.iter().any(|t| t == "`)`")
+                && let Some(open) = unclosed_at(text, span.start)
+                && text[open..span.start].contains('\n')
+            {
+                return unclosed(text, open, &found, span.start, src);
+            }
             let unexpected: Vec<String> = negatives.into_iter().map(token_name).collect();
             let message = if list.is_empty() {
                 format!("unexpected {found}")
@@ -179,6 +186,26 @@ pub(super) fn syntax_error(e: pest::error::Error<G>, src: &Source) -> Problem {
                 .in_source(src)
         }
     }
+}
+
+/// A `(` whose `)` is missing, reported where it opens rather than where the parser
+/// noticed (often lines later).
+fn unclosed(text: &str, open: usize, found: &str, at: usize, src: &Source) -> Problem {
+    let head_end = text[open + 1..]
+        .find(|c: char| c.is_whitespace() || c == '(' || c == ')')
+        .map_or(text.len(), |i| open + 1 + i);
+    let head = &text[open..head_end];
+    let line = text[..at].matches('\n').count() + 1;
+    Problem::error(
+        "capel::syntax::unclosed",
+        format!("`{head}` is missing its `)`"),
+        Span::new(open, head_end),
+    )
+    .label("opened here, never closed")
+    .help(format!(
+        "close it with `)` where the form ends; the parser found {found} on line {line} instead"
+    ))
+    .in_source(src)
 }
 
 fn syntax_help(found: &str) -> String {

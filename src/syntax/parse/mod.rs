@@ -10,6 +10,7 @@ mod domain;
 mod error;
 mod formula;
 mod model;
+mod nesting;
 mod property;
 mod scenario;
 
@@ -37,6 +38,9 @@ use grammar::{CapelParser, Rule as G};
 /// Parses one file of any kind. `path` names the file in diagnostics.
 pub fn parse_file(text: &str, path: &str) -> Result<File, Diagnostics> {
     let src = source(path, text);
+    if let Some(p) = nesting::too_deep(text) {
+        return Err(p.in_source(&src).into());
+    }
     let mut pairs = match CapelParser::parse(G::file, text) {
         Ok(pairs) => pairs,
         Err(_) => return Err(syntax_error(detailed_error(G::file, text), &src).into()),
@@ -93,6 +97,9 @@ pub fn parse_scenario(text: &str, path: &str) -> Result<super::ast::Scenario, Di
 /// Parses a goal or condition: a conjunction or a single literal, e.g. from `--goal`.
 pub fn parse_formula(text: &str, path: &str) -> Result<Conjunction, Diagnostics> {
     let src = source(path, text);
+    if let Some(p) = nesting::too_deep(text) {
+        return Err(p.in_source(&src).into());
+    }
     let mut pairs = match CapelParser::parse(G::formula_input, text) {
         Ok(pairs) => pairs,
         Err(_) => return Err(syntax_error(detailed_error(G::formula_input, text), &src).into()),

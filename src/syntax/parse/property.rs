@@ -46,6 +46,10 @@ pub(super) struct Props {
     items: Vec<(Spanned<String>, Option<Spanned<Value>>)>,
 }
 
+/// The largest magnitude a real may have: the printer's rounding (`x * 10^4`) must
+/// stay finite, so `fmt` never writes `inf`.
+const MAX_REAL: f64 = 1e300;
+
 /// An item `(HEAD... :key value...)` being built: where it is and its head tokens.
 pub(super) struct Item<'a> {
     pub loc: Loc,
@@ -110,7 +114,7 @@ impl Builder {
 
     pub(super) fn real(&mut self, pair: &Pair<'_, G>) -> f64 {
         match pair.as_str().parse::<f64>() {
-            Ok(x) if x.is_finite() => x,
+            Ok(x) if x.abs() <= MAX_REAL => x,
             _ => {
                 self.problem(
                     Problem::error(
