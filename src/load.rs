@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 
 use crate::check::check_file;
 use crate::syntax::ast::{Domain, File, Model, Scenario};
-use crate::syntax::{Diagnostics, Problem, Source, Span, parse_file, source};
+use crate::syntax::{Diagnostics, Problem, Source, Span, parse_file, parse_partial, source};
 
 /// A parsed file and where it came from.
 #[derive(Clone, Debug)]
@@ -34,17 +34,29 @@ pub fn read_text(path: &Path) -> Result<String, Diagnostics> {
     })
 }
 
-/// Reads and parses one file (no semantic checks).
+/// Reads and parses one file (no semantic checks). When the file has syntax errors, what
+/// did parse is checked too, so that one mistake does not hide the others: the errors
+/// then hold the problems of both.
 pub fn parse_path(path: &Path) -> Result<Loaded, Diagnostics> {
     let text = read_text(path)?;
     let name = path.display().to_string();
-    let file = parse_file(&text, &name)?;
-    Ok(Loaded {
+    let partial = parse_partial(&text, &name);
+    let loaded = |file| Loaded {
         path: path.to_path_buf(),
         src: source(&name, &text),
-        text,
+        text: text.clone(),
         file,
-    })
+    };
+    match partial.file.clone() {
+        Some(file) if !partial.problems.has_errors() => Ok(loaded(file)),
+        Some(file) => {
+            let (_, checked) = check_loaded(&loaded(file), None, &[]);
+            let mut diags = partial.independent(checked);
+            diags.problems.splice(0..0, partial.problems.problems);
+            Err(diags)
+        }
+        None => Err(partial.problems),
+    }
 }
 
 /// Finds the domain named `name` for the file at `near` (see the module docs).

@@ -21,7 +21,7 @@ use std::sync::Once;
 use capel::check::check_file;
 use capel::load::find_domain;
 use capel::syntax::ast::{Domain, File};
-use capel::syntax::{Diagnostics, parse_file, print_checked, print_file, source};
+use capel::syntax::{Diagnostics, parse_file, parse_partial, print_checked, print_file, source};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -257,9 +257,19 @@ fn render(diags: &Diagnostics) -> Result<(), String> {
 /// Parse, check, render; when clean, format and check the formatted text again.
 fn exercise(text: &str, seed: &Seed) -> Result<(), String> {
     let name = seed.path.display().to_string();
-    let file = match parse_file(text, &name) {
-        Ok(file) => file,
-        Err(d) => return render(&d),
+    let partial = parse_partial(text, &name);
+    let file = match partial.file.clone() {
+        Some(file) if !partial.problems.has_errors() => file,
+        recovered => {
+            render(&partial.problems)?;
+            // What recovery kept is checked as `capel check` does.
+            if let Some(file) = &recovered {
+                let src = source(&name, text);
+                let checked = check_file(file, seed.domain.as_ref(), &seed.path, &src);
+                render(&partial.independent(checked))?;
+            }
+            return Ok(());
+        }
     };
     let diags = check_file(
         &file,

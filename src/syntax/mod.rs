@@ -12,7 +12,8 @@ mod span;
 
 pub use diagnostics::{Diagnostics, Problem, Source, source};
 pub use parse::{
-    DEFAULT_MAX_ACTIONS, parse_domain, parse_file, parse_formula, parse_model, parse_scenario,
+    DEFAULT_MAX_ACTIONS, Partial, parse_domain, parse_file, parse_formula, parse_model,
+    parse_partial, parse_scenario,
 };
 pub use real::{DECIMALS, Real, round_distribution};
 pub use span::{Loc, Span, Spanned};

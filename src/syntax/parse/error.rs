@@ -95,7 +95,9 @@ pub(super) fn detailed_error(start: G, text: &str) -> pest::error::Error<G> {
     }
 }
 
-pub(super) fn syntax_error(e: pest::error::Error<G>, src: &Source) -> Problem {
+/// Maps pest's error on `text` (the file as the parser saw it: after recovery, with items
+/// blanked) to a problem in `src`.
+pub(super) fn syntax_error(e: pest::error::Error<G>, text: &str, src: &Source) -> Problem {
     let literals: Vec<String> = e
         .parse_attempts()
         .map(|a| {
@@ -112,7 +114,6 @@ pub(super) fn syntax_error(e: pest::error::Error<G>, src: &Source) -> Problem {
         pest::error::InputLocation::Pos(p) => Span::new(p, p),
         pest::error::InputLocation::Span((a, b)) => Span::new(a, b),
     };
-    let text = src.inner();
     // Point at the whole offending token, not just its first byte.
     let end = text[span.start.min(text.len())..]
         .char_indices()

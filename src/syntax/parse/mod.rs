@@ -12,6 +12,7 @@ mod formula;
 mod model;
 mod nesting;
 mod property;
+mod recover;
 mod scenario;
 
 use pest::Parser as _;
@@ -23,7 +24,10 @@ use super::span::{Loc, Span, Spanned};
 
 use error::{detailed_error, syntax_error};
 
+pub use recover::Partial;
 pub use scenario::DEFAULT_MAX_ACTIONS;
+
+use recover::MAX_SYNTAX_ERRORS;
 
 /// The parser pest derives from `grammar/capel.pest`. Its `Rule` enum names grammar
 /// rules; it is used as `G` here so that it never meets the AST's rules.
@@ -37,36 +41,76 @@ use grammar::{CapelParser, Rule as G};
 
 /// Parses one file of any kind. `path` names the file in diagnostics.
 pub fn parse_file(text: &str, path: &str) -> Result<File, Diagnostics> {
+    let partial = parse_partial(text, path);
+    match partial.file {
+        Some(file) => partial.problems.into_result(file),
+        None => Err(partial.problems),
+    }
+}
+
+/// Parses one file as far as it goes: after a syntax error, the item it is in is set
+/// aside and parsing goes on (see [`recover`]), so every item's problems are reported.
+pub fn parse_partial(text: &str, path: &str) -> Partial {
     let src = source(path, text);
     if let Some(p) = nesting::too_deep(text) {
-        return Err(p.in_source(&src).into());
+        return Partial::new(None, vec![p.in_source(&src)], Vec::new());
     }
-    let mut pairs = match CapelParser::parse(G::file, text) {
-        Ok(pairs) => pairs,
-        Err(_) => return Err(syntax_error(detailed_error(G::file, text), &src).into()),
-    };
-    let mut b = Builder::new(src.clone());
-    let mut file = None;
-    let mut comments = Vec::new();
-    if let Some(file_pair) = pairs.next() {
-        for item in file_pair.into_inner() {
+    let mut work = std::borrow::Cow::Borrowed(text);
+    let mut problems = Vec::new();
+    let mut skipped = Vec::new();
+    while problems.len() < MAX_SYNTAX_ERRORS {
+        let pairs = match CapelParser::parse(G::file, &work) {
+            Ok(pairs) => pairs,
+            Err(_) => {
+                let e = detailed_error(G::file, &work);
+                let at = match e.location {
+                    pest::error::InputLocation::Pos(p) => p,
+                    pest::error::InputLocation::Span((a, _)) => a,
+                };
+                let p = syntax_error(e, &work, &src);
+                let unclosed = p.code == "capel::syntax::unclosed";
+                problems.push(p);
+                match recover::repair(work.to_mut(), at, unclosed) {
+                    Some(skip) => skipped.extend(skip),
+                    None => break,
+                }
+                continue;
+            }
+        };
+        let mut b = Builder::new(src.clone());
+        let file = b.file(pairs);
+        problems.extend(b.problems);
+        if file.is_none() {
+            problems.push(
+                Problem::error("capel::syntax", "empty file", Span::default())
+                    .help(
+                        "a capel file holds one `(domain ...)`, `(model ...)` or `(scenario ...)`",
+                    )
+                    .in_source(&src),
+            );
+        }
+        return Partial::new(file, problems, skipped);
+    }
+    Partial::new(None, problems, skipped)
+}
+
+impl Builder {
+    /// The file's one form, with the comments before it.
+    fn file(&mut self, mut pairs: pest::iterators::Pairs<'_, G>) -> Option<File> {
+        let mut file = None;
+        let mut comments = Vec::new();
+        for item in pairs.next()?.into_inner() {
             match item.as_rule() {
                 G::COMMENT => comments.push(comment_text(&item)),
-                G::domain => file = Some(File::Domain(b.domain(item, take(&mut comments)))),
-                G::model => file = Some(File::Model(b.model(item, take(&mut comments)))),
-                G::scenario => file = Some(File::Scenario(b.scenario(item, take(&mut comments)))),
+                G::domain => file = Some(File::Domain(self.domain(item, take(&mut comments)))),
+                G::model => file = Some(File::Model(self.model(item, take(&mut comments)))),
+                G::scenario => {
+                    file = Some(File::Scenario(self.scenario(item, take(&mut comments))))
+                }
                 _ => {}
             }
         }
-    }
-    let diagnostics = Diagnostics::new(b.problems);
-    match file {
-        Some(file) => diagnostics.into_result(file),
-        None => Err(
-            Problem::error("capel::syntax", "empty file", Span::default())
-                .in_source(&src)
-                .into(),
-        ),
+        file
     }
 }
 
@@ -102,7 +146,9 @@ pub fn parse_formula(text: &str, path: &str) -> Result<Conjunction, Diagnostics>
     }
     let mut pairs = match CapelParser::parse(G::formula_input, text) {
         Ok(pairs) => pairs,
-        Err(_) => return Err(syntax_error(detailed_error(G::formula_input, text), &src).into()),
+        Err(_) => {
+            return Err(syntax_error(detailed_error(G::formula_input, text), text, &src).into());
+        }
     };
     let mut b = Builder::new(src);
     let formula = pairs

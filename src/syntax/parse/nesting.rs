@@ -77,3 +77,29 @@ pub fn unclosed_at(text: &str, at: usize) -> Option<usize> {
     }
     stack.pop()
 }
+
+/// A parenthesised form: where it opens and closes, and how deep (the root is 1).
+#[derive(Clone, Copy, Debug)]
+pub struct Form {
+    pub open: usize,
+    pub close: usize,
+    pub depth: usize,
+}
+
+/// Every closed form of `text`, in the order they close.
+pub fn forms(text: &str) -> Vec<Form> {
+    let mut stack = Vec::new();
+    let mut out = Vec::new();
+    for (i, open) in parens(text) {
+        if open {
+            stack.push(i);
+        } else if let Some(o) = stack.pop() {
+            out.push(Form {
+                open: o,
+                close: i,
+                depth: stack.len() + 1,
+            });
+        }
+    }
+    out
+}
