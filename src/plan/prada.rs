@@ -98,23 +98,22 @@ pub fn plan(g: &Grounding, start: &Belief, goal: &[GLit], params: &PradaParams) 
         return best;
     }
     let mut rng = ChaCha8Rng::seed_from_u64(params.seed);
-    // The first step's weights are the same for every sample.
+    // The first step's weights are the same for every sample; after a step only the
+    // actions that read an atom whose marginal changed are weighed again.
     let first: Vec<f64> = g.actions.iter().map(|a| start.applies(a)).collect();
+    let readers = readers(g, start.0.len());
+    let mut dirty = vec![false; n];
     for _ in 0..params.samples.max(1) {
         let mut b = start.clone();
+        let mut weights = first.clone();
         let mut value = 0.0;
         let mut weight = 1.0;
         let mut steps = Vec::with_capacity(params.horizon);
         for t in 0..params.horizon {
-            let weights: Vec<f64> = if t == 0 {
-                first.clone()
-            } else {
-                g.actions.iter().map(|a| b.applies(a)).collect()
-            };
             let a = sample(&weights, &mut rng);
             let applies = weights[a];
-            b = b.step(&g.actions[a]);
-            let pg = goal_probability(&b, goal);
+            let next = b.step(&g.actions[a]);
+            let pg = goal_probability(&next, goal);
             value += weight * pg;
             weight *= params.discount;
             steps.push(Step {
@@ -122,6 +121,20 @@ pub fn plan(g: &Grounding, start: &Belief, goal: &[GLit], params: &PradaParams) 
                 applies,
                 goal: pg,
             });
+            if t + 1 < params.horizon {
+                for (atom, (before, after)) in b.0.iter().zip(&next.0).enumerate() {
+                    if before.to_bits() != after.to_bits() {
+                        readers[atom].iter().for_each(|&r| dirty[r] = true);
+                    }
+                }
+                for (r, d) in dirty.iter_mut().enumerate() {
+                    if *d {
+                        weights[r] = next.applies(&g.actions[r]);
+                        *d = false;
+                    }
+                }
+            }
+            b = next;
         }
         if value > best.value + 1e-12 {
             best = Plan { steps, value };
@@ -146,6 +159,25 @@ pub fn plan(g: &Grounding, start: &Belief, goal: &[GLit], params: &PradaParams) 
         best = shorten(g, start, goal, best, params.discount, params.horizon);
     }
     best
+}
+
+/// For every atom (below `atoms`), the ground actions whose probability of applying
+/// reads it: in a rule instance's context, restrictions or exclusivity tests.
+fn readers(g: &Grounding, atoms: usize) -> Vec<Vec<usize>> {
+    let mut out: Vec<Vec<usize>> = vec![Vec::new(); atoms];
+    for (i, action) in g.actions.iter().enumerate() {
+        for inst in &action.instances {
+            let lits = inst.pre.iter().chain(inst.exclusive.iter().flatten());
+            for &(atom, _) in lits {
+                if let Some(list) = out.get_mut(atom)
+                    && list.last() != Some(&i)
+                {
+                    list.push(i);
+                }
+            }
+        }
+    }
+    out
 }
 
 /// A-PRADA: repeatedly drop the action whose removal lowers the value least, while the
