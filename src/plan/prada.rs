@@ -3,6 +3,8 @@
 //! the sequence of highest discounted expected reward; A-PRADA then drops the actions
 //! that do not add to it.
 
+use std::collections::HashMap;
+
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -99,20 +101,43 @@ pub fn plan(g: &Grounding, start: &Belief, goal: &[GLit], params: &PradaParams) 
     }
     let mut rng = ChaCha8Rng::seed_from_u64(params.seed);
     // The first step's weights are the same for every sample; after a step only the
-    // actions that read an atom whose marginal changed are weighed again.
+    // actions that read an atom whose marginal changed are weighed again, and the
+    // belief and weights after a short prefix (shared by many samples) are kept.
     let first: Vec<f64> = g.actions.iter().map(|a| start.applies(a)).collect();
     let readers = readers(g, start.0.len());
     let mut dirty = vec![false; n];
+    let mut memo: HashMap<Vec<usize>, (Belief, Vec<f64>)> = HashMap::new();
     for _ in 0..params.samples.max(1) {
         let mut b = start.clone();
         let mut weights = first.clone();
         let mut value = 0.0;
         let mut weight = 1.0;
-        let mut steps = Vec::with_capacity(params.horizon);
+        let mut steps: Vec<Step> = Vec::with_capacity(params.horizon);
+        let mut prefix: Vec<usize> = Vec::with_capacity(params.horizon);
         for t in 0..params.horizon {
             let a = sample(&weights, &mut rng);
             let applies = weights[a];
-            let next = b.step(&g.actions[a]);
+            prefix.push(a);
+            let last = t + 1 == params.horizon;
+            let remembered = (prefix.len() <= MEMO_DEPTH && !last)
+                .then(|| memo.get(&prefix).cloned())
+                .flatten();
+            let next = match remembered {
+                Some((next, w)) => {
+                    weights = w;
+                    next
+                }
+                None => {
+                    let next = b.step(&g.actions[a]);
+                    if !last {
+                        reweigh(g, &readers, &b, &next, &mut weights, &mut dirty);
+                        if prefix.len() <= MEMO_DEPTH {
+                            memo.insert(prefix.clone(), (next.clone(), weights.clone()));
+                        }
+                    }
+                    next
+                }
+            };
             let pg = goal_probability(&next, goal);
             value += weight * pg;
             weight *= params.discount;
@@ -121,19 +146,6 @@ pub fn plan(g: &Grounding, start: &Belief, goal: &[GLit], params: &PradaParams) 
                 applies,
                 goal: pg,
             });
-            if t + 1 < params.horizon {
-                for (atom, (before, after)) in b.0.iter().zip(&next.0).enumerate() {
-                    if before.to_bits() != after.to_bits() {
-                        readers[atom].iter().for_each(|&r| dirty[r] = true);
-                    }
-                }
-                for (r, d) in dirty.iter_mut().enumerate() {
-                    if *d {
-                        weights[r] = next.applies(&g.actions[r]);
-                        *d = false;
-                    }
-                }
-            }
             b = next;
         }
         if value > best.value + 1e-12 {
@@ -159,6 +171,32 @@ pub fn plan(g: &Grounding, start: &Belief, goal: &[GLit], params: &PradaParams) 
         best = shorten(g, start, goal, best, params.discount, params.horizon);
     }
     best
+}
+
+/// Prefixes of at most this many actions keep their belief and weights.
+const MEMO_DEPTH: usize = 2;
+
+/// The weights after the belief moved from `before` to `after`: the actions that read
+/// an atom whose marginal changed are weighed again.
+fn reweigh(
+    g: &Grounding,
+    readers: &[Vec<usize>],
+    before: &Belief,
+    after: &Belief,
+    weights: &mut [f64],
+    dirty: &mut [bool],
+) {
+    for (atom, (x, y)) in before.0.iter().zip(&after.0).enumerate() {
+        if x.to_bits() != y.to_bits() {
+            readers[atom].iter().for_each(|&r| dirty[r] = true);
+        }
+    }
+    for (r, d) in dirty.iter_mut().enumerate() {
+        if *d {
+            weights[r] = after.applies(&g.actions[r]);
+            *d = false;
+        }
+    }
 }
 
 /// For every atom (below `atoms`), the ground actions whose probability of applying
