@@ -13,6 +13,7 @@ pub mod eval;
 pub mod expect;
 pub mod experience;
 pub mod export;
+pub mod format;
 pub mod io;
 pub mod libprada;
 pub mod load;

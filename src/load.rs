@@ -4,13 +4,14 @@
 //! in order: an explicit `--domain FILE`; the files given on the same command line; then
 //! `*.capel` files in the file's directory and each ancestor directory, and in the
 //! `domains/*/` folders of those directories (file names in sorted order); then the same
-//! from the current directory.
+//! from the current directory. Experiences name no domain: for them it is the only
+//! domain of the first of those directories that holds any ([`find_only_domain`]).
 
 use std::path::{Path, PathBuf};
 
 use crate::check::check_file;
 use crate::syntax::ast::{Domain, File, Model, Scenario};
-use crate::syntax::{Diagnostics, Problem, Source, Span, parse_file, source};
+use crate::syntax::{Diagnostics, Problem, Source, parse_file, source};
 
 /// A parsed file and where it came from.
 #[derive(Clone, Debug)]
@@ -21,18 +22,7 @@ pub struct Loaded {
     pub file: File,
 }
 
-/// Reads a file into a string, as a diagnostic when it cannot be read.
-pub fn read_text(path: &Path) -> Result<String, Diagnostics> {
-    std::fs::read_to_string(path).map_err(|e| {
-        Problem::error(
-            "capel::io",
-            format!("cannot read `{}`: {e}", path.display()),
-            Span::default(),
-        )
-        .help("check the path and the file's permissions")
-        .into()
-    })
-}
+pub use crate::io::read_text;
 
 /// Reads and parses one file (no semantic checks).
 pub fn parse_path(path: &Path) -> Result<Loaded, Diagnostics> {
@@ -56,6 +46,18 @@ pub fn find_domain(name: &str, near: &Path, given: &[&Loaded]) -> Option<(PathBu
             return Some((l.path.clone(), d.clone()));
         }
     }
+    for dir in search_dirs(near) {
+        for (c, d) in domains_in(&dir) {
+            if d.name.node == name {
+                return Some((c, d));
+            }
+        }
+    }
+    None
+}
+
+/// The directories searched for a domain near `near`, in order (see the module docs).
+fn search_dirs(near: &Path) -> Vec<PathBuf> {
     let start = near.parent().map(Path::to_path_buf).unwrap_or_default();
     let start = if start.as_os_str().is_empty() {
         PathBuf::from(".")
@@ -66,36 +68,80 @@ pub fn find_domain(name: &str, near: &Path, given: &[&Loaded]) -> Option<(PathBu
     let cwd = std::env::current_dir()
         .ok()
         .and_then(|d| d.canonicalize().ok());
-    let dirs = start.ancestors().map(Path::to_path_buf).chain(
-        cwd.iter()
-            .flat_map(|c| c.ancestors().map(Path::to_path_buf).collect::<Vec<_>>()),
-    );
-    for dir in dirs {
-        let dir = dir.as_path();
-        let mut candidates = capel_files(dir);
-        if let Ok(entries) = std::fs::read_dir(dir.join("domains")) {
-            let mut subdirs: Vec<PathBuf> = entries
-                .filter_map(|e| e.ok())
-                .map(|e| e.path())
-                .filter(|p| p.is_dir())
-                .collect();
-            subdirs.sort();
-            for s in subdirs {
-                candidates.extend(capel_files(&s));
-            }
+    start
+        .ancestors()
+        .map(Path::to_path_buf)
+        .chain(
+            cwd.iter()
+                .flat_map(|c| c.ancestors().map(Path::to_path_buf).collect::<Vec<_>>()),
+        )
+        .collect()
+}
+
+/// The domains in `dir`'s `*.capel` files and in its `domains/*/` folders.
+fn domains_in(dir: &Path) -> Vec<(PathBuf, Domain)> {
+    let mut candidates = capel_files(dir);
+    if let Ok(entries) = std::fs::read_dir(dir.join("domains")) {
+        let mut subdirs: Vec<PathBuf> = entries
+            .filter_map(|e| e.ok())
+            .map(|e| e.path())
+            .filter(|p| p.is_dir())
+            .collect();
+        subdirs.sort();
+        for s in subdirs {
+            candidates.extend(capel_files(&s));
         }
-        for c in candidates {
-            let Ok(text) = std::fs::read_to_string(&c) else {
-                continue;
-            };
-            if let Ok(File::Domain(d)) = parse_file(&text, &c.display().to_string())
-                && d.name.node == name
-            {
-                return Some((c, d));
+    }
+    candidates
+        .into_iter()
+        .filter_map(|c| {
+            let text = read_text(&c).ok()?;
+            match parse_file(&text, &c.display().to_string()) {
+                Ok(File::Domain(d)) => Some((c, d)),
+                _ => None,
+            }
+        })
+        .collect()
+}
+
+/// The domain of a file that names none (experiences): the only domain of the first
+/// directory searched (as for [`find_domain`]) that holds any.
+pub fn find_only_domain(near: &Path) -> Result<Domain, Diagnostics> {
+    for dir in search_dirs(near) {
+        let mut found = domains_in(&dir);
+        found.dedup_by(|a, b| a.1.name.node == b.1.name.node);
+        match found.len() {
+            0 => continue,
+            1 => {
+                let (path, _) = found.remove(0);
+                return load_domain(&path);
+            }
+            _ => {
+                let names: Vec<String> = found
+                    .iter()
+                    .map(|(p, d)| format!("`{}` ({})", d.name.node, p.display()))
+                    .collect();
+                return Err(Problem::error(
+                    "capel::load::domain-ambiguous",
+                    format!(
+                        "no `--domain` given and `{}` holds several domains: {}",
+                        dir.display(),
+                        names.join(", ")
+                    ),
+                    crate::syntax::Span::default(),
+                )
+                .help("pass `--domain FILE`")
+                .into());
             }
         }
     }
-    None
+    Err(Problem::error(
+        "capel::load::domain-not-found",
+        format!("no `--domain` given and no domain found near `{}`", near.display()),
+        crate::syntax::Span::default(),
+    )
+    .help("pass `--domain FILE`, or put the domain's `*.capel` file beside the data or in a parent's `domains/*/`")
+    .into())
 }
 
 fn capel_files(dir: &Path) -> Vec<PathBuf> {

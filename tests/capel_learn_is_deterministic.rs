@@ -11,27 +11,44 @@ mod capel_world;
 
 use std::path::Path;
 
-use capel::cluster::{Params, Strategy};
-use capel::commands::learn::{LearnArgs, learn_model};
+use capel::cluster::{LearnData, ModelName, Params, Strategy, learn_model};
+use capel::experience::read_examples;
+use capel::load::load_domain;
+use capel::logic::Symbols;
 use capel::syntax::ast::File;
 use capel::syntax::{parse_model, print_checked};
 use capel_world::*;
 
 fn learn_text(data: &Path, strategy: Strategy, k: usize, seed: u64) -> String {
-    let domain = Path::new(env!("CARGO_MANIFEST_DIR")).join("domains/furniture/domain.capel");
-    let out = data.with_extension("rules");
-    let args = LearnArgs {
-        data,
-        domain: &domain,
-        strategy,
-        params: Params {
-            k,
-            seed,
-            ..Params::default()
-        },
-        out: &out,
+    let domain =
+        load_domain(&Path::new(env!("CARGO_MANIFEST_DIR")).join("domains/furniture/domain.capel"))
+            .unwrap();
+    let mut symbols = Symbols::from_domain(&domain).unwrap();
+    let set = read_examples(data, &mut symbols).unwrap();
+    let directions: Vec<[f64; 3]> = set.experiences.iter().map(|e| e.direction).collect();
+    let params = Params {
+        k,
+        seed,
+        ..Params::default()
     };
-    let (model, _) = learn_model(&args).unwrap();
+    let input = LearnData {
+        domain: &domain,
+        symbols: &symbols,
+        examples: &set.examples,
+        directions: &directions,
+    };
+    let name = data.file_stem().unwrap().to_str().unwrap();
+    let source = data.display().to_string();
+    let (model, _) = learn_model(
+        &input,
+        strategy,
+        &params,
+        ModelName {
+            name,
+            data: Some(&source),
+        },
+    )
+    .unwrap();
     print_checked(&File::Model(model), "learned.rules").unwrap()
 }
 

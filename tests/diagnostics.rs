@@ -11,7 +11,7 @@
 
 use std::path::Path;
 
-use capel::commands::check::check_paths;
+use capel::check::check_paths;
 
 fn expectations(text: &str) -> Vec<(String, String)> {
     text.lines()

@@ -11,8 +11,9 @@
 
 use std::path::Path;
 
-use capel::eval::{Calibration, EvalParams, cases, evaluate, planner_for, predicted_change};
+use capel::eval::{Calibration, EvalParams, cases, evaluate, predicted_change};
 use capel::load::{load_model, load_scenario};
+use capel::plan::planner_for;
 use capel::sim::{Scene, relational_state};
 use capel::syntax::{Real, Spanned};
 

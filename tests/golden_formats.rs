@@ -10,7 +10,7 @@
 
 use std::path::Path;
 
-use capel::commands::check::check_paths;
+use capel::check::check_paths;
 use capel::syntax::{canonical, parse_file, print_checked, print_file};
 
 fn relative(path: &Path) -> String {

@@ -10,9 +10,9 @@
 
 use std::path::Path;
 
-use capel::commands::plan::{directions, planner_for, task_of};
 use capel::load::{load_model, load_scenario};
 use capel::plan::{PradaParams, plan_and_execute};
+use capel::plan::{directions, planner_for, task_of};
 use capel::sim::{Scene, World, experience_rng, relational_state};
 
 fn execute(

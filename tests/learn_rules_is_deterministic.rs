@@ -12,19 +12,28 @@ use std::path::Path;
 
 use capel::commands::{learn_rules, sample};
 use capel::experience::write_experiences;
+use capel::load::load_domain;
 use capel::rules::learn::{AlphaSearch, LearnParams};
 
+/// The model name `capel learn-rules -o OUT` gives: OUT's stem.
+fn stem(out: &Path) -> String {
+    out.file_stem().unwrap().to_str().unwrap().to_string()
+}
+
 fn learn(data: &Path, out: &Path, seed: u64) -> Vec<u8> {
-    learn_rules::run(&learn_rules::LearnRulesArgs {
-        data,
-        domain: &common::fixture("furniture-lite.capel"),
-        params: LearnParams {
-            seed,
-            ..LearnParams::default()
+    learn_rules::learn_to_file(
+        &learn_rules::Options {
+            data,
+            domain: &load_domain(&common::fixture("furniture-lite.capel")).unwrap(),
+            params: LearnParams {
+                seed,
+                ..LearnParams::default()
+            },
+            auto: Some(AlphaSearch::default()),
+            name: stem(out),
         },
-        auto: Some(AlphaSearch::default()),
         out,
-    })
+    )
     .unwrap();
     std::fs::read(out).unwrap()
 }
@@ -32,13 +41,15 @@ fn learn(data: &Path, out: &Path, seed: u64) -> Vec<u8> {
 fn sampled(dir: &Path, name: &str, seed: u64) -> Vec<u8> {
     let from = dir.join("random.jsonl");
     let out = dir.join(name);
-    sample::run(&sample::SampleArgs {
-        model: &common::fixture("three-contexts.rules"),
-        from: &from,
-        domain: Some(&common::fixture("furniture-lite.capel")),
-        seed,
-        out: &out,
-    })
+    sample::sample_to_file(
+        &sample::Options {
+            model: &common::fixture("three-contexts.rules"),
+            from: &from,
+            domain: Some(&common::fixture("furniture-lite.capel")),
+            seed,
+        },
+        &out,
+    )
     .unwrap();
     std::fs::read(out).unwrap()
 }
@@ -104,13 +115,16 @@ fn bad_lines_are_diagnostics_not_panics() {
         "{\"object\":\"o1\",\"direction\":[1,0,0],\"before\":[\"(plane o1)\"],\"after\":[]}\n{\"object\":\"o1\",\"direction\":[1,0,0],\"before\":[\"(door o1)\"],\"after\":[]}\n{ nope\n",
     )
     .unwrap();
-    let err = learn_rules::run(&learn_rules::LearnRulesArgs {
-        data: &data,
-        domain: &common::fixture("furniture-lite.capel"),
-        params: LearnParams::default(),
-        auto: None,
-        out: &dir.path().join("m.rules"),
-    })
+    let err = learn_rules::learn_to_file(
+        &learn_rules::Options {
+            data: &data,
+            domain: &load_domain(&common::fixture("furniture-lite.capel")).unwrap(),
+            params: LearnParams::default(),
+            auto: None,
+            name: "m".into(),
+        },
+        &dir.path().join("m.rules"),
+    )
     .unwrap_err();
     let text = format!("{err:?}");
     assert!(text.contains("bad.jsonl:3"), "{text}");

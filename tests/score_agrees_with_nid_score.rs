@@ -62,7 +62,7 @@ fn ours(
     b: Binding,
     d: DefaultPricing,
 ) -> ModelScore {
-    score::score(&score::ScoreArgs {
+    score::score(&score::Options {
         model,
         data,
         domain: Some(&push("push.capel")),
@@ -70,7 +70,6 @@ fn ours(
         p_min: Some(p_min),
         binding: b,
         default: d,
-        format: score::Format::Json,
     })
     .unwrap()
 }
@@ -123,13 +122,16 @@ fn scores_agree_on_learned_and_translated_models() {
     let data = push("train100.jsonl");
     let dir = tempfile::tempdir().unwrap();
     let learned = dir.path().join("learned.rules");
-    learn_rules::run(&learn_rules::LearnRulesArgs {
-        data: &data,
-        domain: &push("push.capel"),
-        params: LearnParams::default(),
-        auto: Some(AlphaSearch::default()),
-        out: &learned,
-    })
+    learn_rules::learn_to_file(
+        &learn_rules::Options {
+            data: &data,
+            domain: &capel::load::load_domain(&push("push.capel")).unwrap(),
+            params: LearnParams::default(),
+            auto: Some(AlphaSearch::default()),
+            name: "learned".into(),
+        },
+        &learned,
+    )
     .unwrap();
     let hand = push("train100-libprada-hand.rules");
 

@@ -7,12 +7,14 @@
 mod domain;
 mod expect;
 mod model;
+mod paths;
 mod scenario;
 
 use std::collections::HashMap;
 use std::path::Path;
 
 pub use model::STRATEGIES;
+pub use paths::check_paths;
 
 use crate::syntax::ast::{Conjunction, Domain, File, Ident, Literal, Term};
 use crate::syntax::{Diagnostics, Problem, Source};

@@ -1,7 +1,8 @@
-//! The whole learning step as one call: a domain's action template, interned experiences
+//! The whole learning step as one call, the one entry `capel learn`, `capel demo`,
+//! `capel eval` and `capel test` share: a domain's action template, interned experiences
 //! and a strategy in, a model (and the clustering behind it) out.
 
-use crate::logic::{Example, PredId, Symbols};
+use crate::logic::{ActionId, Example, PredId, Symbols};
 use crate::syntax::ast::{Domain, Model};
 
 use super::{Clustering, Input, Params, Strategy, V3, run, to_model};
@@ -23,23 +24,38 @@ pub enum LearnError {
         help("collect some with `capel collect SCENARIO -o DATA.jsonl`")
     )]
     Empty,
+    #[error("K = {k} actions cannot be learned from {n} experiences")]
+    #[diagnostic(
+        code(capel::learn::k),
+        help("pass a K from 1 to the number of experiences, or collect more")
+    )]
+    K { k: usize, n: usize },
 }
 
-/// Clusters `examples` (with their commanded `directions`) for the domain's only action
-/// template and returns the model, named `name`, with `data` as its `:data`.
-#[expect(clippy::too_many_arguments, reason = "the model header's fields")]
-pub fn learn_model(
-    domain: &Domain,
+/// What CAPEL learns from: a checked domain, the symbols the experiences were interned
+/// with, and the experiences with their commanded directions (one per example).
+#[derive(Clone, Copy)]
+pub struct LearnData<'a> {
+    pub domain: &'a Domain,
+    pub symbols: &'a Symbols,
+    pub examples: &'a [Example],
+    pub directions: &'a [V3],
+}
+
+/// How the learned model is named: `name`, and `data` as its `:data` header.
+#[derive(Clone, Copy, Debug)]
+pub struct ModelName<'a> {
+    pub name: &'a str,
+    pub data: Option<&'a str>,
+}
+
+/// The action template the learned actions c1..cK instantiate: the domain's only one.
+pub fn action_template<'d>(
+    domain: &'d Domain,
     symbols: &Symbols,
-    examples: &[Example],
-    directions: &[V3],
-    strategy: Strategy,
-    params: &Params,
-    name: &str,
-    data: Option<&str>,
-) -> Result<(Model, Clustering), LearnError> {
+) -> Result<(&'d str, ActionId), LearnError> {
     let template = match domain.actions.as_slice() {
-        [one] => one,
+        [one] => one.name.node.as_str(),
         _ => {
             return Err(LearnError::Template {
                 domain: domain.name.node.clone(),
@@ -47,31 +63,59 @@ pub fn learn_model(
             });
         }
     };
-    let action = symbols
-        .action(&template.name.node)
-        .ok_or(LearnError::Template {
-            domain: domain.name.node.clone(),
-            count: 0,
-        })?;
-    if examples.is_empty() {
+    let action = symbols.action(template).ok_or(LearnError::Template {
+        domain: domain.name.node.clone(),
+        count: 0,
+    })?;
+    Ok((template, action))
+}
+
+/// The clustering input of `data`: its experiences for the domain's action template,
+/// with effect classes by the domain's types.
+pub fn input<'a>(data: &LearnData<'a>) -> Result<Input<'a>, LearnError> {
+    let (_, action) = action_template(data.domain, data.symbols)?;
+    if data.examples.is_empty() {
         return Err(LearnError::Empty);
     }
-    let types: Vec<PredId> = domain
+    let types: Vec<PredId> = data
+        .domain
         .types
         .iter()
-        .filter_map(|t| symbols.predicate(&t.node))
+        .filter_map(|t| data.symbols.predicate(&t.node))
         .collect();
-    let input = Input::new(examples, directions, symbols, action, &types);
+    Ok(Input::new(
+        data.examples,
+        data.directions,
+        data.symbols,
+        action,
+        &types,
+    ))
+}
+
+/// Clusters `data` with `strategy` and returns the model, named by `name`, and the
+/// clustering behind it.
+pub fn learn_model(
+    data: &LearnData<'_>,
+    strategy: Strategy,
+    params: &Params,
+    name: ModelName<'_>,
+) -> Result<(Model, Clustering), LearnError> {
+    let (template, _) = action_template(data.domain, data.symbols)?;
+    let input = input(data)?;
+    let n = data.examples.len();
+    if params.k == 0 || params.k > n {
+        return Err(LearnError::K { k: params.k, n });
+    }
     let c = run(&input, params, strategy);
     let model = to_model(
         &c,
         &input,
         params,
         strategy,
-        name,
-        &domain.name,
-        &template.name.node,
-        data,
+        name.name,
+        &data.domain.name,
+        template,
+        name.data,
     );
     Ok((model, c))
 }

@@ -20,7 +20,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 pub use effect::{EffCounts, EffMode, EffectClass, effect_class};
-pub use learn::{LearnError, learn_model};
+pub use learn::{LearnData, LearnError, ModelName, action_template, input, learn_model};
 pub use model::{canonical_order, to_model};
 pub use partition::{Loss, Partition, Weighting};
 

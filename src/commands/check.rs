@@ -1,43 +1,86 @@
 //! `capel check FILE...`: parse and check every file, report every problem at once.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
-use crate::load::{Loaded, check_loaded, load_domain, parse_path};
-use crate::syntax::Diagnostics;
+use crate::check::check_paths;
+use crate::syntax::{Diagnostics, Problem};
 
-/// Checks `files`; `domain` is an explicit domain file for models and scenarios.
-/// Returns the problems of all files (empty when everything is fine).
-pub fn check_paths(files: &[PathBuf], domain: Option<&Path>) -> Diagnostics {
-    let mut diags = Diagnostics::default();
-    let explicit = match domain.map(load_domain).transpose() {
-        Ok(d) => d,
-        Err(e) => return e,
-    };
-    let mut loaded: Vec<Loaded> = Vec::new();
-    for f in files {
-        match parse_path(f) {
-            Ok(l) => loaded.push(l),
-            Err(e) => diags.extend(e),
-        }
-    }
-    let given: Vec<&Loaded> = loaded.iter().collect();
-    for l in &loaded {
-        let (_, d) = check_loaded(l, explicit.as_ref(), &given);
-        diags.extend(d);
-    }
-    diags
+use super::Format;
+
+/// Parse and check domain, rule and scenario files; report every problem at once.
+#[derive(clap::Args)]
+#[command(
+    after_help = "Example: capel check domains/furniture/*.capel domains/furniture/*.scenario\n\
+                        Exit status: 0 no problems, 1 problems found, 2 an error."
+)]
+pub struct Args {
+    /// Files to check (`*.capel`, `*.rules`, `*.scenario`; `-` reads standard input).
+    #[arg(required = true)]
+    pub files: Vec<PathBuf>,
+    /// The domain for models and scenarios (otherwise found by name, see README).
+    #[arg(long)]
+    pub domain: Option<PathBuf>,
+    /// The report: `text` (miette diagnostics on standard error) or `json` (on standard
+    /// output).
+    #[arg(long, value_enum, default_value_t)]
+    pub format: Format,
 }
 
-/// Runs `capel check`: `Ok(())` when no file has an error.
-pub fn run(files: &[PathBuf], domain: Option<&Path>) -> miette::Result<()> {
-    let diags = check_paths(files, domain);
-    if diags.has_errors() {
-        return Err(diags.into());
+/// Runs `capel check`: `Ok(true)` when no file has an error.
+pub fn run(args: &Args) -> miette::Result<bool> {
+    let diags = check_paths(&args.files, args.domain.as_deref());
+    if args.format == Format::Json {
+        outln!("{}", json(&args.files, &diags));
+        return Ok(!diags.has_errors());
     }
+    if diags.has_errors() {
+        eprintln!("{:?}", miette::Report::new(diags));
+        return Ok(false);
+    }
+    let n = args.files.len();
     eprintln!(
-        "checked {} file{}: no problems",
-        files.len(),
-        if files.len() == 1 { "" } else { "s" }
+        "checked {n} file{}: no problems",
+        if n == 1 { "" } else { "s" }
     );
-    Ok(())
+    Ok(true)
+}
+
+/// Line and column (1-based, in characters) of byte `at` of `text`.
+fn line_col(text: &str, at: usize) -> (usize, usize) {
+    let mut at = at.min(text.len());
+    while !text.is_char_boundary(at) {
+        at -= 1;
+    }
+    let before = &text[..at];
+    let line = before.matches('\n').count() + 1;
+    let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, col)
+}
+
+fn problem_json(p: &Problem) -> serde_json::Value {
+    let (line, column) = p
+        .src
+        .as_ref()
+        .map(|s| line_col(s.inner(), p.span.start))
+        .unzip();
+    serde_json::json!({
+        "code": p.code,
+        "severity": if p.is_error() { "error" } else { "warning" },
+        "message": p.message,
+        "file": p.path(),
+        "span": { "start": p.span.start, "end": p.span.end },
+        "line": line,
+        "column": column,
+        "label": p.label,
+        "help": p.help,
+    })
+}
+
+fn json(files: &[PathBuf], diags: &Diagnostics) -> String {
+    let v = serde_json::json!({
+        "files": files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>(),
+        "ok": !diags.has_errors(),
+        "problems": diags.problems.iter().map(problem_json).collect::<Vec<_>>(),
+    });
+    serde_json::to_string_pretty(&v).unwrap_or_default()
 }

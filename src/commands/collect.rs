@@ -1,32 +1,47 @@
 //! `capel collect SCENARIO [-n N] [--seed S] -o DATA.jsonl`: random experience, written
 //! atomically as JSON Lines, with the collection's own timing on standard error.
 
-use std::path::Path;
+use std::path::PathBuf;
 
 use crate::experience::effect_counts;
-use crate::io::write_atomic;
-use crate::sim::{SimError, collect};
+use crate::sim::collect;
 
 use super::scene::load_scene;
+use super::{distinct_output, parse, write_file};
 
-/// Collects `n` experiences (default: the scenario's `:experiences`) of dataset `seed`
-/// (default: the scenario's `:seed`) into `out`.
-pub fn run(
-    scenario: &Path,
-    domain: Option<&Path>,
-    n: Option<u64>,
-    seed: Option<u64>,
-    out: &Path,
-) -> miette::Result<()> {
-    let scene = load_scene(scenario, domain)?;
-    let n = n.unwrap_or(scene.experiences);
-    let seed = seed.unwrap_or(scene.seed);
+/// Collect random experience in the simulator (JSON Lines, written atomically).
+#[derive(clap::Args)]
+#[command(
+    after_help = "Example: capel collect domains/furniture/latches.scenario -n 300 --seed 2 -o latches.jsonl"
+)]
+pub struct Args {
+    /// The scenario to collect in.
+    pub scenario: PathBuf,
+    /// Number of experiences, at least 1 (default: the scenario's `:experiences`).
+    #[arg(short = 'n', long)]
+    pub experiences: Option<u64>,
+    /// Dataset seed (default: the scenario's `:seed`).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// The experience file to write (`-`: standard output).
+    #[arg(short = 'o', long)]
+    pub output: PathBuf,
+    /// The scenario's domain (otherwise found by name, see README).
+    #[arg(long)]
+    pub domain: Option<PathBuf>,
+}
+
+/// Collects the experiences into `--output`.
+pub fn run(args: &Args) -> miette::Result<()> {
+    if let Some(n) = args.experiences {
+        parse::positive("-n", n)?;
+    }
+    distinct_output(&args.output, &[&args.scenario])?;
+    let scene = load_scene(&args.scenario, args.domain.as_deref())?;
+    let n = args.experiences.unwrap_or(scene.experiences);
+    let seed = args.seed.unwrap_or(scene.seed);
     let data = collect(&scene, n, seed)?;
-    let text = data.to_jsonl()?;
-    write_atomic(out, text.as_bytes()).map_err(|source| SimError::Io {
-        path: out.to_path_buf(),
-        source,
-    })?;
+    write_file(&args.output, &data.to_jsonl()?)?;
     let secs = data.elapsed.as_secs_f64().max(1e-9);
     let changed = data
         .experiences
@@ -40,7 +55,7 @@ pub fn run(
         rayon::current_num_threads(),
         n as f64 / secs,
         data.steps as f64 / secs,
-        out.display()
+        args.output.display()
     );
     eprintln!("effects (experiences, effect):");
     for (effect, count) in effect_counts(&data.experiences) {

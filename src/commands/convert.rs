@@ -12,10 +12,9 @@
 //!
 //! What a conversion cannot keep exactly is printed as a note on standard error.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use crate::experience::{read_experiences, to_jsonl};
-use crate::io::write_atomic;
 use crate::libprada::{
     Kind, detect, domain_to_symbols, experiences_to_sas, model_to_prada, prada_to_model,
     sas_to_experiences, symbols_to_domain,
@@ -24,30 +23,45 @@ use crate::load::{load_domain, load_model, read_text};
 use crate::syntax::ast::{Domain, File};
 use crate::syntax::{Diagnostics, Problem, Span, print_checked, source};
 
+use super::{model_name, write_file};
+
 fn problem(code: &'static str, message: String, help: &str) -> miette::Report {
     miette::Report::new(Diagnostics::from(
         Problem::error(code, message, Span::default()).help(help),
     ))
 }
 
+/// Convert between capel files and libPRADA's formats (rules, experiences, symbols),
+/// the direction from the input's content.
+#[derive(clap::Args)]
+#[command(after_help = "Examples:\n  \
+    capel convert learned.rules -o learned.prada --symbols symbols.dat\n  \
+    capel convert libprada.rules --domain push.capel -o push.rules\n  \
+    capel convert data.dat -o push.jsonl")]
+pub struct Args {
+    /// The file to convert (its kind is detected from its content).
+    pub input: PathBuf,
+    /// The converted file (`-`: standard output).
+    #[arg(short = 'o', long)]
+    pub output: PathBuf,
+    /// The capel domain (needed to read libPRADA rules).
+    #[arg(long)]
+    pub domain: Option<PathBuf>,
+    /// Also write libPRADA's `symbols.dat` here (capel model or experiences in).
+    #[arg(long)]
+    pub symbols: Option<PathBuf>,
+}
+
 fn write(path: &Path, text: &str) -> miette::Result<()> {
-    write_atomic(path, text.as_bytes()).map_err(|e| {
-        problem(
-            "capel::convert::write",
-            format!("cannot write `{}`: {e}", path.display()),
-            "check that the directory exists and is writable",
-        )
-    })?;
-    eprintln!("wrote {}", path.display());
+    write_file(path, text)?;
+    if !crate::io::is_std(path) {
+        eprintln!("wrote {}", path.display());
+    }
     Ok(())
 }
 
 fn stem(path: &Path) -> String {
-    path.file_stem()
-        .and_then(|s| s.to_str())
-        .filter(|s| crate::commands::learn_rules::valid_name(s))
-        .unwrap_or("converted")
-        .to_string()
+    model_name(path, "converted")
 }
 
 fn notes(notes: &[String]) {
@@ -68,12 +82,14 @@ fn need_domain(domain: Option<&Path>, what: &str) -> miette::Result<Domain> {
 }
 
 /// Runs `capel convert`.
-pub fn run(
-    input: &Path,
-    out: &Path,
-    domain: Option<&Path>,
-    symbols: Option<&Path>,
-) -> miette::Result<()> {
+pub fn run(args: &Args) -> miette::Result<()> {
+    let (input, out, domain, symbols) = (
+        args.input.as_path(),
+        args.output.as_path(),
+        args.domain.as_deref(),
+        args.symbols.as_deref(),
+    );
+    super::distinct_output(out, &[input])?;
     let text = read_text(input)?;
     let kind = detect(&text).ok_or_else(|| {
         problem(

@@ -2,20 +2,19 @@
 //! experience in the simulator, learn K actions with CAPEL, print the learned rules, then
 //! plan and execute opening the locked, blocked door and closing and locking it again.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use crate::cluster::{self, Input, Params, Strategy};
+use crate::cluster::{self, LearnData, ModelName, Params, Strategy};
 use crate::experience::to_example;
-use crate::io::write_atomic;
 use crate::load::{load_domain, load_scenario};
-use crate::logic::{PredId, Symbols};
-use crate::plan::{PradaParams, plan_and_execute};
+use crate::logic::Symbols;
+use crate::plan::{PradaParams, directions, plan_and_execute, planner_for, task_of};
 use crate::sim::{Scene, collect, experience_rng};
 use crate::syntax::ast::File;
 use crate::syntax::{Diagnostics, print_checked, print_conjunction};
 
-use super::plan::{directions, planner_for, task_of};
+use super::{parse, write_file};
 
 /// The files of the embedded scenario, by their path in the repository.
 const FILES: &[(&str, &str)] = &[
@@ -39,13 +38,24 @@ const FILES: &[(&str, &str)] = &[
     ),
 ];
 
-#[derive(Clone, Debug)]
-pub struct DemoArgs<'a> {
+/// The main job on the embedded box-handle scenario: collect experience, learn with
+/// CAPEL, print the rules, plan and execute opening, then closing and locking the door.
+#[derive(clap::Args)]
+#[command(after_help = "Example: capel demo --seed 2 -o demo-out\n\
+                        Exit status: 0 both tasks reached, 1 not, 2 an error.")]
+pub struct Args {
+    /// Seed of the collection, the clustering and the planner.
+    #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// How many actions to learn.
+    #[arg(long, default_value_t = 9)]
     pub k: usize,
+    /// Experiences to collect, at least 1 (default: the scenario's 500).
+    #[arg(short = 'n', long)]
     pub experiences: Option<u64>,
-    /// Where to keep the dataset and the model (`data.jsonl`, `model.rules`).
-    pub out: Option<&'a Path>,
+    /// Keep the dataset and the model in this directory (`data.jsonl`, `model.rules`).
+    #[arg(short = 'o', long)]
+    pub output: Option<PathBuf>,
 }
 
 fn io_error(path: &Path, e: std::io::Error) -> miette::Report {
@@ -56,8 +66,13 @@ fn io_error(path: &Path, e: std::io::Error) -> miette::Report {
     )
 }
 
-pub fn run(args: &DemoArgs<'_>) -> miette::Result<bool> {
+/// Runs the demo; `Ok(true)` when both tasks reached their goals.
+pub fn run(args: &Args) -> miette::Result<bool> {
     let start = Instant::now();
+    parse::positive("--k", args.k as u64)?;
+    if let Some(n) = args.experiences {
+        parse::positive("-n", n)?;
+    }
     let dir = tempfile::tempdir().map_err(|e| io_error(Path::new("temporary directory"), e))?;
     for (rel, text) in FILES {
         let path = dir.path().join(rel);
@@ -80,7 +95,7 @@ pub fn run(args: &DemoArgs<'_>) -> miette::Result<bool> {
         .iter()
         .filter(|e| e.before != e.after)
         .count();
-    println!(
+    outln!(
         "collected {n} experiences in the simulated box-handle scene in {:.2} s ({changed} changed the relational state)",
         data.elapsed.as_secs_f64()
     );
@@ -93,20 +108,6 @@ pub fn run(args: &DemoArgs<'_>) -> miette::Result<bool> {
         examples.push(to_example(e, &mut symbols).map_err(|e| miette::miette!("{e}"))?);
     }
     let dirs: Vec<[f64; 3]> = data.experiences.iter().map(|e| e.direction).collect();
-    let types: Vec<PredId> = domain
-        .types
-        .iter()
-        .filter_map(|t| symbols.predicate(&t.node))
-        .collect();
-    let template = domain
-        .actions
-        .first()
-        .map(|a| a.name.node.clone())
-        .unwrap_or_else(|| "push".into());
-    let action = symbols
-        .action(&template)
-        .ok_or_else(|| miette::miette!("the domain has no action template"))?;
-    let input = Input::new(&examples, &dirs, &symbols, action, &types);
     let params = Params {
         k: args.k,
         seed: args.seed,
@@ -116,35 +117,38 @@ pub fn run(args: &DemoArgs<'_>) -> miette::Result<bool> {
         },
         ..Params::default()
     };
-    let c = cluster::run(&input, &params, Strategy::CapelSimul);
-    let model = cluster::to_model(
-        &c,
+    let input = LearnData {
+        domain: &domain,
+        symbols: &symbols,
+        examples: &examples,
+        directions: &dirs,
+    };
+    let (model, c) = cluster::learn_model(
         &input,
-        &params,
         Strategy::CapelSimul,
-        "box-handle-demo",
-        &domain.name,
-        &template,
-        None,
-    );
+        &params,
+        ModelName {
+            name: "box-handle-demo",
+            data: None,
+        },
+    )?;
     let text =
         print_checked(&File::Model(model.clone()), "model.rules").map_err(Diagnostics::from)?;
-    println!(
+    outln!(
         "learned {} actions with CAPEL (simul.) in {:.2} s, {} iterations, loss {:.3}:\n",
         args.k,
         t.elapsed().as_secs_f64(),
         c.iterations,
         c.loss.total()
     );
-    println!("{text}");
-    if let Some(out) = args.out {
+    outln!("{text}");
+    if let Some(out) = &args.output {
         std::fs::create_dir_all(out).map_err(|e| io_error(out, e))?;
         let data_path = out.join("data.jsonl");
-        write_atomic(&data_path, data.to_jsonl()?.as_bytes())
-            .map_err(|e| io_error(&data_path, e))?;
+        write_file(&data_path, &data.to_jsonl()?)?;
         let model_path = out.join("model.rules");
-        write_atomic(&model_path, text.as_bytes()).map_err(|e| io_error(&model_path, e))?;
-        println!(
+        write_file(&model_path, &text)?;
+        outln!(
             "kept {} and {}\n",
             data_path.display(),
             model_path.display()
@@ -164,7 +168,7 @@ pub fn run(args: &DemoArgs<'_>) -> miette::Result<bool> {
     for task in ["open-door", "close-and-lock"] {
         let (_, goal_conj, max) = task_of(&scenario, Some(task), None, None)?;
         let (goal, _) = planner.goal(&goal_conj)?;
-        println!(
+        outln!(
             "task {task}: goal {} (at most {max} actions)",
             print_conjunction(&goal_conj)
         );
@@ -185,14 +189,14 @@ pub fn run(args: &DemoArgs<'_>) -> miette::Result<bool> {
             } else {
                 effect.join(" ")
             };
-            println!(
+            outln!(
                 "  {}. {:<8} planned P(goal) {:.2}   observed: {effect}",
                 i + 1,
                 s.action,
                 s.predicted_goal
             );
         }
-        println!(
+        outln!(
             "  {}\n",
             if e.reached {
                 format!("reached after {} actions", e.steps.len())
@@ -202,6 +206,6 @@ pub fn run(args: &DemoArgs<'_>) -> miette::Result<bool> {
         );
         all &= e.reached;
     }
-    println!("demo finished in {:.1} s", start.elapsed().as_secs_f64());
+    outln!("demo finished in {:.1} s", start.elapsed().as_secs_f64());
     Ok(all)
 }

@@ -3,12 +3,36 @@
 //! Exit status as `diff`'s: 0 when the models are equal within the tolerance, 1 when they
 //! differ, 2 on error.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
-use crate::diff::{ModelDiff, Tolerance, diff_models};
+use crate::diff::{Kind, ModelDiff, Tolerance, diff_models};
 use crate::load::{check_loaded, parse_path, wrong_kind};
 use crate::syntax::ast::{File, Model};
 use crate::syntax::{Diagnostics, Problem};
+
+use super::{Format, parse};
+
+/// Semantic diff of two models: exit 0 when equal, 1 when different, 2 on error.
+#[derive(clap::Args)]
+#[command(
+    after_help = "Example: capel diff latches.rules action-only.rules --tolerance 0.01\n\
+                        Exit status: 0 equal, 1 different, 2 an error."
+)]
+pub struct Args {
+    /// The first model (`-`: standard input).
+    pub a: PathBuf,
+    /// The second model.
+    pub b: PathBuf,
+    /// Probability changes up to this are not differences (0 to 1).
+    #[arg(long, default_value_t = 1e-4)]
+    pub tolerance: f64,
+    /// Direction changes up to this many degrees are not differences (0 to 180).
+    #[arg(long, default_value_t = 0.5)]
+    pub angle_tolerance: f64,
+    /// The report: `text` (a unified-diff-like listing) or `json`.
+    #[arg(long, value_enum, default_value_t)]
+    pub format: Format,
+}
 
 /// Reads a model for diffing: parsed and checked when its domain can be found (a
 /// missing domain is not an error here: two rule files can be compared on their own).
@@ -49,12 +73,50 @@ pub fn diff_paths(a: &Path, b: &Path, tol: Tolerance) -> Result<ModelDiff, Diagn
 }
 
 /// Runs `capel diff`; `Ok(true)` when the models are equal.
-pub fn run(a: &Path, b: &Path, tol: Tolerance) -> miette::Result<bool> {
-    let d = diff_paths(a, b, tol)?;
+pub fn run(args: &Args) -> miette::Result<bool> {
+    parse::require(
+        "--tolerance",
+        args.tolerance,
+        (0.0..=1.0).contains(&args.tolerance),
+        "a number from 0 to 1",
+    )?;
+    parse::require(
+        "--angle-tolerance",
+        args.angle_tolerance,
+        (0.0..=180.0).contains(&args.angle_tolerance),
+        "a number of degrees from 0 to 180",
+    )?;
+    let tol = Tolerance {
+        probability: args.tolerance,
+        angle_deg: args.angle_tolerance,
+    };
+    let d = diff_paths(&args.a, &args.b, tol)?;
+    if args.format == Format::Json {
+        let entries: Vec<serde_json::Value> = d
+            .entries
+            .iter()
+            .map(|e| {
+                let kind = match e.kind {
+                    Kind::Added => "added",
+                    Kind::Removed => "removed",
+                    Kind::Changed => "changed",
+                };
+                serde_json::json!({ "kind": kind, "scope": e.scope, "what": e.what })
+            })
+            .collect();
+        let v = serde_json::json!({
+            "a": args.a.display().to_string(),
+            "b": args.b.display().to_string(),
+            "equal": d.is_empty(),
+            "entries": entries,
+        });
+        outln!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
+        return Ok(d.is_empty());
+    }
     if d.is_empty() {
         return Ok(true);
     }
-    println!("--- {}\n+++ {}", a.display(), b.display());
-    print!("{d}");
+    outln!("--- {}\n+++ {}", args.a.display(), args.b.display());
+    out!("{d}");
     Ok(false)
 }

@@ -1,23 +1,59 @@
-//! `capel export --ppddl MODEL.rules [--scenario S [--task T]] -o DIR`: the model as a
+//! `capel export [--format ppddl] MODEL.rules [--scenario S [--task T]] -o DIR`: the model as a
 //! PPDDL domain (`DIR/domain.pddl`) and, with a scenario, the problem of `--task`
 //! (`DIR/problem.pddl`) or of every task (`DIR/problem-<task>.pddl`).
 
-use std::path::Path;
+use std::path::PathBuf;
 
 use crate::export::{Task, ppddl_domain, ppddl_domain_name, ppddl_problem};
-use crate::io::write_atomic;
 use crate::load::{load_model, load_scenario};
+use crate::plan::task_of;
 use crate::sim::{Scene, relational_state};
 
-use super::plan::task_of;
+use super::write_file;
 
-pub fn run(
-    model: &Path,
-    domain: Option<&Path>,
-    scenario: Option<&Path>,
-    task: Option<&str>,
-    out: &Path,
-) -> miette::Result<()> {
+/// The formats `capel export` writes.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum ExportFormat {
+    /// A PPDDL domain and problems (capel's grounding semantics, see README "Interop").
+    #[default]
+    Ppddl,
+}
+
+/// Export a model as a PPDDL domain (and, with a scenario, a problem per task or for
+/// `--task`).
+#[derive(clap::Args)]
+#[command(
+    after_help = "Example: capel export latches.rules --scenario domains/furniture/latches.scenario -o latches-pddl/"
+)]
+pub struct Args {
+    /// The model to export (`-`: standard input).
+    pub model: PathBuf,
+    /// The format to write (PPDDL is the only one).
+    #[arg(long, value_enum, default_value_t)]
+    pub format: ExportFormat,
+    /// A scenario: also write its tasks' problems.
+    #[arg(long)]
+    pub scenario: Option<PathBuf>,
+    /// Only this task's problem (`DIR/problem.pddl`).
+    #[arg(long, requires = "scenario")]
+    pub task: Option<String>,
+    /// The directory to write `domain.pddl` and the problems to.
+    #[arg(short = 'o', long)]
+    pub output: PathBuf,
+    /// The model's domain (otherwise found by name, see README).
+    #[arg(long)]
+    pub domain: Option<PathBuf>,
+}
+
+/// Writes the domain and the problems.
+pub fn run(args: &Args) -> miette::Result<()> {
+    let (model, domain, scenario, task, out) = (
+        &args.model,
+        args.domain.as_deref(),
+        args.scenario.as_deref(),
+        args.task.as_deref(),
+        &args.output,
+    );
     let (m, d) = load_model(model, domain)?;
     std::fs::create_dir_all(out).map_err(|e| {
         miette::miette!(
@@ -28,13 +64,7 @@ pub fn run(
     })?;
     let write = |name: &str, text: &str| {
         let path = out.join(name);
-        write_atomic(&path, text.as_bytes()).map_err(|e| {
-            miette::miette!(
-                help = "check that the directory is writable",
-                "cannot write `{}`: {e}",
-                path.display()
-            )
-        })?;
+        write_file(&path, text)?;
         eprintln!("wrote {}", path.display());
         Ok::<(), miette::Report>(())
     };

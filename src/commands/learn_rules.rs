@@ -5,39 +5,138 @@
 //! recorded in the header with `:folds` and `:validation-ll`, together with the pricing
 //! of the default rule's examples (`:default-cost`, chosen the same way unless given).
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use crate::experience::read_examples;
-use crate::io::write_atomic;
-use crate::load::load_domain;
 use crate::logic::{Example, Symbols};
 use crate::rules::learn::{AlphaSearch, LearnParams, learn_rule_set, learn_rule_sets_auto};
-use crate::syntax::ast::{Comments, File, Model, ModelHeader};
+use crate::rules::{DEFAULT_P_MIN, DefaultCost, NOISE_FLOOR};
+use crate::syntax::ast::{Comments, Domain, File, Model, ModelHeader};
 use crate::syntax::{Diagnostics, Loc, Real, Spanned, print_checked};
 
-/// The options of `learn-rules`.
+use super::parse::{self, Alpha};
+use super::{distinct_output, model_name, problem, write_file};
+
+/// Learn one NID rule set per action symbol from experiences (no clustering).
+#[derive(clap::Args)]
+#[command(after_help = "Example: capel learn-rules push.jsonl --domain push.capel -o push.rules")]
+pub struct Args {
+    /// Experiences, one JSON object a line (`-`: standard input).
+    pub data: PathBuf,
+    /// The domain file declaring the predicates and actions (otherwise the only domain
+    /// found near the data, see README).
+    #[arg(long)]
+    pub domain: Option<PathBuf>,
+    /// Penalty per literal against the summed log-likelihood (0 to 1e6), or `auto`:
+    /// chosen by k-fold cross-validated held-out likelihood.
+    #[arg(long, default_value = "auto", value_parser = parse::alpha)]
+    pub alpha: Alpha,
+    /// Folds of `--alpha auto` (at least 2).
+    #[arg(long, default_value_t = AlphaSearch::default().folds)]
+    pub folds: usize,
+    /// Probability the noise outcome gives any successor state, in (0, 1).
+    #[arg(long, default_value_t = DEFAULT_P_MIN)]
+    pub p_min: f64,
+    /// The least noise probability of any learned rule or default rule, in [0, 1).
+    #[arg(long, default_value_t = NOISE_FLOOR)]
+    pub noise_floor: f64,
+    /// How the search prices the default rule's experiences: `fitted`, `prada`, or
+    /// `auto` (chosen with alpha by held-out likelihood; needs `--alpha auto`).
+    #[arg(long, default_value = "auto", value_parser = default_cost)]
+    pub default_cost: Cost,
+    /// At most this many deictic references per rule.
+    #[arg(long, default_value_t = LearnParams::default().max_refs)]
+    pub max_refs: usize,
+    /// Seed of the learner's random choices.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// The rule file to write (`-`: standard output); its stem names the model.
+    #[arg(short, long)]
+    pub output: PathBuf,
+}
+
+/// `--default-cost auto` or a fixed pricing.
+#[derive(Clone, Copy, Debug)]
+pub struct Cost(Option<DefaultCost>);
+
+fn default_cost(s: &str) -> Result<Cost, String> {
+    if s == "auto" {
+        return Ok(Cost(None));
+    }
+    DefaultCost::parse(s)
+        .map(|c| Cost(Some(c)))
+        .ok_or_else(|| format!("unknown default cost `{s}`; use `auto`, `fitted` or `prada`"))
+}
+
+/// What `learn-rules` learns from and with.
 #[derive(Clone, Debug)]
-pub struct LearnRulesArgs<'a> {
+pub struct Options<'a> {
     pub data: &'a Path,
-    pub domain: &'a Path,
+    pub domain: &'a Domain,
     /// `params.alpha` is used when `auto` is `None`.
     pub params: LearnParams,
     /// Choose alpha by cross-validation over this grid.
     pub auto: Option<AlphaSearch>,
-    pub out: &'a Path,
+    /// The model's name.
+    pub name: String,
+}
+
+impl Args {
+    /// The learner's settings, each number checked.
+    fn settings(&self) -> Result<(LearnParams, Option<AlphaSearch>), Diagnostics> {
+        parse::alpha_value("--alpha", self.alpha)?;
+        parse::open_probability("--p-min", self.p_min)?;
+        parse::require(
+            "--noise-floor",
+            self.noise_floor,
+            (0.0..1.0).contains(&self.noise_floor),
+            "a number from 0 up to (not including) 1",
+        )?;
+        parse::require("--folds", self.folds, self.folds >= 2, "at least 2")?;
+        let params = LearnParams {
+            alpha: self.alpha.0.unwrap_or(crate::rules::DEFAULT_ALPHA),
+            p_min: self.p_min,
+            noise_floor: self.noise_floor,
+            default_cost: self.default_cost.0.unwrap_or_default(),
+            max_refs: self.max_refs,
+            seed: self.seed,
+            ..Default::default()
+        };
+        let auto = self.alpha.0.is_none().then(|| {
+            let search = AlphaSearch {
+                folds: self.folds,
+                ..Default::default()
+            };
+            match self.default_cost.0 {
+                Some(c) => AlphaSearch {
+                    costs: vec![c],
+                    ..search
+                },
+                None => search,
+            }
+        });
+        Ok((params, auto))
+    }
 }
 
 /// Learns and returns the model (not yet written).
-pub fn learn_model(args: &LearnRulesArgs<'_>) -> Result<Model, Diagnostics> {
-    let domain = load_domain(args.domain)?;
-    let mut symbols = Symbols::from_domain(&domain).map_err(|e| {
-        Diagnostics::new(vec![crate::syntax::Problem::error(
+pub fn learn_model(args: &Options<'_>) -> Result<Model, Diagnostics> {
+    let domain = args.domain;
+    let mut symbols = Symbols::from_domain(domain).map_err(|e| {
+        problem(
             "capel::learn::domain",
             e.to_string(),
-            crate::syntax::Span::default(),
-        )])
+            "check the domain with `capel check`",
+        )
     })?;
     let data = read_examples(args.data, &mut symbols)?;
+    if data.examples.is_empty() {
+        return Err(problem(
+            "capel::learn::empty",
+            format!("`{}` holds no experiences", args.data.display()),
+            "collect some with `capel collect SCENARIO -o DATA.jsonl`",
+        ));
+    }
     let refs: Vec<&Example> = data.examples.iter().collect();
     let weights = vec![1.0; refs.len()];
     let action_ids: Vec<_> = symbols
@@ -74,13 +173,7 @@ pub fn learn_model(args: &LearnRulesArgs<'_>) -> Result<Model, Diagnostics> {
         la.experiences = Some(Spanned::unspanned(count as u64));
         actions.push(la);
     }
-    let name = args
-        .out
-        .file_stem()
-        .and_then(|s| s.to_str())
-        .filter(|s| valid_name(s))
-        .unwrap_or("learned")
-        .to_string();
+    let name = args.name.clone();
     let real = |x: f64| Some(Spanned::unspanned(Real(x)));
     Ok(Model {
         name: Spanned::unspanned(name),
@@ -105,25 +198,26 @@ pub fn learn_model(args: &LearnRulesArgs<'_>) -> Result<Model, Diagnostics> {
     })
 }
 
-/// Whether `s` can name a model (the output file's stem names it).
-pub(super) fn valid_name(s: &str) -> bool {
-    let mut chars = s.chars();
-    chars
-        .next()
-        .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
-        && chars.all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-'))
+/// Learns the model and writes it to `output` canonically.
+pub fn learn_to_file(args: &Options<'_>, output: &Path) -> miette::Result<()> {
+    let model = learn_model(args)?;
+    let text = print_checked(&File::Model(model), &output.display().to_string())
+        .map_err(Diagnostics::from)?;
+    write_file(output, &text)?;
+    Ok(())
 }
 
 /// Runs `capel learn-rules`.
-pub fn run(args: &LearnRulesArgs<'_>) -> miette::Result<()> {
-    let model = learn_model(args)?;
-    let path = args.out.display().to_string();
-    let text = print_checked(&File::Model(model), &path).map_err(|p| Diagnostics::new(vec![p]))?;
-    write_atomic(args.out, text.as_bytes()).map_err(|e| {
-        miette::miette!(
-            help = "check that the directory exists and is writable",
-            "cannot write `{path}`: {e}"
-        )
-    })?;
-    Ok(())
+pub fn run(args: &Args) -> miette::Result<()> {
+    let (params, auto) = args.settings()?;
+    distinct_output(&args.output, &[&args.data])?;
+    let domain = super::data_domain(args.domain.as_deref(), &args.data)?;
+    let options = Options {
+        data: &args.data,
+        domain: &domain,
+        params,
+        auto,
+        name: model_name(&args.output, "learned"),
+    };
+    learn_to_file(&options, &args.output)
 }

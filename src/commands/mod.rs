@@ -1,16 +1,44 @@
-//! One module per CLI verb; `main.rs` parses arguments and calls `run` here.
+//! The command line, one module per verb. Each owns its clap [`clap::Args`] (a doc line
+//! for every argument, an example in its `--help`) and a `run` that turns the arguments
+//! into library calls and the results into text; [`Exit`] is the process's status.
+
+use std::path::Path;
+
+use clap::{Parser, Subcommand};
+
+/// Writes to standard output; a closed pipe ends the output quietly (see [`out`]).
+macro_rules! outln {
+    () => {
+        $crate::commands::out::write("\n")
+    };
+    ($($t:tt)*) => {
+        $crate::commands::out::write(&format!("{}\n", format_args!($($t)*)))
+    };
+}
+
+/// [`outln!`] without the newline.
+macro_rules! out {
+    ($($t:tt)*) => {
+        $crate::commands::out::write(&format!($($t)*))
+    };
+}
 
 pub mod act;
 pub mod check;
 pub mod collect;
+pub mod completions;
 pub mod convert;
 pub mod demo;
 pub mod diff;
 pub mod eval;
+mod exit;
 pub mod export;
 pub mod fmt;
 pub mod learn;
 pub mod learn_rules;
+pub mod man;
+pub mod out;
+mod parse;
 pub mod plan;
 pub mod render;
 pub mod sample;
@@ -18,3 +46,149 @@ mod scene;
 pub mod score;
 pub mod test;
 pub mod urdf_inertia;
+
+pub use exit::Exit;
+pub use parse::Format;
+
+use crate::syntax::{Diagnostics, Problem, Span};
+
+/// `capel`: parses the command line; [`Command::run`] runs the verb.
+#[derive(Parser)]
+#[command(
+    name = "capel",
+    version,
+    about = "Learn what a robot can do with furniture from its own experience (CAPEL)",
+    after_help = "Exit status: 0 success, 1 a negative answer (problems found, files differ, \
+                  goal not reached, expectations failed), 2 an error.\n\
+                  Example: capel demo"
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand)]
+pub enum Command {
+    Check(check::Args),
+    Fmt(fmt::Args),
+    Test(test::Args),
+    LearnRules(learn_rules::Args),
+    Sample(sample::Args),
+    Score(score::Args),
+    Learn(learn::Args),
+    Collect(collect::Args),
+    Act(act::Args),
+    Render(render::Args),
+    Plan(plan::Args),
+    Export(export::Args),
+    Eval(eval::Args),
+    Demo(demo::Args),
+    Convert(convert::Args),
+    UrdfInertia(urdf_inertia::Args),
+    Diff(diff::Args),
+    Completions(completions::Args),
+    Man(man::Args),
+}
+
+impl Command {
+    /// Runs the verb.
+    pub fn run(self) -> Exit {
+        match self {
+            Command::Check(a) => check::run(&a).into(),
+            Command::Fmt(a) => fmt::run(&a).into(),
+            Command::Test(a) => test::run(&a).into(),
+            Command::LearnRules(a) => learn_rules::run(&a).into(),
+            Command::Sample(a) => sample::run(&a).into(),
+            Command::Score(a) => score::run(&a).into(),
+            Command::Learn(a) => learn::run(&a).into(),
+            Command::Collect(a) => collect::run(&a).into(),
+            Command::Act(a) => act::run(&a).into(),
+            Command::Render(a) => render::run(&a).into(),
+            Command::Plan(a) => plan::run(&a).into(),
+            Command::Export(a) => export::run(&a).into(),
+            Command::Eval(a) => eval::run(&a).into(),
+            Command::Demo(a) => demo::run(&a).into(),
+            Command::Convert(a) => convert::run(&a).into(),
+            Command::UrdfInertia(a) => urdf_inertia::run(&a).into(),
+            Command::Diff(a) => diff::run(&a).into(),
+            Command::Completions(a) => completions::run(&a).into(),
+            Command::Man(a) => man::run(&a).into(),
+        }
+    }
+}
+
+/// A diagnostic without a span: a problem with the command line or a whole file.
+pub(crate) fn problem(code: &'static str, message: String, help: &str) -> Diagnostics {
+    Problem::error(code, message, Span::default())
+        .help(help)
+        .into()
+}
+
+/// Writes an output file atomically (`-`: standard output), as a diagnostic on failure.
+pub(crate) fn write_file(path: &Path, text: &str) -> Result<(), Diagnostics> {
+    crate::io::write_output(path, text.as_bytes()).map_err(|e| {
+        problem(
+            "capel::io::write",
+            format!("cannot write `{}`: {e}", path.display()),
+            "check that the directory exists and is writable",
+        )
+    })
+}
+
+/// Refuses an output path that names one of the inputs (the output would replace it).
+pub(crate) fn distinct_output(output: &Path, inputs: &[&Path]) -> Result<(), Diagnostics> {
+    if crate::io::is_std(output) {
+        return Ok(());
+    }
+    let same = |a: &Path, b: &Path| match (a.canonicalize(), b.canonicalize()) {
+        (Ok(x), Ok(y)) => x == y,
+        _ => a == b,
+    };
+    match inputs
+        .iter()
+        .find(|i| !crate::io::is_std(i) && same(output, i))
+    {
+        Some(i) => Err(problem(
+            "capel::args::output-is-input",
+            format!(
+                "the output `{}` is the input `{}`",
+                output.display(),
+                i.display()
+            ),
+            "write the result to another file: `-o` must not name an input",
+        )),
+        None => Ok(()),
+    }
+}
+
+/// The model name an output file's stem gives (`latches.rules` -> `latches`), or
+/// `fallback` when the stem cannot name a model.
+pub(crate) fn model_name(output: &Path, fallback: &str) -> String {
+    output
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .filter(|s| valid_name(s))
+        .unwrap_or(fallback)
+        .to_string()
+}
+
+/// Whether `s` can name a model.
+fn valid_name(s: &str) -> bool {
+    let mut chars = s.chars();
+    chars
+        .next()
+        .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+        && chars.all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-'))
+}
+
+/// The domain of experiences: `--domain` when given, else the only one found near the
+/// data (see [`crate::load::find_only_domain`]).
+pub(crate) fn data_domain(
+    domain: Option<&Path>,
+    data: &Path,
+) -> Result<crate::syntax::ast::Domain, Diagnostics> {
+    match domain {
+        Some(d) => crate::load::load_domain(d),
+        None => crate::load::find_only_domain(data),
+    }
+}

@@ -3,170 +3,249 @@
 //! the simulator with replanning after every step; `capel plan --replay RUN.json` reruns
 //! the planning episodes a `capel eval` run file recorded and checks their outcome.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use crate::eval::{Episode, StepRecord, TaskRecord, read_run, replay};
 use crate::load::{load_model, load_scenario};
-use crate::plan::{GLit, Planner, PradaParams, plan, plan_and_execute};
+use crate::plan::{PradaParams, directions, plan, plan_and_execute, planner_for, task_of};
 use crate::sim::{Scene, experience_rng, relational_state};
-use crate::syntax::ast::{Conjunction, Scenario};
-use crate::syntax::{
-    DEFAULT_MAX_ACTIONS, Diagnostics, Problem, Span, parse_formula, print_conjunction,
-};
+use crate::syntax::print_conjunction;
 
-#[derive(Clone, Debug)]
-pub struct PlanArgs<'a> {
-    pub model: &'a Path,
-    pub scenario: &'a Path,
-    pub domain: Option<&'a Path>,
-    pub task: Option<&'a str>,
-    pub goal: Option<&'a str>,
-    pub from: Option<&'a str>,
+use super::{Format, parse, problem};
+
+/// Plan with a model from a scenario configuration (PRADA); `--execute` runs the plan
+/// in the simulator, replanning after every step. `--replay RUN.json` reruns the
+/// planning episodes of a `capel eval` run file.
+#[derive(clap::Args)]
+#[command(after_help = "Examples:\n  \
+    capel plan latches.rules domains/furniture/latches.scenario --task open-first --execute\n  \
+    capel plan model.rules domains/furniture/box-handle.scenario --goal \"(and (jointOpen o2))\" --from closed\n  \
+    capel plan --replay sweep/runs/box-handle-d1-capel-simul-k9-i1.json --rep 0\n\
+    Exit status: 0 a plan with positive value (with --execute: the goal reached; with --replay: \
+    every episode reproduced), 1 not, 2 an error.")]
+pub struct Args {
+    /// The model to plan with (`-`: standard input).
+    #[arg(required_unless_present = "replay")]
+    pub model: Option<PathBuf>,
+    /// The scenario whose configuration the plan starts from.
+    #[arg(required_unless_present = "replay")]
+    pub scenario: Option<PathBuf>,
+    /// A task of the scenario (start configuration, goal, action limit).
+    #[arg(long)]
+    pub task: Option<String>,
+    /// A goal such as "(and (jointOpen o2))" (overrides the task's).
+    #[arg(long)]
+    pub goal: Option<String>,
+    /// The start configuration (overrides the task's).
+    #[arg(long)]
+    pub from: Option<String>,
+    /// Execute the plan in the simulator, replanning after every step up to the task's
+    /// action limit.
+    #[arg(long)]
     pub execute: bool,
-    pub params: PradaParams,
-    /// The direction noise is drawn from `experience_rng(params.seed, stream)`.
+    /// Seed of PRADA's samples and of the direction noise.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// How many actions PRADA looks ahead (at least 1).
+    #[arg(long, default_value_t = 5)]
+    pub horizon: usize,
+    /// PRADA's sampled action sequences per decision (at least 1).
+    #[arg(long, default_value_t = 500)]
+    pub samples: usize,
+    /// Discount of later rewards, in (0, 1].
+    #[arg(long, default_value_t = 0.95)]
+    pub discount: f64,
+    /// A-PRADA: drop actions that do not add to the plan's value.
+    #[arg(long)]
+    pub shorten: bool,
+    /// The direction noise's stream: noise is drawn from `experience_rng(seed, stream)`.
+    #[arg(long, default_value_t = 0)]
     pub stream: u64,
+    /// Rerun the planning episodes of a run file (`capel eval`'s `runs/*.json`), with
+    /// its model, scenario, seeds and PRADA settings.
+    #[arg(long, conflicts_with_all = ["model", "scenario", "goal", "from", "execute"])]
+    pub replay: Option<PathBuf>,
+    /// With `--replay`: only this repetition (0-based).
+    #[arg(long, requires = "replay")]
+    pub rep: Option<usize>,
+    /// The domain of the model and scenario (otherwise found by name, see README).
+    #[arg(long)]
+    pub domain: Option<PathBuf>,
+    /// The report: `text` or `json`.
+    #[arg(long, value_enum, default_value_t)]
+    pub format: Format,
 }
 
-fn problem(code: &'static str, message: String, help: &str) -> Diagnostics {
-    Problem::error(code, message, Span::default())
-        .help(help)
-        .into()
+impl Args {
+    /// PRADA's settings, each number checked.
+    fn prada(&self) -> Result<PradaParams, crate::syntax::Diagnostics> {
+        parse::require(
+            "--discount",
+            self.discount,
+            self.discount > 0.0 && self.discount <= 1.0,
+            "a number in (0, 1]",
+        )?;
+        parse::positive("--samples", self.samples as u64)?;
+        parse::positive("--horizon", self.horizon as u64)?;
+        Ok(PradaParams {
+            discount: self.discount,
+            horizon: self.horizon,
+            samples: self.samples,
+            seed: self.seed,
+            shorten: self.shorten,
+        })
+    }
 }
 
-/// The start configuration, goal and action limit of a task or of `--goal`/`--from`.
-pub fn task_of(
-    s: &Scenario,
-    task: Option<&str>,
-    goal: Option<&str>,
-    from: Option<&str>,
-) -> Result<(String, Conjunction, usize), Diagnostics> {
-    let (mut config, mut g, mut max) = (None, None, DEFAULT_MAX_ACTIONS as usize);
-    if let Some(name) = task {
-        let t = s.task(name).ok_or_else(|| {
-            let names: Vec<&str> = s.tasks.iter().map(|t| t.name.node.as_str()).collect();
-            problem(
-                "capel::plan::task",
-                format!("scenario `{}` has no task `{name}`", s.name.node),
-                &format!("its tasks are {}", names.join(", ")),
-            )
-        })?;
-        config = Some(t.from.node.clone());
-        g = Some(t.goal.clone());
-        max = t.max_actions.node as usize;
+/// Runs `capel plan` or `capel plan --replay`.
+pub fn run(args: &Args) -> miette::Result<bool> {
+    if let Some(path) = &args.replay {
+        return run_replay(path, args.rep, args.task.as_deref());
     }
-    if let Some(text) = goal {
-        g = Some(parse_formula(text, "--goal")?);
-    }
-    if let Some(f) = from {
-        config = Some(f.to_string());
-    }
-    let g = g.ok_or_else(|| {
-        problem(
-            "capel::plan::goal",
-            "no goal given".into(),
-            "pass `--task NAME` or `--goal \"(and (jointOpen o2))\"`",
+    let (Some(model), Some(scenario)) = (&args.model, &args.scenario) else {
+        return Err(problem(
+            "capel::plan::args",
+            "`capel plan` needs a model and a scenario".into(),
+            "pass `MODEL SCENARIO`, or `--replay RUN.json`",
         )
-    })?;
-    let config = config
-        .or_else(|| s.configs.first().map(|c| c.name.node.clone()))
-        .ok_or_else(|| {
-            problem(
-                "capel::plan::config",
-                "no start configuration".into(),
-                "pass `--from CONFIG`",
-            )
-        })?;
-    Ok((config, g, max))
-}
-
-pub use crate::eval::{directions, planner_for};
-
-/// Runs `capel plan`; `Ok(true)` when a plan with positive value exists (or, with
-/// `--execute`, when the goal was reached).
-pub fn run(args: &PlanArgs<'_>) -> miette::Result<bool> {
-    let (model, domain) = load_model(args.model, args.domain)?;
-    let (scenario, _, _) = load_scenario(args.scenario, args.domain)?;
-    let scene = Scene::load(&scenario, args.scenario)?;
-    let (config, goal_conj, max_actions) = task_of(&scenario, args.task, args.goal, args.from)?;
-    let mut planner = planner_for(&model, &domain, &scene)?;
+        .into());
+    };
+    let params = args.prada()?;
+    let (model_ast, domain) = load_model(model, args.domain.as_deref())?;
+    let (scenario_ast, _, _) = load_scenario(scenario, args.domain.as_deref())?;
+    let scene = Scene::load(&scenario_ast, scenario)?;
+    let (config, goal_conj, max_actions) = task_of(
+        &scenario_ast,
+        args.task.as_deref(),
+        args.goal.as_deref(),
+        args.from.as_deref(),
+    )?;
+    let mut planner = planner_for(&model_ast, &domain, &scene)?;
     let (goal, _) = planner.goal(&goal_conj)?;
     let mut world = scene.world(scene.config_index(&config)?)?;
     let state = planner.state(&relational_state(&world))?;
-    println!(
+    let mut report = Report {
+        json: args.format == Format::Json,
+        value: serde_json::json!({
+            "goal": print_conjunction(&goal_conj),
+            "from": config,
+            "max_actions": max_actions,
+        }),
+    };
+    report.line(format!(
         "goal {}  from {config}  at most {max_actions} actions",
         print_conjunction(&goal_conj)
-    );
+    ));
     if !planner.goal_reachable(&goal, &state) {
-        println!("no rule of the model can reach the goal: value 0");
-        return Ok(false);
+        report.line("no rule of the model can reach the goal: value 0".into());
+        report.set("reachable", false.into());
+        report.set("value", 0.0.into());
+        return Ok(report.finish(false));
     }
+    report.set("reachable", true.into());
     if !args.execute {
-        let horizon = args.params.horizon;
-        let p = plan(
-            &planner.grounding,
-            &planner.belief(&state),
-            &goal,
-            &PradaParams {
-                horizon,
-                ..args.params
-            },
-        );
+        let horizon = params.horizon;
+        let p = plan(&planner.grounding, &planner.belief(&state), &goal, &params);
         if p.steps.is_empty() {
-            println!(
+            report.line(format!(
                 "no plan reaches the goal with positive probability within {horizon} actions: value 0"
-            );
-            return Ok(false);
+            ));
+            report.set("steps", serde_json::json!([]));
+            report.set("value", 0.0.into());
+            return Ok(report.finish(false));
         }
+        let mut steps = Vec::new();
         for (i, s) in p.steps.iter().enumerate() {
-            println!(
+            let action = planner.describe(s.action);
+            report.line(format!(
                 "{:>2}. {:<10} rule applies {:.3}  P(goal) {:.3}",
                 i + 1,
-                planner.describe(s.action),
+                action,
                 s.applies,
                 s.goal
+            ));
+            steps.push(
+                serde_json::json!({ "action": action, "applies": s.applies, "goal": s.goal }),
             );
         }
-        println!("value {:.4}", p.value);
-        return Ok(true);
+        report.line(format!("value {:.4}", p.value));
+        report.set("steps", steps.into());
+        report.set("value", p.value.into());
+        return Ok(report.finish(true));
     }
-    let dirs = directions(&model);
-    let mut rng = experience_rng(args.params.seed, args.stream);
+    let dirs = directions(&model_ast);
+    let mut rng = experience_rng(params.seed, args.stream);
     let exec = plan_and_execute(
         &mut planner,
         &mut world,
         &goal,
         &dirs,
         max_actions,
-        &args.params,
+        &params,
         &mut rng,
     )?;
+    let mut steps = Vec::new();
     for (i, s) in exec.steps.iter().enumerate() {
-        let effect = effect_text(&s.added, &s.removed);
-        println!(
-            "{:>2}. {:<10} predicted P(goal) {:.3}  effect: {effect}",
+        report.line(format!(
+            "{:>2}. {:<10} predicted P(goal) {:.3}  effect: {}",
             i + 1,
             s.action,
-            s.predicted_goal
-        );
+            s.predicted_goal,
+            effect_text(&s.added, &s.removed)
+        ));
+        steps.push(serde_json::json!({
+            "action": s.action,
+            "predicted_goal": s.predicted_goal,
+            "added": s.added,
+            "removed": s.removed,
+        }));
     }
-    if exec.reached {
-        println!(
+    report.line(if exec.reached {
+        format!(
             "goal reached after {} action{}",
             exec.steps.len(),
             if exec.steps.len() == 1 { "" } else { "s" }
-        );
+        )
     } else if exec.gave_up {
-        println!("goal not reached: no plan with positive value from the state reached");
+        "goal not reached: no plan with positive value from the state reached".into()
     } else {
-        println!("goal not reached within {max_actions} actions");
-    }
-    Ok(exec.reached)
+        format!("goal not reached within {max_actions} actions")
+    });
+    report.set("steps", steps.into());
+    report.set("reached", exec.reached.into());
+    report.set("gave_up", exec.gave_up.into());
+    Ok(report.finish(exec.reached))
 }
 
-/// The goal literals as planner literals, for callers that build their own planner.
-pub fn goal_literals(planner: &mut Planner, goal: &Conjunction) -> Result<Vec<GLit>, Diagnostics> {
-    Ok(planner.goal(goal)?.0)
+/// `capel plan`'s report: lines as they come (text) or one JSON object at the end.
+struct Report {
+    json: bool,
+    value: serde_json::Value,
+}
+
+impl Report {
+    fn line(&self, text: String) {
+        if !self.json {
+            outln!("{text}");
+        }
+    }
+
+    fn set(&mut self, key: &str, v: serde_json::Value) {
+        if let Some(o) = self.value.as_object_mut() {
+            o.insert(key.to_string(), v);
+        }
+    }
+
+    fn finish(mut self, ok: bool) -> bool {
+        if self.json {
+            self.set("ok", ok.into());
+            outln!(
+                "{}",
+                serde_json::to_string_pretty(&self.value).unwrap_or_default()
+            );
+        }
+        ok
+    }
 }
 
 fn effect_text(added: &[String], removed: &[String]) -> String {
@@ -181,7 +260,7 @@ fn effect_text(added: &[String], removed: &[String]) -> String {
 
 fn print_steps(steps: &[StepRecord]) {
     for (i, s) in steps.iter().enumerate() {
-        println!(
+        outln!(
             "      {:>2}. {:<10} effect: {}",
             i + 1,
             s.action,
@@ -215,7 +294,7 @@ fn outcome(e: &Episode) -> String {
 pub fn run_replay(path: &Path, rep: Option<usize>, task: Option<&str>) -> miette::Result<bool> {
     let run = read_run(path)?;
     let replayed = replay(path, &run.replay, rep, task)?;
-    println!(
+    outln!(
         "{}: {} dataset {} {} K = {} init {}, planning {:.3} over {} repetitions",
         path.display(),
         run.scenario,
@@ -229,25 +308,28 @@ pub fn run_replay(path: &Path, rep: Option<usize>, task: Option<&str>) -> miette
     let mut same = 0;
     for r in &replayed {
         let e = &r.replayed;
-        println!(
+        outln!(
             "repetition {} from {} (--seed {} --stream {}):",
-            e.rep, e.from, e.prada_seed, e.stream
+            e.rep,
+            e.from,
+            e.prada_seed,
+            e.stream
         );
         for t in &e.tasks {
-            println!("  {}: {}", t.task, status(t));
+            outln!("  {}: {}", t.task, status(t));
             print_steps(&t.steps);
         }
         if r.same() {
             same += 1;
-            println!("  reproduces the recorded outcome");
+            outln!("  reproduces the recorded outcome");
         } else {
-            println!(
+            outln!(
                 "  DIFFERS from the recorded outcome: {}",
                 outcome(&r.recorded)
             );
         }
     }
-    println!(
+    outln!(
         "{same} of {} episodes reproduced their recorded outcome",
         replayed.len()
     );

@@ -3,36 +3,53 @@
 //! ground-truth generator for learner tests.
 
 use std::collections::HashMap;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
-use crate::experience::{Experience, read_examples, write_experiences};
+use crate::experience::{Experience, read_examples, to_jsonl};
 use crate::load::load_model;
 use crate::logic::{ActionId, Symbols};
 use crate::rules::RuleSet;
-use crate::syntax::{Diagnostics, Problem, Span};
+use crate::syntax::Diagnostics;
 
-/// The options of `sample`.
+use super::{distinct_output, problem, write_file};
+
+/// Draw new after-states for experiences from a model (ground-truth generator).
+#[derive(clap::Args)]
+#[command(
+    after_help = "Example: capel sample truth.rules --from random.jsonl --seed 1 -o sampled.jsonl"
+)]
+pub struct Args {
+    /// The model to sample from.
+    pub model: PathBuf,
+    /// Experiences whose before-states and actions are kept (`-`: standard input).
+    #[arg(long)]
+    pub from: PathBuf,
+    /// The model's domain file (otherwise found by name, see README).
+    #[arg(long)]
+    pub domain: Option<PathBuf>,
+    /// Seed of the outcome draws.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// The experience file to write (`-`: standard output).
+    #[arg(short, long)]
+    pub output: PathBuf,
+}
+
+/// What to sample.
 #[derive(Clone, Debug)]
-pub struct SampleArgs<'a> {
+pub struct Options<'a> {
     pub model: &'a Path,
     pub from: &'a Path,
     /// The model's domain file (otherwise found by name next to the model).
     pub domain: Option<&'a Path>,
     pub seed: u64,
-    pub out: &'a Path,
-}
-
-fn problem(code: &'static str, message: String, help: &str) -> Diagnostics {
-    Diagnostics::new(vec![
-        Problem::error(code, message, Span::default()).help(help.to_string()),
-    ])
 }
 
 /// The resampled experiences, in input order.
-pub fn sample(args: &SampleArgs<'_>) -> Result<Vec<Experience>, Diagnostics> {
+pub fn sample(args: &Options<'_>) -> Result<Vec<Experience>, Diagnostics> {
     let (model, domain) = load_model(args.model, args.domain)?;
     let mut symbols = Symbols::from_domain(&domain)
         .map_err(|e| problem("capel::sample::domain", e.to_string(), "fix the domain"))?;
@@ -75,8 +92,24 @@ pub fn sample(args: &SampleArgs<'_>) -> Result<Vec<Experience>, Diagnostics> {
     Ok(out)
 }
 
-/// Runs `capel sample`.
-pub fn run(args: &SampleArgs<'_>) -> miette::Result<()> {
+/// Samples and writes the experiences to `output`.
+pub fn sample_to_file(args: &Options<'_>, output: &Path) -> miette::Result<()> {
     let out = sample(args)?;
-    write_experiences(args.out, &out)
+    let text = to_jsonl(&out).map_err(|e| miette::miette!("cannot serialise experiences: {e}"))?;
+    write_file(output, &text)?;
+    Ok(())
+}
+
+/// Runs `capel sample`.
+pub fn run(args: &Args) -> miette::Result<()> {
+    distinct_output(&args.output, &[&args.model, &args.from])?;
+    sample_to_file(
+        &Options {
+            model: &args.model,
+            from: &args.from,
+            domain: args.domain.as_deref(),
+            seed: args.seed,
+        },
+        &args.output,
+    )
 }

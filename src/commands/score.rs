@@ -3,25 +3,57 @@
 //! the share the default rule takes (see [`crate::rules::score_model`]); text or JSON.
 
 use std::fmt::Write as _;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use crate::experience::read_examples;
 use crate::load::load_model;
 use crate::logic::{Binding, Example, Symbols};
 use crate::rules::{DefaultPricing, EvalOptions, ModelScore, RuleSet, score_model};
-use crate::syntax::{Diagnostics, Problem, Span};
+use crate::syntax::Diagnostics;
 
-/// How the score is printed.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum Format {
-    #[default]
-    Text,
-    Json,
+use super::{Format, parse, problem};
+
+/// A model's log-likelihood on experiences, per action (Pasula semantics).
+#[derive(clap::Args)]
+#[command(after_help = "Example: capel score push.rules push.jsonl --format json")]
+pub struct Args {
+    /// The model to score (`-`: standard input).
+    pub model: PathBuf,
+    /// Experiences, one JSON object a line (`-`: standard input).
+    pub data: PathBuf,
+    /// The model's domain file (otherwise found by name, see README).
+    #[arg(long)]
+    pub domain: Option<PathBuf>,
+    /// Penalty per context, restriction and outcome literal, 0 to 1e6 (default: the
+    /// model's `:alpha`, else 0.5).
+    #[arg(long)]
+    pub alpha: Option<f64>,
+    /// Noise probability scale, in (0, 1) (default: the model's `:p-min`, else 1e-10).
+    #[arg(long)]
+    pub p_min: Option<f64>,
+    /// Deictic references: `ordered` (capel's) or `joint` (libPRADA's).
+    #[arg(long, default_value = "ordered", value_parser = binding)]
+    pub binding: Binding,
+    /// The default rule's experiences: `model` (its outcomes) or `prada` (libPRADA's learner).
+    #[arg(long, default_value = "model", value_parser = default_pricing)]
+    pub default: DefaultPricing,
+    /// `text` or `json`.
+    #[arg(long, value_enum, default_value_t)]
+    pub format: Format,
 }
 
-/// The options of `score`.
+fn binding(s: &str) -> Result<Binding, String> {
+    Binding::parse(s).ok_or_else(|| format!("unknown binding `{s}`; use `ordered` or `joint`"))
+}
+
+fn default_pricing(s: &str) -> Result<DefaultPricing, String> {
+    DefaultPricing::parse(s)
+        .ok_or_else(|| format!("unknown default pricing `{s}`; use `model` or `prada`"))
+}
+
+/// What to score and how.
 #[derive(Clone, Debug)]
-pub struct ScoreArgs<'a> {
+pub struct Options<'a> {
     pub model: &'a Path,
     pub data: &'a Path,
     pub domain: Option<&'a Path>,
@@ -31,17 +63,10 @@ pub struct ScoreArgs<'a> {
     pub p_min: Option<f64>,
     pub binding: Binding,
     pub default: DefaultPricing,
-    pub format: Format,
-}
-
-fn problem(code: &'static str, message: String, help: &str) -> Diagnostics {
-    Diagnostics::new(vec![
-        Problem::error(code, message, Span::default()).help(help.to_string()),
-    ])
 }
 
 /// Scores the model on the experiences.
-pub fn score(args: &ScoreArgs<'_>) -> Result<ModelScore, Diagnostics> {
+pub fn score(args: &Options<'_>) -> Result<ModelScore, Diagnostics> {
     let (model, domain) = load_model(args.model, args.domain)?;
     let mut symbols = Symbols::from_domain(&domain)
         .map_err(|e| problem("capel::score::domain", e.to_string(), "fix the domain"))?;
@@ -138,24 +163,30 @@ pub fn to_text(s: &ModelScore) -> String {
     out
 }
 
-/// Runs `capel score`: prints the score on stdout (a closed pipe ends it quietly).
-pub fn run(args: &ScoreArgs<'_>) -> miette::Result<()> {
-    let s = score(args)?;
-    let text = match args.format {
-        Format::Text => to_text(&s),
-        Format::Json => {
-            let mut t = serde_json::to_string_pretty(&s)
-                .map_err(|e| miette::miette!("cannot serialise the score: {e}"))?;
-            t.push('\n');
-            t
-        }
-    };
-    use std::io::Write as _;
-    match std::io::stdout().lock().write_all(text.as_bytes()) {
-        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(miette::miette!(
-            help = "check where the output goes",
-            "cannot write the score: {e}"
-        )),
-        _ => Ok(()),
+/// Runs `capel score`: prints the score on stdout.
+pub fn run(args: &Args) -> miette::Result<()> {
+    if let Some(a) = args.alpha {
+        parse::weight("--alpha", a)?;
     }
+    if let Some(p) = args.p_min {
+        parse::open_probability("--p-min", p)?;
+    }
+    let s = score(&Options {
+        model: &args.model,
+        data: &args.data,
+        domain: args.domain.as_deref(),
+        alpha: args.alpha,
+        p_min: args.p_min,
+        binding: args.binding,
+        default: args.default,
+    })?;
+    match args.format {
+        Format::Text => out!("{}", to_text(&s)),
+        Format::Json => {
+            let t = serde_json::to_string_pretty(&s)
+                .map_err(|e| miette::miette!("cannot serialise the score: {e}"))?;
+            outln!("{t}");
+        }
+    }
+    Ok(())
 }

@@ -2,28 +2,39 @@
 //! [--review] [--accept]`: run the expectations of scenario files (a directory stands for
 //! every `*.scenario` below it) and report what passed and what was seen instead.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use crate::expect::{self, Outcome, Snapshots, report};
-use crate::io::write_atomic;
 use crate::load::load_scenario;
 
-/// How `capel test` reports on standard output.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Format {
-    Text,
-    Json,
-}
+use super::{Format, write_file};
 
-pub struct TestArgs<'a> {
-    pub paths: &'a [PathBuf],
-    pub domain: Option<&'a Path>,
-    pub filter: Option<&'a str>,
+/// Run the expectations of scenario files in the simulator and report what passed.
+#[derive(clap::Args)]
+#[command(after_help = "Example: capel test domains/ --junit report.xml\n\
+                        Exit status: 0 all passed, 1 an expectation failed, 2 an error.")]
+pub struct Args {
+    /// Scenario files, or directories searched for `*.scenario` files.
+    #[arg(required = true)]
+    pub paths: Vec<PathBuf>,
+    /// The domain of the scenarios (otherwise found by name, see README).
+    #[arg(long)]
+    pub domain: Option<PathBuf>,
+    /// Run only the expectations whose name contains this (settle checks are named
+    /// `settle-CONFIG`).
+    #[arg(long)]
+    pub filter: Option<String>,
+    /// The report on standard output: `text` or `json`.
+    #[arg(long, value_enum, default_value_t)]
     pub format: Format,
-    pub junit: Option<&'a Path>,
-    /// Run only snapshot expectations and show their diffs.
+    /// Also write the report as JUnit XML to this file (`-`: standard output).
+    #[arg(long)]
+    pub junit: Option<PathBuf>,
+    /// Run only the snapshot expectations and show the diff of every changed snapshot.
+    #[arg(long)]
     pub review: bool,
-    /// Rewrite snapshots that differ.
+    /// Rewrite every snapshot that differs from the model learned now.
+    #[arg(long)]
     pub accept: bool,
 }
 
@@ -55,8 +66,8 @@ fn scenario_files(paths: &[PathBuf]) -> std::io::Result<Vec<PathBuf>> {
 }
 
 /// Runs every expectation; `Ok(true)` when all pass.
-pub fn run(args: &TestArgs<'_>) -> miette::Result<bool> {
-    let files = scenario_files(args.paths).map_err(|e| {
+pub fn run(args: &Args) -> miette::Result<bool> {
+    let files = scenario_files(&args.paths).map_err(|e| {
         miette::miette!(
             help = "give scenario files or directories that hold them",
             "cannot read the paths to test: {e}"
@@ -69,25 +80,19 @@ pub fn run(args: &TestArgs<'_>) -> miette::Result<bool> {
     };
     let mut outcomes: Vec<Outcome> = Vec::new();
     for f in &files {
-        let (scenario, domain, _) = load_scenario(f, args.domain)?;
-        let mut got = expect::run(&scenario, &domain, f, args.filter, snapshots)?;
+        let (scenario, domain, _) = load_scenario(f, args.domain.as_deref())?;
+        let mut got = expect::run(&scenario, &domain, f, args.filter.as_deref(), snapshots)?;
         if args.review {
             got.retain(|o| o.kind == "snapshot");
         }
         outcomes.extend(got);
     }
     match args.format {
-        Format::Text => print!("{}", report::text(&outcomes)),
-        Format::Json => print!("{}", report::json(&outcomes)),
+        Format::Text => out!("{}", report::text(&outcomes)),
+        Format::Json => out!("{}", report::json(&outcomes)),
     }
-    if let Some(path) = args.junit {
-        write_atomic(path, report::junit(&outcomes).as_bytes()).map_err(|e| {
-            miette::miette!(
-                help = "check that the directory exists and is writable",
-                "cannot write `{}`: {e}",
-                path.display()
-            )
-        })?;
+    if let Some(path) = &args.junit {
+        write_file(path, &report::junit(&outcomes))?;
     }
     Ok(outcomes.iter().all(|o| o.passed))
 }

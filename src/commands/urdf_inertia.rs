@@ -4,42 +4,47 @@
 
 use std::path::PathBuf;
 
-use crate::io::write_atomic;
+use crate::io::read_text;
 use crate::urdf_inertia::{check, rewrite};
 
-pub fn run(files: &[PathBuf], write: bool) -> miette::Result<bool> {
+use super::write_file;
+
+/// Check URDF inertias against the collision geometry (exit 1 on a mismatch), or
+/// rewrite them with `--write`.
+#[derive(clap::Args)]
+#[command(after_help = "Example: capel urdf-inertia urdf/*.urdf\n\
+                        Exit status: 0 all match (or rewritten), 1 a mismatch, 2 an error.")]
+pub struct Args {
+    /// The URDF files.
+    #[arg(required = true)]
+    pub files: Vec<PathBuf>,
+    /// Rewrite every link's `<inertial>` from its collision geometry (keeping the mode).
+    #[arg(long)]
+    pub write: bool,
+}
+
+/// Checks or rewrites the files; `Ok(false)` on a mismatch.
+pub fn run(args: &Args) -> miette::Result<bool> {
     let mut ok = true;
-    for f in files {
-        if write {
-            let text = std::fs::read_to_string(f).map_err(|e| {
-                miette::miette!(
-                    help = "check the path",
-                    "cannot read `{}`: {e}",
-                    f.display()
-                )
-            })?;
+    for f in &args.files {
+        if args.write {
+            let text = read_text(f)?;
             let new = rewrite(f, &text)?;
             if new != text {
-                write_atomic(f, new.as_bytes()).map_err(|e| {
-                    miette::miette!(
-                        help = "check that the file is writable",
-                        "cannot write `{}`: {e}",
-                        f.display()
-                    )
-                })?;
-                println!("rewrote {}", f.display());
+                write_file(f, &new)?;
+                outln!("rewrote {}", f.display());
             } else {
-                println!("ok {}", f.display());
+                outln!("ok {}", f.display());
             }
             continue;
         }
         let bad = check(f)?;
         if bad.is_empty() {
-            println!("ok {}", f.display());
+            outln!("ok {}", f.display());
         }
         for m in &bad {
             ok = false;
-            println!("{}: link `{}`: {}", f.display(), m.link, m.what);
+            outln!("{}: link `{}`: {}", f.display(), m.link, m.what);
         }
     }
     Ok(ok)

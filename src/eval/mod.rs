@@ -49,14 +49,14 @@ mod sweep;
 use nalgebra::Vector3;
 use rand::Rng;
 
-use crate::plan::Planner;
+use crate::plan::{Planner, directions, planner_for};
 use crate::sim::{Scene, SimError, World, effect, execute, experience_rng, holds};
 use crate::syntax::ast::{Conjunction, Domain, Model, Scenario, Term};
 
 pub use calibration::{BINS, Bin, Calibration, bin_of, predicted_change};
 pub use planning::{
-    Episode, PradaSettings, Replay, ReplayError, Replayed, StepRecord, TaskRecord, directions,
-    noise_stream, planner_for, prada_seed, read_run, replay,
+    Episode, PradaSettings, Replay, ReplayError, Replayed, StepRecord, TaskRecord, noise_stream,
+    prada_seed, read_run, replay,
 };
 pub use plots::{Fig6Point, azimuth_centre, plot_fig5, plot_fig6, plot_reliability};
 pub use report::{Pooled, Summary, pooled_calibration, read_runs, summarise, write_reports};

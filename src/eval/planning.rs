@@ -15,10 +15,10 @@ use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 use crate::load::load_scenario;
-use crate::plan::{Planner, PradaParams, plan_and_execute};
+use crate::plan::{Planner, PradaParams, directions, plan_and_execute, planner_for};
 use crate::sim::{Scene, experience_rng};
-use crate::syntax::ast::{Domain, Model, Scenario};
-use crate::syntax::{Diagnostics, parse_model};
+use crate::syntax::ast::Scenario;
+use crate::syntax::parse_model;
 
 use super::{RunRecord, task_sequences};
 
@@ -97,26 +97,6 @@ pub fn prada_seed(seed: u64, rep: usize) -> u64 {
 /// The noise stream of task sequence `sequence`.
 pub fn noise_stream(sequence: usize) -> u64 {
     u64::MAX - sequence as u64
-}
-
-/// A planner for `model` over the scenario's objects (actions on its graspable ones).
-pub fn planner_for(model: &Model, domain: &Domain, scene: &Scene) -> Result<Planner, Diagnostics> {
-    let objects: Vec<&str> = scene.objects.iter().map(|o| o.name.as_str()).collect();
-    let graspable: Vec<&str> = scene
-        .graspable()
-        .into_iter()
-        .map(|i| scene.objects[i].name.as_str())
-        .collect();
-    Planner::new(model, domain, &objects, &graspable)
-}
-
-/// The learned directions by rule-set index.
-pub fn directions(model: &Model) -> Vec<Option<[f64; 3]>> {
-    model
-        .actions
-        .iter()
-        .map(|a| a.direction.as_ref().map(|d| d.node.map(|r| r.get())))
-        .collect()
 }
 
 /// What one episode needs besides its indices.

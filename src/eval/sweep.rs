@@ -10,11 +10,11 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::cluster::{self, FinalModels, Input, Params, Strategy, canonical_order};
+use crate::cluster::{self, FinalModels, LearnData, ModelName, Params, Strategy, canonical_order};
 use crate::experience::read_examples;
 use crate::io::write_atomic;
 use crate::load::load_scenario;
-use crate::logic::{PredId, Symbols};
+use crate::logic::Symbols;
 use crate::rules::learn::LearnParams;
 use crate::sim::{Scene, collect};
 
@@ -97,25 +97,28 @@ struct Prepared {
     scenario: crate::syntax::ast::Scenario,
     domain: crate::syntax::ast::Domain,
     symbols: Symbols,
-    types: Vec<PredId>,
-    action: crate::logic::ActionId,
-    template: String,
     /// Per dataset: examples and commanded directions.
     data: Vec<(Vec<crate::logic::Example>, Vec<[f64; 3]>)>,
+}
+
+impl Prepared {
+    /// Dataset `d` (1-based) as learning input.
+    fn learn_data(&self, d: usize) -> Option<LearnData<'_>> {
+        let (examples, directions) = self.data.get(d.checked_sub(1)?)?;
+        Some(LearnData {
+            domain: &self.domain,
+            symbols: &self.symbols,
+            examples,
+            directions,
+        })
+    }
 }
 
 fn prepare(args: &SweepArgs, path: &Path) -> miette::Result<Prepared> {
     let (scenario, domain, _) = load_scenario(path, args.domain.as_deref())?;
     let scene = Scene::load(&scenario, path)?;
     let mut symbols = Symbols::from_domain(&domain).map_err(|e| miette::miette!("{e}"))?;
-    let template = domain
-        .actions
-        .first()
-        .map(|a| a.name.node.clone())
-        .ok_or_else(|| miette::miette!("domain `{}` has no action template", domain.name.node))?;
-    let action = symbols
-        .action(&template)
-        .ok_or_else(|| miette::miette!("action `{template}` is not interned"))?;
+    cluster::action_template(&domain, &symbols)?;
     let data_dir = args.out.join("data");
     std::fs::create_dir_all(&data_dir).map_err(|e| io_err(&data_dir, e))?;
     let mut data = Vec::new();
@@ -130,20 +133,12 @@ fn prepare(args: &SweepArgs, path: &Path) -> miette::Result<Prepared> {
         let dirs = ds.experiences.iter().map(|e| e.direction).collect();
         data.push((ds.examples, dirs));
     }
-    let types = domain
-        .types
-        .iter()
-        .filter_map(|t| symbols.predicate(&t.node))
-        .collect();
     Ok(Prepared {
         path: path.to_path_buf(),
         scene,
         scenario,
         domain,
         symbols,
-        types,
-        action,
-        template,
         data,
     })
 }
@@ -158,8 +153,9 @@ struct Job {
 }
 
 fn run_one(args: &SweepArgs, p: &Prepared, job: &Job) -> miette::Result<RunRecord> {
-    let (examples, dirs) = &p.data[(job.dataset - 1) as usize];
-    let input = Input::new(examples, dirs, &p.symbols, p.action, &p.types);
+    let data = p
+        .learn_data(job.dataset as usize)
+        .ok_or_else(|| miette::miette!("internal error: no dataset {}", job.dataset))?;
     let params = Params {
         k: job.k,
         seed: job.init,
@@ -172,18 +168,16 @@ fn run_one(args: &SweepArgs, p: &Prepared, job: &Job) -> miette::Result<RunRecor
         ..Params::default()
     };
     let t = Instant::now();
-    let c = cluster::run(&input, &params, job.strategy);
     let name = format!("{}-eval", p.scene.name);
-    let model = cluster::to_model(
-        &c,
-        &input,
-        &params,
+    let (model, c) = cluster::learn_model(
+        &data,
         job.strategy,
-        &name,
-        &p.domain.name,
-        &p.template,
-        None,
-    );
+        &params,
+        ModelName {
+            name: &name,
+            data: None,
+        },
+    )?;
     // Every test runs on the model as its text reads back, so that the run file's copy
     // replays exactly.
     let text = print_model(&model);
@@ -192,7 +186,7 @@ fn run_one(args: &SweepArgs, p: &Prepared, job: &Job) -> miette::Result<RunRecor
     let members = c.partition.members();
     let clusters: Vec<Vec<[f64; 3]>> = canonical_order(&c)
         .iter()
-        .map(|&k| members[k].iter().map(|&e| dirs[e]).collect())
+        .map(|&k| members[k].iter().map(|&e| data.directions[e]).collect())
         .collect();
     let t = Instant::now();
     let prada = PradaSettings::default();
@@ -246,10 +240,11 @@ fn fig6(args: &SweepArgs, p: &Prepared) -> miette::Result<()> {
     let Some(&k) = args.ks.iter().find(|&&k| k == 6).or(args.ks.first()) else {
         return Ok(());
     };
-    let Some((examples, dirs)) = p.data.first() else {
+    let Some(data) = p.learn_data(1) else {
         return Ok(());
     };
-    let input = Input::new(examples, dirs, &p.symbols, p.action, &p.types);
+    let (examples, dirs) = (data.examples, data.directions);
+    let input = cluster::input(&data)?;
     let params = Params {
         k,
         seed: 1,

@@ -372,13 +372,12 @@ impl Context<'_> {
         seed: u64,
     ) -> Result<(), ExpectError> {
         let (model, domain) = load_model(&self.base.join(model), None)?;
-        let (config, goal, max) =
-            crate::commands::plan::task_of(self.scenario, Some(task), None, None)?;
+        let (config, goal, max) = crate::plan::task_of(self.scenario, Some(task), None, None)?;
         let config = self.scene.config_index(&config)?;
-        let directions = crate::eval::directions(&model);
+        let directions = crate::plan::directions(&model);
         let mut seen = Vec::new();
         for t in 0..trials {
-            let mut planner = crate::eval::planner_for(&model, &domain, self.scene)?;
+            let mut planner = crate::plan::planner_for(&model, &domain, self.scene)?;
             let (goal, _) = planner.goal(&goal)?;
             let mut world = self.scene.world(config)?;
             let params = PradaParams {
@@ -455,15 +454,20 @@ impl Context<'_> {
             .and_then(|s| s.to_str())
             .unwrap_or("snapshot")
             .to_string();
+        let data_in = cluster::LearnData {
+            domain: self.domain,
+            symbols: &symbols,
+            examples: &examples,
+            directions: &directions,
+        };
         let (learned, _) = cluster::learn_model(
-            self.domain,
-            &symbols,
-            &examples,
-            &directions,
+            &data_in,
             strategy,
             &params,
-            &name,
-            None,
+            cluster::ModelName {
+                name: &name,
+                data: None,
+            },
         )?;
         let seen = effect_counts(&data);
         out.trials = 1;

@@ -7,12 +7,14 @@ mod exact;
 mod execute;
 mod ground;
 mod prada;
+mod task;
 
 pub use belief::Belief;
 pub use exact::{Goal, expectimax, first_action_value, successors};
 pub use execute::{Executed, Execution, plan_and_execute};
 pub use ground::{GLit, GroundAction, Grounding, Instance};
 pub use prada::{Plan, PradaParams, Step, evaluate, goal_probability, plan};
+pub use task::{directions, planner_for, task_of};
 
 use crate::logic::{GroundAtom, ObjId, State, Symbols, parse_ground_atom};
 use crate::rules::RuleSet;
