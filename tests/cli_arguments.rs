@@ -1,0 +1,374 @@
+//! The command line on bad arguments (issue 13): every number is checked where it
+//! enters and fails with a diagnostic and exit 2, never a panic, an abort or a result
+//! from garbage; closed pipes end quietly; outputs keep modes and never replace inputs.
+
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    reason = "test code: a failure should stop the run"
+)]
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn path(rel: &str) -> String {
+    root().join(rel).display().to_string()
+}
+
+fn capel(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_capel"))
+        .args(args)
+        .current_dir(root())
+        .stdin(Stdio::null())
+        .output()
+        .unwrap()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Exit 2 with `needle` (a diagnostic code or text) on standard error, and no panic.
+fn fails_with(args: &[&str], needle: &str) {
+    let o = capel(args);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "capel {args:?}: {err}");
+    assert!(
+        err.contains(needle),
+        "capel {args:?}: no `{needle}` in {err}"
+    );
+    assert!(!err.contains("panicked"), "capel {args:?}: {err}");
+}
+
+/// Two experiences of the furniture domain.
+fn tiny_data(dir: &Path) -> String {
+    let p = dir.join("tiny.jsonl");
+    std::fs::write(
+        &p,
+        "{\"object\":\"o1\",\"direction\":[1,0,0],\"before\":[\"(plane o1)\",\"(jointClosed o1)\"],\"after\":[\"(plane o1)\",\"(jointOpen o1)\"]}\n\
+         {\"object\":\"o1\",\"direction\":[-1,0,0],\"before\":[\"(plane o1)\",\"(jointClosed o1)\"],\"after\":[\"(plane o1)\",\"(jointClosed o1)\"]}\n",
+    )
+    .unwrap();
+    p.display().to_string()
+}
+
+const DOMAIN: &str = "domains/furniture/domain.capel";
+const SCENARIO: &str = "domains/furniture/box-handle.scenario";
+
+#[test]
+fn act_without_direction_is_a_usage_error() {
+    fails_with(
+        &[
+            "act",
+            &path(SCENARIO),
+            "--config",
+            "locked",
+            "--object",
+            "o3",
+        ],
+        "--direction",
+    );
+}
+
+#[test]
+fn act_on_a_non_graspable_object_is_refused() {
+    fails_with(
+        &[
+            "act",
+            &path(SCENARIO),
+            "--config",
+            "locked",
+            "--object",
+            "o2",
+            "--direction",
+            "1",
+            "0",
+            "0",
+        ],
+        "capel::act::not-graspable",
+    );
+}
+
+#[test]
+fn act_with_a_zero_direction_is_refused() {
+    fails_with(
+        &[
+            "act",
+            &path(SCENARIO),
+            "--config",
+            "locked",
+            "--object",
+            "o3",
+            "--direction",
+            "0",
+            "0",
+            "0",
+        ],
+        "capel::args::range",
+    );
+}
+
+#[test]
+fn learn_weights_must_be_finite_and_in_range() {
+    let dir = tempfile::tempdir().unwrap();
+    let data = tiny_data(dir.path());
+    let out = dir.path().join("m.rules").display().to_string();
+    for bad in [
+        "--alpha=NaN",
+        "--alpha=inf",
+        "--alpha=1e308",
+        "--alpha=-1",
+        "--beta=NaN",
+    ] {
+        fails_with(
+            &["learn", &data, "--domain", &path(DOMAIN), bad, "-o", &out],
+            "capel::args::range",
+        );
+    }
+    assert!(!Path::new(&out).exists());
+}
+
+#[test]
+fn learn_k_from_one_to_the_number_of_experiences() {
+    let dir = tempfile::tempdir().unwrap();
+    let data = tiny_data(dir.path());
+    let out = dir.path().join("m.rules").display().to_string();
+    let learn = |k: &str| {
+        vec![
+            "learn".to_string(),
+            data.clone(),
+            "--domain".into(),
+            path(DOMAIN),
+            "--k".into(),
+            k.into(),
+            "-o".into(),
+            out.clone(),
+        ]
+    };
+    let args = learn("0");
+    fails_with(
+        &args.iter().map(String::as_str).collect::<Vec<_>>(),
+        "capel::args::range",
+    );
+    let args = learn("3");
+    fails_with(
+        &args.iter().map(String::as_str).collect::<Vec<_>>(),
+        "capel::learn::k",
+    );
+    assert!(!Path::new(&out).exists());
+}
+
+#[test]
+fn learn_rules_p_min_strictly_between_zero_and_one() {
+    let dir = tempfile::tempdir().unwrap();
+    let data = tiny_data(dir.path());
+    let out = dir.path().join("m.rules").display().to_string();
+    for bad in [
+        "--p-min=0",
+        "--p-min=2",
+        "--p-min=-1",
+        "--p-min=NaN",
+        "--p-min=1",
+    ] {
+        fails_with(
+            &[
+                "learn-rules",
+                &data,
+                "--domain",
+                &path(DOMAIN),
+                bad,
+                "-o",
+                &out,
+            ],
+            "capel::args::range",
+        );
+    }
+}
+
+#[test]
+fn output_equal_to_an_input_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let data = tiny_data(dir.path());
+    let before = std::fs::read(&data).unwrap();
+    fails_with(
+        &[
+            "learn",
+            &data,
+            "--domain",
+            &path(DOMAIN),
+            "--k",
+            "1",
+            "-o",
+            &data,
+        ],
+        "capel::args::output-is-input",
+    );
+    fails_with(
+        &["learn-rules", &data, "--domain", &path(DOMAIN), "-o", &data],
+        "capel::args::output-is-input",
+    );
+    assert_eq!(
+        std::fs::read(&data).unwrap(),
+        before,
+        "the data was overwritten"
+    );
+}
+
+#[test]
+fn eval_counts_are_at_least_one_and_k_ranges_bounded() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("sweep").display().to_string();
+    let sc = path(SCENARIO);
+    fails_with(
+        &["eval", &sc, "--k", "1..100000000000", "-o", &out],
+        "K range",
+    );
+    fails_with(
+        &["eval", &sc, "--experiences", "0", "-o", &out],
+        "capel::args::range",
+    );
+    fails_with(&["eval", &sc, "-n", "0", "-o", &out], "capel::args::range");
+    fails_with(
+        &["eval", &sc, "--datasets", "0", "-o", &out],
+        "capel::args::range",
+    );
+    fails_with(
+        &["eval", &sc, "--inits", "0", "-o", &out],
+        "capel::args::range",
+    );
+    fails_with(
+        &["eval", &sc, "-n", "5", "--k", "5..9", "-o", &out],
+        "capel::args::range",
+    );
+    assert!(!Path::new(&out).join("runs.csv").exists());
+}
+
+#[test]
+fn plan_discount_and_samples_checked() {
+    let model = path("tests/fixtures/rules/box-handle-hand.rules");
+    let sc = path(SCENARIO);
+    for bad in [
+        ["--discount", "NaN"],
+        ["--discount", "0"],
+        ["--samples", "0"],
+        ["--horizon", "0"],
+    ] {
+        fails_with(
+            &["plan", &model, &sc, "--task", "open-door", bad[0], bad[1]],
+            "capel::args::range",
+        );
+    }
+}
+
+#[test]
+fn closed_pipes_end_quietly() {
+    let a = path("tests/fixtures/rules/box-handle-hand.rules");
+    let b = path("tests/fixtures/rules/latches-hand.rules");
+    let files: Vec<String> = std::fs::read_dir(root().join("tests/fixtures/rules"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "rules"))
+        .map(|p| p.display().to_string())
+        .collect();
+    let mut fmt = vec!["fmt".to_string()];
+    for _ in 0..20 {
+        fmt.extend(files.iter().cloned());
+    }
+    for (args, code) in [(vec!["diff".to_string(), a, b], 1), (fmt, 0)] {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_capel"))
+            .args(&args)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        // Close the reading end at once, as `| true` does.
+        drop(child.stdout.take());
+        let o = child.wait_with_output().unwrap();
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(code), "capel {}: {err}", args[0]);
+        assert!(!err.contains("panicked"), "capel {}: {err}", args[0]);
+    }
+}
+
+#[test]
+fn reading_stops_at_the_size_limit() {
+    let o = capel(&["check", "/dev/zero"]);
+    let err = stderr(&o);
+    assert_ne!(o.status.code(), Some(0));
+    assert!(err.contains("capel::io::too-large"), "{err}");
+}
+
+#[cfg(unix)]
+#[test]
+fn outputs_keep_the_mode_of_the_file_or_the_umask() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = tempfile::tempdir().unwrap();
+    let mode = |p: &Path| std::fs::metadata(p).unwrap().permissions().mode() & 0o777;
+    // fmt --write keeps an existing file's mode.
+    let file = dir.path().join("domain.capel");
+    std::fs::write(
+        &file,
+        "(domain d (:types plane) (:predicates (jointOpen ?o)) (:action push ?o))\n",
+    )
+    .unwrap();
+    std::fs::set_permissions(&file, std::fs::Permissions::from_mode(0o644)).unwrap();
+    let o = capel(&["fmt", "--write", &file.display().to_string()]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(stderr(&o).contains("reformatted"), "{}", stderr(&o));
+    assert_eq!(mode(&file), 0o644);
+    // A new output gets the mode any new file gets here (the umask's).
+    let reference = dir.path().join("reference");
+    std::fs::File::create(&reference).unwrap();
+    let out = dir.path().join("symbols.dat");
+    let o = capel(&[
+        "convert",
+        &file.display().to_string(),
+        "-o",
+        &out.display().to_string(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(mode(&out), mode(&reference));
+}
+
+#[test]
+fn dash_reads_standard_input_and_json_reports_problems() {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_capel"))
+        .args(["check", "--format", "json", "-"])
+        .current_dir(root())
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(b"(domain d (:types plane plane) (:action push ?o))\n")
+        .unwrap();
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["ok"], false);
+    let problems = v["problems"].as_array().unwrap();
+    assert!(!problems.is_empty());
+    assert!(problems[0]["code"].as_str().unwrap().starts_with("capel::"));
+    assert_eq!(problems[0]["file"], "-");
+}
+
+#[test]
+fn completions_and_man_page() {
+    let o = capel(&["completions", "bash"]);
+    assert_eq!(o.status.code(), Some(0));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("capel"));
+    let o = capel(&["man"]);
+    assert_eq!(o.status.code(), Some(0));
+    assert!(String::from_utf8_lossy(&o.stdout).contains(".TH"));
+    let o = capel(&["man", "learn"]);
+    assert!(String::from_utf8_lossy(&o.stdout).contains("alpha"));
+}
