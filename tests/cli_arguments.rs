@@ -109,85 +109,58 @@ fn act_with_a_zero_direction_is_refused() {
             "0",
             "0",
         ],
-        "capel::args::range",
+        RANGE,
     );
 }
 
-#[test]
-fn learn_weights_must_be_finite_and_in_range() {
+/// Each `(argument, code)` makes `capel VERB tiny.jsonl --domain D ARG -o m.rules` fail
+/// with `code`, and writes no model.
+fn learning_fails(verb: &str, cases: &[(&str, &str)]) {
     let dir = tempfile::tempdir().unwrap();
     let data = tiny_data(dir.path());
     let out = dir.path().join("m.rules").display().to_string();
-    for bad in [
-        "--alpha=NaN",
-        "--alpha=inf",
-        "--alpha=1e308",
-        "--alpha=-1",
-        "--beta=NaN",
-    ] {
+    for (arg, code) in cases {
         fails_with(
-            &["learn", &data, "--domain", &path(DOMAIN), bad, "-o", &out],
-            "capel::args::range",
+            &[verb, &data, "--domain", &path(DOMAIN), arg, "-o", &out],
+            code,
         );
     }
     assert!(!Path::new(&out).exists());
+}
+
+const RANGE: &str = "capel::args::range";
+
+#[test]
+fn learn_weights_must_be_finite_and_in_range() {
+    learning_fails(
+        "learn",
+        &[
+            ("--alpha=NaN", RANGE),
+            ("--alpha=inf", RANGE),
+            ("--alpha=1e308", RANGE),
+            ("--alpha=-1", RANGE),
+            ("--beta=NaN", RANGE),
+        ],
+    );
 }
 
 #[test]
 fn learn_k_from_one_to_the_number_of_experiences() {
-    let dir = tempfile::tempdir().unwrap();
-    let data = tiny_data(dir.path());
-    let out = dir.path().join("m.rules").display().to_string();
-    let learn = |k: &str| {
-        vec![
-            "learn".to_string(),
-            data.clone(),
-            "--domain".into(),
-            path(DOMAIN),
-            "--k".into(),
-            k.into(),
-            "-o".into(),
-            out.clone(),
-        ]
-    };
-    let args = learn("0");
-    fails_with(
-        &args.iter().map(String::as_str).collect::<Vec<_>>(),
-        "capel::args::range",
-    );
-    let args = learn("3");
-    fails_with(
-        &args.iter().map(String::as_str).collect::<Vec<_>>(),
-        "capel::learn::k",
-    );
-    assert!(!Path::new(&out).exists());
+    learning_fails("learn", &[("--k=0", RANGE), ("--k=3", "capel::learn::k")]);
 }
 
 #[test]
 fn learn_rules_p_min_strictly_between_zero_and_one() {
-    let dir = tempfile::tempdir().unwrap();
-    let data = tiny_data(dir.path());
-    let out = dir.path().join("m.rules").display().to_string();
-    for bad in [
-        "--p-min=0",
-        "--p-min=2",
-        "--p-min=-1",
-        "--p-min=NaN",
-        "--p-min=1",
-    ] {
-        fails_with(
-            &[
-                "learn-rules",
-                &data,
-                "--domain",
-                &path(DOMAIN),
-                bad,
-                "-o",
-                &out,
-            ],
-            "capel::args::range",
-        );
-    }
+    learning_fails(
+        "learn-rules",
+        &[
+            ("--p-min=0", RANGE),
+            ("--p-min=2", RANGE),
+            ("--p-min=-1", RANGE),
+            ("--p-min=NaN", RANGE),
+            ("--p-min=1", RANGE),
+        ],
+    );
 }
 
 #[test]
@@ -228,23 +201,11 @@ fn eval_counts_are_at_least_one_and_k_ranges_bounded() {
         &["eval", &sc, "--k", "1..100000000000", "-o", &out],
         "K range",
     );
-    fails_with(
-        &["eval", &sc, "--experiences", "0", "-o", &out],
-        "capel::args::range",
-    );
-    fails_with(&["eval", &sc, "-n", "0", "-o", &out], "capel::args::range");
-    fails_with(
-        &["eval", &sc, "--datasets", "0", "-o", &out],
-        "capel::args::range",
-    );
-    fails_with(
-        &["eval", &sc, "--inits", "0", "-o", &out],
-        "capel::args::range",
-    );
-    fails_with(
-        &["eval", &sc, "-n", "5", "--k", "5..9", "-o", &out],
-        "capel::args::range",
-    );
+    fails_with(&["eval", &sc, "--experiences", "0", "-o", &out], RANGE);
+    fails_with(&["eval", &sc, "-n", "0", "-o", &out], RANGE);
+    fails_with(&["eval", &sc, "--datasets", "0", "-o", &out], RANGE);
+    fails_with(&["eval", &sc, "--inits", "0", "-o", &out], RANGE);
+    fails_with(&["eval", &sc, "-n", "5", "--k", "5..9", "-o", &out], RANGE);
     assert!(!Path::new(&out).join("runs.csv").exists());
 }
 
@@ -260,7 +221,7 @@ fn plan_discount_and_samples_checked() {
     ] {
         fails_with(
             &["plan", &model, &sc, "--task", "open-door", bad[0], bad[1]],
-            "capel::args::range",
+            RANGE,
         );
     }
 }
