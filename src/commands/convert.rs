@@ -31,8 +31,9 @@ fn problem(code: &'static str, message: String, help: &str) -> miette::Report {
     ))
 }
 
-/// Convert between capel files and libPRADA's formats (rules, experiences, symbols),
-/// the direction from the input's content.
+/// Convert between capel files and libPRADA's formats.
+///
+/// Rules, experiences and symbols; the direction comes from the input's content.
 #[derive(clap::Args)]
 #[command(after_help = "Examples:\n  \
     capel convert learned.rules -o learned.prada --symbols symbols.dat\n  \

@@ -38,8 +38,10 @@ const FILES: &[(&str, &str)] = &[
     ),
 ];
 
-/// The main job on the embedded box-handle scenario: collect experience, learn with
-/// CAPEL, print the rules, plan and execute opening, then closing and locking the door.
+/// The main job on the embedded box-handle scenario.
+///
+/// Collects experience, learns with CAPEL, prints the rules, plans and executes opening,
+/// then closing and locking the door.
 #[derive(clap::Args)]
 #[command(after_help = "Example: capel demo --seed 2 -o demo-out\n\
                         Exit status: 0 both tasks reached, 1 not, 2 an error.")]

@@ -11,8 +11,10 @@ use crate::rules::learn::LearnParams;
 
 use super::parse::{self, Alpha};
 
-/// The paper's evaluation: collect (or reuse) datasets, learn every strategy x K x init
-/// x dataset, run the centroid, distribution and planning tests, write the report.
+/// The paper's evaluation sweep and its report.
+///
+/// Collects (or reuses) datasets, learns every strategy x K x init x dataset, runs the
+/// centroid, distribution and planning tests and writes the report.
 #[derive(clap::Args)]
 #[command(
     args_conflicts_with_subcommands = true,

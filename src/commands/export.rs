@@ -19,8 +19,9 @@ pub enum ExportFormat {
     Ppddl,
 }
 
-/// Export a model as a PPDDL domain (and, with a scenario, a problem per task or for
-/// `--task`).
+/// Export a model as a PPDDL domain and problems.
+///
+/// With a scenario, also a problem per task, or for `--task`.
 #[derive(clap::Args)]
 #[command(
     after_help = "Example: capel export latches.rules --scenario domains/furniture/latches.scenario -o latches-pddl/"

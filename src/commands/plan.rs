@@ -13,9 +13,10 @@ use crate::syntax::print_conjunction;
 
 use super::{Format, parse, problem};
 
-/// Plan with a model from a scenario configuration (PRADA); `--execute` runs the plan
-/// in the simulator, replanning after every step. `--replay RUN.json` reruns the
-/// planning episodes of a `capel eval` run file.
+/// Plan with a model from a scenario configuration (PRADA).
+///
+/// `--execute` runs the plan in the simulator, replanning after every step.
+/// `--replay RUN.json` reruns the planning episodes of a `capel eval` run file.
 #[derive(clap::Args)]
 #[command(after_help = "Examples:\n  \
     capel plan latches.rules domains/furniture/latches.scenario --task open-first --execute\n  \

@@ -9,8 +9,9 @@ use crate::urdf_inertia::{check, rewrite};
 
 use super::write_file;
 
-/// Check URDF inertias against the collision geometry (exit 1 on a mismatch), or
-/// rewrite them with `--write`.
+/// Check URDF inertias against the collision geometry.
+///
+/// Exit 1 on a mismatch; `--write` rewrites them instead.
 #[derive(clap::Args)]
 #[command(after_help = "Example: capel urdf-inertia urdf/*.urdf\n\
                         Exit status: 0 all match (or rewritten), 1 a mismatch, 2 an error.")]
