@@ -333,3 +333,45 @@ fn completions_and_man_page() {
     let o = capel(&["man", "learn"]);
     assert!(String::from_utf8_lossy(&o.stdout).contains("alpha"));
 }
+
+#[test]
+fn learn_finds_the_only_domain_and_writes_to_standard_output() {
+    // No `--domain`: the data's directory (under target/) and its parents up to the
+    // repository hold no domain file; the repository's `domains/furniture/` holds one.
+    let dir = tempfile::tempdir_in(env!("CARGO_TARGET_TMPDIR")).unwrap();
+    let data = tiny_data(dir.path());
+    let o = capel(&["learn", &data, "--k", "1", "-o", "-"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let text = String::from_utf8(o.stdout).unwrap();
+    assert!(text.starts_with("(model learned"), "{text}");
+    assert!(text.contains(":domain furniture"), "{text}");
+}
+
+#[test]
+fn diff_and_plan_report_json() {
+    let a = path("tests/fixtures/rules/box-handle-hand.rules");
+    let b = path("tests/fixtures/rules/latches-hand.rules");
+    let o = capel(&["diff", &a, &b, "--format", "json"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["equal"], false);
+    assert!(!v["entries"].as_array().unwrap().is_empty());
+    let o = capel(&["diff", &a, &a, "--format", "json"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+
+    let o = capel(&[
+        "plan",
+        &a,
+        &path(SCENARIO),
+        "--task",
+        "open-door",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["ok"], true);
+    assert_eq!(v["goal"], "(and (jointOpen o2))");
+    assert!(v["value"].as_f64().unwrap() > 0.0);
+    assert!(!v["steps"].as_array().unwrap().is_empty());
+}
