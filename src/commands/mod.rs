@@ -37,7 +37,7 @@ pub mod fmt;
 pub mod learn;
 pub mod learn_rules;
 pub mod man;
-pub mod out;
+mod out;
 mod parse;
 pub mod plan;
 pub mod render;
@@ -48,7 +48,7 @@ pub mod test;
 pub mod urdf_inertia;
 
 pub use exit::Exit;
-pub use parse::Format;
+pub use parse::{Alpha, Format};
 
 use crate::syntax::{Diagnostics, Problem, Span};
 
