@@ -38,36 +38,9 @@ pub struct Args {
     pub accept: bool,
 }
 
-/// Scenario files: each path itself, or for a directory every `*.scenario` below it, in
-/// path order.
-fn scenario_files(paths: &[PathBuf]) -> std::io::Result<Vec<PathBuf>> {
-    let mut out = Vec::new();
-    for p in paths {
-        if p.is_dir() {
-            let mut stack = vec![p.clone()];
-            let mut found = Vec::new();
-            while let Some(dir) = stack.pop() {
-                for entry in std::fs::read_dir(&dir)? {
-                    let path = entry?.path();
-                    if path.is_dir() {
-                        stack.push(path);
-                    } else if path.extension().is_some_and(|e| e == "scenario") {
-                        found.push(path);
-                    }
-                }
-            }
-            found.sort();
-            out.extend(found);
-        } else {
-            out.push(p.clone());
-        }
-    }
-    Ok(out)
-}
-
 /// Runs every expectation; `Ok(true)` when all pass.
 pub fn run(args: &Args) -> miette::Result<bool> {
-    let files = scenario_files(&args.paths).map_err(|e| {
+    let files = expect::scenario_files(&args.paths).map_err(|e| {
         miette::miette!(
             help = "give scenario files or directories that hold them",
             "cannot read the paths to test: {e}"

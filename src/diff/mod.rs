@@ -7,11 +7,13 @@
 //! than the tolerance are changes.
 
 mod assignment;
+mod files;
 
 use std::collections::BTreeMap;
 use std::fmt;
 
 pub use assignment::assign;
+pub use files::{diff_paths, read_model};
 
 use crate::syntax::ast::{
     Conjunction, LearnedAction, Literal, Model, Outcome, OutcomeEffect, Rule, Term,

@@ -98,6 +98,33 @@ enum Job<'a> {
     Expect(&'a Expectation),
 }
 
+/// Scenario files: each path itself, or for a directory every `*.scenario` below it, in
+/// path order.
+pub fn scenario_files(paths: &[PathBuf]) -> std::io::Result<Vec<PathBuf>> {
+    let mut out = Vec::new();
+    for p in paths {
+        if p.is_dir() {
+            let mut stack = vec![p.clone()];
+            let mut found = Vec::new();
+            while let Some(dir) = stack.pop() {
+                for entry in std::fs::read_dir(&dir)? {
+                    let path = entry?.path();
+                    if path.is_dir() {
+                        stack.push(path);
+                    } else if path.extension().is_some_and(|e| e == "scenario") {
+                        found.push(path);
+                    }
+                }
+            }
+            found.sort();
+            out.extend(found);
+        } else {
+            out.push(p.clone());
+        }
+    }
+    Ok(out)
+}
+
 /// Runs the expectations of `scenario` (read from `path`, its domain `domain`) whose name
 /// contains `filter`, and the settle check of every configuration not marked
 /// `:unsettled` (named `settle-CONFIG`).
