@@ -26,6 +26,7 @@ use std::collections::BTreeSet;
 use std::fmt::Write as _;
 
 use crate::rules::var_name;
+use crate::sim::{Scene, SimError, relational_state};
 use crate::syntax::ast::{Conjunction, Domain, Literal, Model, OutcomeEffect, Term};
 
 /// The predicate the export adds for the objects actions may be applied to.
@@ -45,6 +46,32 @@ pub struct Task {
     pub goal: Conjunction,
     /// The task's action limit (`:max-actions`), written as the horizon.
     pub max_actions: usize,
+}
+
+impl Task {
+    /// Scenario task `name` of `scene`: its objects, the graspable ones and the settled
+    /// state of configuration `config` (an index into the scene's configurations).
+    pub fn of_scene(
+        scene: &Scene,
+        name: &str,
+        config: usize,
+        goal: Conjunction,
+        max_actions: usize,
+    ) -> Result<Task, SimError> {
+        let world = scene.world(config)?;
+        Ok(Task {
+            name: name.to_string(),
+            objects: scene.objects.iter().map(|o| o.name.clone()).collect(),
+            graspable: scene
+                .graspable()
+                .into_iter()
+                .map(|i| scene.objects[i].name.clone())
+                .collect(),
+            atoms: relational_state(&world),
+            goal,
+            max_actions,
+        })
+    }
 }
 
 fn term(t: &Term, names: &[(String, String)]) -> String {

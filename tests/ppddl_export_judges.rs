@@ -22,7 +22,7 @@ use std::process::Command;
 use capel::export::{Task, ppddl_domain, ppddl_domain_name, ppddl_problem};
 use capel::logic::State;
 use capel::plan::{Planner, PradaParams, plan, successors};
-use capel::sim::{Scene, relational_state};
+use capel::sim::Scene;
 use capel::syntax::ast::{Domain, Model};
 use capel::syntax::{parse_domain, parse_formula, parse_model, parse_scenario};
 use serde_json::{Value, json};
@@ -208,26 +208,17 @@ fn scenario_problems(path: &Path, step: bool) -> Vec<Problem> {
     let scene = Scene::load(&sc, path).unwrap();
     sc.tasks
         .iter()
-        .map(|t| {
-            let world = scene
-                .world(scene.config_index(&t.from.node).unwrap())
-                .unwrap();
-            Problem {
-                task: Task {
-                    name: t.name.node.clone(),
-                    objects: scene.objects.iter().map(|o| o.name.clone()).collect(),
-                    graspable: scene
-                        .graspable()
-                        .into_iter()
-                        .map(|i| scene.objects[i].name.clone())
-                        .collect(),
-                    atoms: relational_state(&world),
-                    goal: t.goal.clone(),
-                    max_actions: t.max_actions.node as usize,
-                },
-                fd: true,
-                step,
-            }
+        .map(|t| Problem {
+            task: Task::of_scene(
+                &scene,
+                &t.name.node,
+                scene.config_index(&t.from.node).unwrap(),
+                t.goal.clone(),
+                t.max_actions.node as usize,
+            )
+            .unwrap(),
+            fd: true,
+            step,
         })
         .collect()
 }

@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use crate::export::{Task, ppddl_domain, ppddl_domain_name, ppddl_problem};
 use crate::load::{load_model, load_scenario};
 use crate::plan::task_of;
-use crate::sim::{Scene, relational_state};
+use crate::sim::Scene;
 
 use super::write_file;
 
@@ -87,19 +87,7 @@ pub fn run(args: &Args) -> miette::Result<()> {
     };
     for t in &names {
         let (config, goal, max_actions) = task_of(&sc, Some(t), None, None)?;
-        let world = scene.world(scene.config_index(&config)?)?;
-        let exported = Task {
-            name: t.clone(),
-            objects: scene.objects.iter().map(|o| o.name.clone()).collect(),
-            graspable: scene
-                .graspable()
-                .into_iter()
-                .map(|i| scene.objects[i].name.clone())
-                .collect(),
-            atoms: relational_state(&world),
-            goal,
-            max_actions,
-        };
+        let exported = Task::of_scene(&scene, t, scene.config_index(&config)?, goal, max_actions)?;
         let file = if task.is_some() {
             "problem.pddl".to_string()
         } else {
