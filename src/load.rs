@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 
 use crate::check::check_file;
 use crate::syntax::ast::{Domain, File, Model, Scenario};
-use crate::syntax::{Diagnostics, Problem, Source, parse_file, source};
+use crate::syntax::{Diagnostics, Problem, Source, Span, parse_file, parse_partial, source};
 
 /// A parsed file and where it came from.
 #[derive(Clone, Debug)]
@@ -24,17 +24,29 @@ pub struct Loaded {
 
 pub use crate::io::read_text;
 
-/// Reads and parses one file (no semantic checks).
+/// Reads and parses one file (no semantic checks). When the file has syntax errors, what
+/// did parse is checked too, so that one mistake does not hide the others: the errors
+/// then hold the problems of both.
 pub fn parse_path(path: &Path) -> Result<Loaded, Diagnostics> {
     let text = read_text(path)?;
     let name = path.display().to_string();
-    let file = parse_file(&text, &name)?;
-    Ok(Loaded {
+    let partial = parse_partial(&text, &name);
+    let loaded = |file| Loaded {
         path: path.to_path_buf(),
         src: source(&name, &text),
-        text,
+        text: text.clone(),
         file,
-    })
+    };
+    match partial.file.clone() {
+        Some(file) if !partial.problems.has_errors() => Ok(loaded(file)),
+        Some(file) => {
+            let (_, checked) = check_loaded(&loaded(file), None, &[]);
+            let mut diags = partial.independent(checked);
+            diags.problems.splice(0..0, partial.problems.problems);
+            Err(diags)
+        }
+        None => Err(partial.problems),
+    }
 }
 
 /// Finds the domain named `name` for the file at `near` (see the module docs).
@@ -128,7 +140,7 @@ pub fn find_only_domain(near: &Path) -> Result<Domain, Diagnostics> {
                         dir.display(),
                         names.join(", ")
                     ),
-                    crate::syntax::Span::default(),
+                    Span::default(),
                 )
                 .help("pass `--domain FILE`")
                 .into());
@@ -138,7 +150,7 @@ pub fn find_only_domain(near: &Path) -> Result<Domain, Diagnostics> {
     Err(Problem::error(
         "capel::load::domain-not-found",
         format!("no `--domain` given and no domain found near `{}`", near.display()),
-        crate::syntax::Span::default(),
+        Span::default(),
     )
     .help("pass `--domain FILE`, or put the domain's `*.capel` file beside the data or in a parent's `domains/*/`")
     .into())
