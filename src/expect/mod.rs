@@ -98,6 +98,33 @@ enum Job<'a> {
     Expect(&'a Expectation),
 }
 
+/// Scenario files: each path itself, or for a directory every `*.scenario` below it, in
+/// path order.
+pub fn scenario_files(paths: &[PathBuf]) -> std::io::Result<Vec<PathBuf>> {
+    let mut out = Vec::new();
+    for p in paths {
+        if p.is_dir() {
+            let mut stack = vec![p.clone()];
+            let mut found = Vec::new();
+            while let Some(dir) = stack.pop() {
+                for entry in std::fs::read_dir(&dir)? {
+                    let path = entry?.path();
+                    if path.is_dir() {
+                        stack.push(path);
+                    } else if path.extension().is_some_and(|e| e == "scenario") {
+                        found.push(path);
+                    }
+                }
+            }
+            found.sort();
+            out.extend(found);
+        } else {
+            out.push(p.clone());
+        }
+    }
+    Ok(out)
+}
+
 /// Runs the expectations of `scenario` (read from `path`, its domain `domain`) whose name
 /// contains `filter`, and the settle check of every configuration not marked
 /// `:unsettled` (named `settle-CONFIG`).
@@ -372,13 +399,12 @@ impl Context<'_> {
         seed: u64,
     ) -> Result<(), ExpectError> {
         let (model, domain) = load_model(&self.base.join(model), None)?;
-        let (config, goal, max) =
-            crate::commands::plan::task_of(self.scenario, Some(task), None, None)?;
+        let (config, goal, max) = crate::plan::task_of(self.scenario, Some(task), None, None)?;
         let config = self.scene.config_index(&config)?;
-        let directions = crate::eval::directions(&model);
+        let directions = crate::plan::directions(&model);
         let mut seen = Vec::new();
         for t in 0..trials {
-            let mut planner = crate::eval::planner_for(&model, &domain, self.scene)?;
+            let mut planner = crate::plan::planner_for(&model, &domain, self.scene)?;
             let (goal, _) = planner.goal(&goal)?;
             let mut world = self.scene.world(config)?;
             let params = PradaParams {
@@ -455,15 +481,20 @@ impl Context<'_> {
             .and_then(|s| s.to_str())
             .unwrap_or("snapshot")
             .to_string();
+        let data_in = cluster::LearnData {
+            domain: self.domain,
+            symbols: &symbols,
+            examples: &examples,
+            directions: &directions,
+        };
         let (learned, _) = cluster::learn_model(
-            self.domain,
-            &symbols,
-            &examples,
-            &directions,
+            &data_in,
             strategy,
             &params,
-            &name,
-            None,
+            cluster::ModelName {
+                name: &name,
+                data: None,
+            },
         )?;
         let seen = effect_counts(&data);
         out.trials = 1;

@@ -1,7 +1,9 @@
-//! The command line as a user runs it: `capel test` reports and `capel demo`.
+//! The command line as a user runs it: `capel test` reports, `capel demo`, and every
+//! verb on bad arguments, closed pipes, modes and standard input.
 
 #[path = "../support/mod.rs"]
 mod support;
 
 mod capel_test_reports;
+mod cli_arguments;
 mod demo_runs_the_main_job;
