@@ -241,6 +241,21 @@ fn mutate(text: &str, rng: &mut ChaCha8Rng) -> String {
     }
 }
 
+/// The `;` comments of a text, counted as `capel fmt` does (strings may hold `;`).
+fn comment_count(text: &str) -> usize {
+    text.lines()
+        .filter(|line| {
+            let mut in_string = false;
+            line.chars().any(|c| {
+                if c == '"' {
+                    in_string = !in_string;
+                }
+                c == ';' && !in_string
+            })
+        })
+        .count()
+}
+
 /// Every problem rendered as the CLI shows it; no problem may be an internal error.
 fn render(diags: &Diagnostics) -> Result<(), String> {
     let text = diags.render_plain();
@@ -282,6 +297,14 @@ fn exercise(text: &str, seed: &Seed) -> Result<(), String> {
         return Ok(());
     }
     let printed = print_checked(&file, &name).map_err(|p| format!("fmt: {}", p.message))?;
+    // The comments the parser says printing drops are exactly those missing.
+    let lost = comment_count(text) as i64 - comment_count(&printed) as i64;
+    if lost != partial.dropped_comments.len() as i64 {
+        return Err(format!(
+            "fmt drops {lost} comments, the parser says {}",
+            partial.dropped_comments.len()
+        ));
+    }
     let again = parse_file(&printed, &name)
         .map_err(|d| format!("fmt output does not parse:\n{}", d.render_plain()))?;
     if print_file(&again) != printed {

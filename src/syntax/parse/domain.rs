@@ -2,7 +2,7 @@
 
 use pest::iterators::Pair;
 
-use super::{Builder, Form, G, children, comment_text, ident, span_of, take, variable};
+use super::{Builder, Form, G, Pending, children, comment, ident, span_of, variable};
 use crate::syntax::ast::{ActionDecl, Comments, Domain, Ident, PredicateDecl};
 use crate::syntax::span::Loc;
 
@@ -17,14 +17,14 @@ impl Builder {
             comments,
             loc: form.loc,
         };
-        let mut pending = Vec::new();
+        let mut pending = Pending::new();
         for (leading, item) in form.children {
             pending.extend(leading);
             match item.as_rule() {
                 G::types => {
                     for t in children(item) {
                         match t.as_rule() {
-                            G::COMMENT => pending.push(comment_text(&t)),
+                            G::COMMENT => pending.push(comment(&t)),
                             _ => d.types.push(ident(&t)),
                         }
                     }
@@ -32,13 +32,13 @@ impl Builder {
                 G::predicates => {
                     for p in children(item) {
                         match p.as_rule() {
-                            G::COMMENT => pending.push(comment_text(&p)),
+                            G::COMMENT => pending.push(comment(&p)),
                             _ => {
                                 let (name, params, loc) = signature(p);
                                 d.predicates.push(PredicateDecl {
                                     name,
                                     params,
-                                    comments: take(&mut pending),
+                                    comments: self.attach(&mut pending),
                                     loc,
                                 });
                             }
@@ -50,7 +50,7 @@ impl Builder {
                     d.actions.push(ActionDecl {
                         name,
                         params,
-                        comments: take(&mut pending),
+                        comments: self.attach(&mut pending),
                         loc,
                     });
                 }

@@ -77,8 +77,20 @@ pub fn parse_partial(text: &str, path: &str) -> Partial {
                 continue;
             }
         };
+        let comments: Vec<Span> = pairs
+            .clone()
+            .flatten()
+            .filter(|p| p.as_rule() == G::COMMENT)
+            .map(|p| span_of(&p))
+            .collect();
         let mut b = Builder::new(src.clone());
         let file = b.file(pairs);
+        let kept: std::collections::HashSet<(usize, usize)> =
+            b.kept.iter().map(|s| (s.start, s.end)).collect();
+        let dropped = comments
+            .into_iter()
+            .filter(|s| !kept.contains(&(s.start, s.end)))
+            .collect();
         problems.extend(b.problems);
         if file.is_none() {
             problems.push(
@@ -89,7 +101,7 @@ pub fn parse_partial(text: &str, path: &str) -> Partial {
                     .in_source(&src),
             );
         }
-        return Partial::new(file, problems, skipped);
+        return Partial::new(file, problems, skipped).dropping(dropped);
     }
     Partial::new(None, problems, skipped)
 }
@@ -98,15 +110,20 @@ impl Builder {
     /// The file's one form, with the comments before it.
     fn file(&mut self, mut pairs: pest::iterators::Pairs<'_, G>) -> Option<File> {
         let mut file = None;
-        let mut comments = Vec::new();
+        let mut comments = Pending::new();
         for item in pairs.next()?.into_inner() {
-            match item.as_rule() {
-                G::COMMENT => comments.push(comment_text(&item)),
-                G::domain => file = Some(File::Domain(self.domain(item, take(&mut comments)))),
-                G::model => file = Some(File::Model(self.model(item, take(&mut comments)))),
-                G::scenario => {
-                    file = Some(File::Scenario(self.scenario(item, take(&mut comments))))
+            let kind = item.as_rule();
+            match kind {
+                G::COMMENT => comments.push(comment(&item)),
+                G::domain | G::model | G::scenario => {
+                    let leading = self.attach(&mut comments);
+                    file = Some(match kind {
+                        G::domain => File::Domain(self.domain(item, leading)),
+                        G::model => File::Model(self.model(item, leading)),
+                        _ => File::Scenario(self.scenario(item, leading)),
+                    });
                 }
+                // Comments after the file's form belong to no item.
                 _ => {}
             }
         }
@@ -175,6 +192,8 @@ fn wrong_kind(file: &File, expected: &str, text: &str, path: &str) -> Diagnostic
 struct Builder {
     src: Source,
     problems: Vec<Problem>,
+    /// The comments given to an item (the others are lost when the file is printed).
+    kept: Vec<Span>,
 }
 
 impl Builder {
@@ -182,6 +201,7 @@ impl Builder {
         Builder {
             src,
             problems: Vec::new(),
+            kept: Vec::new(),
         }
     }
 
@@ -196,7 +216,7 @@ struct Form<'a> {
     loc: Loc,
     name: Ident,
     props: Vec<Pair<'a, G>>,
-    children: Vec<(Vec<String>, Pair<'a, G>)>,
+    children: Vec<(Pending, Pair<'a, G>)>,
 }
 
 impl<'a> Form<'a> {
@@ -210,7 +230,7 @@ impl<'a> Form<'a> {
         let mut pending = Vec::new();
         for item in children(pair) {
             match item.as_rule() {
-                G::COMMENT => pending.push(comment_text(&item)),
+                G::COMMENT => pending.push(comment(&item)),
                 G::name if form.name.node.is_empty() => form.name = ident(&item),
                 G::property => form.props.push(item),
                 _ => form.children.push((std::mem::take(&mut pending), item)),
@@ -220,9 +240,20 @@ impl<'a> Form<'a> {
     }
 }
 
-/// The comments gathered so far, handed to the item that follows them.
-fn take(v: &mut Vec<String>) -> Comments {
-    Comments(std::mem::take(v))
+/// Comments read and not yet given to an item: their text and where they are.
+type Pending = Vec<(String, Span)>;
+
+impl Builder {
+    /// Gives the pending comments to the item that follows them; the printer keeps them.
+    fn attach(&mut self, pending: &mut Pending) -> Comments {
+        let taken = std::mem::take(pending);
+        self.kept.extend(taken.iter().map(|(_, span)| *span));
+        Comments(taken.into_iter().map(|(text, _)| text).collect())
+    }
+}
+
+fn comment(pair: &Pair<'_, G>) -> (String, Span) {
+    (comment_text(pair), span_of(pair))
 }
 
 fn comment_text(pair: &Pair<'_, G>) -> String {
@@ -288,4 +319,32 @@ fn is_keyword(r: G) -> bool {
             | G::kw_tasks
             | G::kw_types
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_dropped_comment_is_found_where_it_is_when_its_text_repeats() {
+        let text = "(domain d\n  ; same\n  (:predicates\n    (p ?x ; same\n    )))\n";
+        let partial = parse_partial(text, "d.capel");
+        let second = text.rfind("; same").unwrap_or_default();
+        assert_eq!(
+            partial.dropped_comments,
+            vec![Span::new(second, second + "; same".len())]
+        );
+    }
+
+    #[test]
+    fn a_syntax_error_sets_aside_only_its_item() {
+        let text = "(domain d\n  (:predicates\n    (p ?x 1)\n    (q ?y)))\n";
+        let partial = parse_partial(text, "d.capel");
+        let names: Vec<&str> = match &partial.file {
+            Some(File::Domain(d)) => d.predicates.iter().map(|p| p.name.node.as_str()).collect(),
+            _ => Vec::new(),
+        };
+        assert_eq!(names, ["q"], "{:?}", partial.problems);
+        assert_eq!(partial.problems.problems.len(), 1);
+    }
 }

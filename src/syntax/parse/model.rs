@@ -3,7 +3,7 @@
 
 use pest::iterators::Pair;
 
-use super::{Builder, Form, G, children, ident, span_of, take, variable};
+use super::{Builder, Form, G, children, ident, span_of, variable};
 use crate::syntax::ast::{
     Atom, Comments, Conjunction, DefaultRuleDecl, DeicticRef, Ident, LearnedAction, Model,
     ModelHeader, OutcomeDecl, OutcomeEffect, RuleDecl,
@@ -43,9 +43,10 @@ impl Builder {
         let form = Form::of(pair);
         let (loc, name) = (form.loc, form.name);
         let mut actions = Vec::new();
-        for (leading, item) in form.children {
+        for (mut leading, item) in form.children {
             if item.as_rule() == G::learned_action {
-                actions.push(self.learned_action(item, Comments(leading)));
+                let comments = self.attach(&mut leading);
+                actions.push(self.learned_action(item, comments));
             }
         }
         let mut props = self.props("a model", MODEL_KEYS, form.props.into_iter());
@@ -101,7 +102,10 @@ impl Builder {
         for (leading, item) in form.children {
             pending.extend(leading);
             match item.as_rule() {
-                G::rule => rules.push(self.rule(item, take(&mut pending))),
+                G::rule => {
+                    let comments = self.attach(&mut pending);
+                    rules.push(self.rule(item, comments));
+                }
                 G::default_rule => {
                     let span = span_of(&item);
                     let d = self.default_rule(item);

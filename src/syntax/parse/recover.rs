@@ -17,6 +17,9 @@ pub struct Partial {
     pub file: Option<File>,
     /// Syntax errors and problems found while building the AST.
     pub problems: Diagnostics,
+    /// Comments no item holds (inside a form, after its last item), which printing the
+    /// file drops, in file order.
+    pub dropped_comments: Vec<Span>,
     /// The items set aside, with the names they declared.
     skipped: Vec<(Span, Vec<String>)>,
 }
@@ -30,8 +33,14 @@ impl Partial {
         Partial {
             file,
             problems: Diagnostics::new(problems),
+            dropped_comments: Vec::new(),
             skipped,
         }
+    }
+
+    pub(super) fn dropping(mut self, comments: Vec<Span>) -> Self {
+        self.dropped_comments = comments;
+        self
     }
 
     /// The problems a semantic check of [`Partial::file`] found that have a cause of

@@ -5,7 +5,7 @@
 use pest::iterators::Pair;
 
 use super::property::Props;
-use super::{Builder, Form, G, children, comment_text, span_of, take};
+use super::{Builder, Form, G, Pending, children, comment, span_of};
 use crate::syntax::ast::{
     Block, CollectPlan, Comments, Config, Expect, Expectation, Ident, JointBound, JointSetting,
     Lock, ModelInstance, ObjectDecl, PoseSetting, Relation, Scenario, Task,
@@ -87,13 +87,14 @@ impl Builder {
             comments,
             loc: form.loc,
         };
-        let mut pending: Vec<String> = Vec::new();
+        let mut pending = Pending::new();
         for (leading, item) in form.children {
             pending.extend(leading);
             let kind = item.as_rule();
             match kind {
                 G::collect => {
-                    let c = self.collect(item, take(&mut pending));
+                    let comments = self.attach(&mut pending);
+                    let c = self.collect(item, comments);
                     if s.collect.is_some() {
                         self.problem(
                             Problem::error(
@@ -118,10 +119,10 @@ impl Builder {
                 | G::expects => {
                     for entry in children(item) {
                         if entry.as_rule() == G::COMMENT {
-                            pending.push(comment_text(&entry));
+                            pending.push(comment(&entry));
                             continue;
                         }
-                        let c = take(&mut pending);
+                        let c = self.attach(&mut pending);
                         match kind {
                             G::models => s.models.push(self.model_instance(entry, c)),
                             G::objects => s.objects.push(self.object(entry, c)),
