@@ -23,7 +23,7 @@ pub fn parse_experiences(
 ) -> Result<(Vec<(Experience, Line)>, Source), Diagnostics> {
     let src = source(path, text);
     let mut out = Vec::new();
-    let mut diags = Diagnostics::default();
+    let mut diags = LineProblems::default();
     let mut offset = 0;
     for (i, raw) in text.split_inclusive('\n').enumerate() {
         let start = offset;
@@ -39,6 +39,7 @@ pub fn parse_experiences(
         match serde_json::from_str::<Experience>(body) {
             Ok(e) => out.push((e, line)),
             Err(e) => diags.push(
+                json_error_kind(&e),
                 Problem::error(
                     "capel::experience::json",
                     format!("{path}:{}: not an experience: {e}", line.number),
@@ -52,7 +53,64 @@ pub fn parse_experiences(
             ),
         }
     }
-    diags.into_result((out, src))
+    diags.finish().into_result((out, src))
+}
+
+/// A serde error without its position: the same mistake on every line reads the same.
+fn json_error_kind(e: &serde_json::Error) -> String {
+    let text = e.to_string();
+    match text.rfind(" at line ") {
+        Some(i) => text[..i].to_string(),
+        None => text,
+    }
+}
+
+/// Lines a repeated per-line problem is reported for before the rest are counted.
+pub const REPEATS_SHOWN: usize = 3;
+
+/// The per-line problems of one file. A problem repeated on many lines (a domain that
+/// lacks a predicate every line uses) is reported for its first [`REPEATS_SHOWN`] lines;
+/// one more problem, at the last line, counts the others.
+#[derive(Default)]
+pub struct LineProblems {
+    problems: Vec<Problem>,
+    /// Per kind of problem: how many lines had it, and the last line not shown.
+    repeats: Vec<(String, usize, Option<Problem>)>,
+}
+
+impl LineProblems {
+    /// Adds `p`, a problem of kind `kind` (what it says, without the line).
+    pub fn push(&mut self, kind: String, p: Problem) {
+        match self.repeats.iter_mut().find(|(k, _, _)| *k == kind) {
+            Some((_, n, last)) => {
+                *n += 1;
+                if *n <= REPEATS_SHOWN {
+                    self.problems.push(p);
+                } else {
+                    *last = Some(p);
+                }
+            }
+            None => {
+                self.repeats.push((kind, 1, None));
+                self.problems.push(p);
+            }
+        }
+    }
+
+    pub fn finish(mut self) -> Diagnostics {
+        for (kind, n, last) in self.repeats {
+            if let Some(last) = last {
+                let more = n - REPEATS_SHOWN;
+                let plural = if more == 1 { "" } else { "s" };
+                self.problems.push(Problem {
+                    message: format!("{more} more line{plural} with the same problem: {kind}"),
+                    label: "the last of them".to_string(),
+                    ..last
+                });
+            }
+        }
+        Diagnostics::new(self.problems)
+    }
 }
 
 /// The column serde reports, as a one-character span inside the line.
@@ -117,6 +175,25 @@ mod tests {
             d.problems[1].message.starts_with("data.jsonl:4:"),
             "{}",
             d.problems[1].message
+        );
+    }
+
+    #[test]
+    fn a_repeated_problem_is_shown_three_times_then_counted() {
+        let text = "{\"object\":\"o1\"}\n".repeat(100);
+        let d = parse_experiences(&text, "data.jsonl").unwrap_err();
+        assert_eq!(d.problems.len(), REPEATS_SHOWN + 1);
+        let last = &d.problems[REPEATS_SHOWN];
+        assert!(
+            last.message.starts_with("97 more lines"),
+            "{}",
+            last.message
+        );
+        let last_line = text.len() - "{\"object\":\"o1\"}\n".len();
+        assert!(
+            last.span.start >= last_line,
+            "at the last line: {:?}",
+            last.span
         );
     }
 

@@ -7,7 +7,7 @@ use std::path::Path;
 use crate::logic::{Example, LogicError, State, Symbols, parse_ground_atom};
 use crate::syntax::{Diagnostics, Problem};
 
-use super::jsonl::{Line, read_experiences};
+use super::jsonl::{Line, LineProblems, read_experiences};
 use super::record::Experience;
 
 /// The relational example of one experience.
@@ -64,7 +64,7 @@ pub struct Dataset {
 /// Reads a `.jsonl` file and converts every experience; every bad line is reported.
 pub fn read_examples(path: &Path, symbols: &mut Symbols) -> Result<Dataset, Diagnostics> {
     let (records, src) = read_experiences(path)?;
-    let mut diags = Diagnostics::default();
+    let mut diags = LineProblems::default();
     let mut data = Dataset {
         experiences: Vec::new(),
         examples: Vec::new(),
@@ -78,6 +78,7 @@ pub fn read_examples(path: &Path, symbols: &mut Symbols) -> Result<Dataset, Diag
                 data.lines.push(line);
             }
             Err(err) => diags.push(
+                err.to_string(),
                 Problem::error(
                     "capel::experience::atom",
                     format!("{}:{}: {err}", path.display(), line.number),
@@ -93,5 +94,5 @@ pub fn read_examples(path: &Path, symbols: &mut Symbols) -> Result<Dataset, Diag
             ),
         }
     }
-    diags.into_result(data)
+    diags.finish().into_result(data)
 }
