@@ -49,7 +49,7 @@ pub fn parse_file(text: &str, path: &str) -> Result<File, Diagnostics> {
 }
 
 /// Parses one file as far as it goes: after a syntax error, the item it is in is set
-/// aside and parsing goes on (see [`recover`]), so every item's problems are reported.
+/// aside and parsing goes on (module `recover`), so every item's problems are reported.
 pub fn parse_partial(text: &str, path: &str) -> Partial {
     let src = source(path, text);
     if let Some(p) = nesting::too_deep(text) {
