@@ -9,7 +9,7 @@ use super::{Builder, G, children, ident, span_of};
 use crate::syntax::ast::{Atom, Conjunction, Ident};
 use crate::syntax::diagnostics::Problem;
 use crate::syntax::real::Real;
-use crate::syntax::span::{Loc, Spanned};
+use crate::syntax::span::{Loc, Span, Spanned};
 
 /// A property value as written, before it is given a type.
 #[derive(Clone, Debug)]
@@ -50,6 +50,19 @@ pub(super) struct Props {
 /// stay finite, so `fmt` never writes `inf`.
 const MAX_REAL: f64 = 1e300;
 
+/// The item a required property belongs to: "object `o3`", "the lock of `o2`".
+#[derive(Clone, Copy)]
+pub(super) struct Owner<'a> {
+    what: &'static str,
+    name: &'a Ident,
+}
+
+impl<'a> Owner<'a> {
+    pub fn new(what: &'static str, name: &'a Ident) -> Self {
+        Owner { what, name }
+    }
+}
+
 /// An item `(HEAD... :key value...)` being built: where it is and its head tokens.
 pub(super) struct Item<'a> {
     pub loc: Loc,
@@ -89,21 +102,24 @@ impl Builder {
         value
     }
 
-    /// Reports a property `key` that `owner` must have and does not.
-    pub(super) fn required<T>(
+    /// Reads a property `owner` must have with `read`. A missing one is reported here;
+    /// one given with a bad value only by `read`, so one mistake makes one report.
+    pub(super) fn need<T>(
         &mut self,
-        value: Option<T>,
-        owner: &Ident,
-        what: &str,
+        props: &mut Props,
         key: &str,
+        owner: Owner<'_>,
         example: &str,
+        read: impl FnOnce(&mut Self, &mut Props, &str) -> Option<T>,
     ) -> Option<T> {
-        if value.is_none() {
+        let given = props.items.iter().any(|(k, _)| k.node == key);
+        let value = read(self, props, key);
+        if !given {
             self.problem(
                 Problem::error(
                     "capel::syntax::missing-property",
-                    format!("{what} `{}` has no `{key}`", owner.node),
-                    owner.span,
+                    format!("{} `{}` has no `{key}`", owner.what, owner.name.node),
+                    owner.name.span,
                 )
                 .label(format!("needs `{key}`"))
                 .help(format!("add `{key} {example}`")),
@@ -212,6 +228,12 @@ impl Props {
     /// Drops every property unread, for an item that is reported as a whole.
     pub(super) fn discard(&mut self) {
         self.items.clear();
+    }
+
+    /// Where the value of `key` is written (the key itself when it has none).
+    pub(super) fn value_span(&self, key: &str) -> Option<Span> {
+        let (k, v) = self.items.iter().find(|(k, _)| k.node == key)?;
+        Some(v.as_ref().map_or(k.span, |v| v.span))
     }
 
     fn take(&mut self, key: &str) -> Option<(Spanned<String>, Option<Spanned<Value>>)> {

@@ -4,7 +4,7 @@
 
 use pest::iterators::Pair;
 
-use super::property::Props;
+use super::property::{Owner, Props};
 use super::{Builder, Form, G, Pending, children, comment, span_of};
 use crate::syntax::ast::{
     Block, CollectPlan, Comments, Config, Expect, Expectation, Ident, JointBound, JointSetting,
@@ -213,13 +213,23 @@ impl Builder {
     fn object(&mut self, pair: Pair<'_, G>, comments: Comments) -> ObjectDecl {
         self.item(pair, "an object", OBJECT_KEYS, |b, item, props| {
             let name = item.name(0);
-            let model = b.p_name(props, ":model");
             let model = b
-                .required(model, &name, "object", ":model", "NAME")
+                .need(
+                    props,
+                    ":model",
+                    Owner::new("object", &name),
+                    "NAME",
+                    Self::p_name,
+                )
                 .unwrap_or_default();
-            let link = b.p_name(props, ":link");
             let link = b
-                .required(link, &name, "object", ":link", "LINK")
+                .need(
+                    props,
+                    ":link",
+                    Owner::new("object", &name),
+                    "LINK",
+                    Self::p_name,
+                )
                 .unwrap_or_default();
             ObjectDecl {
                 name,
@@ -240,14 +250,13 @@ impl Builder {
     fn lock(&mut self, pair: Pair<'_, G>, comments: Comments) -> Lock {
         self.item(pair, "a lock", LOCK_KEYS, |b, item, props| {
             let object = item.name(0);
-            let condition = b.p_formula(props, ":while");
             let condition = b
-                .required(
-                    condition,
-                    &object,
-                    "the lock of",
+                .need(
+                    props,
                     ":while",
+                    Owner::new("the lock of", &object),
                     "(jointClosed o3)",
+                    Self::p_formula,
                 )
                 .unwrap_or_default();
             Lock {
@@ -262,23 +271,22 @@ impl Builder {
     fn block(&mut self, pair: Pair<'_, G>, comments: Comments) -> Block {
         self.item(pair, "a block", BLOCK_KEYS, |b, item, props| {
             let blocker = item.name(0);
-            let blocked = b.p_name(props, ":blocks");
             let blocked = b
-                .required(blocked, &blocker, "the block of", ":blocks", "OBJECT")
+                .need(
+                    props,
+                    ":blocks",
+                    Owner::new("the block of", &blocker),
+                    "OBJECT",
+                    Self::p_name,
+                )
                 .unwrap_or_default();
             let region = b
-                .p_list(props, ":region", "two corners", |b, k, e| b.as_vec3(k, &e))
-                .and_then(|v| match v.as_slice() {
-                    [lo, hi] => Some(Spanned::new([lo.node, hi.node], lo.span.join(hi.span))),
-                    _ => None,
-                });
-            let region = b
-                .required(
-                    region,
-                    &blocker,
-                    "the block of",
+                .need(
+                    props,
                     ":region",
+                    Owner::new("the block of", &blocker),
                     "((x0 y0 z0) (x1 y1 z1))",
+                    Self::p_region,
                 )
                 .unwrap_or_default();
             Block {
@@ -289,6 +297,27 @@ impl Builder {
                 loc: item.loc,
             }
         })
+    }
+
+    /// `((x0 y0 z0) (x1 y1 z1))`: two opposite corners of a box.
+    fn p_region(&mut self, props: &mut Props, key: &str) -> Option<Spanned<[[Real; 3]; 2]>> {
+        let at = props.value_span(key);
+        let corners = self.p_list(props, key, "two corners", |b, k, e| b.as_vec3(k, &e))?;
+        match corners.as_slice() {
+            [lo, hi] => Some(Spanned::new([lo.node, hi.node], lo.span.join(hi.span))),
+            _ => {
+                self.problem(
+                    Problem::error(
+                        "capel::syntax::value",
+                        format!("`{key}` takes two corners, not {}", corners.len()),
+                        at.unwrap_or_default(),
+                    )
+                    .label("expected two corners")
+                    .help(format!("write `{key} ((x0 y0 z0) (x1 y1 z1))`")),
+                );
+                None
+            }
+        }
     }
 
     fn config(&mut self, pair: Pair<'_, G>, comments: Comments) -> Config {
@@ -360,27 +389,35 @@ impl Builder {
         };
         let (body, keys) = match kind.node.as_str() {
             "effect" | "never" => {
-                let from = self.p_name(props, ":from");
-                let from = self.required(from, name, "expectation", ":from", "CONFIG");
-                let object = self.p_name(props, ":object");
-                let object = self.required(object, name, "expectation", ":object", "o3");
-                let effect = self.p_formula(props, ":effect");
-                let effect = self.required(
-                    effect,
-                    name,
-                    "expectation",
+                let from = self.need(
+                    props,
+                    ":from",
+                    Owner::new("expectation", name),
+                    "CONFIG",
+                    Self::p_name,
+                );
+                let object = self.need(
+                    props,
+                    ":object",
+                    Owner::new("expectation", name),
+                    "o3",
+                    Self::p_name,
+                );
+                let effect = self.need(
+                    props,
                     ":effect",
+                    Owner::new("expectation", name),
                     "(and (jointOpen o3))",
+                    Self::p_formula,
                 );
                 let seed = self.p_int(props, ":seed");
                 if kind.node == "effect" {
-                    let direction = self.p_vec3(props, ":direction");
-                    let direction = self.required(
-                        direction,
-                        name,
-                        "expectation",
+                    let direction = self.need(
+                        props,
                         ":direction",
+                        Owner::new("expectation", name),
                         "(0.0 0.0 -1.0)",
+                        Self::p_vec3,
                     );
                     let body = Expect::Effect {
                         from: from?,
@@ -407,10 +444,20 @@ impl Builder {
                 }
             }
             "plan" => {
-                let task = self.p_name(props, ":task");
-                let task = self.required(task, name, "expectation", ":task", "TASK");
-                let model = self.p_string(props, ":model");
-                let model = self.required(model, name, "expectation", ":model", "\"model.rules\"");
+                let task = self.need(
+                    props,
+                    ":task",
+                    Owner::new("expectation", name),
+                    "TASK",
+                    Self::p_name,
+                );
+                let model = self.need(
+                    props,
+                    ":model",
+                    Owner::new("expectation", name),
+                    "\"model.rules\"",
+                    Self::p_string,
+                );
                 let body = Expect::Plan {
                     task: task?,
                     model: model?,
@@ -421,21 +468,34 @@ impl Builder {
                 (body, PLAN_KEYS)
             }
             "snapshot" => {
-                let model = self.p_string(props, ":model");
-                let model = self.required(
-                    model,
-                    name,
-                    "expectation",
+                let model = self.need(
+                    props,
                     ":model",
+                    Owner::new("expectation", name),
                     "\"snapshots/model.rules\"",
+                    Self::p_string,
                 );
-                let strategy = self.p_name(props, ":strategy");
-                let strategy =
-                    self.required(strategy, name, "expectation", ":strategy", "capel-simul");
-                let k = self.p_int(props, ":k");
-                let k = self.required(k, name, "expectation", ":k", "9");
-                let seed = self.p_int(props, ":seed");
-                let seed = self.required(seed, name, "expectation", ":seed", "1");
+                let strategy = self.need(
+                    props,
+                    ":strategy",
+                    Owner::new("expectation", name),
+                    "capel-simul",
+                    Self::p_name,
+                );
+                let k = self.need(
+                    props,
+                    ":k",
+                    Owner::new("expectation", name),
+                    "9",
+                    Self::p_int,
+                );
+                let seed = self.need(
+                    props,
+                    ":seed",
+                    Owner::new("expectation", name),
+                    "1",
+                    Self::p_int,
+                );
                 let body = Expect::Snapshot {
                     model: model?,
                     strategy: strategy?,
@@ -494,13 +554,23 @@ impl Builder {
     fn task(&mut self, pair: Pair<'_, G>, comments: Comments) -> Task {
         self.item(pair, "a task", TASK_KEYS, |b, item, props| {
             let name = item.name(0);
-            let from = b.p_name(props, ":from");
             let from = b
-                .required(from, &name, "task", ":from", "CONFIG")
+                .need(
+                    props,
+                    ":from",
+                    Owner::new("task", &name),
+                    "CONFIG",
+                    Self::p_name,
+                )
                 .unwrap_or_default();
-            let goal = b.p_formula(props, ":goal");
             let goal = b
-                .required(goal, &name, "task", ":goal", "(and (jointOpen o2))")
+                .need(
+                    props,
+                    ":goal",
+                    Owner::new("task", &name),
+                    "(and (jointOpen o2))",
+                    Self::p_formula,
+                )
                 .unwrap_or_default();
             let max_actions = b
                 .p_int(props, ":max-actions")
