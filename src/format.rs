@@ -24,11 +24,11 @@ pub fn format_path(path: &Path) -> Result<Formatted, Diagnostics> {
     let before = comment_spans(&loaded.text);
     let after = comment_spans(&text).len();
     if after < before.len() {
-        // Point at the first comment that was not kept.
-        let kept: Vec<&str> = comment_texts(&text);
-        let lost = before
-            .iter()
-            .find(|s| !kept.contains(&loaded.text[s.start..s.end].trim()))
+        // Point at the first comment the parser did not keep (by place: its text may
+        // appear again elsewhere).
+        let lost = crate::syntax::parse_partial(&loaded.text, &name)
+            .dropped_comments
+            .first()
             .copied()
             .unwrap_or_default();
         let n = before.len() - after;
@@ -73,9 +73,25 @@ fn comment_spans(text: &str) -> Vec<Span> {
     spans
 }
 
-fn comment_texts(text: &str) -> Vec<&str> {
-    comment_spans(text)
-        .into_iter()
-        .map(|s| text[s.start..s.end].trim())
-        .collect()
+#[cfg(test)]
+#[allow(clippy::panic, reason = "test code: a failure should stop the run")]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_dropped_comment_is_reported_where_it_is_even_when_its_text_repeats() {
+        // The first `; note` precedes an item and is kept; the second follows the last
+        // item of a form and would be dropped.
+        let text = "; note\n(domain d\n  (:types t)\n  (:predicates\n    (p ?o) ; note\n  ))\n";
+        let dir = tempfile::tempdir().unwrap_or_else(|e| panic!("{e}"));
+        let path = dir.path().join("d.capel");
+        std::fs::write(&path, text).unwrap_or_else(|e| panic!("{e}"));
+        let Err(diags) = format_path(&path) else {
+            panic!("formatting dropped a comment without a report");
+        };
+        let problem = &diags.problems[0];
+        let second = text.rfind("; note").unwrap_or_default();
+        assert_eq!(problem.code, "capel::fmt::comment");
+        assert_eq!(problem.span.start, second, "{}", diags.render_plain());
+    }
 }

@@ -4,6 +4,7 @@
 mod support;
 
 mod diagnostics;
+mod fuzz;
 mod golden_formats;
 mod learned_rules_round_trip;
 mod model_diff;
