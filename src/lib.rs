@@ -2,14 +2,16 @@
 //!
 //! The pipeline runs one way: text ([`syntax`]) -> checked domain ([`check`], [`load`]) ->
 //! simulated experience ([`sim`], [`experience`]) -> clustering and rule learning
-//! (`cluster`, `rules`) -> printed models, plans (`plan`), evaluation (`eval`) and domain
-//! tests (`expect`).
+//! (`cluster`, `rules`) -> printed models, plans (`plan`), plans executed in the
+//! simulator (`execute`, above `plan` and `sim`), evaluation (`eval`) and domain tests
+//! (`expect`).
 
 pub mod check;
 pub mod cluster;
 pub mod commands;
 pub mod diff;
 pub mod eval;
+pub mod execute;
 pub mod expect;
 pub mod experience;
 pub mod export;

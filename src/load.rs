@@ -8,7 +8,7 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::check::check_file;
+use crate::check::{Binding, check_bound};
 use crate::syntax::ast::{Domain, File, Model, Scenario};
 use crate::syntax::{Diagnostics, Problem, Source, Span, parse_file, source};
 
@@ -127,6 +127,16 @@ pub fn check_loaded(
     explicit: Option<&Domain>,
     given: &[&Loaded],
 ) -> (Option<Domain>, Diagnostics) {
+    let (domain, diags, _) = check_loaded_bound(l, explicit, given);
+    (domain, diags)
+}
+
+/// [`check_loaded`], with a scenario's binding to its URDF files.
+fn check_loaded_bound(
+    l: &Loaded,
+    explicit: Option<&Domain>,
+    given: &[&Loaded],
+) -> (Option<Domain>, Diagnostics, Option<Binding>) {
     let mut diags = Diagnostics::default();
     let domain = match domain_ref(&l.file) {
         None => None,
@@ -151,8 +161,9 @@ pub fn check_loaded(
             },
         },
     };
-    diags.extend(check_file(&l.file, domain.as_ref(), &l.path, &l.src));
-    (domain, diags)
+    let (checked, binding) = check_bound(&l.file, domain.as_ref(), &l.path, &l.src);
+    diags.extend(checked);
+    (domain, diags, binding)
 }
 
 /// The diagnostic for a file of another kind than the command needs.
@@ -215,23 +226,49 @@ pub fn load_model(path: &Path, domain: Option<&Path>) -> Result<(Model, Domain),
     }
 }
 
-/// Loads a scenario with its domain and checks both. Relative URDF paths in the scenario
-/// are relative to the returned directory.
-pub fn load_scenario(
+/// A scenario that passed every check, with its domain and its binding to the URDF
+/// files: what the simulator, the planner and the evaluation take.
+#[derive(Clone, Debug)]
+pub struct CheckedScenario {
+    pub scenario: Scenario,
+    pub domain: Domain,
+    /// The scenario file; relative URDF paths are relative to its directory.
+    pub path: PathBuf,
+    pub binding: Binding,
+    /// The scenario's text, for diagnostics found later (settle checks).
+    pub src: Source,
+}
+
+/// Loads a scenario with its domain (from `domain` if given), checks both and binds the
+/// scenario to its URDF files (each read once).
+pub fn checked_scenario(
     path: &Path,
     domain: Option<&Path>,
-) -> Result<(Scenario, Domain, PathBuf), Diagnostics> {
+) -> Result<CheckedScenario, Diagnostics> {
     let explicit = domain.map(load_domain).transpose()?;
     let l = parse_path(path)?;
-    let (found, diags) = check_loaded(&l, explicit.as_ref(), &[]);
+    let (found, diags, binding) = check_loaded_bound(&l, explicit.as_ref(), &[]);
     let found = diags.into_result(found)?;
-    let dir = path
-        .parent()
-        .map(Path::to_path_buf)
-        .unwrap_or_else(|| PathBuf::from("."));
-    match (l.file, found) {
-        (File::Scenario(s), Some(d)) => Ok((s, d, dir)),
-        (other, _) => Err(wrong_kind(
+    match (l.file, found, binding) {
+        (File::Scenario(scenario), Some(domain), Some(binding)) => Ok(CheckedScenario {
+            scenario,
+            domain,
+            path: path.to_path_buf(),
+            binding,
+            src: l.src.clone(),
+        }),
+        (File::Scenario(s), Some(_), None) => Err(Problem::error(
+            "capel::internal",
+            format!(
+                "scenario `{}` passed its checks but does not bind to its URDF files",
+                s.name.node
+            ),
+            s.name.span,
+        )
+        .help("this is a bug in capel; please report it with the scenario")
+        .in_source(&l.src)
+        .into()),
+        (other, _, _) => Err(wrong_kind(
             "capel::load::kind",
             path,
             &other,
@@ -240,4 +277,19 @@ pub fn load_scenario(
             &l.src,
         )),
     }
+}
+
+/// Loads a scenario with its domain and checks both (see [`checked_scenario`], which also
+/// keeps the scenario's binding). Relative URDF paths in the scenario
+/// are relative to the returned directory.
+pub fn load_scenario(
+    path: &Path,
+    domain: Option<&Path>,
+) -> Result<(Scenario, Domain, PathBuf), Diagnostics> {
+    let c = checked_scenario(path, domain)?;
+    let dir = path
+        .parent()
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| PathBuf::from("."));
+    Ok((c.scenario, c.domain, dir))
 }

@@ -11,8 +11,9 @@
 use std::path::Path;
 
 use capel::commands::plan::{directions, planner_for, task_of};
+use capel::execute::plan_and_execute;
 use capel::load::{load_model, load_scenario};
-use capel::plan::{PradaParams, plan_and_execute};
+use capel::plan::PradaParams;
 use capel::sim::{Scene, World, experience_rng, relational_state};
 
 fn execute(
@@ -21,7 +22,7 @@ fn execute(
     world: &mut World<'_>,
     task: &str,
     seed: u64,
-) -> capel::plan::Execution {
+) -> capel::execute::Execution {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let (model, domain) =
         load_model(&root.join("tests/fixtures/rules/latches-hand.rules"), None).unwrap();

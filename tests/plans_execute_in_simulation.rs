@@ -11,11 +11,12 @@
 use std::path::Path;
 
 use capel::commands::plan::{directions, planner_for, task_of};
+use capel::execute::plan_and_execute;
 use capel::load::{load_model, load_scenario};
-use capel::plan::{PradaParams, plan_and_execute};
+use capel::plan::PradaParams;
 use capel::sim::{Scene, experience_rng};
 
-fn run(task: &str, seed: u64) -> capel::plan::Execution {
+fn run(task: &str, seed: u64) -> capel::execute::Execution {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let (model, domain) = load_model(
         &root.join("tests/fixtures/rules/box-handle-hand.rules"),

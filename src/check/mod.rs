@@ -4,6 +4,7 @@
 //! problem found at once: undeclared symbols, arities, unbound variables, probabilities,
 //! contradictory outcomes, duplicate names, missing URDF files, links and joints.
 
+mod binding;
 mod domain;
 mod expect;
 mod model;
@@ -12,6 +13,10 @@ mod scenario;
 use std::collections::HashMap;
 use std::path::Path;
 
+pub use binding::{
+    Binding, BoundBlock, BoundConfig, BoundLock, BoundObject, PART_OF, SimPredicate, UrdfModel,
+    bind,
+};
 pub use model::STRATEGIES;
 
 use crate::syntax::ast::{Conjunction, Domain, File, Ident, Literal, Term};
@@ -21,10 +26,22 @@ use crate::syntax::{Diagnostics, Problem, Source};
 /// it was not found: that is reported by the loader). `path` is the file's path on disk,
 /// used to find the URDF files a scenario names.
 pub fn check_file(file: &File, domain: Option<&Domain>, path: &Path, src: &Source) -> Diagnostics {
+    check_bound(file, domain, path, src).0
+}
+
+/// [`check_file`], also handing back a scenario's binding to its URDF files when every
+/// name in it resolved (its checks may still have found other problems).
+pub fn check_bound(
+    file: &File,
+    domain: Option<&Domain>,
+    path: &Path,
+    src: &Source,
+) -> (Diagnostics, Option<Binding>) {
     let mut c = Checker {
         src: src.clone(),
         problems: Vec::new(),
         libprada: false,
+        binding: None,
     };
     match file {
         File::Domain(d) => c.domain(d),
@@ -39,7 +56,7 @@ pub fn check_file(file: &File, domain: Option<&Domain>, path: &Path, src: &Sourc
             }
         }
     }
-    Diagnostics::new(c.problems)
+    (Diagnostics::new(c.problems), c.binding)
 }
 
 struct Checker {
@@ -47,6 +64,8 @@ struct Checker {
     problems: Vec<Problem>,
     /// Checking a model read from libPRADA (`:strategy libprada`).
     libprada: bool,
+    /// A scenario's binding to its URDF files, when every name resolved.
+    binding: Option<Binding>,
 }
 
 impl Checker {

@@ -1,19 +1,12 @@
 //! Scenario checks: object types, URDF files, links and joints, mechanisms, configurations
 //! and tasks against the scenario's own names.
 
-use std::collections::HashMap;
 use std::path::Path;
 
+use super::binding::{self, Binding};
 use super::{Checker, closest, list};
 use crate::syntax::Problem;
-use crate::syntax::ast::{Conjunction, Domain, Ident, Literal, ObjectDecl, Scenario};
-
-/// The link and joint names of one URDF file (`None` when it could not be read).
-struct UrdfNames {
-    links: Vec<String>,
-    /// Joint name -> the link it moves.
-    joints: Vec<(String, String)>,
-}
+use crate::syntax::ast::{Conjunction, Domain, Ident, Literal, Scenario};
 
 impl Checker {
     pub(super) fn scenario(&mut self, s: &Scenario, d: &Domain, path: &Path) {
@@ -23,43 +16,13 @@ impl Checker {
         self.unique("config", s.configs.iter().map(|c| &c.name));
         self.unique("task", s.tasks.iter().map(|t| &t.name));
 
-        let mut urdfs: HashMap<&str, Option<UrdfNames>> = HashMap::new();
-        for m in &s.models {
-            let file = base.join(&m.urdf.node);
-            let names = if !file.is_file() {
-                self.report(
-                    Problem::error(
-                        "capel::check::urdf-missing",
-                        format!("URDF file `{}` not found", m.urdf.node),
-                        m.urdf.span,
-                    )
-                    .label(format!("looked for {}", file.display()))
-                    .help("URDF paths are relative to the scenario file's directory"),
-                );
-                None
-            } else {
-                match urdf_rs::read_file(&file) {
-                    Ok(robot) => Some(UrdfNames {
-                        links: robot.links.iter().map(|l| l.name.clone()).collect(),
-                        joints: robot
-                            .joints
-                            .iter()
-                            .map(|j| (j.name.clone(), j.child.link.clone()))
-                            .collect(),
-                    }),
-                    Err(e) => {
-                        self.report(
-                            Problem::error("capel::check::urdf", format!("URDF file `{}` does not parse: {e}", m.urdf.node), m.urdf.span)
-                                .label("invalid URDF")
-                                .help("check the file with `check_urdf` (Debian package liburdfdom-tools)"),
-                        );
-                        None
-                    }
-                }
-            };
-            urdfs.insert(m.name.node.as_str(), names);
+        let models = binding::read_models(s, base);
+        for m in &models {
+            if let Err(p) = m {
+                self.report(p.clone());
+            }
         }
-
+        let mut bound = Vec::new();
         let types: Vec<&str> = d.types.iter().map(|t| t.node.as_str()).collect();
         let model_names: Vec<&str> = s.models.iter().map(|m| m.name.node.as_str()).collect();
         for o in &s.objects {
@@ -82,18 +45,19 @@ impl Checker {
                     .help(help),
                 );
             }
-            match urdfs.get(o.model.node.as_str()) {
-                None if !o.model.node.is_empty() => self.report(
-                    Problem::error(
-                        "capel::check::unknown-model",
-                        format!("model `{}` is not in `(:models ...)`", o.model.node),
-                        o.model.span,
-                    )
-                    .label("unknown model")
-                    .help(format!("the scenario's models are {}", list(&model_names))),
-                ),
-                Some(Some(names)) => self.urdf_binding(o, names),
-                _ => {}
+            let model = s
+                .models
+                .iter()
+                .position(|m| m.name.node == o.model.node)
+                .map(|i| (i, models[i].as_ref().ok()));
+            match binding::bind_object(o, model, &model_names) {
+                Ok(Some(b)) => bound.push(b),
+                Ok(None) => {}
+                Err(problems) => {
+                    for p in problems {
+                        self.report(p);
+                    }
+                }
             }
             if o.joint.is_none() {
                 for b in [&o.closed, &o.open].into_iter().flatten() {
@@ -270,6 +234,13 @@ impl Checker {
                 );
             }
         }
+        let models: Vec<_> = models.into_iter().filter_map(Result::ok).collect();
+        if models.len() == s.models.len()
+            && let Some(names) = binding::resolve_names(s, &bound)
+        {
+            let b = Binding { models, ..names };
+            self.binding = Some(b);
+        }
     }
 
     fn no_joint(&mut self, name: &Ident, why: &str) {
@@ -282,64 +253,5 @@ impl Checker {
             .label("no `:joint`")
             .help(format!("{why}: give the object `:joint NAME`")),
         );
-    }
-
-    fn urdf_binding(&mut self, o: &ObjectDecl, names: &UrdfNames) {
-        if !names.links.iter().any(|l| l == &o.link.node) {
-            let links: Vec<&str> = names.links.iter().map(String::as_str).collect();
-            self.report(
-                Problem::error(
-                    "capel::check::urdf-link",
-                    format!("model `{}` has no link `{}`", o.model.node, o.link.node),
-                    o.link.span,
-                )
-                .label("not in the URDF")
-                .help(match closest(&o.link.node, &links) {
-                    Some(l) => format!("did you mean `{l}`? The links are {}", list(&links)),
-                    None => format!("the links are {}", list(&links)),
-                }),
-            );
-        }
-        if let Some(j) = &o.joint {
-            match names.joints.iter().find(|(name, _)| name == &j.node) {
-                None => {
-                    let joints: Vec<&str> = names.joints.iter().map(|(n, _)| n.as_str()).collect();
-                    self.report(
-                        Problem::error(
-                            "capel::check::urdf-joint",
-                            format!("model `{}` has no joint `{}`", o.model.node, j.node),
-                            j.span,
-                        )
-                        .label("not in the URDF")
-                        .help(match closest(&j.node, &joints) {
-                            Some(n) => {
-                                format!("did you mean `{n}`? The joints are {}", list(&joints))
-                            }
-                            None => format!("the joints are {}", list(&joints)),
-                        }),
-                    );
-                }
-                Some((_, child))
-                    if child != &o.link.node && names.links.iter().any(|l| l == &o.link.node) =>
-                {
-                    self.report(
-                        Problem::error(
-                            "capel::check::urdf-joint",
-                            format!(
-                                "joint `{}` moves link `{child}`, not `{}`",
-                                j.node, o.link.node
-                            ),
-                            j.span,
-                        )
-                        .label("moves another link")
-                        .help(format!(
-                            "bind the object to link `{child}`, or name the joint that moves `{}`",
-                            o.link.node
-                        )),
-                    );
-                }
-                Some(_) => {}
-            }
-        }
     }
 }

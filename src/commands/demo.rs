@@ -6,11 +6,12 @@ use std::path::Path;
 use std::time::Instant;
 
 use crate::cluster::{self, Input, Params, Strategy};
+use crate::execute::plan_and_execute;
 use crate::experience::to_example;
 use crate::io::write_atomic;
 use crate::load::{load_domain, load_scenario};
 use crate::logic::{PredId, Symbols};
-use crate::plan::{PradaParams, plan_and_execute};
+use crate::plan::PradaParams;
 use crate::sim::{Scene, collect, experience_rng};
 use crate::syntax::ast::File;
 use crate::syntax::{Diagnostics, print_checked, print_conjunction};

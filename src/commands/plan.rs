@@ -6,8 +6,9 @@
 use std::path::Path;
 
 use crate::eval::{Episode, StepRecord, TaskRecord, read_run, replay};
+use crate::execute::plan_and_execute;
 use crate::load::{load_model, load_scenario};
-use crate::plan::{GLit, Planner, PradaParams, plan, plan_and_execute};
+use crate::plan::{GLit, Planner, PradaParams, plan};
 use crate::sim::{Scene, experience_rng, relational_state};
 use crate::syntax::ast::{Conjunction, Scenario};
 use crate::syntax::{

@@ -50,7 +50,7 @@ use nalgebra::Vector3;
 use rand::Rng;
 
 use crate::plan::Planner;
-use crate::sim::{Scene, SimError, World, effect, execute, experience_rng, holds};
+use crate::sim::{Scene, SimError, SimPredicate, effect, execute, experience_rng};
 use crate::syntax::ast::{Conjunction, Domain, Model, Scenario, Term};
 
 pub use calibration::{BINS, Bin, Calibration, bin_of, predicted_change};
@@ -107,36 +107,27 @@ pub struct Scores {
     pub episodes: Vec<Episode>,
 }
 
-fn locked(world: &World<'_>, obj: usize) -> bool {
-    world.scene().locks.iter().any(|l| {
-        l.object == obj
-            && l.condition
-                .iter()
-                .all(|(positive, pred, o)| holds(world, pred, *o) == *positive)
-    })
-}
-
 /// The cases of the scenario, by configuration (see the module documentation).
 pub fn cases(scene: &Scene) -> Result<Vec<Case>, SimError> {
     let mut out = Vec::new();
     for config in 0..scene.configs.len() {
         let world = scene.world(config)?;
         for (i, o) in scene.objects.iter().enumerate() {
-            let blocked = holds(&world, "blocked", i);
-            let case = |pred: &str, becomes: bool| Case {
+            let blocked = SimPredicate::Blocked.holds(&world, i);
+            let case = |pred: SimPredicate, becomes: bool| Case {
                 config,
-                atom: format!("({pred} {})", o.name),
+                atom: format!("({} {})", pred.name(), o.name),
                 becomes,
             };
             if o.has_joint() && !blocked {
-                if holds(&world, "jointClosed", i) && !locked(&world, i) {
-                    out.push(case("jointOpen", true));
-                } else if holds(&world, "jointOpen", i) {
-                    out.push(case("jointClosed", true));
+                if SimPredicate::JointClosed.holds(&world, i) && !world.locked(i) {
+                    out.push(case(SimPredicate::JointOpen, true));
+                } else if SimPredicate::JointOpen.holds(&world, i) {
+                    out.push(case(SimPredicate::JointClosed, true));
                 }
             }
             if blocked {
-                out.push(case("blocked", false));
+                out.push(case(SimPredicate::Blocked, false));
             }
         }
     }
@@ -213,9 +204,9 @@ fn one_action_test(
 }
 
 /// The joint a goal opens (`Some(("jointOpen", "o2"))`-style) or closes.
-fn goal_joint(goal: &Conjunction, pred: &str) -> Option<String> {
+fn goal_joint(goal: &Conjunction, pred: SimPredicate) -> Option<String> {
     goal.literals.iter().find_map(|l| {
-        (l.positive && l.atom.predicate.node == pred)
+        (l.positive && l.atom.predicate.node == pred.name())
             .then(|| match l.atom.args.first() {
                 Some(Term::Const(o)) => Some(o.node.clone()),
                 _ => None,
@@ -234,9 +225,10 @@ pub fn task_sequences(scenario: &Scenario) -> Vec<Vec<usize>> {
         }
         used[i] = true;
         let mut seq = vec![i];
-        if let Some(o) = goal_joint(&t.goal, "jointOpen") {
+        if let Some(o) = goal_joint(&t.goal, SimPredicate::JointOpen) {
             let partner = scenario.tasks.iter().enumerate().find(|(j, u)| {
-                !used[*j] && goal_joint(&u.goal, "jointClosed").as_deref() == Some(o.as_str())
+                !used[*j]
+                    && goal_joint(&u.goal, SimPredicate::JointClosed).as_deref() == Some(o.as_str())
             });
             if let Some((j, _)) = partner {
                 used[j] = true;

@@ -11,11 +11,13 @@
 use std::path::{Path, PathBuf};
 
 use miette::Diagnostic;
+use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-use crate::load::load_scenario;
-use crate::plan::{Planner, PradaParams, plan_and_execute};
+use crate::execute::plan_and_execute;
+use crate::load::{CheckedScenario, checked_scenario};
+use crate::plan::{Planner, PradaParams};
 use crate::sim::{Scene, experience_rng};
 use crate::syntax::ast::{Domain, Model, Scenario};
 use crate::syntax::{Diagnostics, parse_model};
@@ -110,12 +112,16 @@ pub fn planner_for(model: &Model, domain: &Domain, scene: &Scene) -> Result<Plan
     Planner::new(model, domain, &objects, &graspable)
 }
 
-/// The learned directions by rule-set index.
-pub fn directions(model: &Model) -> Vec<Option<[f64; 3]>> {
+/// The learned directions by rule-set index (`None`: an action without a direction).
+pub fn directions(model: &Model) -> Vec<Option<Vector3<f64>>> {
     model
         .actions
         .iter()
-        .map(|a| a.direction.as_ref().map(|d| d.node.map(|r| r.get())))
+        .map(|a| {
+            a.direction
+                .as_ref()
+                .map(|d| Vector3::from(d.node.map(|r| r.get())))
+        })
         .collect()
 }
 
@@ -124,7 +130,7 @@ pub(super) struct Setting<'a> {
     pub scene: &'a Scene,
     pub scenario: &'a Scenario,
     pub planner: &'a Planner,
-    pub directions: &'a [Option<[f64; 3]>],
+    pub directions: &'a [Option<Vector3<f64>>],
     pub prada: PradaSettings,
 }
 
@@ -352,8 +358,11 @@ pub fn replay(
         }
         .into());
     }
-    let (scenario, domain, _) = load_scenario(&r.scenario, r.domain.as_deref())?;
-    let scene = Scene::load(&scenario, &r.scenario)?;
+    let checked = checked_scenario(&r.scenario, r.domain.as_deref())?;
+    let scene = Scene::new(&checked)?;
+    let CheckedScenario {
+        scenario, domain, ..
+    } = checked;
     let model = parse_model(&r.model, &format!("{} (model)", path.display()))?;
     let planner = planner_for(&model, &domain, &scene)?;
     let dirs = directions(&model);

@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 use crate::cluster::{self, FinalModels, Input, Params, Strategy, canonical_order};
 use crate::experience::read_examples;
 use crate::io::write_atomic;
-use crate::load::load_scenario;
+use crate::load::{CheckedScenario, checked_scenario};
 use crate::logic::{PredId, Symbols};
 use crate::rules::learn::LearnParams;
 use crate::sim::{Scene, collect};
@@ -105,9 +105,12 @@ struct Prepared {
 }
 
 fn prepare(args: &SweepArgs, path: &Path) -> miette::Result<Prepared> {
-    let (scenario, domain, _) = load_scenario(path, args.domain.as_deref())?;
-    let scene = Scene::load(&scenario, path)?;
-    let mut symbols = Symbols::from_domain(&domain).map_err(|e| miette::miette!("{e}"))?;
+    let checked = checked_scenario(path, args.domain.as_deref())?;
+    let scene = Scene::new(&checked)?;
+    let CheckedScenario {
+        scenario, domain, ..
+    } = checked;
+    let mut symbols = Symbols::from_domain(&domain)?;
     let template = domain
         .actions
         .first()

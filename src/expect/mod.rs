@@ -18,11 +18,12 @@ use rayon::prelude::*;
 
 use crate::cluster::{self, Params, Strategy};
 use crate::diff::{Tolerance, diff_models};
+use crate::execute::plan_and_execute;
 use crate::experience::{effect_counts, effect_text, to_example};
 use crate::io::write_atomic;
 use crate::load::load_model;
 use crate::logic::Symbols;
-use crate::plan::{PradaParams, plan_and_execute};
+use crate::plan::PradaParams;
 use crate::rules::learn::LearnParams;
 use crate::sim::{Scene, SimError, collect, effect, execute, experience_rng};
 use crate::syntax::ast::{

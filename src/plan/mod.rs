@@ -4,13 +4,11 @@
 
 mod belief;
 mod exact;
-mod execute;
 mod ground;
 mod prada;
 
 pub use belief::Belief;
 pub use exact::{Goal, expectimax, first_action_value, successors};
-pub use execute::{Executed, Execution, plan_and_execute};
 pub use ground::{GLit, GroundAction, Grounding, Instance};
 pub use prada::{Plan, PradaParams, Step, evaluate, goal_probability, plan};
 

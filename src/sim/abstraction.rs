@@ -4,32 +4,43 @@
 //! (`partOf` from the URDF trees and the scenario's `(:relations ...)`).
 
 use super::world::World;
+use crate::check::SimPredicate;
 
-/// Whether the unary atom `(pred o)` holds for object `obj`.
+impl SimPredicate {
+    /// Whether `(self o)` holds for object `obj`.
+    pub fn holds(self, world: &World<'_>, obj: usize) -> bool {
+        let scene = world.scene;
+        let Some(o) = scene.objects.get(obj) else {
+            return false;
+        };
+        match self {
+            SimPredicate::Joint => o.has_joint(),
+            SimPredicate::JointOpen => o
+                .open
+                .zip(world.joint_position(obj))
+                .is_some_and(|(b, q)| b.holds(q)),
+            SimPredicate::JointClosed => o
+                .closed
+                .zip(world.joint_position(obj))
+                .is_some_and(|(b, q)| b.holds(q)),
+            SimPredicate::Blocked => scene
+                .blocks
+                .iter()
+                .any(|b| b.blocked == obj && b.holds(world)),
+            SimPredicate::Blocking => scene
+                .blocks
+                .iter()
+                .any(|b| b.blocker == obj && b.holds(world)),
+        }
+    }
+}
+
+/// Whether the unary atom `(pred o)` holds for object `obj`: a simulator predicate, or
+/// else the object's type.
 pub fn holds(world: &World<'_>, pred: &str, obj: usize) -> bool {
-    let scene = world.scene;
-    let Some(o) = scene.objects.get(obj) else {
-        return false;
-    };
-    match pred {
-        "joint" => o.has_joint(),
-        "jointOpen" => o
-            .open
-            .zip(world.joint_position(obj))
-            .is_some_and(|(b, q)| b.holds(q)),
-        "jointClosed" => o
-            .closed
-            .zip(world.joint_position(obj))
-            .is_some_and(|(b, q)| b.holds(q)),
-        "blocked" => scene
-            .blocks
-            .iter()
-            .any(|b| b.blocked == obj && b.holds(world)),
-        "blocking" => scene
-            .blocks
-            .iter()
-            .any(|b| b.blocker == obj && b.holds(world)),
-        ty => o.ty == ty,
+    match SimPredicate::from_name(pred) {
+        Some(p) => p.holds(world, obj),
+        None => world.scene.objects.get(obj).is_some_and(|o| o.ty == pred),
     }
 }
 
@@ -39,9 +50,9 @@ pub fn relational_state(world: &World<'_>) -> Vec<String> {
     let mut atoms = Vec::new();
     for (i, o) in scene.objects.iter().enumerate() {
         atoms.push(format!("({} {})", o.ty, o.name));
-        for pred in ["joint", "jointOpen", "jointClosed", "blocked", "blocking"] {
-            if holds(world, pred, i) {
-                atoms.push(format!("({pred} {})", o.name));
+        for pred in SimPredicate::ALL {
+            if pred.holds(world, i) {
+                atoms.push(format!("({} {})", pred.name(), o.name));
             }
         }
     }

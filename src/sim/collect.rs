@@ -18,7 +18,7 @@ use rayon::prelude::*;
 
 use super::controller::{Trace, execute};
 use super::error::SimError;
-use super::world::Scene;
+use super::scene::Scene;
 use crate::experience::Experience;
 
 /// A collected dataset and what it cost.

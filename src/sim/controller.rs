@@ -11,7 +11,8 @@ use rand_distr::{Distribution, Normal};
 
 use super::abstraction::relational_state;
 use super::error::SimError;
-use super::world::{TIME_STEP, World};
+use super::scene::TIME_STEP;
+use super::world::World;
 use crate::experience::Termination;
 use crate::syntax::ast::CollectPlan;
 

@@ -5,41 +5,26 @@ use std::path::PathBuf;
 use miette::Diagnostic;
 use thiserror::Error;
 
+use crate::syntax::Diagnostics;
+
 #[derive(Debug, Error, Diagnostic)]
 pub enum SimError {
-    #[error("cannot load URDF file `{}`", path.display())]
-    #[diagnostic(
-        code(capel::sim::urdf),
-        help("check that the file exists and is valid URDF (`check_urdf FILE`)")
-    )]
-    Urdf {
-        path: PathBuf,
-        #[source]
-        source: Box<dyn std::error::Error + Send + Sync>,
-    },
+    /// The scenario does not bind to its URDF files: the problems `check` reports.
+    #[error(transparent)]
+    #[diagnostic(transparent)]
+    Binding(Diagnostics),
 
-    #[error("model `{model}` has no link `{link}` (in `{}`)", path.display())]
+    #[error("link `{link}` of model `{model}` has no body (in `{}`)", path.display())]
     #[diagnostic(
-        code(capel::sim::unknown_link),
-        help("use one of the link names of the URDF file: {known}")
+        code(capel::sim::empty_link),
+        help(
+            "give the link a `<collision>` and an `<inertial>`: rapier drops empty links on fixed joints"
+        )
     )]
-    UnknownLink {
+    EmptyLink {
         model: String,
         link: String,
         path: PathBuf,
-        known: String,
-    },
-
-    #[error("model `{model}` has no joint `{joint}` (in `{}`)", path.display())]
-    #[diagnostic(
-        code(capel::sim::unknown_joint),
-        help("use one of the joint names of the URDF file: {known}")
-    )]
-    UnknownJoint {
-        model: String,
-        joint: String,
-        path: PathBuf,
-        known: String,
     },
 
     #[error("joint `{joint}` of model `{model}` does not move link `{link}`")]
@@ -52,13 +37,6 @@ pub enum SimError {
         joint: String,
         link: String,
     },
-
-    #[error("object `{object}` refers to an undeclared model `{model}`")]
-    #[diagnostic(
-        code(capel::sim::unknown_model),
-        help("declare the model in `:models`")
-    )]
-    UnknownModel { object: String, model: String },
 
     #[error("`{name}` is not an object of scenario `{scenario}`")]
     #[diagnostic(code(capel::sim::unknown_object), help("objects: {known}"))]

@@ -17,6 +17,25 @@ pub(crate) struct LockRule {
     pub condition: Vec<(bool, String, usize)>,
 }
 
+impl LockRule {
+    /// Whether the lock's condition holds (the lock is engaged) in `world`.
+    pub fn holds(&self, world: &World<'_>) -> bool {
+        self.condition
+            .iter()
+            .all(|(positive, pred, obj)| abstraction::holds(world, pred, *obj) == *positive)
+    }
+}
+
+impl World<'_> {
+    /// Whether a lock holds object `obj`'s joint in this state (its condition holds).
+    pub fn locked(&self, obj: usize) -> bool {
+        self.scene
+            .locks
+            .iter()
+            .any(|l| l.object == obj && l.holds(self))
+    }
+}
+
 /// `(block o4 :blocks o2 :region (min max))`, world-frame region.
 #[derive(Clone, Debug)]
 pub(crate) struct BlockRule {
@@ -42,10 +61,7 @@ pub(crate) fn update(world: &mut World<'_>) {
 fn update_locks(world: &mut World<'_>) {
     let scene = world.scene;
     for (k, rule) in scene.locks.iter().enumerate() {
-        let want = rule
-            .condition
-            .iter()
-            .all(|(positive, pred, obj)| abstraction::holds(world, pred, *obj) == *positive);
+        let want = rule.holds(world);
         match (want, world.locks[k]) {
             (true, None) => {
                 let o = &scene.objects[rule.object];

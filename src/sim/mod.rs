@@ -2,7 +2,7 @@
 //! the force-controlled push/pull action ([`execute`]), the relational abstraction
 //! ([`relational_state`]) and random data collection ([`collect`]).
 //!
-//! Build a scene once with [`Scene::load`], take a settled copy of a configuration with
+//! Build a scene once with [`Scene::new`] from a checked scenario, take a settled copy of a configuration with
 //! [`Scene::world`], act with [`execute`], read the state with [`relational_state`].
 
 mod abstraction;
@@ -11,11 +11,15 @@ mod controller;
 mod error;
 mod mechanism;
 mod render;
+mod scene;
+mod urdf;
 mod world;
 
+pub use crate::check::{PART_OF, SimPredicate};
 pub use abstraction::{effect, holds, relational_state};
 pub use collect::{Dataset, collect, experience_rng, record, run_experience};
 pub use controller::{ActionSettings, Trace, execute, perturb};
 pub use error::SimError;
 pub use render::render;
-pub use world::{JointKind, SETTLE_SECONDS, Scene, SimObject, TIME_STEP, World};
+pub use scene::{JointKind, SETTLE_SECONDS, Scene, SimObject, TIME_STEP};
+pub use world::World;

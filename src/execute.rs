@@ -1,4 +1,5 @@
-//! Plans executed in the simulator: plan with PRADA, execute the first action `ck(o)` as
+//! The physics-backed executor, above `plan` and `sim` (it uses both): plans executed in
+//! the simulator: plan with PRADA, execute the first action `ck(o)` as
 //! centroid k applied to o (with the scenario's direction noise), abstract the observed
 //! state, replan, until the goal holds or the action limit is reached.
 
@@ -7,8 +8,7 @@ use rand::Rng;
 
 use crate::sim::{World, effect, execute, relational_state};
 
-use super::prada::{PradaParams, plan};
-use super::{GLit, Planner};
+use crate::plan::{GLit, Planner, PradaParams, plan};
 
 /// One executed step.
 #[derive(Clone, Debug, PartialEq)]
@@ -38,7 +38,7 @@ pub fn plan_and_execute(
     planner: &mut Planner,
     world: &mut World<'_>,
     goal: &[GLit],
-    directions: &[Option<[f64; 3]>],
+    directions: &[Option<Vector3<f64>>],
     max_actions: usize,
     params: &PradaParams,
     rng: &mut impl Rng,
@@ -82,13 +82,7 @@ pub fn plan_and_execute(
         };
         let name = planner.symbols.object_name(ga.object).to_string();
         let obj = world.scene().object_index(&name)?;
-        let trace = execute(
-            world,
-            obj,
-            Vector3::new(dir[0], dir[1], dir[2]),
-            &world.scene().settings.clone(),
-            rng,
-        )?;
+        let trace = execute(world, obj, dir, &world.scene().settings.clone(), rng)?;
         let (added, removed) = effect(&trace.before, &trace.after);
         out.steps.push(Executed {
             action: planner.describe(first.action),
