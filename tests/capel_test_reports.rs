@@ -28,23 +28,22 @@ fn stdout(o: &Output) -> String {
 }
 
 #[test]
-fn a_lock_that_never_releases_fails_its_unlock_expectation_and_shows_what_happened() {
+fn a_lock_that_never_releases_is_caught_before_any_simulation() {
     let out = capel(
         &["test", "tests/fixtures/expect/lock-never-releases.scenario"],
         "2",
     );
-    assert_eq!(out.status.code(), Some(1));
-    let text = stdout(&out);
-    assert!(
-        text.contains("FAIL lock-never-releases unlock-handle (effect): 0/5 = 0.00"),
-        "{text}"
+    assert_ne!(out.status.code(), Some(0));
+    // `capel check` finds the root cause (the handle held by its own closed state), and
+    // not the door that waits on it; nothing is simulated.
+    let err = String::from_utf8(out.stderr.clone()).unwrap();
+    assert_eq!(
+        err.matches("capel::check::lock-never-releases").count(),
+        1,
+        "{err}"
     );
-    // The effect seen instead, with its count.
-    assert!(text.contains("       5  (and)\n"), "{text}");
-    assert!(
-        text.contains("PASS lock-never-releases settle-locked"),
-        "{text}"
-    );
+    assert!(err.contains("the lock on `o3` can never release"), "{err}");
+    assert!(!stdout(&out).contains("PASS"), "{}", stdout(&out));
 }
 
 #[test]
@@ -63,13 +62,13 @@ fn a_configuration_that_does_not_hold_fails_its_settle_check_with_the_values() {
     let items = v.as_array().unwrap();
     let bad = items
         .iter()
-        .find(|o| o["name"] == "settle-turned-too-far")
+        .find(|o| o["name"] == "settle-lid-open")
         .unwrap();
     assert_eq!(bad["passed"], false);
     assert_eq!(bad["kind"], "settle");
     let detail = bad["detail"][0].as_str().unwrap();
     assert!(
-        detail.starts_with("joint of `o3`: set -1.5000, reached -0.8000"),
+        detail.starts_with("joint of `o2`: set 1.0000, reached -0.0006"),
         "{detail}"
     );
     let good = items.iter().find(|o| o["name"] == "settle-closed").unwrap();

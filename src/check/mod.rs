@@ -7,6 +7,7 @@
 mod binding;
 mod domain;
 mod expect;
+mod mechanics;
 mod model;
 mod scenario;
 
@@ -17,6 +18,7 @@ pub use binding::{
     Binding, BoundBlock, BoundConfig, BoundLock, BoundObject, PART_OF, SimPredicate, UrdfModel,
     bind,
 };
+pub use mechanics::{MAX_FORCE_LIMIT, MAX_FORCE_RATE, MAX_MIN_SPEED, MAX_TIME_LIMIT};
 pub use model::STRATEGIES;
 
 use crate::syntax::ast::{Conjunction, Domain, File, Ident, Literal, Term};

@@ -187,26 +187,7 @@ impl Checker {
                     .help("collect at least one experience (the paper uses 500 and 1000)"),
                 );
             }
-            for (key, v) in [
-                (":force-limit", &c.force_limit),
-                (":force-rate", &c.force_rate),
-                (":time-limit", &c.time_limit),
-                (":min-speed", &c.min_speed),
-            ] {
-                if let Some(x) = v
-                    && x.node.get() <= 0.0
-                {
-                    self.report(
-                        Problem::error(
-                            "capel::check::collect",
-                            format!("`{key}` must be positive"),
-                            x.span,
-                        )
-                        .label("not positive")
-                        .help(format!("give `{key}` a value above zero")),
-                    );
-                }
-            }
+            self.action_limits(c);
             if let Some(x) = &c.chain
                 && !(0.0..1.0).contains(&x.node.get())
             {
@@ -221,15 +202,15 @@ impl Checker {
                 );
             }
             if let Some(x) = &c.noise_deg
-                && x.node.get() < 0.0
+                && !(0.0..=180.0).contains(&x.node.get())
             {
                 self.report(
                     Problem::error(
                         "capel::check::collect",
-                        "`:noise-deg` cannot be negative",
+                        "`:noise-deg` must be between 0 and 180 degrees",
                         x.span,
                     )
-                    .label("negative")
+                    .label("out of range")
                     .help("the paper uses 10 degrees; 0 turns the noise off"),
                 );
             }
@@ -239,6 +220,7 @@ impl Checker {
             && let Some(names) = binding::resolve_names(s, &bound)
         {
             let b = Binding { models, ..names };
+            self.mechanics(s, d, &b);
             self.binding = Some(b);
         }
     }

@@ -25,7 +25,7 @@ use crate::load::load_model;
 use crate::logic::Symbols;
 use crate::plan::PradaParams;
 use crate::rules::learn::LearnParams;
-use crate::sim::{Scene, SimError, collect, effect, execute, experience_rng};
+use crate::sim::{Scene, SimError, collect, effect, execute, experience_rng, unsettled_joints};
 use crate::syntax::ast::{
     Conjunction, DEFAULT_SETTLE_TOLERANCE, Domain, Expect, Expectation, File, Scenario,
 };
@@ -195,26 +195,20 @@ impl Context<'_> {
             .map_or(DEFAULT_SETTLE_TOLERANCE, |t| t.get());
         let mut out = self.outcome(&format!("settle-{}", c.name.node), "settle");
         out.required = format!("every joint within {tolerance} of its value");
-        let joints = self
-            .scene
-            .settled
-            .get(config)
-            .map(Vec::as_slice)
-            .unwrap_or(&[]);
-        for &(obj, set, reached) in joints {
-            out.trials += 1;
-            let held = (reached - set).abs() <= tolerance;
-            out.successes += u64::from(held);
-            if !held {
-                out.detail.push(format!(
-                    "joint of `{}`: set {set:.4}, reached {reached:.4} after settling (moved {:.4}); \
-                     a value outside the joint's URDF limits is pushed back to them, and a part \
-                     that gravity pulls needs joint friction above its gravity torque m·g·r \
-                     (N·m for a hinge, N for a slide); or mark the configuration `:unsettled`",
-                    self.scene.objects[obj].name,
-                    (reached - set).abs()
-                ));
-            }
+        let (moved, trials) = unsettled_joints(self.scene, self.scenario, config);
+        out.trials = trials as u64;
+        out.successes = (trials - moved.len()) as u64;
+        for u in moved {
+            out.detail.push(format!(
+                "joint of `{}`: set {:.4}, reached {:.4} after settling (moved {:.4}); \
+                 a value outside the joint's URDF limits is pushed back to them, and a part \
+                 that gravity pulls needs joint friction above its gravity torque m·g·r \
+                 (N·m for a hinge, N for a slide); or mark the configuration `:unsettled`",
+                self.scene.objects[u.object].name,
+                u.set,
+                u.reached,
+                (u.reached - u.set).abs()
+            ));
         }
         out.passed = out.successes == out.trials;
         out

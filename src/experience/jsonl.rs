@@ -37,7 +37,15 @@ pub fn parse_experiences(
             span: Span::new(start, start + body.len()),
         };
         match serde_json::from_str::<Experience>(body) {
-            Ok(e) => out.push((e, line)),
+            Ok(e) => {
+                let problems = validate(&e, body, &line, path);
+                if problems.is_empty() {
+                    out.push((e, line));
+                }
+                for p in problems {
+                    diags.push(p.in_source(&src));
+                }
+            }
             Err(e) => diags.push(
                 Problem::error(
                     "capel::experience::json",
@@ -53,6 +61,114 @@ pub fn parse_experiences(
         }
     }
     diags.into_result((out, src))
+}
+
+/// How far a direction's length may be from 1.
+pub const UNIT_TOLERANCE: f64 = 1e-6;
+
+/// The span of `"key"` in a line, or the whole line.
+fn key_span(line: &Line, body: &str, key: &str) -> Span {
+    match body.find(&format!("\"{key}\"")) {
+        Some(at) => Span::new(line.span.start + at, line.span.start + at + key.len() + 2),
+        None => line.span,
+    }
+}
+
+/// What serde cannot see in a parsed experience: unit directions, an object name that
+/// is a name and appears in the before-state, atoms written `(pred args...)`.
+fn validate(e: &Experience, body: &str, line: &Line, path: &str) -> Vec<Problem> {
+    let mut out = Vec::new();
+    let at = |key: &str| key_span(line, body, key);
+    let n = line.number;
+    for (key, d) in [
+        ("direction", Some(e.direction)),
+        ("executed_direction", e.executed_direction),
+    ] {
+        let Some(d) = d else { continue };
+        let length = d.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let what = if d.iter().any(|x| !x.is_finite()) || !length.is_finite() {
+            "has a component too large to be a direction".to_string()
+        } else if length == 0.0 {
+            "is the zero vector".to_string()
+        } else if (length - 1.0).abs() > UNIT_TOLERANCE {
+            format!("is not a unit vector (length {length})")
+        } else {
+            continue;
+        };
+        out.push(
+            Problem::error(
+                "capel::experience::direction",
+                format!("{path}:{n}: `{key}` [{}, {}, {}] {what}", d[0], d[1], d[2]),
+                at(key),
+            )
+            .label("not a unit direction")
+            .help(format!(
+                "write `{key}` as a unit vector in the grasped object's frame (length 1 within {UNIT_TOLERANCE}), e.g. [1.0, 0.0, 0.0]"
+            )),
+        );
+    }
+    if !is_name(&e.object) {
+        out.push(
+            Problem::error(
+                "capel::experience::object",
+                format!("{path}:{n}: `object` {:?} is not an object name", e.object),
+                at("object"),
+            )
+            .label("not a name")
+            .help("name the grasped object as in the scenario, e.g. \"o3\" (letters, digits, `_` and `-`, not starting with a digit)"),
+        );
+    }
+    for (key, atoms) in [("before", &e.before), ("after", &e.after)] {
+        for a in atoms {
+            let inner = a.strip_prefix('(').and_then(|r| r.strip_suffix(')'));
+            let ok = inner.is_some_and(|i| {
+                let mut words = i.split_whitespace();
+                words.next().is_some_and(is_name) && words.all(is_name)
+            });
+            if !ok {
+                out.push(
+                    Problem::error(
+                        "capel::experience::atom",
+                        format!("{path}:{n}: `{key}` holds {a:?}, not a ground atom"),
+                        at(key),
+                    )
+                    .label("in this state")
+                    .help("write each atom as `(predicate object ...)` with its parentheses, e.g. \"(jointClosed o3)\""),
+                );
+            }
+        }
+    }
+    let mentions = |atom: &String| {
+        atom.trim_start_matches('(')
+            .trim_end_matches(')')
+            .split_whitespace()
+            .skip(1)
+            .any(|w| w == e.object)
+    };
+    if is_name(&e.object) && !e.before.iter().any(mentions) {
+        out.push(
+            Problem::error(
+                "capel::experience::object",
+                format!(
+                    "{path}:{n}: object `{}` is in no atom of the before-state",
+                    e.object
+                ),
+                at("object"),
+            )
+            .label("in no atom")
+            .help("the before-state lists every true atom, the grasped object's type among them, e.g. \"(handle o3)\""),
+        );
+    }
+    out
+}
+
+/// `[A-Za-z_][A-Za-z0-9_-]*`, the names of capel's files.
+fn is_name(s: &str) -> bool {
+    let mut chars = s.chars();
+    chars
+        .next()
+        .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
 }
 
 /// The column serde reports, as a one-character span inside the line.
@@ -105,7 +221,7 @@ mod tests {
 
     #[test]
     fn reports_every_bad_line_with_its_number() {
-        let text = "{\"object\":\"o1\",\"direction\":[1,0,0],\"before\":[],\"after\":[]}\n\nnot json\n{\"object\":\"o1\"}\n";
+        let text = "{\"object\":\"o1\",\"direction\":[1,0,0],\"before\":[\"(a o1)\"],\"after\":[]}\n\nnot json\n{\"object\":\"o1\"}\n";
         let d = parse_experiences(text, "data.jsonl").unwrap_err();
         assert_eq!(d.problems.len(), 2);
         assert!(

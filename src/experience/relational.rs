@@ -5,7 +5,7 @@
 use std::path::Path;
 
 use crate::logic::{Example, LogicError, State, Symbols, parse_ground_atom};
-use crate::syntax::{Diagnostics, Problem};
+use crate::syntax::{Diagnostics, Problem, Span};
 
 use super::jsonl::{Line, read_experiences};
 use super::record::Experience;
@@ -53,6 +53,21 @@ pub fn to_example(e: &Experience, symbols: &mut Symbols) -> Result<Example, Logi
     ))
 }
 
+/// The first type atom an example adds or removes, as text.
+fn type_change(ex: &Example, symbols: &Symbols) -> Option<String> {
+    let atom = ex
+        .added
+        .iter()
+        .chain(&ex.removed)
+        .find(|a| symbols.is_type(a.pred()))?;
+    let args: Vec<&str> = atom.args().map(|o| symbols.object_name(o)).collect();
+    Some(format!(
+        "({} {})",
+        symbols.predicate_name(atom.pred()),
+        args.join(" ")
+    ))
+}
+
 /// Experiences read from a file with their relational form.
 #[derive(Clone, Debug)]
 pub struct Dataset {
@@ -70,8 +85,33 @@ pub fn read_examples(path: &Path, symbols: &mut Symbols) -> Result<Dataset, Diag
         examples: Vec::new(),
         lines: Vec::new(),
     };
+    if records.is_empty() {
+        return Err(Problem::error(
+            "capel::experience::empty",
+            format!("`{}` holds no experiences", path.display()),
+            Span::default(),
+        )
+        .label("empty")
+        .help("collect some with `capel collect SCENARIO -o DATA.jsonl`: nothing can be learned or scored from no experience")
+        .in_source(&src)
+        .into());
+    }
     for (e, line) in records {
         match to_example(&e, symbols) {
+            Ok(ex) if let Some(atom) = type_change(&ex, symbols) => diags.push(
+                Problem::error(
+                    "capel::experience::type-change",
+                    format!(
+                        "{}:{}: the action changes `{atom}`, an object's type",
+                        path.display(),
+                        line.number
+                    ),
+                    line.span,
+                )
+                .label("in this experience")
+                .help("an object's type holds in every state: write the same type atoms in `before` and `after`")
+                .in_source(&src),
+            ),
             Ok(ex) => {
                 data.examples.push(ex);
                 data.experiences.push(e);

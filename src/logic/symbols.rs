@@ -34,6 +34,8 @@ pub struct Symbols {
     object_index: HashMap<String, ObjId>,
     actions: Vec<Named>,
     action_index: HashMap<String, ActionId>,
+    /// The domain's object types are the first `types` predicates.
+    types: usize,
 }
 
 impl Symbols {
@@ -47,6 +49,7 @@ impl Symbols {
         for t in &domain.types {
             symbols.add_predicate(&t.node, 1)?;
         }
+        symbols.types = symbols.preds.len();
         for p in &domain.predicates {
             symbols.add_predicate(&p.name.node, p.arity())?;
         }
@@ -141,6 +144,11 @@ impl Symbols {
         self.objects.push(name.to_string());
         self.object_index.insert(name.to_string(), id);
         Ok(id)
+    }
+
+    /// Whether `p` is one of the domain's object types (see [`Symbols::from_domain`]).
+    pub fn is_type(&self, p: PredId) -> bool {
+        usize::from(p.0) < self.types
     }
 
     pub fn predicate(&self, name: &str) -> Option<PredId> {

@@ -12,6 +12,7 @@ mod error;
 mod mechanism;
 mod render;
 mod scene;
+mod settle;
 mod urdf;
 mod world;
 
@@ -22,4 +23,5 @@ pub use controller::{ActionSettings, Trace, execute, perturb};
 pub use error::SimError;
 pub use render::render;
 pub use scene::{JointKind, SETTLE_SECONDS, Scene, SimObject, TIME_STEP};
+pub use settle::{Unsettled, check_settled, settle_diagnostics, unsettled_joints};
 pub use world::World;
