@@ -112,7 +112,7 @@ pub fn cases(scene: &Scene) -> Result<Vec<Case>, SimError> {
     let mut out = Vec::new();
     for config in 0..scene.configs.len() {
         let world = scene.world(config)?;
-        for (i, o) in scene.objects.iter().enumerate() {
+        for (i, o) in scene.objects_with_ids() {
             let blocked = SimPredicate::Blocked.holds(&world, i);
             let case = |pred: SimPredicate, becomes: bool| Case {
                 config,

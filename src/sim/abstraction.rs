@@ -3,14 +3,15 @@
 //! `blocked`/`blocking` from where the blocker stands), plus the scene's static relations
 //! (`partOf` from the URDF trees and the scenario's `(:relations ...)`).
 
+use super::scene::ObjectId;
 use super::world::World;
 use crate::check::SimPredicate;
 
 impl SimPredicate {
     /// Whether `(self o)` holds for object `obj`.
-    pub fn holds(self, world: &World<'_>, obj: usize) -> bool {
+    pub fn holds(self, world: &World<'_>, obj: ObjectId) -> bool {
         let scene = world.scene;
-        let Some(o) = scene.objects.get(obj) else {
+        let Some(o) = scene.object(obj) else {
             return false;
         };
         match self {
@@ -37,10 +38,10 @@ impl SimPredicate {
 
 /// Whether the unary atom `(pred o)` holds for object `obj`: a simulator predicate, or
 /// else the object's type.
-pub fn holds(world: &World<'_>, pred: &str, obj: usize) -> bool {
+pub fn holds(world: &World<'_>, pred: &str, obj: ObjectId) -> bool {
     match SimPredicate::from_name(pred) {
         Some(p) => p.holds(world, obj),
-        None => world.scene.objects.get(obj).is_some_and(|o| o.ty == pred),
+        None => world.scene.object(obj).is_some_and(|o| o.ty == pred),
     }
 }
 
@@ -48,7 +49,7 @@ pub fn holds(world: &World<'_>, pred: &str, obj: usize) -> bool {
 pub fn relational_state(world: &World<'_>) -> Vec<String> {
     let scene = world.scene;
     let mut atoms = Vec::new();
-    for (i, o) in scene.objects.iter().enumerate() {
+    for (i, o) in scene.objects_with_ids() {
         atoms.push(format!("({} {})", o.ty, o.name));
         for pred in SimPredicate::ALL {
             if pred.holds(world, i) {

@@ -11,7 +11,7 @@ use rand_distr::{Distribution, Normal};
 
 use super::abstraction::relational_state;
 use super::error::SimError;
-use super::scene::TIME_STEP;
+use super::scene::{ObjectId, TIME_STEP};
 use super::world::World;
 use crate::experience::Termination;
 use crate::syntax::ast::CollectPlan;
@@ -149,7 +149,7 @@ enum Phase {
 /// noise drawn from `rng`, with `settings`.
 pub fn execute(
     world: &mut World<'_>,
-    obj: usize,
+    obj: ObjectId,
     direction: Vector3<f64>,
     settings: &ActionSettings,
     rng: &mut impl Rng,

@@ -7,14 +7,15 @@ use nalgebra::Vector3;
 use rapier3d::prelude::*;
 
 use super::abstraction;
+use super::scene::ObjectId;
 use super::world::World;
 
 /// `(lock o2 :while (jointClosed o3))`: object index and the condition as
 /// (positive, predicate, object index) literals.
 #[derive(Clone, Debug)]
 pub(crate) struct LockRule {
-    pub object: usize,
-    pub condition: Vec<(bool, String, usize)>,
+    pub object: ObjectId,
+    pub condition: Vec<(bool, String, ObjectId)>,
 }
 
 impl LockRule {
@@ -28,7 +29,7 @@ impl LockRule {
 
 impl World<'_> {
     /// Whether a lock holds object `obj`'s joint in this state (its condition holds).
-    pub fn locked(&self, obj: usize) -> bool {
+    pub fn locked(&self, obj: ObjectId) -> bool {
         self.scene
             .locks
             .iter()
@@ -39,8 +40,8 @@ impl World<'_> {
 /// `(block o4 :blocks o2 :region (min max))`, world-frame region.
 #[derive(Clone, Debug)]
 pub(crate) struct BlockRule {
-    pub blocker: usize,
-    pub blocked: usize,
+    pub blocker: ObjectId,
+    pub blocked: ObjectId,
     pub min: Vector3<f64>,
     pub max: Vector3<f64>,
 }
@@ -93,12 +94,13 @@ fn update_locks(world: &mut World<'_>) {
 /// `base + binding * |F across the axis|`, and slides (against its base friction) otherwise.
 fn update_binding(world: &mut World<'_>) {
     let scene = world.scene;
-    for (i, o) in scene.objects.iter().enumerate() {
+    for (id, o) in scene.objects_with_ids() {
+        let i = id.index();
         let (Some(binding), Some(j)) = (o.binding, &o.joint) else {
             continue;
         };
-        let jam = match (world.applied, world.joint_axis_world(i)) {
-            (Some((obj, force)), Some(axis)) if obj == i => {
+        let jam = match (world.applied, world.joint_axis_world(id)) {
+            (Some((obj, force)), Some(axis)) if obj == id => {
                 let along = force.dot(&axis).abs();
                 let across = (force - axis * force.dot(&axis)).norm();
                 along < j.base_friction + binding * across

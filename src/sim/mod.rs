@@ -22,6 +22,6 @@ pub use collect::{Dataset, collect, experience_rng, record, run_experience};
 pub use controller::{ActionSettings, Trace, execute, perturb};
 pub use error::SimError;
 pub use render::render;
-pub use scene::{JointKind, SETTLE_SECONDS, Scene, SimObject, TIME_STEP};
+pub use scene::{JointKind, ObjectId, SETTLE_SECONDS, Scene, SimObject, TIME_STEP};
 pub use settle::{Unsettled, check_settled, settle_diagnostics, unsettled_joints};
 pub use world::World;

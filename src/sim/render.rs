@@ -109,7 +109,7 @@ fn outlines(world: &World<'_>) -> Vec<Outline> {
                     .collect(),
             );
             let label = owner.map(|i| format!("{} {}", scene.objects[i].name, scene.objects[i].ty));
-            let colour = owner.map_or(RGBColor(90, 90, 90), |i| PALETTE[i % PALETTE.len()]);
+            let colour = owner.map_or(RGBColor(90, 90, 90), |i| PALETTE[i.index() % PALETTE.len()]);
             Outline {
                 label,
                 colour,

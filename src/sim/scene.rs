@@ -48,6 +48,25 @@ impl SimObject {
     }
 }
 
+/// A scenario object in the simulator: its index in [`Scene::objects`], which keeps the
+/// scenario's object order.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct ObjectId(pub usize);
+
+impl ObjectId {
+    /// The object's position in [`Scene::objects`] (and in the scenario's `:objects`).
+    pub fn index(self) -> usize {
+        self.0
+    }
+}
+
+impl std::ops::Index<ObjectId> for Vec<SimObject> {
+    type Output = SimObject;
+    fn index(&self, id: ObjectId) -> &SimObject {
+        &self[id.0]
+    }
+}
+
 /// A settled configuration: its physics and the lock joints active in it.
 #[derive(Clone)]
 pub(crate) struct Prepared {
@@ -72,10 +91,10 @@ pub struct Scene {
     pub chain: f64,
     /// Static relations between objects, `(pred args...)` by object index: `partOf`
     /// derived from the URDF trees, then the scenario's `(:relations ...)`.
-    pub relations: Vec<(String, Vec<usize>)>,
+    pub relations: Vec<(String, Vec<ObjectId>)>,
     /// Per configuration: every joint it sets, as (object, position set, position after
     /// settling).
-    pub settled: Vec<Vec<(usize, f64, f64)>>,
+    pub settled: Vec<Vec<(ObjectId, f64, f64)>>,
     pub(crate) locks: Vec<LockRule>,
     pub(crate) blocks: Vec<BlockRule>,
     pub(crate) params: IntegrationParameters,
@@ -142,26 +161,36 @@ impl Scene {
             });
         }
 
-        let mut relations = binding.part_of();
-        for rel in &binding.relations {
-            if !relations.contains(rel) {
-                relations.push(rel.clone());
+        let ids = |args: &[usize]| args.iter().copied().map(ObjectId).collect::<Vec<_>>();
+        let mut relations: Vec<(String, Vec<ObjectId>)> = binding
+            .part_of()
+            .into_iter()
+            .map(|(p, args)| (p, ids(&args)))
+            .collect();
+        for (p, args) in &binding.relations {
+            let rel = (p.clone(), ids(args));
+            if !relations.contains(&rel) {
+                relations.push(rel);
             }
         }
         let locks = binding
             .locks
             .iter()
             .map(|l| LockRule {
-                object: l.object,
-                condition: l.condition.clone(),
+                object: ObjectId(l.object),
+                condition: l
+                    .condition
+                    .iter()
+                    .map(|(positive, pred, o)| (*positive, pred.clone(), ObjectId(*o)))
+                    .collect(),
             })
             .collect();
         let blocks = binding
             .blocks
             .iter()
             .map(|b| BlockRule {
-                blocker: b.blocker,
-                blocked: b.blocked,
+                blocker: ObjectId(b.blocker),
+                blocked: ObjectId(b.blocked),
                 min: b.min,
                 max: b.max,
             })
@@ -215,11 +244,11 @@ impl Scene {
             let mut world = scene.world_from(&template);
             let mut set = Vec::new();
             for &(i, q) in &c.joints {
-                world.set_joint_position(i, q)?;
-                set.push((i, q));
+                world.set_joint_position(ObjectId(i), q)?;
+                set.push((ObjectId(i), q));
             }
             for &(i, at) in &c.poses {
-                world.set_position(i, at)?;
+                world.set_position(ObjectId(i), at)?;
             }
             world.settle(SETTLE_SECONDS);
             settled.push(
@@ -267,11 +296,12 @@ impl Scene {
             })
     }
 
-    /// The index of the object called `name`.
-    pub fn object_index(&self, name: &str) -> Result<usize, SimError> {
+    /// The object called `name`.
+    pub fn object_index(&self, name: &str) -> Result<ObjectId, SimError> {
         self.objects
             .iter()
             .position(|o| o.name == name)
+            .map(ObjectId)
             .ok_or_else(|| SimError::UnknownObject {
                 name: name.to_string(),
                 scenario: self.name.clone(),
@@ -284,9 +314,27 @@ impl Scene {
             })
     }
 
-    /// Indices of the objects the robot may grasp.
-    pub fn graspable(&self) -> Vec<usize> {
-        (0..self.objects.len())
+    /// Every object, in scenario order.
+    pub fn object_ids(&self) -> impl Iterator<Item = ObjectId> + use<> {
+        (0..self.objects.len()).map(ObjectId)
+    }
+
+    /// Every object with its id, in scenario order.
+    pub fn objects_with_ids(&self) -> impl Iterator<Item = (ObjectId, &SimObject)> {
+        self.objects
+            .iter()
+            .enumerate()
+            .map(|(i, o)| (ObjectId(i), o))
+    }
+
+    /// The object with id `id`, if the scene has it.
+    pub fn object(&self, id: ObjectId) -> Option<&SimObject> {
+        self.objects.get(id.0)
+    }
+
+    /// The objects the robot may grasp.
+    pub fn graspable(&self) -> Vec<ObjectId> {
+        self.object_ids()
             .filter(|&i| self.objects[i].graspable)
             .collect()
     }

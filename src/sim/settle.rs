@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use super::scene::Scene;
+use super::scene::{ObjectId, Scene};
 use crate::load::{CheckedScenario, checked_scenario};
 use crate::syntax::ast::{DEFAULT_SETTLE_TOLERANCE, Scenario};
 use crate::syntax::{Diagnostics, Problem};
@@ -19,7 +19,7 @@ pub struct Unsettled {
     pub config: usize,
     /// Index of the configuration's joint setting (`:joints`), in file order.
     pub setting: usize,
-    pub object: usize,
+    pub object: ObjectId,
     pub set: f64,
     pub reached: f64,
     pub tolerance: f64,
@@ -41,7 +41,10 @@ pub fn unsettled_joints(
     let moved = joints
         .iter()
         .enumerate()
-        .filter(|(_, (_, set, reached))| !((reached - set).abs() <= tolerance))
+        .filter(|(_, (_, set, reached))| {
+            let moved = (reached - set).abs();
+            moved.is_nan() || moved > tolerance
+        })
         .map(|(setting, &(object, set, reached))| Unsettled {
             config,
             setting,
@@ -104,13 +107,13 @@ pub fn check_settled(path: &Path, domain: Option<&Path>) -> miette::Result<Diagn
 /// Why a joint may not hold, from its URDF: its friction against the gravity load of its
 /// link (m·g·r for a hinge, r the centre of mass's distance from the joint; m·g for a
 /// slide).
-fn hint(checked: &CheckedScenario, object: usize) -> String {
+fn hint(checked: &CheckedScenario, object: ObjectId) -> String {
     let b = &checked.binding;
     let tail = "or mark the configuration `:unsettled` (a value outside the joint's URDF limits is pushed back to them)";
-    let Some(joint) = b.joint(object) else {
+    let Some(joint) = b.joint(object.index()) else {
         return format!("the part moved: {tail}");
     };
-    let link = b.link(object);
+    let link = b.link(object.index());
     let m = link.inertial.mass.value;
     let friction = joint.dynamics.as_ref().map_or(0.0, |d| d.friction);
     let revolute = matches!(

@@ -11,7 +11,7 @@ use rapier3d::prelude::*;
 
 use super::error::SimError;
 use super::mechanism;
-use super::scene::{JointKind, Prepared, Scene, TIME_STEP};
+use super::scene::{JointKind, ObjectId, Prepared, Scene, TIME_STEP};
 
 /// Mass of the robot's hand, kilograms, and its rotational inertia, kg m^2.
 const HAND_MASS: Real = 0.05;
@@ -72,11 +72,11 @@ pub struct World<'s> {
     pipeline: PhysicsPipeline,
     pub(crate) locks: Vec<Option<ImpulseJointHandle>>,
     /// The force the robot applies this step: object index and world-frame force.
-    pub(crate) applied: Option<(usize, Vector3<f64>)>,
+    pub(crate) applied: Option<(ObjectId, Vector3<f64>)>,
     /// Per object: the fixed joint that holds a jammed latch (binding friction).
     pub(crate) jams: Vec<Option<ImpulseJointHandle>>,
     /// The robot's hand while it grasps: object, hand body, grasp joint.
-    hand: Option<(usize, RigidBodyHandle, ImpulseJointHandle)>,
+    hand: Option<(ObjectId, RigidBodyHandle, ImpulseJointHandle)>,
     /// Physics steps taken since the scene was built (settling included).
     pub steps: u64,
 }
@@ -180,7 +180,7 @@ impl World<'_> {
 
     /// Sets the force the robot applies to object `obj`'s grasp point from the next step
     /// on (world frame, newtons).
-    pub fn applied_force(&mut self, obj: usize, force: Vector3<f64>) {
+    pub fn applied_force(&mut self, obj: ObjectId, force: Vector3<f64>) {
         self.applied = Some((obj, force));
     }
 
@@ -197,7 +197,7 @@ impl World<'_> {
         self.scene
     }
 
-    fn grasp_point_glam(&self, obj: usize) -> Vector {
+    fn grasp_point_glam(&self, obj: ObjectId) -> Vector {
         let o = &self.scene.objects[obj];
         self.physics.bodies[o.body]
             .position()
@@ -205,12 +205,12 @@ impl World<'_> {
     }
 
     /// Where the robot grasps object `obj`, world frame.
-    pub fn grasp_point(&self, obj: usize) -> Vector3<f64> {
+    pub fn grasp_point(&self, obj: ObjectId) -> Vector3<f64> {
         from_glam(self.grasp_point_glam(obj))
     }
 
     /// The rotation of object `obj`'s frame (its link) in the world.
-    pub fn object_rotation(&self, obj: usize) -> UnitQuaternion<f64> {
+    pub fn object_rotation(&self, obj: ObjectId) -> UnitQuaternion<f64> {
         rotation_from_glam(
             self.physics.bodies[self.scene.objects[obj].body]
                 .position()
@@ -219,7 +219,7 @@ impl World<'_> {
     }
 
     /// The world position of object `obj`'s link origin.
-    pub fn object_position(&self, obj: usize) -> Vector3<f64> {
+    pub fn object_position(&self, obj: ObjectId) -> Vector3<f64> {
         from_glam(
             self.physics.bodies[self.scene.objects[obj].body]
                 .position()
@@ -228,7 +228,7 @@ impl World<'_> {
     }
 
     /// The joint's world axis of object `obj`, if it has a moving joint.
-    pub(crate) fn joint_axis_world(&self, obj: usize) -> Option<Vector3<f64>> {
+    pub(crate) fn joint_axis_world(&self, obj: ObjectId) -> Option<Vector3<f64>> {
         let o = &self.scene.objects[obj];
         let j = o.joint.as_ref()?;
         Some(from_glam(
@@ -237,7 +237,7 @@ impl World<'_> {
     }
 
     /// The position of object `obj`'s joint (radians or metres), if it has a joint.
-    pub fn joint_position(&self, obj: usize) -> Option<f64> {
+    pub fn joint_position(&self, obj: ObjectId) -> Option<f64> {
         let o = &self.scene.objects[obj];
         let j = o.joint.as_ref()?;
         if j.kind == JointKind::Fixed {
@@ -249,7 +249,7 @@ impl World<'_> {
     }
 
     /// The travel `[lower, upper]` of object `obj`'s joint, if it is limited.
-    pub fn joint_limits(&self, obj: usize) -> Option<[f64; 2]> {
+    pub fn joint_limits(&self, obj: ObjectId) -> Option<[f64; 2]> {
         self.scene.objects[obj]
             .joint
             .as_ref()
@@ -258,20 +258,16 @@ impl World<'_> {
 
     /// Joint positions of every object that has a moving joint, by object name.
     pub fn joint_positions(&self) -> BTreeMap<String, f64> {
-        (0..self.scene.objects.len())
-            .filter(|&i| {
-                self.scene.objects[i]
-                    .joint
-                    .as_ref()
-                    .is_some_and(|j| j.kind != JointKind::Fixed)
-            })
-            .filter_map(|i| Some((self.scene.objects[i].name.clone(), self.joint_position(i)?)))
+        self.scene
+            .objects_with_ids()
+            .filter(|(_, o)| o.joint.as_ref().is_some_and(|j| j.kind != JointKind::Fixed))
+            .filter_map(|(i, o)| Some((o.name.clone(), self.joint_position(i)?)))
             .collect()
     }
 
     /// Moves object `obj`'s joint to `q` (kinematically, at rest), for setting up a
     /// configuration.
-    pub fn set_joint_position(&mut self, obj: usize, q: f64) -> Result<(), SimError> {
+    pub fn set_joint_position(&mut self, obj: ObjectId, q: f64) -> Result<(), SimError> {
         let o = &self.scene.objects[obj];
         let no_joint = || SimError::NoJoint {
             object: o.name.clone(),
@@ -303,7 +299,7 @@ impl World<'_> {
     }
 
     /// Places free object `obj` at world position `at`, at rest.
-    pub fn set_position(&mut self, obj: usize, at: Vector3<f64>) -> Result<(), SimError> {
+    pub fn set_position(&mut self, obj: ObjectId, at: Vector3<f64>) -> Result<(), SimError> {
         let o = &self.scene.objects[obj];
         if !o.free {
             return Err(SimError::NotFree {
@@ -320,7 +316,7 @@ impl World<'_> {
 
     /// Every collider of the scene with its world pose and the object it belongs to
     /// (`None` for the ground and for links that are no object), for drawing.
-    pub fn colliders(&self) -> Vec<(Option<usize>, Pose, &dyn rapier3d::parry::shape::Shape)> {
+    pub fn colliders(&self) -> Vec<(Option<ObjectId>, Pose, &dyn rapier3d::parry::shape::Shape)> {
         let mut out = Vec::new();
         for (h, co) in self.physics.colliders.iter() {
             if h == self.scene.ground {
@@ -328,7 +324,8 @@ impl World<'_> {
             }
             let owner = co
                 .parent()
-                .and_then(|b| self.scene.objects.iter().position(|o| o.body == b));
+                .and_then(|b| self.scene.objects.iter().position(|o| o.body == b))
+                .map(ObjectId);
             out.push((owner, *co.position(), co.shape()));
         }
         out
