@@ -9,6 +9,7 @@
 use std::path::{Path, PathBuf};
 
 use crate::check::{Binding, check_bound};
+use crate::logic::Symbols;
 use crate::syntax::ast::{Domain, File, Model, Scenario};
 use crate::syntax::{Diagnostics, Problem, Source, Span, parse_file, source};
 
@@ -207,6 +208,45 @@ pub fn load_domain(path: &Path) -> Result<Domain, Diagnostics> {
     }
 }
 
+/// A domain that passed its checks, with its symbols interned: what learning, planning
+/// and evaluation take.
+#[derive(Clone, Debug)]
+pub struct CheckedDomain {
+    pub domain: Domain,
+    /// Types (unary), predicates and action templates, in declaration order.
+    pub symbols: Symbols,
+}
+
+/// Interns a checked domain's symbols; a domain beyond capel's symbol limits is a
+/// diagnostic with the logic error's code and help.
+pub fn domain_symbols(domain: &Domain) -> Result<Symbols, Diagnostics> {
+    Symbols::from_domain(domain).map_err(|e| {
+        let code = miette::Diagnostic::code(&e).map(|c| c.to_string());
+        Problem::error(
+            match code.as_deref() {
+                Some("capel::logic::arity_limit") => "capel::logic::arity_limit",
+                Some("capel::logic::symbol_limit") => "capel::logic::symbol_limit",
+                _ => "capel::logic",
+            },
+            e.to_string(),
+            domain.name.span,
+        )
+        .label("in this domain")
+        .help(miette::Diagnostic::help(&e).map_or_else(
+            || "check the domain's declarations".to_string(),
+            |h| h.to_string(),
+        ))
+        .into()
+    })
+}
+
+/// Loads a domain file, checks it and interns its symbols.
+pub fn checked_domain(path: &Path) -> Result<CheckedDomain, Diagnostics> {
+    let domain = load_domain(path)?;
+    let symbols = domain_symbols(&domain)?;
+    Ok(CheckedDomain { domain, symbols })
+}
+
 /// Loads a model file with its domain (from `domain` if given) and checks both.
 pub fn load_model(path: &Path, domain: Option<&Path>) -> Result<(Model, Domain), Diagnostics> {
     let explicit = domain.map(load_domain).transpose()?;
@@ -235,6 +275,8 @@ pub struct CheckedScenario {
     /// The scenario file; relative URDF paths are relative to its directory.
     pub path: PathBuf,
     pub binding: Binding,
+    /// The domain's symbols, interned.
+    pub symbols: Symbols,
     /// The scenario's text, for diagnostics found later (settle checks).
     pub src: Source,
 }
@@ -251,6 +293,7 @@ pub fn checked_scenario(
     let found = diags.into_result(found)?;
     match (l.file, found, binding) {
         (File::Scenario(scenario), Some(domain), Some(binding)) => Ok(CheckedScenario {
+            symbols: domain_symbols(&domain)?,
             scenario,
             domain,
             path: path.to_path_buf(),

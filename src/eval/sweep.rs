@@ -113,9 +113,11 @@ fn prepare(args: &SweepArgs, path: &Path) -> miette::Result<Prepared> {
         return Err(settle.into());
     }
     let CheckedScenario {
-        scenario, domain, ..
+        scenario,
+        domain,
+        mut symbols,
+        ..
     } = checked;
-    let mut symbols = Symbols::from_domain(&domain)?;
     let template = domain
         .actions
         .first()
