@@ -13,7 +13,7 @@ use super::mechanism::{BlockRule, LockRule};
 pub use super::urdf::JointKind;
 use super::urdf::{self, JointBinding};
 use super::world::{Physics, World};
-use crate::check::{Binding, bind};
+use crate::check::{Binding, BoundConfig, bind};
 use crate::load::CheckedScenario;
 use crate::syntax::ast::{JointBound, Scenario};
 use crate::syntax::{Diagnostics, Problem};
@@ -67,6 +67,9 @@ impl std::ops::Index<ObjectId> for Vec<SimObject> {
     }
 }
 
+/// One joint a configuration sets: (object, position set, position after settling).
+pub type SettledJoint = (ObjectId, f64, f64);
+
 /// A settled configuration: its physics and the lock joints active in it.
 #[derive(Clone)]
 pub(crate) struct Prepared {
@@ -94,7 +97,7 @@ pub struct Scene {
     pub relations: Vec<(String, Vec<ObjectId>)>,
     /// Per configuration: every joint it sets, as (object, position set, position after
     /// settling).
-    pub settled: Vec<Vec<(ObjectId, f64, f64)>>,
+    pub settled: Vec<Vec<SettledJoint>>,
     pub(crate) locks: Vec<LockRule>,
     pub(crate) blocks: Vec<BlockRule>,
     pub(crate) params: IntegrationParameters,
@@ -238,33 +241,41 @@ impl Scene {
             locks: vec![None; scene.locks.len()],
             steps: 0,
         };
-        let mut prepared = Vec::new();
-        let mut settled = Vec::new();
         for c in &binding.configs {
-            let mut world = scene.world_from(&template);
-            let mut set = Vec::new();
-            for &(i, q) in &c.joints {
-                world.set_joint_position(ObjectId(i), q)?;
-                set.push((ObjectId(i), q));
-            }
-            for &(i, at) in &c.poses {
-                world.set_position(ObjectId(i), at)?;
-            }
-            world.settle(SETTLE_SECONDS);
-            settled.push(
-                set.into_iter()
-                    .map(|(i, q)| (i, q, world.joint_position(i).unwrap_or(f64::NAN)))
-                    .collect(),
-            );
-            prepared.push(Prepared {
-                physics: world.physics,
-                locks: world.locks,
-                steps: world.steps,
-            });
+            let (prepared, settled) = scene.settle_config(&template, c)?;
+            scene.prepared.push(prepared);
+            scene.settled.push(settled);
         }
-        scene.prepared = prepared;
-        scene.settled = settled;
         Ok(scene)
+    }
+
+    /// Sets configuration `c` on a copy of `template` and settles it: the settled physics
+    /// and, per joint it sets, (object, position set, position after settling).
+    fn settle_config(
+        &self,
+        template: &Prepared,
+        c: &BoundConfig,
+    ) -> Result<(Prepared, Vec<SettledJoint>), SimError> {
+        let mut world = self.world_from(template);
+        let mut set = Vec::new();
+        for &(i, q) in &c.joints {
+            world.set_joint_position(ObjectId(i), q)?;
+            set.push((ObjectId(i), q));
+        }
+        for &(i, at) in &c.poses {
+            world.set_position(ObjectId(i), at)?;
+        }
+        world.settle(SETTLE_SECONDS);
+        let settled = set
+            .into_iter()
+            .map(|(i, q)| (i, q, world.joint_position(i).unwrap_or(f64::NAN)))
+            .collect();
+        let prepared = Prepared {
+            physics: world.physics,
+            locks: world.locks,
+            steps: world.steps,
+        };
+        Ok((prepared, settled))
     }
 
     fn world_from(&self, p: &Prepared) -> World<'_> {
