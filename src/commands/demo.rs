@@ -6,10 +6,11 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use crate::cluster::{self, LearnData, ModelName, Params, Strategy};
+use crate::execute::{directions, plan_and_execute, planner_for};
 use crate::experience::to_example;
 use crate::load::{load_domain, load_scenario};
 use crate::logic::Symbols;
-use crate::plan::{PradaParams, directions, plan_and_execute, planner_for, task_of};
+use crate::plan::{PradaParams, task_of};
 use crate::sim::{Scene, collect, experience_rng};
 use crate::syntax::ast::File;
 use crate::syntax::{Diagnostics, print_checked, print_conjunction};

@@ -11,11 +11,13 @@
 use std::path::{Path, PathBuf};
 
 use miette::Diagnostic;
+use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-use crate::load::load_scenario;
-use crate::plan::{Planner, PradaParams, directions, plan_and_execute, planner_for};
+use crate::execute::{directions, plan_and_execute, planner_for};
+use crate::load::{CheckedScenario, checked_scenario};
+use crate::plan::{Planner, PradaParams};
 use crate::sim::{Scene, experience_rng};
 use crate::syntax::ast::Scenario;
 use crate::syntax::parse_model;
@@ -104,7 +106,7 @@ pub(super) struct Setting<'a> {
     pub scene: &'a Scene,
     pub scenario: &'a Scenario,
     pub planner: &'a Planner,
-    pub directions: &'a [Option<[f64; 3]>],
+    pub directions: &'a [Option<Vector3<f64>>],
     pub prada: PradaSettings,
 }
 
@@ -332,8 +334,11 @@ pub fn replay(
         }
         .into());
     }
-    let (scenario, domain, _) = load_scenario(&r.scenario, r.domain.as_deref())?;
-    let scene = Scene::load(&scenario, &r.scenario)?;
+    let checked = checked_scenario(&r.scenario, r.domain.as_deref())?;
+    let scene = Scene::new(&checked)?;
+    let CheckedScenario {
+        scenario, domain, ..
+    } = checked;
     let model = parse_model(&r.model, &format!("{} (model)", path.display()))?;
     let planner = planner_for(&model, &domain, &scene)?;
     let dirs = directions(&model);

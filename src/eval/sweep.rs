@@ -13,10 +13,10 @@ use serde::{Deserialize, Serialize};
 use crate::cluster::{self, FinalModels, LearnData, ModelName, Params, Strategy, canonical_order};
 use crate::experience::read_examples;
 use crate::io::write_atomic;
-use crate::load::load_scenario;
+use crate::load::{CheckedScenario, checked_scenario};
 use crate::logic::Symbols;
 use crate::rules::learn::LearnParams;
-use crate::sim::{Scene, collect};
+use crate::sim::{Scene, collect, settle_diagnostics};
 
 use crate::syntax::{parse_model, print_model};
 
@@ -115,9 +115,19 @@ impl Prepared {
 }
 
 fn prepare(args: &SweepArgs, path: &Path) -> miette::Result<Prepared> {
-    let (scenario, domain, _) = load_scenario(path, args.domain.as_deref())?;
-    let scene = Scene::load(&scenario, path)?;
-    let mut symbols = Symbols::from_domain(&domain).map_err(|e| miette::miette!("{e}"))?;
+    let checked = checked_scenario(path, args.domain.as_deref())?;
+    let scene = Scene::new(&checked)?;
+    // A configuration that does not hold through settling is not what its author set.
+    let settle = settle_diagnostics(&scene, &checked);
+    if settle.has_errors() {
+        return Err(settle.into());
+    }
+    let CheckedScenario {
+        scenario,
+        domain,
+        mut symbols,
+        ..
+    } = checked;
     cluster::action_template(&domain, &symbols)?;
     let data_dir = args.out.join("data");
     std::fs::create_dir_all(&data_dir).map_err(|e| io_err(&data_dir, e))?;

@@ -18,13 +18,16 @@ use rayon::prelude::*;
 
 use crate::cluster::{self, Params, Strategy};
 use crate::diff::{Tolerance, diff_models};
+use crate::execute::plan_and_execute;
 use crate::experience::{effect_counts, effect_text, to_example};
 use crate::io::write_atomic;
 use crate::load::load_model;
 use crate::logic::Symbols;
-use crate::plan::{PradaParams, plan_and_execute};
+use crate::plan::PradaParams;
 use crate::rules::learn::LearnParams;
-use crate::sim::{Scene, SimError, collect, effect, execute, experience_rng};
+use crate::sim::{
+    ObjectId, Scene, SimError, collect, effect, execute, experience_rng, unsettled_joints,
+};
 use crate::syntax::ast::{
     Conjunction, DEFAULT_SETTLE_TOLERANCE, Domain, Expect, Expectation, File, Scenario,
 };
@@ -221,26 +224,20 @@ impl Context<'_> {
             .map_or(DEFAULT_SETTLE_TOLERANCE, |t| t.get());
         let mut out = self.outcome(&format!("settle-{}", c.name.node), "settle");
         out.required = format!("every joint within {tolerance} of its value");
-        let joints = self
-            .scene
-            .settled
-            .get(config)
-            .map(Vec::as_slice)
-            .unwrap_or(&[]);
-        for &(obj, set, reached) in joints {
-            out.trials += 1;
-            let held = (reached - set).abs() <= tolerance;
-            out.successes += u64::from(held);
-            if !held {
-                out.detail.push(format!(
-                    "joint of `{}`: set {set:.4}, reached {reached:.4} after settling (moved {:.4}); \
-                     a value outside the joint's URDF limits is pushed back to them, and a part \
-                     that gravity pulls needs joint friction above its gravity torque m·g·r \
-                     (N·m for a hinge, N for a slide); or mark the configuration `:unsettled`",
-                    self.scene.objects[obj].name,
-                    (reached - set).abs()
-                ));
-            }
+        let (moved, trials) = unsettled_joints(self.scene, self.scenario, config);
+        out.trials = trials as u64;
+        out.successes = (trials - moved.len()) as u64;
+        for u in moved {
+            out.detail.push(format!(
+                "joint of `{}`: set {:.4}, reached {:.4} after settling (moved {:.4}); \
+                 a value outside the joint's URDF limits is pushed back to them, and a part \
+                 that gravity pulls needs joint friction above its gravity torque m·g·r \
+                 (N·m for a hinge, N for a slide); or mark the configuration `:unsettled`",
+                self.scene.objects[u.object].name,
+                u.set,
+                u.reached,
+                (u.reached - u.set).abs()
+            ));
         }
         out.passed = out.successes == out.trials;
         out
@@ -251,7 +248,7 @@ impl Context<'_> {
     fn trial(
         &self,
         config: usize,
-        obj: usize,
+        obj: ObjectId,
         seed: u64,
         t: u64,
         direction: impl FnOnce(&mut rand_chacha::ChaCha12Rng) -> [f64; 3],
@@ -401,10 +398,10 @@ impl Context<'_> {
         let (model, domain) = load_model(&self.base.join(model), None)?;
         let (config, goal, max) = crate::plan::task_of(self.scenario, Some(task), None, None)?;
         let config = self.scene.config_index(&config)?;
-        let directions = crate::plan::directions(&model);
+        let directions = crate::execute::directions(&model);
         let mut seen = Vec::new();
         for t in 0..trials {
-            let mut planner = crate::plan::planner_for(&model, &domain, self.scene)?;
+            let mut planner = crate::execute::planner_for(&model, &domain, self.scene)?;
             let (goal, _) = planner.goal(&goal)?;
             let mut world = self.scene.world(config)?;
             let params = PradaParams {

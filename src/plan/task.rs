@@ -1,11 +1,9 @@
-//! What a plan starts from: a scenario's task (start configuration, goal, action limit),
-//! a planner grounded over a scene's objects, and a model's learned directions.
+//! What a plan starts from: a scenario's task (start configuration, goal, action limit).
+//! The planner over a simulated scene and a model's directions are the executor's
+//! ([`crate::execute`]), which sits above `plan` and `sim`.
 
-use crate::sim::Scene;
-use crate::syntax::ast::{Conjunction, Domain, Model, Scenario};
+use crate::syntax::ast::{Conjunction, Scenario};
 use crate::syntax::{DEFAULT_MAX_ACTIONS, Diagnostics, Problem, Span, parse_formula};
-
-use super::Planner;
 
 fn problem(code: &'static str, message: String, help: &str) -> Diagnostics {
     Problem::error(code, message, Span::default())
@@ -59,24 +57,4 @@ pub fn task_of(
             )
         })?;
     Ok((config, g, max))
-}
-
-/// A planner for `model` over the scene's objects; actions apply to its graspable ones.
-pub fn planner_for(model: &Model, domain: &Domain, scene: &Scene) -> Result<Planner, Diagnostics> {
-    let objects: Vec<&str> = scene.objects.iter().map(|o| o.name.as_str()).collect();
-    let graspable: Vec<&str> = scene
-        .graspable()
-        .into_iter()
-        .map(|i| scene.objects[i].name.as_str())
-        .collect();
-    Planner::new(model, domain, &objects, &graspable)
-}
-
-/// The learned directions by rule-set index.
-pub fn directions(model: &Model) -> Vec<Option<[f64; 3]>> {
-    model
-        .actions
-        .iter()
-        .map(|a| a.direction.as_ref().map(|d| d.node.map(|r| r.get())))
-        .collect()
 }

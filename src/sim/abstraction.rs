@@ -3,33 +3,45 @@
 //! `blocked`/`blocking` from where the blocker stands), plus the scene's static relations
 //! (`partOf` from the URDF trees and the scenario's `(:relations ...)`).
 
+use super::scene::ObjectId;
 use super::world::World;
+use crate::check::SimPredicate;
 
-/// Whether the unary atom `(pred o)` holds for object `obj`.
-pub fn holds(world: &World<'_>, pred: &str, obj: usize) -> bool {
-    let scene = world.scene;
-    let Some(o) = scene.objects.get(obj) else {
-        return false;
-    };
-    match pred {
-        "joint" => o.has_joint(),
-        "jointOpen" => o
-            .open
-            .zip(world.joint_position(obj))
-            .is_some_and(|(b, q)| b.holds(q)),
-        "jointClosed" => o
-            .closed
-            .zip(world.joint_position(obj))
-            .is_some_and(|(b, q)| b.holds(q)),
-        "blocked" => scene
-            .blocks
-            .iter()
-            .any(|b| b.blocked == obj && b.holds(world)),
-        "blocking" => scene
-            .blocks
-            .iter()
-            .any(|b| b.blocker == obj && b.holds(world)),
-        ty => o.ty == ty,
+impl SimPredicate {
+    /// Whether `(self o)` holds for object `obj`.
+    pub fn holds(self, world: &World<'_>, obj: ObjectId) -> bool {
+        let scene = world.scene;
+        let Some(o) = scene.object(obj) else {
+            return false;
+        };
+        match self {
+            SimPredicate::Joint => o.has_joint(),
+            SimPredicate::JointOpen => o
+                .open
+                .zip(world.joint_position(obj))
+                .is_some_and(|(b, q)| b.holds(q)),
+            SimPredicate::JointClosed => o
+                .closed
+                .zip(world.joint_position(obj))
+                .is_some_and(|(b, q)| b.holds(q)),
+            SimPredicate::Blocked => scene
+                .blocks
+                .iter()
+                .any(|b| b.blocked == obj && b.holds(world)),
+            SimPredicate::Blocking => scene
+                .blocks
+                .iter()
+                .any(|b| b.blocker == obj && b.holds(world)),
+        }
+    }
+}
+
+/// Whether the unary atom `(pred o)` holds for object `obj`: a simulator predicate, or
+/// else the object's type.
+pub fn holds(world: &World<'_>, pred: &str, obj: ObjectId) -> bool {
+    match SimPredicate::from_name(pred) {
+        Some(p) => p.holds(world, obj),
+        None => world.scene.object(obj).is_some_and(|o| o.ty == pred),
     }
 }
 
@@ -37,11 +49,11 @@ pub fn holds(world: &World<'_>, pred: &str, obj: usize) -> bool {
 pub fn relational_state(world: &World<'_>) -> Vec<String> {
     let scene = world.scene;
     let mut atoms = Vec::new();
-    for (i, o) in scene.objects.iter().enumerate() {
+    for (i, o) in scene.objects_with_ids() {
         atoms.push(format!("({} {})", o.ty, o.name));
-        for pred in ["joint", "jointOpen", "jointClosed", "blocked", "blocking"] {
-            if holds(world, pred, i) {
-                atoms.push(format!("({pred} {})", o.name));
+        for pred in SimPredicate::ALL {
+            if pred.holds(world, i) {
+                atoms.push(format!("({} {})", pred.name(), o.name));
             }
         }
     }

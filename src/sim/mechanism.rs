@@ -7,21 +7,41 @@ use nalgebra::Vector3;
 use rapier3d::prelude::*;
 
 use super::abstraction;
+use super::scene::ObjectId;
 use super::world::World;
 
 /// `(lock o2 :while (jointClosed o3))`: object index and the condition as
 /// (positive, predicate, object index) literals.
 #[derive(Clone, Debug)]
 pub(crate) struct LockRule {
-    pub object: usize,
-    pub condition: Vec<(bool, String, usize)>,
+    pub object: ObjectId,
+    pub condition: Vec<(bool, String, ObjectId)>,
+}
+
+impl LockRule {
+    /// Whether the lock's condition holds (the lock is engaged) in `world`.
+    pub fn holds(&self, world: &World<'_>) -> bool {
+        self.condition
+            .iter()
+            .all(|(positive, pred, obj)| abstraction::holds(world, pred, *obj) == *positive)
+    }
+}
+
+impl World<'_> {
+    /// Whether a lock holds object `obj`'s joint in this state (its condition holds).
+    pub fn locked(&self, obj: ObjectId) -> bool {
+        self.scene
+            .locks
+            .iter()
+            .any(|l| l.object == obj && l.holds(self))
+    }
 }
 
 /// `(block o4 :blocks o2 :region (min max))`, world-frame region.
 #[derive(Clone, Debug)]
 pub(crate) struct BlockRule {
-    pub blocker: usize,
-    pub blocked: usize,
+    pub blocker: ObjectId,
+    pub blocked: ObjectId,
     pub min: Vector3<f64>,
     pub max: Vector3<f64>,
 }
@@ -42,10 +62,7 @@ pub(crate) fn update(world: &mut World<'_>) {
 fn update_locks(world: &mut World<'_>) {
     let scene = world.scene;
     for (k, rule) in scene.locks.iter().enumerate() {
-        let want = rule
-            .condition
-            .iter()
-            .all(|(positive, pred, obj)| abstraction::holds(world, pred, *obj) == *positive);
+        let want = rule.holds(world);
         match (want, world.locks[k]) {
             (true, None) => {
                 let o = &scene.objects[rule.object];
@@ -77,12 +94,13 @@ fn update_locks(world: &mut World<'_>) {
 /// `base + binding * |F across the axis|`, and slides (against its base friction) otherwise.
 fn update_binding(world: &mut World<'_>) {
     let scene = world.scene;
-    for (i, o) in scene.objects.iter().enumerate() {
+    for (id, o) in scene.objects_with_ids() {
+        let i = id.index();
         let (Some(binding), Some(j)) = (o.binding, &o.joint) else {
             continue;
         };
-        let jam = match (world.applied, world.joint_axis_world(i)) {
-            (Some((obj, force)), Some(axis)) if obj == i => {
+        let jam = match (world.applied, world.joint_axis_world(id)) {
+            (Some((obj, force)), Some(axis)) if obj == id => {
                 let along = force.dot(&axis).abs();
                 let across = (force - axis * force.dot(&axis)).norm();
                 along < j.base_friction + binding * across

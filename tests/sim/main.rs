@@ -9,3 +9,4 @@ mod collected_data_actuates_every_mechanism;
 mod handle_unlocks_door;
 mod latch_needs_axis_alignment;
 mod render_draws_the_scene;
+mod settle_check_names_the_joint_and_the_torques;

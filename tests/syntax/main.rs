@@ -4,6 +4,7 @@
 mod support;
 
 mod diagnostics;
+mod experience_files_are_validated;
 mod fuzz;
 mod golden_formats;
 mod learned_rules_round_trip;

@@ -1,14 +1,39 @@
-//! Plans executed in the simulator: plan with PRADA, execute the first action `ck(o)` as
+//! The physics-backed executor, above `plan` and `sim` (it uses both): plans executed in
+//! the simulator: plan with PRADA, execute the first action `ck(o)` as
 //! centroid k applied to o (with the scenario's direction noise), abstract the observed
 //! state, replan, until the goal holds or the action limit is reached.
 
 use nalgebra::Vector3;
 use rand::Rng;
 
-use crate::sim::{World, effect, execute, relational_state};
+use crate::plan::{GLit, Planner, PradaParams, plan};
+use crate::sim::{Scene, World, effect, execute, relational_state};
+use crate::syntax::Diagnostics;
+use crate::syntax::ast::{Domain, Model};
 
-use super::prada::{PradaParams, plan};
-use super::{GLit, Planner};
+/// A planner for `model` over the scene's objects; actions apply to its graspable ones.
+pub fn planner_for(model: &Model, domain: &Domain, scene: &Scene) -> Result<Planner, Diagnostics> {
+    let objects: Vec<&str> = scene.objects.iter().map(|o| o.name.as_str()).collect();
+    let graspable: Vec<&str> = scene
+        .graspable()
+        .into_iter()
+        .map(|i| scene.objects[i].name.as_str())
+        .collect();
+    Planner::new(model, domain, &objects, &graspable)
+}
+
+/// The learned directions by rule-set index (`None`: an action without a direction).
+pub fn directions(model: &Model) -> Vec<Option<Vector3<f64>>> {
+    model
+        .actions
+        .iter()
+        .map(|a| {
+            a.direction
+                .as_ref()
+                .map(|d| Vector3::from(d.node.map(|r| r.get())))
+        })
+        .collect()
+}
 
 /// One executed step.
 #[derive(Clone, Debug, PartialEq)]
@@ -38,7 +63,7 @@ pub fn plan_and_execute(
     planner: &mut Planner,
     world: &mut World<'_>,
     goal: &[GLit],
-    directions: &[Option<[f64; 3]>],
+    directions: &[Option<Vector3<f64>>],
     max_actions: usize,
     params: &PradaParams,
     rng: &mut impl Rng,
@@ -82,13 +107,7 @@ pub fn plan_and_execute(
         };
         let name = planner.symbols.object_name(ga.object).to_string();
         let obj = world.scene().object_index(&name)?;
-        let trace = execute(
-            world,
-            obj,
-            Vector3::new(dir[0], dir[1], dir[2]),
-            &world.scene().settings.clone(),
-            rng,
-        )?;
+        let trace = execute(world, obj, dir, &world.scene().settings.clone(), rng)?;
         let (added, removed) = effect(&trace.before, &trace.after);
         out.steps.push(Executed {
             action: planner.describe(first.action),
