@@ -6,8 +6,8 @@
 use std::path::{Path, PathBuf};
 
 use crate::eval::{Episode, StepRecord, TaskRecord, read_run, replay};
-use crate::load::{load_model, load_scenario};
 use crate::execute::{directions, plan_and_execute, planner_for};
+use crate::load::{load_model, load_scenario};
 use crate::plan::{PradaParams, plan, task_of};
 use crate::sim::{Scene, experience_rng, relational_state};
 use crate::syntax::print_conjunction;

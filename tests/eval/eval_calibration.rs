@@ -9,12 +9,11 @@
     reason = "test code: a failure should stop the run"
 )]
 
-use std::path::Path;
+use crate::support::sim as common;
 
 use capel::eval::{Calibration, EvalParams, cases, evaluate, predicted_change};
-use capel::load::{load_model, load_scenario};
 use capel::execute::planner_for;
-use capel::sim::{Scene, relational_state};
+use capel::sim::relational_state;
 use capel::syntax::{Real, Spanned};
 
 fn measure(pairs: &[(f64, bool, usize)]) -> Calibration {
@@ -70,15 +69,12 @@ fn a_miscalibrated_predictor_has_the_hand_computed_ece_and_brier_score() {
 
 #[test]
 fn hand_model_predictions_and_calibration_on_box_handle() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let (model, domain) = load_model(
-        &root.join("tests/fixtures/rules/box-handle-hand.rules"),
-        None,
-    )
-    .unwrap();
-    let path = root.join("domains/furniture/box-handle.scenario");
-    let (scenario, _, _) = load_scenario(&path, None).unwrap();
-    let scene = Scene::load(&scenario, &path).unwrap();
+    let common::HandModel {
+        model,
+        domain,
+        scenario,
+        scene,
+    } = common::box_handle_hand_model();
 
     // In `locked` the handle o3 is closed: c3 (turn down) covers it and opens it with its
     // rule's 0.9; c1 (pull) needs an open handle, so its default rule predicts nothing;

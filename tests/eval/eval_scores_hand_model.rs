@@ -9,24 +9,19 @@
     reason = "test code: a failure should stop the run"
 )]
 
-use std::path::Path;
+use crate::support::sim as common;
 
 use capel::eval::{EvalParams, cases, evaluate, task_sequences};
-use capel::load::{load_model, load_scenario};
-use capel::sim::Scene;
 use capel::syntax::{Real, Spanned};
 
 #[test]
 fn hand_model_plans_perfectly_and_a_one_direction_model_does_not() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let (model, domain) = load_model(
-        &root.join("tests/fixtures/rules/box-handle-hand.rules"),
-        None,
-    )
-    .unwrap();
-    let path = root.join("domains/furniture/box-handle.scenario");
-    let (scenario, _, _) = load_scenario(&path, None).unwrap();
-    let scene = Scene::load(&scenario, &path).unwrap();
+    let common::HandModel {
+        model,
+        domain,
+        scenario,
+        scene,
+    } = common::box_handle_hand_model();
 
     // The cases of the protocol: 11 changes over the six configurations.
     let c = cases(&scene).unwrap();

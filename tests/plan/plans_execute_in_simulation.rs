@@ -8,23 +8,19 @@
     reason = "test code: a failure should stop the run"
 )]
 
-use std::path::Path;
+use crate::support::sim as common;
 
 use capel::execute::{directions, plan_and_execute, planner_for};
-use capel::load::{load_model, load_scenario};
 use capel::plan::{PradaParams, task_of};
-use capel::sim::{Scene, experience_rng};
+use capel::sim::experience_rng;
 
 fn run(task: &str, seed: u64) -> capel::execute::Execution {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let (model, domain) = load_model(
-        &root.join("tests/fixtures/rules/box-handle-hand.rules"),
-        None,
-    )
-    .unwrap();
-    let path = root.join("domains/furniture/box-handle.scenario");
-    let (scenario, _, _) = load_scenario(&path, None).unwrap();
-    let scene = Scene::load(&scenario, &path).unwrap();
+    let common::HandModel {
+        model,
+        domain,
+        scenario,
+        scene,
+    } = common::box_handle_hand_model();
     let (config, goal, max) = task_of(&scenario, Some(task), None, None).unwrap();
     let mut planner = planner_for(&model, &domain, &scene).unwrap();
     let (goal, _) = planner.goal(&goal).unwrap();

@@ -63,3 +63,27 @@ pub fn act(scene: &Scene, config: &str, object: &str, dir: [f64; 3]) -> Trace {
 pub fn has(atoms: &[String], atom: &str) -> bool {
     atoms.iter().any(|a| a == atom)
 }
+
+/// The hand-written box-handle model (directions picked by hand and checked in the
+/// simulator) with its domain, and the box-handle scenario and scene it plans in.
+pub struct HandModel {
+    pub model: capel::syntax::ast::Model,
+    pub domain: capel::syntax::ast::Domain,
+    pub scenario: Scenario,
+    pub scene: Scene,
+}
+
+pub fn box_handle_hand_model() -> HandModel {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/fixtures/rules/box-handle-hand.rules");
+    let (model, domain) = match capel::load::load_model(&path, None) {
+        Ok(md) => md,
+        Err(e) => panic!("hand model: {:?}", miette::Report::new(e)),
+    };
+    HandModel {
+        model,
+        domain,
+        scenario: scenario("box-handle"),
+        scene: box_handle(),
+    }
+}
