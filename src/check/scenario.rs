@@ -23,6 +23,8 @@ impl Checker {
             }
         }
         let mut bound = Vec::new();
+        // What needs the joint of an object that has none: one report per object.
+        let mut jointless = Jointless::default();
         let types: Vec<&str> = d.types.iter().map(|t| t.node.as_str()).collect();
         let model_names: Vec<&str> = s.models.iter().map(|m| m.name.node.as_str()).collect();
         for o in &s.objects {
@@ -59,18 +61,8 @@ impl Checker {
                     }
                 }
             }
-            if o.joint.is_none() {
-                for b in [&o.closed, &o.open].into_iter().flatten() {
-                    self.report(
-                        Problem::error(
-                            "capel::check::threshold",
-                            format!("object `{}` has a threshold but no joint", o.name.node),
-                            b.span,
-                        )
-                        .label("threshold of which joint?")
-                        .help("add `:joint NAME`, or remove the threshold"),
-                    );
-                }
+            if o.joint.is_none() && (o.closed.is_some() || o.open.is_some()) {
+                jointless.need(&o.name, "its thresholds".to_string());
             }
         }
 
@@ -87,7 +79,7 @@ impl Checker {
         for l in &s.locks {
             match object(&l.object.node) {
                 None => self.unknown_object(&l.object, &objects),
-                Some(o) if o.joint.is_none() => self.no_joint(&l.object, "a lock holds a joint"),
+                Some(o) if o.joint.is_none() => jointless.need(&o.name, "a lock".to_string()),
                 Some(_) => {}
             }
             self.ground_formula(&l.condition, d, &objects, "lock condition");
@@ -116,7 +108,7 @@ impl Checker {
                 match object(&j.object.node) {
                     None => self.unknown_object(&j.object, &objects),
                     Some(o) if o.joint.is_none() => {
-                        self.no_joint(&j.object, "a joint position needs a joint")
+                        jointless.need(&o.name, format!("its value in config `{}`", c.name.node))
                     }
                     Some(_) => {}
                 }
@@ -215,6 +207,9 @@ impl Checker {
                 );
             }
         }
+        for (name, uses) in jointless.0 {
+            self.no_joint(&name, &uses);
+        }
         let models: Vec<_> = models.into_iter().filter_map(Result::ok).collect();
         if models.len() == s.models.len()
             && let Some(names) = binding::resolve_names(s, &bound)
@@ -225,7 +220,13 @@ impl Checker {
         }
     }
 
-    fn no_joint(&mut self, name: &Ident, why: &str) {
+    /// One report for an object without `:joint` that `uses` need.
+    fn no_joint(&mut self, name: &Ident, uses: &[String]) {
+        let shown: Vec<&str> = uses.iter().take(3).map(String::as_str).collect();
+        let more = match uses.len().saturating_sub(shown.len()) {
+            0 => String::new(),
+            n => format!(" and {n} more"),
+        };
         self.report(
             Problem::error(
                 "capel::check::no-joint",
@@ -233,7 +234,24 @@ impl Checker {
                 name.span,
             )
             .label("no `:joint`")
-            .help(format!("{why}: give the object `:joint NAME`")),
+            .help(format!(
+                "{}{more} need one: give the object `:joint NAME` (the URDF joint that moves its link)",
+                shown.join(", ")
+            )),
         );
     }
+}
+
+/// Objects without a joint and what needs one, in the order first seen.
+#[derive(Default)]
+struct Jointless(Vec<(Ident, Vec<String>)>);
+
+impl Jointless {
+    fn need(&mut self, object: &Ident, what: String) {
+        match self.0.iter_mut().find(|(o, _)| o.node == object.node) {
+            Some((_, uses)) => uses.push(what),
+            None => self.0.push((object.clone(), vec![what])),
+        }
+    }
+
 }
