@@ -253,5 +253,4 @@ impl Jointless {
             None => self.0.push((object.clone(), vec![what])),
         }
     }
-
 }

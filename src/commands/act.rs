@@ -58,7 +58,7 @@ pub fn run(args: &Args) -> miette::Result<()> {
         norm.is_finite() && norm > 1e-9,
         "three finite numbers, not all zero",
     )?;
-    let scene = load_scene(&args.scenario, args.domain.as_deref())?;
+    let (_, scene) = load_scene(&args.scenario, args.domain.as_deref())?;
     let c = scene.config_index(&args.config)?;
     let o = scene.object_index(&args.object)?;
     if !scene.objects[o].graspable {

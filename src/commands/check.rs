@@ -11,6 +11,7 @@ use super::Format;
 #[derive(clap::Args)]
 #[command(
     after_help = "Example: capel check domains/furniture/*.capel domains/furniture/*.scenario\n\
+                  capel check --settle domains/furniture/latches.scenario\n\
                         Exit status: 0 no problems, 1 problems found, 2 an error."
 )]
 pub struct Args {
@@ -24,11 +25,25 @@ pub struct Args {
     /// output).
     #[arg(long, value_enum, default_value_t)]
     pub format: Format,
+    /// Also settle every configuration of the scenarios in the simulator and report the
+    /// joints that move more than their `:settle-tolerance` (the value set, the value
+    /// reached, and the joint's friction against its part's gravity load).
+    #[arg(long)]
+    pub settle: bool,
 }
 
 /// Runs `capel check`: `Ok(true)` when no file has an error.
 pub fn run(args: &Args) -> miette::Result<bool> {
-    let diags = check_paths(&args.files, args.domain.as_deref());
+    let mut diags = check_paths(&args.files, args.domain.as_deref());
+    if args.settle && !diags.has_errors() {
+        for f in args
+            .files
+            .iter()
+            .filter(|f| f.extension().is_some_and(|e| e == "scenario"))
+        {
+            diags.extend(crate::sim::check_settled(f, args.domain.as_deref())?);
+        }
+    }
     if args.format == Format::Json {
         outln!("{}", json(&args.files, &diags));
         return Ok(!diags.has_errors());

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use crate::experience::effect_counts;
 use crate::sim::collect;
 
-use super::scene::load_scene;
+use super::scene::load_settled_scene;
 use super::{distinct_output, parse, write_file};
 
 /// Collect random experience in the simulator (JSON Lines, written atomically).
@@ -37,7 +37,7 @@ pub fn run(args: &Args) -> miette::Result<()> {
         parse::positive("-n", n)?;
     }
     distinct_output(&args.output, &[&args.scenario])?;
-    let scene = load_scene(&args.scenario, args.domain.as_deref())?;
+    let scene = load_settled_scene(&args.scenario, args.domain.as_deref())?;
     let n = args.experiences.unwrap_or(scene.experiences);
     let seed = args.seed.unwrap_or(scene.seed);
     let data = collect(&scene, n, seed)?;

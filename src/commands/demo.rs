@@ -8,10 +8,10 @@ use std::time::Instant;
 use crate::cluster::{self, LearnData, ModelName, Params, Strategy};
 use crate::execute::{directions, plan_and_execute, planner_for};
 use crate::experience::to_example;
-use crate::load::{load_domain, load_scenario};
+use crate::load::load_domain;
 use crate::logic::Symbols;
 use crate::plan::{PradaParams, task_of};
-use crate::sim::{Scene, collect, experience_rng};
+use crate::sim::{collect, experience_rng};
 use crate::syntax::ast::File;
 use crate::syntax::{Diagnostics, print_checked, print_conjunction};
 
@@ -87,8 +87,8 @@ pub fn run(args: &Args) -> miette::Result<bool> {
     let domain_path = dir.path().join(FILES[0].0);
     let scenario_path = dir.path().join(FILES[1].0);
     let domain = load_domain(&domain_path)?;
-    let (scenario, _, _) = load_scenario(&scenario_path, Some(&domain_path))?;
-    let scene = Scene::load(&scenario, &scenario_path)?;
+    let (checked, scene) = super::scene::load_scene(&scenario_path, Some(&domain_path))?;
+    let scenario = checked.scenario;
 
     // 1. Experience.
     let n = args.experiences.unwrap_or(scene.experiences);
@@ -105,10 +105,10 @@ pub fn run(args: &Args) -> miette::Result<bool> {
 
     // 2. CAPEL.
     let t = Instant::now();
-    let mut symbols = Symbols::from_domain(&domain).map_err(|e| miette::miette!("{e}"))?;
+    let mut symbols = Symbols::from_domain(&domain)?;
     let mut examples = Vec::with_capacity(data.experiences.len());
     for e in &data.experiences {
-        examples.push(to_example(e, &mut symbols).map_err(|e| miette::miette!("{e}"))?);
+        examples.push(to_example(e, &mut symbols)?);
     }
     let dirs: Vec<[f64; 3]> = data.experiences.iter().map(|e| e.direction).collect();
     let params = Params {

@@ -5,9 +5,8 @@
 use std::path::PathBuf;
 
 use crate::export::{Task, ppddl_domain, ppddl_domain_name, ppddl_problem};
-use crate::load::{load_model, load_scenario};
+use crate::load::load_model;
 use crate::plan::task_of;
-use crate::sim::Scene;
 
 use super::write_file;
 
@@ -79,8 +78,8 @@ pub fn run(args: &Args) -> miette::Result<()> {
         }
         return Ok(());
     };
-    let (sc, _, _) = load_scenario(s, domain)?;
-    let scene = Scene::load(&sc, s)?;
+    let (checked, scene) = super::scene::load_scene(s, domain)?;
+    let sc = checked.scenario;
     let names: Vec<String> = match task {
         Some(t) => vec![t.to_string()],
         None => sc.tasks.iter().map(|t| t.name.node.clone()).collect(),

@@ -7,9 +7,9 @@ use std::path::{Path, PathBuf};
 
 use crate::eval::{Episode, StepRecord, TaskRecord, read_run, replay};
 use crate::execute::{directions, plan_and_execute, planner_for};
-use crate::load::{load_model, load_scenario};
+use crate::load::load_model;
 use crate::plan::{PradaParams, plan, task_of};
-use crate::sim::{Scene, experience_rng, relational_state};
+use crate::sim::{experience_rng, relational_state};
 use crate::syntax::print_conjunction;
 
 use super::{Format, parse, problem};
@@ -114,8 +114,8 @@ pub fn run(args: &Args) -> miette::Result<bool> {
     };
     let params = args.prada()?;
     let (model_ast, domain) = load_model(model, args.domain.as_deref())?;
-    let (scenario_ast, _, _) = load_scenario(scenario, args.domain.as_deref())?;
-    let scene = Scene::load(&scenario_ast, scenario)?;
+    let (checked, scene) = super::scene::load_scene(scenario, args.domain.as_deref())?;
+    let scenario_ast = checked.scenario;
     let (config, goal_conj, max_actions) = task_of(
         &scenario_ast,
         args.task.as_deref(),

@@ -28,7 +28,7 @@ pub struct Args {
 
 /// Draws the configuration to `--output`.
 pub fn run(args: &Args) -> miette::Result<()> {
-    let scene = load_scene(&args.scenario, args.domain.as_deref())?;
+    let (_, scene) = load_scene(&args.scenario, args.domain.as_deref())?;
     let c = match &args.config {
         Some(name) => scene.config_index(name)?,
         None => 0,

@@ -375,3 +375,33 @@ fn diff_and_plan_report_json() {
     assert!(v["value"].as_f64().unwrap() > 0.0);
     assert!(!v["steps"].as_array().unwrap().is_empty());
 }
+
+#[test]
+fn check_settle_reports_a_configuration_that_falls_and_collect_refuses_it() {
+    let lid = path("tests/fixtures/expect/config-does-not-hold.scenario");
+    // Without --settle the file checks clean: nothing is simulated.
+    assert_eq!(capel(&["check", &lid]).status.code(), Some(0));
+    let o = capel(&["check", "--settle", &lid]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("capel::check::settle") && err.contains("lid-open"),
+        "{err}"
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("lid.jsonl").display().to_string();
+    fails_with(
+        &["collect", &lid, "-n", "2", "-o", &out],
+        "capel::check::settle",
+    );
+    assert!(
+        !Path::new(&out).exists(),
+        "collect wrote data from an unsettled scene"
+    );
+    // The shipped scenarios settle.
+    let shipped = path("domains/furniture/box-handle.scenario");
+    assert_eq!(
+        capel(&["check", "--settle", &shipped]).status.code(),
+        Some(0)
+    );
+}
