@@ -7,15 +7,14 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::experience::read_examples;
-use crate::logic::{Example, Symbols};
-use crate::rules::learn::{AlphaSearch, LearnParams, learn_rule_set, learn_rule_sets_auto};
+use crate::rules::files::{LearnRulesOptions, learn_rules_model};
+use crate::rules::learn::{AlphaSearch, LearnParams};
 use crate::rules::{DEFAULT_P_MIN, DefaultCost, NOISE_FLOOR};
-use crate::syntax::ast::{Comments, Domain, File, Model, ModelHeader};
-use crate::syntax::{Diagnostics, Loc, Real, Spanned, print_checked};
+use crate::syntax::ast::File;
+use crate::syntax::{Diagnostics, print_checked};
 
 use super::parse::{self, Alpha};
-use super::{distinct_output, model_name, problem, write_file};
+use super::{distinct_output, model_name, write_file};
 
 /// Learn one NID rule set per action symbol from experiences (no clustering).
 #[derive(clap::Args)]
@@ -68,19 +67,6 @@ fn default_cost(s: &str) -> Result<Cost, String> {
         .ok_or_else(|| format!("unknown default cost `{s}`; use `auto`, `fitted` or `prada`"))
 }
 
-/// What `learn-rules` learns from and with.
-#[derive(Clone, Debug)]
-pub struct Options<'a> {
-    pub data: &'a Path,
-    pub domain: &'a Domain,
-    /// `params.alpha` is used when `auto` is `None`.
-    pub params: LearnParams,
-    /// Choose alpha by cross-validation over this grid.
-    pub auto: Option<AlphaSearch>,
-    /// The model's name.
-    pub name: String,
-}
-
 impl Args {
     /// The learner's settings, each number checked.
     fn settings(&self) -> Result<(LearnParams, Option<AlphaSearch>), Diagnostics> {
@@ -119,88 +105,9 @@ impl Args {
     }
 }
 
-/// Learns and returns the model (not yet written).
-pub fn learn_model(args: &Options<'_>) -> Result<Model, Diagnostics> {
-    let domain = args.domain;
-    let mut symbols = Symbols::from_domain(domain).map_err(|e| {
-        problem(
-            "capel::learn::domain",
-            e.to_string(),
-            "check the domain with `capel check`",
-        )
-    })?;
-    let data = read_examples(args.data, &mut symbols)?;
-    if data.examples.is_empty() {
-        return Err(problem(
-            "capel::learn::empty",
-            format!("`{}` holds no experiences", args.data.display()),
-            "collect some with `capel collect SCENARIO -o DATA.jsonl`",
-        ));
-    }
-    let refs: Vec<&Example> = data.examples.iter().collect();
-    let weights = vec![1.0; refs.len()];
-    let action_ids: Vec<_> = symbols
-        .actions()
-        .map(|(a, _)| a)
-        .filter(|&a| refs.iter().any(|e| e.action == a))
-        .collect();
-    let mut alpha = args.params.alpha;
-    let mut cost = args.params.default_cost;
-    let mut validation = None;
-    let mut folds = None;
-    let reports = match &args.auto {
-        Some(search) => {
-            let shared =
-                learn_rule_sets_auto(&refs, &weights, &action_ids, &symbols, &args.params, search);
-            alpha = shared.alpha;
-            cost = shared.default_cost;
-            validation = shared.validation_ll;
-            folds = (shared.folds > 0).then_some(shared.folds as u64);
-            shared.reports
-        }
-        None => action_ids
-            .iter()
-            .map(|&a| learn_rule_set(&refs, &weights, a, &symbols, &args.params))
-            .collect(),
-    };
-    let mut actions = Vec::new();
-    let (mut ll, mut penalty) = (0.0, 0.0);
-    for (&action, report) in action_ids.iter().zip(&reports) {
-        let count = refs.iter().filter(|e| e.action == action).count();
-        ll += report.score.log_likelihood;
-        penalty += alpha * report.score.literals as f64;
-        let mut la = report.rule_set.to_ast(&symbols);
-        la.experiences = Some(Spanned::unspanned(count as u64));
-        actions.push(la);
-    }
-    let name = args.name.clone();
-    let real = |x: f64| Some(Spanned::unspanned(Real(x)));
-    Ok(Model {
-        name: Spanned::unspanned(name),
-        header: ModelHeader {
-            domain: domain.name.clone(),
-            data: Some(Spanned::unspanned(args.data.display().to_string())),
-            strategy: Some(Spanned::unspanned("rules".to_string())),
-            seed: Some(Spanned::unspanned(args.params.seed)),
-            alpha: real(alpha),
-            p_min: real(args.params.p_min),
-            loss: real(-ll + penalty),
-            loss_likelihood: real(-ll),
-            loss_penalty: real(penalty),
-            folds: folds.map(Spanned::unspanned),
-            validation_ll: validation.and_then(real),
-            default_cost: Some(Spanned::unspanned(cost.name().to_string())),
-            ..ModelHeader::default()
-        },
-        actions,
-        comments: Comments::default(),
-        loc: Loc::default(),
-    })
-}
-
 /// Learns the model and writes it to `output` canonically.
-pub fn learn_to_file(args: &Options<'_>, output: &Path) -> miette::Result<()> {
-    let model = learn_model(args)?;
+fn learn_to_file(args: &LearnRulesOptions<'_>, output: &Path) -> miette::Result<()> {
+    let model = learn_rules_model(args)?;
     let text = print_checked(&File::Model(model), &output.display().to_string())
         .map_err(Diagnostics::from)?;
     write_file(output, &text)?;
@@ -212,7 +119,7 @@ pub fn run(args: &Args) -> miette::Result<()> {
     let (params, auto) = args.settings()?;
     distinct_output(&args.output, &[&args.data])?;
     let domain = super::data_domain(args.domain.as_deref(), &args.data)?;
-    let options = Options {
+    let options = LearnRulesOptions {
         data: &args.data,
         domain: &domain,
         params,

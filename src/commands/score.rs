@@ -3,15 +3,13 @@
 //! the share the default rule takes (see [`crate::rules::score_model`]); text or JSON.
 
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
-use crate::experience::read_examples;
-use crate::load::load_model;
-use crate::logic::{Binding, Example, Symbols};
-use crate::rules::{DefaultPricing, EvalOptions, ModelScore, RuleSet, score_model};
-use crate::syntax::Diagnostics;
+use crate::logic::Binding;
+use crate::rules::files::{ScoreOptions, score_files};
+use crate::rules::{DefaultPricing, ModelScore};
 
-use super::{Format, parse, problem};
+use super::{Format, parse};
 
 /// A model's log-likelihood on experiences, per action (Pasula semantics).
 #[derive(clap::Args)]
@@ -49,75 +47,6 @@ fn binding(s: &str) -> Result<Binding, String> {
 fn default_pricing(s: &str) -> Result<DefaultPricing, String> {
     DefaultPricing::parse(s)
         .ok_or_else(|| format!("unknown default pricing `{s}`; use `model` or `prada`"))
-}
-
-/// What to score and how.
-#[derive(Clone, Debug)]
-pub struct Options<'a> {
-    pub model: &'a Path,
-    pub data: &'a Path,
-    pub domain: Option<&'a Path>,
-    /// Penalty per literal (default: the model's `:alpha`, else 0.5).
-    pub alpha: Option<f64>,
-    /// Noise probability scale (default: the model's `:p-min`, else 1e-10).
-    pub p_min: Option<f64>,
-    pub binding: Binding,
-    pub default: DefaultPricing,
-}
-
-/// Scores the model on the experiences.
-pub fn score(args: &Options<'_>) -> Result<ModelScore, Diagnostics> {
-    let (model, domain) = load_model(args.model, args.domain)?;
-    let mut symbols = Symbols::from_domain(&domain)
-        .map_err(|e| problem("capel::score::domain", e.to_string(), "fix the domain"))?;
-    let mut sets: Vec<RuleSet> = Vec::new();
-    for la in &model.actions {
-        let rs = RuleSet::from_ast(la, &mut symbols).map_err(|e| {
-            problem(
-                "capel::score::model",
-                format!("{}: action `{}`: {e}", args.model.display(), la.name.node),
-                "run `capel check` on the model",
-            )
-        })?;
-        sets.push(rs);
-    }
-    let data = read_examples(args.data, &mut symbols)?;
-    let refs: Vec<&Example> = data.examples.iter().collect();
-    if !refs.is_empty()
-        && !refs
-            .iter()
-            .any(|e| sets.iter().any(|s| s.action == e.action))
-    {
-        let names: Vec<String> = model
-            .actions
-            .iter()
-            .map(|a| format!("`{}`", a.name.node))
-            .collect();
-        return Err(problem(
-            "capel::score::action",
-            format!(
-                "no action of the model ({}) is an action of the experiences in `{}`",
-                names.join(", "),
-                args.data.display()
-            ),
-            "score a model whose actions are the domain's (such as `capel learn-rules` writes)",
-        ));
-    }
-    let header = &model.header;
-    let opts = EvalOptions {
-        alpha: args
-            .alpha
-            .or(header.alpha.as_ref().map(|a| a.node.0))
-            .unwrap_or(0.5),
-        p_min: args
-            .p_min
-            .or(header.p_min.as_ref().map(|a| a.node.0))
-            .unwrap_or(1e-10),
-        binding: args.binding,
-        default: args.default,
-        ..EvalOptions::default()
-    };
-    Ok(score_model(&sets, &refs, &symbols, &opts))
 }
 
 /// The score as an aligned table, one row per action and one for all.
@@ -171,7 +100,7 @@ pub fn run(args: &Args) -> miette::Result<()> {
     if let Some(p) = args.p_min {
         parse::open_probability("--p-min", p)?;
     }
-    let s = score(&Options {
+    let s = score_files(&ScoreOptions {
         model: &args.model,
         data: &args.data,
         domain: args.domain.as_deref(),

@@ -5,6 +5,7 @@
 mod convert;
 mod error;
 mod evaluate;
+pub mod files;
 mod fit;
 pub mod learn;
 mod outcome;

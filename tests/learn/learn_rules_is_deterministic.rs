@@ -10,47 +10,50 @@ use crate::support::learner as common;
 
 use std::path::Path;
 
-use capel::commands::{learn_rules, sample};
 use capel::experience::write_experiences;
 use capel::load::load_domain;
+use capel::rules::files::{
+    LearnRulesOptions, SampleOptions, learn_rules_model, sample_experiences,
+};
 use capel::rules::learn::{AlphaSearch, LearnParams};
+use capel::syntax::ast::File;
+use capel::syntax::print_checked;
 
 /// The model name `capel learn-rules -o OUT` gives: OUT's stem.
 fn stem(out: &Path) -> String {
     out.file_stem().unwrap().to_str().unwrap().to_string()
 }
 
+/// What `capel learn-rules DATA -o OUT` writes.
 fn learn(data: &Path, out: &Path, seed: u64) -> Vec<u8> {
-    learn_rules::learn_to_file(
-        &learn_rules::Options {
-            data,
-            domain: &load_domain(&common::fixture("furniture-lite.capel")).unwrap(),
-            params: LearnParams {
-                seed,
-                ..LearnParams::default()
-            },
-            auto: Some(AlphaSearch::default()),
-            name: stem(out),
+    let model = learn_rules_model(&LearnRulesOptions {
+        data,
+        domain: &load_domain(&common::fixture("furniture-lite.capel")).unwrap(),
+        params: LearnParams {
+            seed,
+            ..LearnParams::default()
         },
-        out,
-    )
+        auto: Some(AlphaSearch::default()),
+        name: stem(out),
+    })
     .unwrap();
+    let text = print_checked(&File::Model(model), &out.display().to_string()).unwrap();
+    capel::io::write_atomic(out, text.as_bytes()).unwrap();
     std::fs::read(out).unwrap()
 }
 
 fn sampled(dir: &Path, name: &str, seed: u64) -> Vec<u8> {
     let from = dir.join("random.jsonl");
     let out = dir.join(name);
-    sample::sample_to_file(
-        &sample::Options {
-            model: &common::fixture("three-contexts.rules"),
-            from: &from,
-            domain: Some(&common::fixture("furniture-lite.capel")),
-            seed,
-        },
-        &out,
-    )
+    let sampled = sample_experiences(&SampleOptions {
+        model: &common::fixture("three-contexts.rules"),
+        from: &from,
+        domain: Some(&common::fixture("furniture-lite.capel")),
+        seed,
+    })
     .unwrap();
+    let text = capel::experience::to_jsonl(&sampled).unwrap();
+    capel::io::write_atomic(&out, text.as_bytes()).unwrap();
     std::fs::read(out).unwrap()
 }
 
@@ -115,18 +118,14 @@ fn bad_lines_are_diagnostics_not_panics() {
         "{\"object\":\"o1\",\"direction\":[1,0,0],\"before\":[\"(plane o1)\"],\"after\":[]}\n{\"object\":\"o1\",\"direction\":[1,0,0],\"before\":[\"(door o1)\"],\"after\":[]}\n{ nope\n",
     )
     .unwrap();
-    let err = learn_rules::learn_to_file(
-        &learn_rules::Options {
-            data: &data,
-            domain: &load_domain(&common::fixture("furniture-lite.capel")).unwrap(),
-            params: LearnParams::default(),
-            auto: None,
-            name: "m".into(),
-        },
-        &dir.path().join("m.rules"),
-    )
+    let err = learn_rules_model(&LearnRulesOptions {
+        data: &data,
+        domain: &load_domain(&common::fixture("furniture-lite.capel")).unwrap(),
+        params: LearnParams::default(),
+        auto: None,
+        name: "m".into(),
+    })
     .unwrap_err();
-    let text = format!("{err:?}");
+    let text = format!("{:?}", miette::Report::new(err));
     assert!(text.contains("bad.jsonl:3"), "{text}");
-    assert!(!dir.path().join("m.rules").exists());
 }

@@ -14,8 +14,8 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use capel::commands::{learn_rules, score};
 use capel::logic::Binding;
+use capel::rules::files::{LearnRulesOptions, ScoreOptions, learn_rules_model, score_files};
 use capel::rules::learn::{AlphaSearch, LearnParams};
 use capel::rules::{DefaultPricing, ModelScore};
 
@@ -62,7 +62,7 @@ fn ours(
     b: Binding,
     d: DefaultPricing,
 ) -> ModelScore {
-    score::score(&score::Options {
+    score_files(&ScoreOptions {
         model,
         data,
         domain: Some(&push("push.capel")),
@@ -122,17 +122,20 @@ fn scores_agree_on_learned_and_translated_models() {
     let data = push("train100.jsonl");
     let dir = tempfile::tempdir().unwrap();
     let learned = dir.path().join("learned.rules");
-    learn_rules::learn_to_file(
-        &learn_rules::Options {
-            data: &data,
-            domain: &capel::load::load_domain(&push("push.capel")).unwrap(),
-            params: LearnParams::default(),
-            auto: Some(AlphaSearch::default()),
-            name: "learned".into(),
-        },
-        &learned,
+    let model = learn_rules_model(&LearnRulesOptions {
+        data: &data,
+        domain: &capel::load::load_domain(&push("push.capel")).unwrap(),
+        params: LearnParams::default(),
+        auto: Some(AlphaSearch::default()),
+        name: "learned".into(),
+    })
+    .unwrap();
+    let text = capel::syntax::print_checked(
+        &capel::syntax::ast::File::Model(model),
+        &learned.display().to_string(),
     )
     .unwrap();
+    std::fs::write(&learned, text).unwrap();
     let hand = push("train100-libprada-hand.rules");
 
     let cases: [Case<'_>; 6] = [

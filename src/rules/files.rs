@@ -1,0 +1,245 @@
+//! The rule learner, sampler and scorer on files: a domain, a model and experience files
+//! in; a model, resampled experiences or a score out. `capel learn-rules`, `sample` and
+//! `score` call these and only parse arguments and write or print the result.
+
+use std::collections::HashMap;
+use std::path::Path;
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+use crate::experience::{Experience, read_examples};
+use crate::load::load_model;
+use crate::logic::{ActionId, Binding, Example, Symbols};
+use crate::syntax::ast::{Comments, Domain, Model, ModelHeader};
+use crate::syntax::{Diagnostics, Loc, Problem, Real, Span, Spanned};
+
+use super::learn::{AlphaSearch, LearnParams, learn_rule_set, learn_rule_sets_auto};
+use super::{DefaultPricing, EvalOptions, ModelScore, RuleSet, score_model};
+
+/// A diagnostic about a whole file.
+fn problem(code: &'static str, message: String, help: &str) -> Diagnostics {
+    Problem::error(code, message, Span::default())
+        .help(help)
+        .into()
+}
+
+/// What `learn-rules` learns from and with.
+#[derive(Clone, Debug)]
+pub struct LearnRulesOptions<'a> {
+    pub data: &'a Path,
+    pub domain: &'a Domain,
+    /// `params.alpha` is used when `auto` is `None`.
+    pub params: LearnParams,
+    /// Choose alpha by cross-validation over this grid.
+    pub auto: Option<AlphaSearch>,
+    /// The model's name.
+    pub name: String,
+}
+
+/// Learns one rule set per action of the experiences (no clustering) and returns the
+/// model, its header saying how (`:strategy rules`, alpha, folds, validation likelihood).
+pub fn learn_rules_model(args: &LearnRulesOptions<'_>) -> Result<Model, Diagnostics> {
+    let domain = args.domain;
+    let mut symbols = Symbols::from_domain(domain).map_err(|e| {
+        problem(
+            "capel::learn::domain",
+            e.to_string(),
+            "check the domain with `capel check`",
+        )
+    })?;
+    let data = read_examples(args.data, &mut symbols)?;
+    if data.examples.is_empty() {
+        return Err(problem(
+            "capel::learn::empty",
+            format!("`{}` holds no experiences", args.data.display()),
+            "collect some with `capel collect SCENARIO -o DATA.jsonl`",
+        ));
+    }
+    let refs: Vec<&Example> = data.examples.iter().collect();
+    let weights = vec![1.0; refs.len()];
+    let action_ids: Vec<_> = symbols
+        .actions()
+        .map(|(a, _)| a)
+        .filter(|&a| refs.iter().any(|e| e.action == a))
+        .collect();
+    let mut alpha = args.params.alpha;
+    let mut cost = args.params.default_cost;
+    let mut validation = None;
+    let mut folds = None;
+    let reports = match &args.auto {
+        Some(search) => {
+            let shared =
+                learn_rule_sets_auto(&refs, &weights, &action_ids, &symbols, &args.params, search);
+            alpha = shared.alpha;
+            cost = shared.default_cost;
+            validation = shared.validation_ll;
+            folds = (shared.folds > 0).then_some(shared.folds as u64);
+            shared.reports
+        }
+        None => action_ids
+            .iter()
+            .map(|&a| learn_rule_set(&refs, &weights, a, &symbols, &args.params))
+            .collect(),
+    };
+    let mut actions = Vec::new();
+    let (mut ll, mut penalty) = (0.0, 0.0);
+    for (&action, report) in action_ids.iter().zip(&reports) {
+        let count = refs.iter().filter(|e| e.action == action).count();
+        ll += report.score.log_likelihood;
+        penalty += alpha * report.score.literals as f64;
+        let mut la = report.rule_set.to_ast(&symbols);
+        la.experiences = Some(Spanned::unspanned(count as u64));
+        actions.push(la);
+    }
+    let name = args.name.clone();
+    let real = |x: f64| Some(Spanned::unspanned(Real(x)));
+    Ok(Model {
+        name: Spanned::unspanned(name),
+        header: ModelHeader {
+            domain: domain.name.clone(),
+            data: Some(Spanned::unspanned(args.data.display().to_string())),
+            strategy: Some(Spanned::unspanned("rules".to_string())),
+            seed: Some(Spanned::unspanned(args.params.seed)),
+            alpha: real(alpha),
+            p_min: real(args.params.p_min),
+            loss: real(-ll + penalty),
+            loss_likelihood: real(-ll),
+            loss_penalty: real(penalty),
+            folds: folds.map(Spanned::unspanned),
+            validation_ll: validation.and_then(real),
+            default_cost: Some(Spanned::unspanned(cost.name().to_string())),
+            ..ModelHeader::default()
+        },
+        actions,
+        comments: Comments::default(),
+        loc: Loc::default(),
+    })
+}
+
+/// What to sample.
+#[derive(Clone, Debug)]
+pub struct SampleOptions<'a> {
+    pub model: &'a Path,
+    pub from: &'a Path,
+    /// The model's domain file (otherwise found by name next to the model).
+    pub domain: Option<&'a Path>,
+    pub seed: u64,
+}
+
+/// A model file's rule sets, with its domain's symbols; problems are `capel::VERB::...`.
+fn model_rule_sets(
+    path: &Path,
+    domain: Option<&Path>,
+    verb: &'static str,
+) -> Result<(Model, Symbols, Vec<RuleSet>), Diagnostics> {
+    let code = |what| match (verb, what) {
+        ("sample", "domain") => "capel::sample::domain",
+        ("sample", _) => "capel::sample::model",
+        (_, "domain") => "capel::score::domain",
+        _ => "capel::score::model",
+    };
+    let (model, domain) = load_model(path, domain)?;
+    let mut symbols = Symbols::from_domain(&domain)
+        .map_err(|e| problem(code("domain"), e.to_string(), "fix the domain"))?;
+    let mut sets = Vec::with_capacity(model.actions.len());
+    for la in &model.actions {
+        let rs = RuleSet::from_ast(la, &mut symbols).map_err(|e| {
+            problem(
+                code("model"),
+                format!("{}: action `{}`: {e}", path.display(), la.name.node),
+                "run `capel check` on the model",
+            )
+        })?;
+        sets.push(rs);
+    }
+    Ok((model, symbols, sets))
+}
+
+/// The resampled experiences, in input order.
+pub fn sample_experiences(args: &SampleOptions<'_>) -> Result<Vec<Experience>, Diagnostics> {
+    let (_, mut symbols, sets) = model_rule_sets(args.model, args.domain, "sample")?;
+    let sets: HashMap<ActionId, RuleSet> = sets.into_iter().map(|rs| (rs.action, rs)).collect();
+    let data = read_examples(args.from, &mut symbols)?;
+    let mut rng = ChaCha8Rng::seed_from_u64(args.seed);
+    let mut out = Vec::with_capacity(data.examples.len());
+    for ((ex, exp), line) in data.examples.iter().zip(&data.experiences).zip(&data.lines) {
+        let Some(rs) = sets.get(&ex.action) else {
+            return Err(problem(
+                "capel::sample::action",
+                format!(
+                    "{}:{}: the model has no action `{}`",
+                    args.from.display(),
+                    line.number,
+                    symbols.action_name(ex.action)
+                ),
+                "learn a model for every action the experiences use",
+            ));
+        };
+        let after = rs.sample_successor(ex, &mut rng);
+        let mut atoms: Vec<String> = after.atoms().iter().map(|a| a.display(&symbols)).collect();
+        atoms.sort();
+        let mut e = exp.clone();
+        e.after = atoms;
+        // The recorded joint positions described the old after-state.
+        e.joints_after = None;
+        out.push(e);
+    }
+    Ok(out)
+}
+
+/// What to score and how.
+#[derive(Clone, Debug)]
+pub struct ScoreOptions<'a> {
+    pub model: &'a Path,
+    pub data: &'a Path,
+    pub domain: Option<&'a Path>,
+    /// Penalty per literal (default: the model's `:alpha`, else 0.5).
+    pub alpha: Option<f64>,
+    /// Noise probability scale (default: the model's `:p-min`, else 1e-10).
+    pub p_min: Option<f64>,
+    pub binding: Binding,
+    pub default: DefaultPricing,
+}
+
+/// Scores the model on the experiences.
+pub fn score_files(args: &ScoreOptions<'_>) -> Result<ModelScore, Diagnostics> {
+    let (model, mut symbols, sets) = model_rule_sets(args.model, args.domain, "score")?;
+    let data = read_examples(args.data, &mut symbols)?;
+    let refs: Vec<&Example> = data.examples.iter().collect();
+    if !refs.is_empty()
+        && !refs
+            .iter()
+            .any(|e| sets.iter().any(|s| s.action == e.action))
+    {
+        let names: Vec<String> = model
+            .actions
+            .iter()
+            .map(|a| format!("`{}`", a.name.node))
+            .collect();
+        return Err(problem(
+            "capel::score::action",
+            format!(
+                "no action of the model ({}) is an action of the experiences in `{}`",
+                names.join(", "),
+                args.data.display()
+            ),
+            "score a model whose actions are the domain's (such as `capel learn-rules` writes)",
+        ));
+    }
+    let header = &model.header;
+    let opts = EvalOptions {
+        alpha: args
+            .alpha
+            .or(header.alpha.as_ref().map(|a| a.node.0))
+            .unwrap_or(0.5),
+        p_min: args
+            .p_min
+            .or(header.p_min.as_ref().map(|a| a.node.0))
+            .unwrap_or(1e-10),
+        binding: args.binding,
+        default: args.default,
+        ..EvalOptions::default()
+    };
+    Ok(score_model(&sets, &refs, &symbols, &opts))
+}
