@@ -34,7 +34,7 @@ pub const GRASPABLE: &str = "graspable";
 
 /// A planning task to export with [`ppddl_problem`].
 #[derive(Clone, Debug, Default)]
-pub struct Task {
+pub struct PpddlTask {
     pub name: String,
     /// Every object, in the scenario's order.
     pub objects: Vec<String>,
@@ -48,7 +48,7 @@ pub struct Task {
     pub max_actions: usize,
 }
 
-impl Task {
+impl PpddlTask {
     /// Scenario task `name` of `scene`: its objects, the graspable ones and the settled
     /// state of configuration `config` (an index into the scene's configurations).
     pub fn of_scene(
@@ -57,9 +57,9 @@ impl Task {
         config: usize,
         goal: Conjunction,
         max_actions: usize,
-    ) -> Result<Task, SimError> {
+    ) -> Result<PpddlTask, SimError> {
         let world = scene.world(config)?;
-        Ok(Task {
+        Ok(PpddlTask {
             name: name.to_string(),
             objects: scene.objects.iter().map(|o| o.name.clone()).collect(),
             graspable: scene
@@ -613,7 +613,7 @@ fn split_atom(a: &str) -> Option<(&str, Vec<&str>)> {
 /// typed objects, the graspable ones and the non-type atoms as the initial state, the
 /// goal with a reward of 1 for reaching it, and the task's action limit as a horizon
 /// comment (PPDDL has no horizon).
-pub fn ppddl_problem(task: &Task, domain: &Domain, domain_name: &str) -> String {
+pub fn ppddl_problem(task: &PpddlTask, domain: &Domain, domain_name: &str) -> String {
     let types: Vec<&str> = domain.types.iter().map(|t| t.node.as_str()).collect();
     let typed = !types.is_empty();
     let mut obj_type: Vec<(String, String)> = Vec::new();

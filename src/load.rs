@@ -9,7 +9,7 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::check::{Binding, check_bound};
+use crate::check::{ScenarioBinding, check_bound};
 use crate::logic::Symbols;
 use crate::syntax::ast::{Domain, File, Model, Scenario};
 use crate::syntax::{Diagnostics, Problem, Source, Span, parse_file, parse_partial, source};
@@ -195,7 +195,7 @@ fn check_loaded_bound(
     l: &Loaded,
     explicit: Option<&Domain>,
     given: &[&Loaded],
-) -> (Option<Domain>, Diagnostics, Option<Binding>) {
+) -> (Option<Domain>, Diagnostics, Option<ScenarioBinding>) {
     let mut diags = Diagnostics::default();
     let domain = match domain_ref(&l.file) {
         None => None,
@@ -332,7 +332,7 @@ pub struct CheckedScenario {
     pub domain: Domain,
     /// The scenario file; relative URDF paths are relative to its directory.
     pub path: PathBuf,
-    pub binding: Binding,
+    pub binding: ScenarioBinding,
     /// The domain's symbols, interned.
     pub symbols: Symbols,
     /// The scenario's text, for diagnostics found later (settle checks).

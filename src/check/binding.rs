@@ -1,7 +1,7 @@
 //! Binding a scenario to its URDF files: each model's URDF read once, each object's link
 //! and joint found in it, every object a lock, relation, block or configuration names
 //! resolved to its index. `check` reports what does not resolve; `sim` builds its world
-//! from the [`Binding`] and validates nothing again.
+//! from the [`ScenarioBinding`] and validates nothing again.
 
 use std::path::{Path, PathBuf};
 
@@ -106,7 +106,7 @@ pub struct BoundConfig {
 
 /// A scenario whose every name resolves: what the simulator builds its world from.
 #[derive(Clone, Debug)]
-pub struct Binding {
+pub struct ScenarioBinding {
     pub models: Vec<UrdfModel>,
     /// By scenario object order.
     pub objects: Vec<BoundObject>,
@@ -117,7 +117,7 @@ pub struct Binding {
     pub configs: Vec<BoundConfig>,
 }
 
-impl Binding {
+impl ScenarioBinding {
     /// The model an object belongs to.
     pub fn model_of(&self, object: usize) -> &UrdfModel {
         &self.models[self.objects[object].model]
@@ -307,7 +307,7 @@ pub(super) fn bind_object(
 /// Binds `s` (read from `path`) to its URDF files: every problem of its models, links,
 /// joints and object names, or the binding. `check` reports the same problems with the
 /// scenario's other checks; this is for a scenario that was not checked.
-pub fn bind(s: &Scenario, path: &Path) -> Result<Binding, Vec<Problem>> {
+pub fn bind(s: &Scenario, path: &Path) -> Result<ScenarioBinding, Vec<Problem>> {
     let base = path.parent().unwrap_or(Path::new("."));
     let mut problems = Vec::new();
     let models = read_models(s, base);
@@ -344,7 +344,7 @@ pub fn bind(s: &Scenario, path: &Path) -> Result<Binding, Vec<Problem>> {
     if !problems.is_empty() {
         return Err(problems);
     }
-    Ok(Binding {
+    Ok(ScenarioBinding {
         models,
         objects,
         ..names
@@ -354,7 +354,7 @@ pub fn bind(s: &Scenario, path: &Path) -> Result<Binding, Vec<Problem>> {
 /// Resolves the object names of locks, relations, blocks and configurations (`None` if
 /// any is not an object of the scenario, or a lock holds an object without a joint), given the bound objects (`objects`, in scenario
 /// order; fewer of them means the scenario was not bound).
-pub(super) fn resolve_names(s: &Scenario, objects: &[BoundObject]) -> Option<Binding> {
+pub(super) fn resolve_names(s: &Scenario, objects: &[BoundObject]) -> Option<ScenarioBinding> {
     if objects.len() != s.objects.len() {
         return None;
     }
@@ -416,7 +416,7 @@ pub(super) fn resolve_names(s: &Scenario, objects: &[BoundObject]) -> Option<Bin
             poses,
         });
     }
-    Some(Binding {
+    Some(ScenarioBinding {
         models: Vec::new(),
         objects: objects.to_vec(),
         locks,

@@ -6,7 +6,7 @@
 
 use std::collections::BTreeSet;
 
-use super::binding::{Binding, PART_OF, SimPredicate};
+use super::binding::{PART_OF, ScenarioBinding, SimPredicate};
 use super::{Checker, list};
 use crate::syntax::Problem;
 use crate::syntax::ast::{CollectPlan, Domain, JointBound, Scenario};
@@ -51,14 +51,14 @@ fn range(lo: f64, hi: f64) -> String {
 
 impl Checker {
     /// Every check of a scenario that needs its binding.
-    pub(super) fn mechanics(&mut self, s: &Scenario, d: &Domain, b: &Binding) {
+    pub(super) fn mechanics(&mut self, s: &Scenario, d: &Domain, b: &ScenarioBinding) {
         self.thresholds(s, b);
         self.config_limits(s, b);
         self.locks_release(s, b);
         self.simulated_predicates(s, d, b);
     }
 
-    fn thresholds(&mut self, s: &Scenario, b: &Binding) {
+    fn thresholds(&mut self, s: &Scenario, b: &ScenarioBinding) {
         for (i, o) in s.objects.iter().enumerate() {
             let limits = b.joint_limits(i);
             let joint = o.joint.as_ref().map_or("", |j| j.node.as_str());
@@ -113,7 +113,7 @@ impl Checker {
         }
     }
 
-    fn config_limits(&mut self, s: &Scenario, b: &Binding) {
+    fn config_limits(&mut self, s: &Scenario, b: &ScenarioBinding) {
         for c in &s.configs {
             for j in &c.joints {
                 let Some(i) = s.objects.iter().position(|o| o.name.node == j.object.node) else {
@@ -148,7 +148,7 @@ impl Checker {
     /// while it holds: a `jointOpen`/`jointClosed` literal on an object that is not itself
     /// held for good, or a `blocked`/`blocking` literal. Objects held for good are found as
     /// a greatest fixed point, so two locks that wait on each other are caught too.
-    fn locks_release(&mut self, s: &Scenario, b: &Binding) {
+    fn locks_release(&mut self, s: &Scenario, b: &ScenarioBinding) {
         let can_release = |l: &super::binding::BoundLock, frozen: &BTreeSet<usize>| {
             l.condition
                 .iter()
@@ -258,7 +258,7 @@ impl Checker {
 
     /// The predicates the simulator computes for this scenario must be declared with their
     /// arity; a domain predicate that no state of the scenario can hold is a warning.
-    fn simulated_predicates(&mut self, s: &Scenario, d: &Domain, b: &Binding) {
+    fn simulated_predicates(&mut self, s: &Scenario, d: &Domain, b: &ScenarioBinding) {
         let mut computed: Vec<(&str, usize, &str)> = Vec::new();
         let any = |f: &dyn Fn(usize) -> bool| (0..s.objects.len()).any(f);
         for p in SimPredicate::ALL {

@@ -16,8 +16,8 @@ use std::collections::HashMap;
 use std::path::Path;
 
 pub use binding::{
-    Binding, BoundBlock, BoundConfig, BoundLock, BoundObject, PART_OF, SimPredicate, UrdfModel,
-    bind,
+    BoundBlock, BoundConfig, BoundLock, BoundObject, PART_OF, ScenarioBinding, SimPredicate,
+    UrdfModel, bind,
 };
 pub use mechanics::{MAX_FORCE_LIMIT, MAX_FORCE_RATE, MAX_MIN_SPEED, MAX_TIME_LIMIT};
 pub use model::STRATEGIES;
@@ -40,7 +40,7 @@ pub fn check_bound(
     domain: Option<&Domain>,
     path: &Path,
     src: &Source,
-) -> (Diagnostics, Option<Binding>) {
+) -> (Diagnostics, Option<ScenarioBinding>) {
     let mut c = Checker {
         src: src.clone(),
         problems: Vec::new(),
@@ -69,7 +69,7 @@ struct Checker {
     /// Checking a model read from libPRADA (`:strategy libprada`).
     libprada: bool,
     /// A scenario's binding to its URDF files, when every name resolved.
-    binding: Option<Binding>,
+    binding: Option<ScenarioBinding>,
 }
 
 impl Checker {

@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use super::binding::{self, Binding};
+use super::binding::{self, ScenarioBinding};
 use super::{Checker, closest, list};
 use crate::syntax::Problem;
 use crate::syntax::ast::{Conjunction, Domain, Ident, Literal, Scenario};
@@ -214,7 +214,7 @@ impl Checker {
         if models.len() == s.models.len()
             && let Some(names) = binding::resolve_names(s, &bound)
         {
-            let b = Binding { models, ..names };
+            let b = ScenarioBinding { models, ..names };
             self.mechanics(s, d, &b);
             self.binding = Some(b);
         }

@@ -16,7 +16,7 @@ use std::path::{Path, PathBuf};
 
 use crate::experience::{read_experiences, to_jsonl};
 use crate::libprada::{
-    Kind, detect, domain_to_symbols, experiences_to_sas, model_to_prada, prada_to_model,
+    FileKind, detect, domain_to_symbols, experiences_to_sas, model_to_prada, prada_to_model,
     sas_to_experiences, symbols_to_domain,
 };
 use crate::load::{load_domain, load_model, read_text};
@@ -103,7 +103,7 @@ pub fn run(args: &Args) -> miette::Result<()> {
         )
     })?;
     match kind {
-        Kind::CapelModel => {
+        FileKind::CapelModel => {
             let (m, d) = load_model(input, domain)?;
             let (prada, n) = model_to_prada(&m)?;
             notes(&n);
@@ -121,7 +121,7 @@ pub fn run(args: &Args) -> miette::Result<()> {
                 write(s, &domain_to_symbols(&d, &actions))?;
             }
         }
-        Kind::PradaRules => {
+        FileKind::PradaRules => {
             let d = need_domain(domain, "reading libPRADA rules")?;
             let (m, n) = prada_to_model(&text, &d, &stem(out))?;
             notes(&n);
@@ -132,7 +132,7 @@ pub fn run(args: &Args) -> miette::Result<()> {
             diags.into_result(())?;
             write(out, &printed)?;
         }
-        Kind::CapelExperiences => {
+        FileKind::CapelExperiences => {
             let d = domain.map(load_domain).transpose()?;
             let template = d
                 .as_ref()
@@ -151,7 +151,7 @@ pub fn run(args: &Args) -> miette::Result<()> {
                 write(s, &domain_to_symbols(&d, &actions))?;
             }
         }
-        Kind::PradaExperiences => {
+        FileKind::PradaExperiences => {
             let exps = sas_to_experiences(&text)?;
             let jsonl = to_jsonl(&exps).map_err(|e| {
                 problem(
@@ -162,7 +162,7 @@ pub fn run(args: &Args) -> miette::Result<()> {
             })?;
             write(out, &jsonl)?;
         }
-        Kind::CapelDomain => {
+        FileKind::CapelDomain => {
             let d = load_domain(input)?;
             let actions: Vec<(String, usize)> = d
                 .actions
@@ -171,7 +171,7 @@ pub fn run(args: &Args) -> miette::Result<()> {
                 .collect();
             write(out, &domain_to_symbols(&d, &actions))?;
         }
-        Kind::PradaSymbols => {
+        FileKind::PradaSymbols => {
             let d = symbols_to_domain(&text, &stem(out))?;
             let path = out.display().to_string();
             let printed = print_checked(&File::Domain(d), &path).map_err(Diagnostics::from)?;

@@ -5,7 +5,7 @@
 
 use std::path::PathBuf;
 
-use crate::diff::{Kind, Tolerance, diff_paths};
+use crate::diff::{Change, Tolerance, diff_paths};
 
 use super::{Format, parse};
 
@@ -56,9 +56,9 @@ pub fn run(args: &Args) -> miette::Result<bool> {
             .iter()
             .map(|e| {
                 let kind = match e.kind {
-                    Kind::Added => "added",
-                    Kind::Removed => "removed",
-                    Kind::Changed => "changed",
+                    Change::Added => "added",
+                    Change::Removed => "removed",
+                    Change::Changed => "changed",
                 };
                 serde_json::json!({ "kind": kind, "scope": e.scope, "what": e.what })
             })

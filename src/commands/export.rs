@@ -4,7 +4,7 @@
 
 use std::path::PathBuf;
 
-use crate::export::{Task, ppddl_domain, ppddl_domain_name, ppddl_problem};
+use crate::export::{PpddlTask, ppddl_domain, ppddl_domain_name, ppddl_problem};
 use crate::load::load_model;
 use crate::plan::task_of;
 
@@ -86,7 +86,8 @@ pub fn run(args: &Args) -> miette::Result<()> {
     };
     for t in &names {
         let (config, goal, max_actions) = task_of(&sc, Some(t), None, None)?;
-        let exported = Task::of_scene(&scene, t, scene.config_index(&config)?, goal, max_actions)?;
+        let exported =
+            PpddlTask::of_scene(&scene, t, scene.config_index(&config)?, goal, max_actions)?;
         let file = if task.is_some() {
             "problem.pddl".to_string()
         } else {

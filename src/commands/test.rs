@@ -4,7 +4,7 @@
 
 use std::path::PathBuf;
 
-use crate::expect::{self, Outcome, Snapshots, report};
+use crate::expect::{self, Snapshots, Verdict, report};
 use crate::load::load_scenario;
 
 use super::{Format, write_file};
@@ -51,7 +51,7 @@ pub fn run(args: &Args) -> miette::Result<bool> {
     } else {
         Snapshots::Check
     };
-    let mut outcomes: Vec<Outcome> = Vec::new();
+    let mut outcomes: Vec<Verdict> = Vec::new();
     for f in &files {
         let (scenario, domain, _) = load_scenario(f, args.domain.as_deref())?;
         let mut got = expect::run(&scenario, &domain, f, args.filter.as_deref(), snapshots)?;

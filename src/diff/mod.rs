@@ -39,18 +39,18 @@ impl Default for Tolerance {
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
-pub enum Kind {
+pub enum Change {
     Added,
     Removed,
     Changed,
 }
 
-impl Kind {
+impl Change {
     fn sigil(self) -> char {
         match self {
-            Kind::Added => '+',
-            Kind::Removed => '-',
-            Kind::Changed => '~',
+            Change::Added => '+',
+            Change::Removed => '-',
+            Change::Changed => '~',
         }
     }
 }
@@ -58,7 +58,7 @@ impl Kind {
 /// One difference: where it is (`scope`, e.g. `c3 ~ c4 / rule (c3 ?x) ...`) and what.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Entry {
-    pub kind: Kind,
+    pub kind: Change,
     pub scope: String,
     pub what: String,
 }
@@ -73,7 +73,7 @@ impl ModelDiff {
         self.entries.is_empty()
     }
 
-    fn push(&mut self, kind: Kind, scope: &str, what: String) {
+    fn push(&mut self, kind: Change, scope: &str, what: String) {
         self.entries.push(Entry {
             kind,
             scope: scope.to_string(),
@@ -107,8 +107,8 @@ pub fn diff_models(a: &Model, b: &Model, tol: Tolerance) -> ModelDiff {
     for (ia, ib) in pairs {
         match (ia.map(|i| &a.actions[i]), ib.map(|j| &b.actions[j])) {
             (Some(x), Some(y)) => action(&mut d, x, y, tol),
-            (Some(x), None) => d.push(Kind::Removed, "", format!("action {}", action_head(x))),
-            (None, Some(y)) => d.push(Kind::Added, "", format!("action {}", action_head(y))),
+            (Some(x), None) => d.push(Change::Removed, "", format!("action {}", action_head(x))),
+            (None, Some(y)) => d.push(Change::Added, "", format!("action {}", action_head(y))),
             (None, None) => {}
         }
     }
@@ -177,7 +177,7 @@ fn header(d: &mut ModelDiff, a: &Model, b: &Model) {
     ];
     for (key, x, y) in fields {
         if x != y {
-            d.push(Kind::Changed, "", format!("{key} {x} -> {y}"));
+            d.push(Change::Changed, "", format!("{key} {x} -> {y}"));
         }
     }
 }
@@ -268,7 +268,7 @@ fn action(d: &mut ModelDiff, x: &LearnedAction, y: &LearnedAction, tol: Toleranc
         let angle = angle_deg(direction(x), direction(y));
         if angle > tol.angle_deg {
             d.push(
-                Kind::Changed,
+                Change::Changed,
                 &scope,
                 format!("direction turned by {angle:.1} degrees"),
             );
@@ -278,7 +278,7 @@ fn action(d: &mut ModelDiff, x: &LearnedAction, y: &LearnedAction, tol: Toleranc
     if count(x) != count(y) {
         let show = |c: Option<u64>| c.map_or("-".to_string(), |c| c.to_string());
         d.push(
-            Kind::Changed,
+            Change::Changed,
             &scope,
             format!(":experiences {} -> {}", show(count(x)), show(count(y))),
         );
@@ -295,12 +295,12 @@ fn action(d: &mut ModelDiff, x: &LearnedAction, y: &LearnedAction, tol: Toleranc
                 rb,
                 tol,
             ),
-            None => d.push(Kind::Removed, &scope, format!("rule {}", rule_label(ra))),
+            None => d.push(Change::Removed, &scope, format!("rule {}", rule_label(ra))),
         }
     }
     for (key, rb) in &kb {
         if !ka.contains_key(key) {
-            d.push(Kind::Added, &scope, format!("rule {}", rule_label(rb)));
+            d.push(Change::Added, &scope, format!("rule {}", rule_label(rb)));
         }
     }
     match (
@@ -308,8 +308,8 @@ fn action(d: &mut ModelDiff, x: &LearnedAction, y: &LearnedAction, tol: Toleranc
         y.default.as_ref().map(|r| &r.outcomes),
     ) {
         (Some(oa), Some(ob)) => outcomes_plain(d, &format!("{scope} / default"), oa, ob, tol),
-        (Some(_), None) => d.push(Kind::Removed, &scope, "default rule".to_string()),
-        (None, Some(_)) => d.push(Kind::Added, &scope, "default rule".to_string()),
+        (Some(_), None) => d.push(Change::Removed, &scope, "default rule".to_string()),
+        (None, Some(_)) => d.push(Change::Added, &scope, "default rule".to_string()),
         (None, None) => {}
     }
 }
@@ -454,14 +454,14 @@ fn compare_outcomes(
         match kb.get(&key) {
             Some(&pb) if (pa.quantized() - pb).abs() > tol.probability => {
                 d.push(
-                    Kind::Changed,
+                    Change::Changed,
                     scope,
                     format!("outcome {}: {} -> {}", label(o), pa, Real(pb)),
                 );
             }
             Some(_) => {}
             None => d.push(
-                Kind::Removed,
+                Change::Removed,
                 scope,
                 format!("outcome ({} {})", pa, label(o)),
             ),
@@ -470,7 +470,7 @@ fn compare_outcomes(
     for o in ob {
         if !ka.contains_key(&outcome_key(o, nb)) {
             d.push(
-                Kind::Added,
+                Change::Added,
                 scope,
                 format!("outcome ({} {})", o.probability.node, label(o)),
             );

@@ -1,6 +1,6 @@
 //! Domain tests (`capel test`): a scenario's expectations run in the simulator. Step
 //! after `sim` and `plan`: each expectation (and the implicit settle check of every
-//! configuration) becomes an [`Outcome`] with what was observed, which [`report`] turns
+//! configuration) becomes a [`Verdict`] with what was observed, which [`report`] turns
 //! into text, JSON or JUnit XML.
 //!
 //! Trial `t` of an expectation draws its direction noise (and, for `never`, its direction)
@@ -35,7 +35,7 @@ use crate::syntax::{Diagnostics, print_atom, print_checked};
 
 /// What became of one expectation.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
-pub struct Outcome {
+pub struct Verdict {
     pub scenario: String,
     pub name: String,
     /// `effect`, `never`, `plan`, `snapshot` or `settle`.
@@ -53,7 +53,7 @@ pub struct Outcome {
     pub detail: Vec<String>,
 }
 
-impl Outcome {
+impl Verdict {
     pub fn rate(&self) -> f64 {
         if self.trials == 0 {
             0.0
@@ -72,7 +72,7 @@ pub enum Snapshots {
     Accept,
 }
 
-/// Why expectations could not be run at all (a failed expectation is an [`Outcome`]).
+/// Why expectations could not be run at all (a failed expectation is a [`Verdict`]).
 #[derive(Debug, thiserror::Error, miette::Diagnostic)]
 pub enum ExpectError {
     #[error(transparent)]
@@ -137,7 +137,7 @@ pub fn run(
     path: &Path,
     filter: Option<&str>,
     snapshots: Snapshots,
-) -> Result<Vec<Outcome>, ExpectError> {
+) -> Result<Vec<Verdict>, ExpectError> {
     let scene = Scene::load(scenario, path)?;
     let wanted = |name: &str| filter.is_none_or(|f| name.contains(f));
     let mut jobs = Vec::new();
@@ -202,8 +202,8 @@ fn counted(seen: Vec<String>) -> Vec<(String, usize)> {
 }
 
 impl Context<'_> {
-    fn outcome(&self, name: &str, kind: &str) -> Outcome {
-        Outcome {
+    fn outcome(&self, name: &str, kind: &str) -> Verdict {
+        Verdict {
             scenario: self.scenario.name.node.clone(),
             name: name.to_string(),
             kind: kind.to_string(),
@@ -216,7 +216,7 @@ impl Context<'_> {
         }
     }
 
-    fn settle(&self, config: usize) -> Outcome {
+    fn settle(&self, config: usize) -> Verdict {
         let c = &self.scenario.configs[config];
         let tolerance = c
             .settle_tolerance
@@ -269,7 +269,7 @@ impl Context<'_> {
         seed.map_or(self.scene.seed, |s| s.node)
     }
 
-    fn expectation(&self, e: &Expectation) -> Result<Outcome, ExpectError> {
+    fn expectation(&self, e: &Expectation) -> Result<Verdict, ExpectError> {
         let mut out = self.outcome(&e.name.node, e.body.kind());
         match &e.body {
             Expect::Effect {
@@ -388,7 +388,7 @@ impl Context<'_> {
 
     fn plan(
         &self,
-        out: &mut Outcome,
+        out: &mut Verdict,
         task: &str,
         model: &str,
         trials: u64,
@@ -435,7 +435,7 @@ impl Context<'_> {
     #[expect(clippy::too_many_arguments, reason = "the snapshot's settings")]
     fn snapshot(
         &self,
-        out: &mut Outcome,
+        out: &mut Verdict,
         file: &str,
         strategy: Strategy,
         k: usize,

@@ -2,11 +2,11 @@
 
 use std::fmt::Write as _;
 
-use super::Outcome;
+use super::Verdict;
 
 /// One block per outcome: `PASS`/`FAIL`, name, observed rate and requirement, then what
 /// was seen with its count and any detail, indented; a summary line last.
-pub fn text(outcomes: &[Outcome]) -> String {
+pub fn text(outcomes: &[Verdict]) -> String {
     let mut t = String::new();
     for o in outcomes {
         let _ = writeln!(
@@ -37,8 +37,8 @@ pub fn text(outcomes: &[Outcome]) -> String {
     t
 }
 
-/// A JSON array of outcomes (fields as in [`Outcome`], plus `rate`).
-pub fn json(outcomes: &[Outcome]) -> String {
+/// A JSON array of outcomes (fields as in [`Verdict`], plus `rate`).
+pub fn json(outcomes: &[Verdict]) -> String {
     let values: Vec<serde_json::Value> = outcomes
         .iter()
         .map(|o| {
@@ -63,12 +63,12 @@ fn xml_escape(s: &str) -> String {
 
 /// JUnit XML: one `<testsuite>` per scenario, one `<testcase>` per outcome, a
 /// `<failure>` with the report's lines for a failed one.
-pub fn junit(outcomes: &[Outcome]) -> String {
+pub fn junit(outcomes: &[Verdict]) -> String {
     let mut t = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites>\n");
     let mut scenarios: Vec<&str> = outcomes.iter().map(|o| o.scenario.as_str()).collect();
     scenarios.dedup();
     for sc in scenarios {
-        let mine: Vec<&Outcome> = outcomes.iter().filter(|o| o.scenario == sc).collect();
+        let mine: Vec<&Verdict> = outcomes.iter().filter(|o| o.scenario == sc).collect();
         let failures = mine.iter().filter(|o| !o.passed).count();
         let _ = writeln!(
             t,

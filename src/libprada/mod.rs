@@ -73,7 +73,7 @@ impl LibpradaError {
 
 /// What a text file holds, judged by its content.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Kind {
+pub enum FileKind {
     /// A capel model (`(model ...`).
     CapelModel,
     /// A capel domain (`(domain ...`).
@@ -89,7 +89,7 @@ pub enum Kind {
 }
 
 /// The kind of `text` (`None` when it is none of them).
-pub fn detect(text: &str) -> Option<Kind> {
+pub fn detect(text: &str) -> Option<FileKind> {
     let body: Vec<&str> = text
         .lines()
         .map(str::trim)
@@ -97,26 +97,26 @@ pub fn detect(text: &str) -> Option<Kind> {
         .collect();
     let first = body.first()?;
     if first.starts_with("(model") {
-        return Some(Kind::CapelModel);
+        return Some(FileKind::CapelModel);
     }
     if first.starts_with("(domain") {
-        return Some(Kind::CapelDomain);
+        return Some(FileKind::CapelDomain);
     }
     if first.starts_with('{') {
-        return Some(Kind::CapelExperiences);
+        return Some(FileKind::CapelExperiences);
     }
     if body.contains(&"ACTION:") {
-        return Some(Kind::PradaRules);
+        return Some(FileKind::PradaRules);
     }
     let symbol_line = |l: &&str| {
         let w: Vec<&str> = l.split_whitespace().collect();
         w.len() >= 3 && w[1].parse::<usize>().is_ok() && !w[0].contains('(')
     };
     if body.iter().all(|l| symbol_line(l) || l.starts_with('[')) {
-        return Some(Kind::PradaSymbols);
+        return Some(FileKind::PradaSymbols);
     }
     if first.contains('(') || first.is_empty() {
-        return Some(Kind::PradaExperiences);
+        return Some(FileKind::PradaExperiences);
     }
     None
 }

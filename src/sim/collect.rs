@@ -23,14 +23,14 @@ use crate::experience::Experience;
 
 /// A collected dataset and what it cost.
 #[derive(Clone, Debug)]
-pub struct Dataset {
+pub struct Collection {
     pub experiences: Vec<Experience>,
     /// Physics steps taken by the actions (settling of configurations excluded).
     pub steps: u64,
     pub elapsed: Duration,
 }
 
-impl Dataset {
+impl Collection {
     /// One JSON object per line, in index order.
     pub fn to_jsonl(&self) -> Result<String, SimError> {
         let mut out = String::new();
@@ -146,7 +146,7 @@ pub fn chains(n: u64, seed: u64, chain: f64) -> Vec<(u64, u64)> {
 
 /// Collects `n` experiences of dataset `seed` in parallel (chain by chain, see
 /// [`chains`]) on rayon's current pool; a progress bar shows on a terminal.
-pub fn collect(scene: &Scene, n: u64, seed: u64) -> Result<Dataset, SimError> {
+pub fn collect(scene: &Scene, n: u64, seed: u64) -> Result<Collection, SimError> {
     let start = Instant::now();
     let bar = if std::io::stderr().is_terminal() {
         ProgressBar::with_draw_target(Some(n), ProgressDrawTarget::stderr())
@@ -170,7 +170,7 @@ pub fn collect(scene: &Scene, n: u64, seed: u64) -> Result<Dataset, SimError> {
     bar.finish_and_clear();
     let results: Vec<(Experience, u64)> = chunks.into_iter().flatten().collect();
     let steps = results.iter().map(|(_, s)| s).sum();
-    Ok(Dataset {
+    Ok(Collection {
         experiences: results.into_iter().map(|(e, _)| e).collect(),
         steps,
         elapsed: start.elapsed(),

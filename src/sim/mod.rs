@@ -18,7 +18,7 @@ mod world;
 
 pub use crate::check::{PART_OF, SimPredicate};
 pub use abstraction::{effect, holds, relational_state};
-pub use collect::{Dataset, collect, experience_rng, record, run_experience};
+pub use collect::{Collection, collect, experience_rng, record, run_experience};
 pub use controller::{ActionSettings, Trace, execute, perturb};
 pub use error::SimError;
 pub use render::render;

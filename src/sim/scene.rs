@@ -1,4 +1,4 @@
-//! Scene loading: a checked scenario's [`Binding`] becomes one rapier world with the
+//! Scene loading: a checked scenario's [`ScenarioBinding`] becomes one rapier world with the
 //! scenario's objects, mechanisms and static relations ([`Scene`]); each named
 //! configuration is set and settled once, and [`Scene::world`] hands a copy of it
 //! ([`World`]) to the controller.
@@ -13,7 +13,7 @@ use super::mechanism::{BlockRule, LockRule};
 pub use super::urdf::JointKind;
 use super::urdf::{self, JointBinding};
 use super::world::{Physics, World};
-use crate::check::{Binding, BoundConfig, bind};
+use crate::check::{BoundConfig, ScenarioBinding, bind};
 use crate::load::CheckedScenario;
 use crate::syntax::ast::{JointBound, Scenario};
 use crate::syntax::{Diagnostics, Problem};
@@ -122,7 +122,7 @@ impl Scene {
     }
 
     /// Builds the world of `scenario` from its binding and settles every configuration.
-    pub fn build(scenario: &Scenario, binding: &Binding) -> Result<Scene, SimError> {
+    pub fn build(scenario: &Scenario, binding: &ScenarioBinding) -> Result<Scene, SimError> {
         if binding.objects.len() != scenario.objects.len() {
             return Err(SimError::Binding(Diagnostics::from(
                 Problem::error(

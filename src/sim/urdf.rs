@@ -1,4 +1,4 @@
-//! URDF binding in the world: a [`Binding`]'s models inserted into rapier (multibody
+//! URDF binding in the world: a [`ScenarioBinding`]'s models inserted into rapier (multibody
 //! joints for articulations, impulse joints for free bodies), their `<dynamics>` applied,
 //! and each scenario object tied to its body and joint.
 //!
@@ -10,7 +10,7 @@ use rapier3d_urdf::{UrdfLoaderOptions, UrdfMultibodyOptions, UrdfRobot, urdf_rs}
 
 use super::error::SimError;
 use super::world::Physics;
-use crate::check::{Binding, UrdfModel};
+use crate::check::{ScenarioBinding, UrdfModel};
 
 /// How a bound object's joint moves.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -43,7 +43,10 @@ pub(crate) struct InsertedModel {
 }
 
 /// Inserts every model of `binding` into `physics`, in scenario order.
-pub(crate) fn insert_models(binding: &Binding, physics: &mut Physics) -> Vec<InsertedModel> {
+pub(crate) fn insert_models(
+    binding: &ScenarioBinding,
+    physics: &mut Physics,
+) -> Vec<InsertedModel> {
     binding
         .models
         .iter()
@@ -102,7 +105,7 @@ impl InsertedModel {
 
 /// The body of object `object` and its joint binding.
 pub(crate) fn bind_object(
-    binding: &Binding,
+    binding: &ScenarioBinding,
     inserted: &[InsertedModel],
     object: usize,
     physics: &Physics,

@@ -19,7 +19,7 @@ use std::process::Command;
 use capel::diff::{Tolerance, diff_models};
 use capel::experience::{Experience, read_examples, read_experiences};
 use capel::libprada::{
-    Kind, detect, domain_to_symbols, experiences_to_sas, model_to_prada, prada_to_model,
+    FileKind, detect, domain_to_symbols, experiences_to_sas, model_to_prada, prada_to_model,
     sas_to_experiences, symbols_to_domain,
 };
 use capel::logic::Symbols;
@@ -63,7 +63,7 @@ fn libprada_data_reads_as_the_jsonl_beside_it_and_round_trips() {
     let Some(peer) = peer() else { return };
     for set in SETS {
         let dat = std::fs::read_to_string(peer.join(set).join("data.dat")).unwrap();
-        assert_eq!(detect(&dat), Some(Kind::PradaExperiences));
+        assert_eq!(detect(&dat), Some(FileKind::PradaExperiences));
         let read = sas_to_experiences(&dat).unwrap();
         let (jsonl, _) = read_experiences(&peer.join(set).join("data.jsonl")).unwrap();
         let want: Vec<_> = jsonl.iter().map(|(e, _)| key(e)).collect();
@@ -135,7 +135,7 @@ fn libprada_rules_convert_to_models_that_score_identically() {
     for set in SETS {
         let prada = peer.join(set).join("libprada.rules");
         let text = std::fs::read_to_string(&prada).unwrap();
-        assert_eq!(detect(&text), Some(Kind::PradaRules));
+        assert_eq!(detect(&text), Some(FileKind::PradaRules));
         let (model, notes) = prada_to_model(&text, &domain, set).unwrap();
         // Every libPRADA rule here has at most one deictic variable: read exactly.
         assert!(notes.iter().all(|n| !n.contains("deictic")), "{notes:?}");
@@ -187,7 +187,7 @@ fn libprada_rules_convert_to_models_that_score_identically() {
 
 fn round_trip(model: &Model) -> Model {
     let (text, _) = model_to_prada(model).unwrap();
-    assert_eq!(detect(&text), Some(Kind::PradaRules));
+    assert_eq!(detect(&text), Some(FileKind::PradaRules));
     let domain = read_domain(&root().join("domains/furniture/domain.capel"));
     let (back, _) = prada_to_model(&text, &domain, "back").unwrap();
     back
@@ -241,7 +241,7 @@ fn libprada_rule_files_from_the_peer_round_trip_through_capel() {
 fn symbols_convert_to_a_domain_and_back() {
     let Some(peer) = peer() else { return };
     let text = std::fs::read_to_string(peer.join("train100/symbols.dat")).unwrap();
-    assert_eq!(detect(&text), Some(Kind::PradaSymbols));
+    assert_eq!(detect(&text), Some(FileKind::PradaSymbols));
     let d = symbols_to_domain(&text, "push").unwrap();
     assert_eq!(d.actions.len(), 2, "push and pull, once each");
     assert_eq!(d.predicates.len(), 12);

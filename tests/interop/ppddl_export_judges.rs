@@ -19,7 +19,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use capel::export::{Task, ppddl_domain, ppddl_domain_name, ppddl_problem};
+use capel::export::{PpddlTask, ppddl_domain, ppddl_domain_name, ppddl_problem};
 use capel::logic::State;
 use capel::plan::{Planner, PradaParams, plan, successors};
 use capel::sim::Scene;
@@ -74,7 +74,7 @@ fn read_model(path: &Path) -> Model {
 
 /// One planning task in capel's terms.
 struct Problem {
-    task: Task,
+    task: PpddlTask,
     /// Solve with the planner and compare with Fast Downward.
     fd: bool,
     /// Step with pddlgym to the goal.
@@ -209,7 +209,7 @@ fn scenario_problems(path: &Path, step: bool) -> Vec<Problem> {
     sc.tasks
         .iter()
         .map(|t| Problem {
-            task: Task::of_scene(
+            task: PpddlTask::of_scene(
                 &scene,
                 &t.name.node,
                 scene.config_index(&t.from.node).unwrap(),
@@ -248,7 +248,7 @@ fn latches_problems() -> Vec<Problem> {
         "(partOf o8 o5)",
     ];
     let task = |name: &str, state: &[&str], goal: &str| Problem {
-        task: Task {
+        task: PpddlTask {
             name: name.to_string(),
             objects: objects.clone(),
             graspable: ["o3", "o4", "o7", "o8"].map(String::from).to_vec(),
@@ -374,7 +374,12 @@ fn capel(args: &[&str]) {
 
 /// A Fast Downward plan shorter than capel's must reach the goal with positive
 /// probability under capel's own semantics (all-outcomes reachability).
-fn valid_under_capel(model: &Model, domain: &Domain, t: &Task, fd: &[(String, String)]) -> bool {
+fn valid_under_capel(
+    model: &Model,
+    domain: &Domain,
+    t: &PpddlTask,
+    fd: &[(String, String)],
+) -> bool {
     let objects: Vec<&str> = t.objects.iter().map(String::as_str).collect();
     let grasp: Vec<&str> = t.graspable.iter().map(String::as_str).collect();
     let mut planner = Planner::new(model, domain, &objects, &grasp).unwrap();

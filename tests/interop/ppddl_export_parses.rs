@@ -11,7 +11,7 @@
 
 use std::path::Path;
 
-use capel::export::{Task, decimal, ppddl_domain, ppddl_domain_name, ppddl_problem};
+use capel::export::{PpddlTask, decimal, ppddl_domain, ppddl_domain_name, ppddl_problem};
 use capel::syntax::{parse_domain, parse_formula, parse_model};
 
 fn furniture() -> capel::syntax::ast::Domain {
@@ -85,7 +85,7 @@ fn problem_has_types_graspable_objects_reward_metric_and_horizon() {
         "m",
     )
     .unwrap();
-    let task = Task {
+    let task = PpddlTask {
         name: "open-handle".into(),
         objects: vec!["o1".into(), "o3".into()],
         graspable: vec!["o3".into()],

@@ -7,7 +7,7 @@
     reason = "test code: a failure should stop the run"
 )]
 
-use capel::diff::{Kind, Tolerance, diff_models};
+use capel::diff::{Change, Tolerance, diff_models};
 use capel::syntax::{parse_model, print_model};
 
 const HAND: &str = include_str!("../fixtures/rules/box-handle-hand.rules");
@@ -31,7 +31,7 @@ fn a_hand_edit_is_reported_exactly() {
         .replace("(0.7 (and (not (blocked ?y)) (not (blocking ?x))))\n                 (0.3 (and)))))\n  (action c6", "(0.6 (and (not (blocked ?y)) (not (blocking ?x))))\n                 (0.4 (and)))))\n  (action c6");
     assert_ne!(edited, HAND, "the edit applies");
     let d = diff_models(&model(HAND), &model(&edited), Tolerance::default());
-    let got: Vec<(Kind, &str, &str)> = d
+    let got: Vec<(Change, &str, &str)> = d
         .entries
         .iter()
         .map(|e| (e.kind, e.scope.as_str(), e.what.as_str()))
@@ -41,11 +41,11 @@ fn a_hand_edit_is_reported_exactly() {
         got,
         vec![
             (
-                Kind::Changed,
+                Change::Changed,
                 scope,
                 "outcome (and (not (blocked ?y)) (not (blocking ?x))): 0.7 -> 0.6"
             ),
-            (Kind::Changed, scope, "outcome (and): 0.3 -> 0.4"),
+            (Change::Changed, scope, "outcome (and): 0.3 -> 0.4"),
         ]
     );
     // Within a tolerance of 0.15 the edit is no difference.
@@ -65,7 +65,7 @@ fn a_removed_rule_and_an_added_outcome_are_reported() {
         )
         .replace("  (action c6 :direction (0.0 -1.0 0.0) :experiences 38\n    (rule\n      :action (c6 ?x)\n      :deictic ((?y (and (blocked ?y))))\n      :context (and (blocking ?x) (box ?x))\n      :outcomes ((0.7 (and (not (blocked ?y)) (not (blocking ?x))))\n                 (0.3 (and))))))", "  (action c6 :direction (0.0 -1.0 0.0) :experiences 38))");
     let d = diff_models(&model(HAND), &model(&edited), Tolerance::default());
-    let got: Vec<(Kind, String)> = d
+    let got: Vec<(Change, String)> = d
         .entries
         .iter()
         .map(|e| (e.kind, format!("{} | {}", e.scope, e.what)))
@@ -73,9 +73,9 @@ fn a_removed_rule_and_an_added_outcome_are_reported() {
     assert_eq!(
         got,
         vec![
-            (Kind::Changed, "action c4 / rule (c4 ?x) :context (and (handle ?x) (jointOpen ?x)) | outcome (and): 0.1 -> 0.05".to_string()),
-            (Kind::Added, "action c4 / rule (c4 ?x) :context (and (handle ?x) (jointOpen ?x)) | outcome (0.05 noise)".to_string()),
-            (Kind::Removed, "action c6 | rule (c6 ?x) :deictic ((?y (and (blocked ?y)))) :context (and (blocking ?x) (box ?x))".to_string()),
+            (Change::Changed, "action c4 / rule (c4 ?x) :context (and (handle ?x) (jointOpen ?x)) | outcome (and): 0.1 -> 0.05".to_string()),
+            (Change::Added, "action c4 / rule (c4 ?x) :context (and (handle ?x) (jointOpen ?x)) | outcome (0.05 noise)".to_string()),
+            (Change::Removed, "action c6 | rule (c6 ?x) :deictic ((?y (and (blocked ?y)))) :context (and (blocking ?x) (box ?x))".to_string()),
         ]
     );
 }
