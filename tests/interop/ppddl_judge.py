@@ -35,6 +35,20 @@ from pddlgym.core import _select_operator, get_successor_state  # noqa: E402
 from pddlgym.parser import PDDLDomainParser, PDDLProblemParser  # noqa: E402
 from pddlgym.structs import State  # noqa: E402
 from pddlgym.inference import check_goal  # noqa: E402
+import pddlgym.prolog_interface as _prolog  # noqa: E402
+
+
+def _swipl_output(cmd, _getoutput=_prolog.subprocess.getoutput):
+    """pddlgym reads SWI-Prolog's stdout and stderr together as variable bindings. A
+    swipl that halts while its garbage-collector thread is still busy (under load) adds
+    "The following threads wouldn't die: [gc]" to stderr, which pddlgym then takes for a
+    binding and fails on. Drop that line, and only that one: pddlgym still sees every
+    error and warning."""
+    out = _getoutput(cmd)
+    return "\n".join(line for line in out.split("\n") if "wouldn't die" not in line)
+
+
+_prolog.subprocess.getoutput = _swipl_output
 
 TOL = 1e-6
 HIDDEN = {"=", "graspable"}  # export-only predicates, not part of capel's state
