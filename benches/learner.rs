@@ -1,4 +1,4 @@
-//! Learning NID rule sets with `alpha` chosen by 5-fold cross-validation (what
+//! Learning NID rule sets with `alpha` chosen by k-fold cross-validation (3 folds, what
 //! `capel learn-rules` does by default):
 //!
 //! - `learn_push_world`: the push world of libPRADA's comparison (the first 100, 300 and
