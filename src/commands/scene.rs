@@ -3,7 +3,7 @@
 use std::path::Path;
 
 use crate::load::{CheckedScenario, checked_scenario};
-use crate::sim::{Scene, settle_diagnostics};
+use crate::sim::Scene;
 
 /// Parses, checks and binds `path` (its domain found as for `capel check`), then builds
 /// and settles its scene from the binding (each URDF read once).
@@ -13,13 +13,8 @@ pub fn load_scene(path: &Path, domain: Option<&Path>) -> miette::Result<(Checked
     Ok((checked, scene))
 }
 
-/// [`load_scene`], refusing a scenario with a configuration that does not hold through
-/// settling (it is not what its author set; see `capel check --settle`).
+/// The settled scene of `path`, refused when a configuration does not hold through
+/// settling (see `capel check --settle` and [`crate::sim::settled_scene`]).
 pub fn load_settled_scene(path: &Path, domain: Option<&Path>) -> miette::Result<Scene> {
-    let (checked, scene) = load_scene(path, domain)?;
-    let settle = settle_diagnostics(&scene, &checked);
-    if settle.has_errors() {
-        return Err(settle.into());
-    }
-    Ok(scene)
+    crate::sim::settled_scene(&checked_scenario(path, domain)?)
 }

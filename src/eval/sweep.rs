@@ -16,7 +16,7 @@ use crate::io::write_atomic;
 use crate::load::{CheckedScenario, checked_scenario};
 use crate::logic::Symbols;
 use crate::rules::learn::LearnParams;
-use crate::sim::{Scene, collect, settle_diagnostics};
+use crate::sim::{Scene, collect, settled_scene};
 
 use crate::syntax::{parse_model, print_model};
 
@@ -116,12 +116,7 @@ impl Prepared {
 
 fn prepare(args: &SweepArgs, path: &Path) -> miette::Result<Prepared> {
     let checked = checked_scenario(path, args.domain.as_deref())?;
-    let scene = Scene::new(&checked)?;
-    // A configuration that does not hold through settling is not what its author set.
-    let settle = settle_diagnostics(&scene, &checked);
-    if settle.has_errors() {
-        return Err(settle.into());
-    }
+    let scene = settled_scene(&checked)?;
     let CheckedScenario {
         scenario,
         domain,

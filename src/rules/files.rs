@@ -127,26 +127,21 @@ pub struct SampleOptions<'a> {
     pub seed: u64,
 }
 
-/// A model file's rule sets, with its domain's symbols; problems are `capel::VERB::...`.
+/// A model file's rule sets, with its domain's symbols; `codes` name the problems of a
+/// domain and of a model that do not convert.
 fn model_rule_sets(
     path: &Path,
     domain: Option<&Path>,
-    verb: &'static str,
+    [domain_code, model_code]: [&'static str; 2],
 ) -> Result<(Model, Symbols, Vec<RuleSet>), Diagnostics> {
-    let code = |what| match (verb, what) {
-        ("sample", "domain") => "capel::sample::domain",
-        ("sample", _) => "capel::sample::model",
-        (_, "domain") => "capel::score::domain",
-        _ => "capel::score::model",
-    };
     let (model, domain) = load_model(path, domain)?;
     let mut symbols = Symbols::from_domain(&domain)
-        .map_err(|e| problem(code("domain"), e.to_string(), "fix the domain"))?;
+        .map_err(|e| problem(domain_code, e.to_string(), "fix the domain"))?;
     let mut sets = Vec::with_capacity(model.actions.len());
     for la in &model.actions {
         let rs = RuleSet::from_ast(la, &mut symbols).map_err(|e| {
             problem(
-                code("model"),
+                model_code,
                 format!("{}: action `{}`: {e}", path.display(), la.name.node),
                 "run `capel check` on the model",
             )
@@ -158,7 +153,11 @@ fn model_rule_sets(
 
 /// The resampled experiences, in input order.
 pub fn sample_experiences(args: &SampleOptions<'_>) -> Result<Vec<Experience>, Diagnostics> {
-    let (_, mut symbols, sets) = model_rule_sets(args.model, args.domain, "sample")?;
+    let (_, mut symbols, sets) = model_rule_sets(
+        args.model,
+        args.domain,
+        ["capel::sample::domain", "capel::sample::model"],
+    )?;
     let sets: HashMap<ActionId, RuleSet> = sets.into_iter().map(|rs| (rs.action, rs)).collect();
     let data = read_examples(args.from, &mut symbols)?;
     let mut rng = ChaCha8Rng::seed_from_u64(args.seed);
@@ -204,7 +203,11 @@ pub struct ScoreOptions<'a> {
 
 /// Scores the model on the experiences.
 pub fn score_files(args: &ScoreOptions<'_>) -> Result<ModelScore, Diagnostics> {
-    let (model, mut symbols, sets) = model_rule_sets(args.model, args.domain, "score")?;
+    let (model, mut symbols, sets) = model_rule_sets(
+        args.model,
+        args.domain,
+        ["capel::score::domain", "capel::score::model"],
+    )?;
     let data = read_examples(args.data, &mut symbols)?;
     let refs: Vec<&Example> = data.examples.iter().collect();
     if !refs.is_empty()

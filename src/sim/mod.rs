@@ -23,5 +23,5 @@ pub use controller::{ActionSettings, Trace, execute, perturb};
 pub use error::SimError;
 pub use render::render;
 pub use scene::{JointKind, ObjectId, SETTLE_SECONDS, Scene, SimObject, TIME_STEP};
-pub use settle::{Unsettled, check_settled, settle_diagnostics, unsettled_joints};
+pub use settle::{Unsettled, check_settled, settle_diagnostics, settled_scene, unsettled_joints};
 pub use world::World;

@@ -94,6 +94,18 @@ pub fn settle_diagnostics(scene: &Scene, checked: &CheckedScenario) -> Diagnosti
     diags
 }
 
+/// The scene of `checked`, built and settled, refused (with [`settle_diagnostics`]) when
+/// a configuration does not hold through settling: it is not what its author set. What
+/// collection and evaluation run on.
+pub fn settled_scene(checked: &CheckedScenario) -> miette::Result<Scene> {
+    let scene = Scene::new(checked)?;
+    let settle = settle_diagnostics(&scene, checked);
+    if settle.has_errors() {
+        return Err(settle.into());
+    }
+    Ok(scene)
+}
+
 /// `capel check --settle` for one scenario file: load and check it (with `domain` if
 /// given), build its scene, settling every configuration, and report each configuration
 /// that does not hold. `Err` when the scenario does not pass its checks or cannot be

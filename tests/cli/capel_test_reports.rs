@@ -30,7 +30,7 @@ fn stdout(o: &Output) -> String {
 #[test]
 fn a_lock_that_never_releases_is_caught_before_any_simulation() {
     let out = capel(
-        &["test", "tests/fixtures/expect/lock-never-releases.scenario"],
+        &["test", "tests/fixtures/errors/lock-never-releases.scenario"],
         "2",
     );
     assert_ne!(out.status.code(), Some(0));
