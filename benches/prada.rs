@@ -1,4 +1,6 @@
-//! One PRADA decision: 12 learned actions, 6 objects, horizon 5, 500 samples.
+//! PRADA decisions, horizon 5, 500 samples: the hand-written box-handle model doubled to 12
+//! actions over 6 objects, and a learned latches model (capel-simul, K = 9) over the
+//! two-cabinet scene, from its settled `both-locked` configuration.
 
 #![allow(
     clippy::unwrap_used,
@@ -82,5 +84,40 @@ fn bench(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, bench);
+fn bench_learned_latches(c: &mut Criterion) {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let checked =
+        capel::load::checked_scenario(&root.join("domains/furniture/latches.scenario"), None)
+            .unwrap();
+    let scene = capel::sim::Scene::new(&checked).unwrap();
+    let text =
+        std::fs::read_to_string(root.join("benches/fixtures/latches-learned-k9.rules")).unwrap();
+    let model = parse_model(&text, "m").unwrap();
+    let mut p = capel::execute::planner_for(&model, &checked.domain, &scene).unwrap();
+    let world = scene
+        .world(scene.config_index("both-locked").unwrap())
+        .unwrap();
+    let start = p.state(&capel::sim::relational_state(&world)).unwrap();
+    let (goal, _) = p
+        .goal(&parse_formula("(and (jointOpen o2))", "goal").unwrap())
+        .unwrap();
+    let belief = p.belief(&start);
+    let instances: usize = p.grounding.actions.iter().map(|a| a.instances.len()).sum();
+    eprintln!(
+        "latches: {} ground actions, {} ground rule instances",
+        p.grounding.actions.len(),
+        instances
+    );
+    let params = PradaParams {
+        horizon: 5,
+        samples: 500,
+        seed: 1,
+        ..PradaParams::default()
+    };
+    c.bench_function("prada_decision_learned_latches_k9_h5_500", |b| {
+        b.iter(|| plan(&p.grounding, &belief, &goal, &params))
+    });
+}
+
+criterion_group!(benches, bench, bench_learned_latches);
 criterion_main!(benches);

@@ -224,6 +224,7 @@ pub fn run(input: &Input<'_>, params: &Params, strategy: Strategy) -> Clustering
         centroids: initial_centroids(input, k, strategy, &mut rng),
         rule_sets: Vec::new(),
         weighting: Weighting::Action,
+        learned_from: Vec::new(),
     };
     assign_by_action(&mut part, input);
     let mut iterations = 0;
@@ -295,12 +296,14 @@ pub fn run(input: &Input<'_>, params: &Params, strategy: Strategy) -> Clustering
                     final_params.learn.alpha = shared.alpha;
                     final_params.learn.default_cost = shared.default_cost;
                     nearest.rule_sets = shared.reports.into_iter().map(|r| r.rule_set).collect();
+                    nearest.learned_from = vec![None; nearest.k()];
                     shared
                         .validation_ll
                         .map(|v| (shared.folds, v, shared.default_cost))
                 }
             };
             part.rule_sets = nearest.rule_sets.clone();
+            part.learned_from = vec![None; part.k()];
             (
                 nearest.loss(input, &final_params),
                 final_params.learn.alpha,

@@ -5,7 +5,7 @@ use rayon::prelude::*;
 
 use crate::logic::Example;
 use crate::rules::RuleSet;
-use crate::rules::learn::learn_rule_set;
+use crate::rules::learn::{LearnParams, learn_rule_set};
 
 use super::effect::EffCounts;
 use super::{Input, Params, V3, dot, normalise, sim_action};
@@ -56,6 +56,19 @@ pub struct Partition {
     pub centroids: Vec<V3>,
     pub rule_sets: Vec<RuleSet>,
     pub weighting: Weighting,
+    /// What each of `rule_sets` was learned from, so that an update step relearns only
+    /// the clusters whose members, weights or settings changed (the learner is a
+    /// deterministic function of them); `None` for a set from elsewhere.
+    pub learned_from: Vec<Option<LearnedFrom>>,
+}
+
+/// The input of one cluster's rule learning: its members, their weights (as bits) and
+/// the learner's settings.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LearnedFrom {
+    members: Vec<usize>,
+    weights: Vec<u64>,
+    params: LearnParams,
 }
 
 impl Partition {
@@ -102,21 +115,42 @@ impl Partition {
         }
     }
 
-    /// Learns every cluster's rule set on its members with this partition's weights.
+    /// Learns every cluster's rule set on its members with this partition's weights;
+    /// a cluster whose learning input is the one its current set was learned from keeps
+    /// that set.
     pub fn update_rule_sets(&mut self, input: &Input<'_>, params: &Params) {
         let members = self.members();
-        let sets: Vec<RuleSet> = (0..self.k())
+        let k = self.k();
+        let inputs: Vec<LearnedFrom> = members
+            .into_iter()
+            .enumerate()
+            .map(|(c, members)| LearnedFrom {
+                weights: members
+                    .iter()
+                    .map(|&e| self.weight(input, c, e).to_bits())
+                    .collect(),
+                members,
+                params: params.learn,
+            })
+            .collect();
+        let current = |c: usize| {
+            self.rule_sets.len() == k
+                && self.learned_from.get(c).and_then(Option::as_ref) == Some(&inputs[c])
+        };
+        let sets: Vec<RuleSet> = (0..k)
             .into_par_iter()
             .map(|c| {
-                let exs: Vec<&Example> = members[c].iter().map(|&e| &input.examples[e]).collect();
-                let ws: Vec<f64> = members[c]
-                    .iter()
-                    .map(|&e| self.weight(input, c, e))
-                    .collect();
-                learn_rule_set(&exs, &ws, input.action, input.symbols, &params.learn).rule_set
+                if current(c) {
+                    return self.rule_sets[c].clone();
+                }
+                let from = &inputs[c];
+                let exs: Vec<&Example> = from.members.iter().map(|&e| &input.examples[e]).collect();
+                let ws: Vec<f64> = from.weights.iter().map(|&w| f64::from_bits(w)).collect();
+                learn_rule_set(&exs, &ws, input.action, input.symbols, &from.params).rule_set
             })
             .collect();
         self.rule_sets = sets;
+        self.learned_from = inputs.into_iter().map(Some).collect();
     }
 
     /// The loss of Eq. 2 per cluster.

@@ -61,10 +61,12 @@ impl Belief {
     }
 
     /// The probability that some rule of the action applies (PRADA's sampling weight).
+    /// Sums from +0.0 (`Iterator::sum` starts at -0.0), so an action with no instance
+    /// that can apply weighs +0.0 like one whose instances all apply with 0.
     pub fn applies(&self, action: &GroundAction) -> f64 {
         self.unique_probabilities(action)
             .iter()
-            .sum::<f64>()
+            .fold(0.0, |a, b| a + b)
             .min(1.0)
     }
 

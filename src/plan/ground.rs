@@ -154,6 +154,72 @@ impl Grounding {
         }
     }
 
+    /// The same grounding without what can never matter from `start`: an atom that is
+    /// false in `start` and that no outcome makes true keeps a marginal of exactly 0.0
+    /// through every [`Belief::step`](super::belief::Belief::step), so an instance that
+    /// needs it is dropped (it would apply with probability exactly 0), and so is an
+    /// exclusivity test that needs it (its factor is exactly 1); the negative literals of
+    /// such atoms (probability exactly 1) leave the literal lists. Every probability the
+    /// planner computes on the result is bit-identical to the full grounding's; the
+    /// ground actions keep their indices.
+    pub fn live(&self, start: &[f64]) -> Grounding {
+        let mut can_become_true = vec![false; self.atoms.len()];
+        for a in &self.actions {
+            for i in &a.instances {
+                for (_, ch) in &i.outcomes {
+                    for &(atom, positive) in ch {
+                        if positive && let Some(slot) = can_become_true.get_mut(atom) {
+                            *slot = true;
+                        }
+                    }
+                }
+            }
+        }
+        let never = |atom: usize| {
+            !can_become_true.get(atom).copied().unwrap_or(false)
+                && start.get(atom).copied().unwrap_or(0.0) == 0.0
+        };
+        // `None` when a literal can never hold; otherwise the literals that can fail.
+        let keep = |lits: &[GLit]| -> Option<Vec<GLit>> {
+            if lits.iter().any(|&(atom, positive)| positive && never(atom)) {
+                return None;
+            }
+            Some(
+                lits.iter()
+                    .copied()
+                    .filter(|&(atom, positive)| positive || !never(atom))
+                    .collect(),
+            )
+        };
+        let actions = self
+            .actions
+            .iter()
+            .map(|a| GroundAction {
+                action: a.action,
+                object: a.object,
+                rules: a.rules,
+                instances: a
+                    .instances
+                    .iter()
+                    .filter_map(|i| {
+                        Some(Instance {
+                            rule: i.rule,
+                            pre: keep(&i.pre)?,
+                            exclusive: i.exclusive.iter().filter_map(|ex| keep(ex)).collect(),
+                            outcomes: i.outcomes.clone(),
+                            noise: i.noise,
+                        })
+                    })
+                    .collect(),
+            })
+            .collect();
+        Grounding {
+            atoms: self.atoms.clone(),
+            index: self.index.clone(),
+            actions,
+        }
+    }
+
     /// The index of ground action `action(object)`.
     pub fn action_of(&self, action: usize, object: ObjId) -> Option<usize> {
         self.actions

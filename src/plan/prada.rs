@@ -99,6 +99,9 @@ pub fn plan(g: &Grounding, start: &Belief, goal: &[GLit], params: &PradaParams) 
     if n == 0 || params.horizon == 0 {
         return best;
     }
+    // Only what can matter from `start` (bit-identical probabilities, fewer instances).
+    let live = g.live(&start.0);
+    let g = &live;
     let mut rng = ChaCha8Rng::seed_from_u64(params.seed);
     // The first step's weights are the same for every sample; after a step only the
     // actions that read an atom whose marginal changed are weighed again, and the

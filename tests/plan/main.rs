@@ -4,5 +4,6 @@
 mod support;
 
 mod latches_plan_through_part_relations;
+mod live_grounding_is_bit_identical;
 mod plans_execute_in_simulation;
 mod prada_plans_box_handle;
