@@ -74,6 +74,7 @@ fn live_grounding_plans_with_the_same_bits() {
             let state = planner.state(&relational_state(&world)).unwrap();
             let start = planner.belief(&state);
             let (kept, all) = compare(&planner.grounding, &start, 20, 6, t as u64);
+            eprintln!("{}: {kept} of {all} instances live", task.name.node);
             assert!(kept <= all);
             pruned |= kept < all;
         }
