@@ -10,7 +10,7 @@
 //! `N`; otherwise objects are numbered from 10 in name order and the numbering is kept
 //! in a `# capel objects:` comment, which the reader honours.
 //!
-//! Semantics ([`rules`]). libPRADA binds a rule's free (deictic) variables jointly: the
+//! Semantics (`rules.rs`). libPRADA binds a rule's free (deictic) variables jointly: the
 //! rule covers an example when exactly one substitution, with values different from the
 //! action's arguments, makes the whole context true (two deictic variables may take one
 //! object). capel binds references one after another, each to the one object not yet

@@ -145,7 +145,7 @@ pub fn chains(n: u64, seed: u64, chain: f64) -> Vec<(u64, u64)> {
 }
 
 /// Collects `n` experiences of dataset `seed` in parallel (chain by chain, see
-/// [`chains`]) on rayon's current pool; a progress bar shows on a terminal.
+/// `chains`) on rayon's current pool; a progress bar shows on a terminal.
 pub fn collect(scene: &Scene, n: u64, seed: u64) -> Result<Collection, SimError> {
     let start = Instant::now();
     let bar = if std::io::stderr().is_terminal() {
