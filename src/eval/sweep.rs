@@ -135,6 +135,7 @@ fn prepare(args: &SweepArgs, path: &Path) -> miette::Result<Prepared> {
             write_atomic(&file, ds.to_jsonl()?.as_bytes()).map_err(|e| io_err(&file, e))?;
         }
         let ds = read_examples(&file, &mut symbols)?;
+        check_dataset(args, &file, ds.examples.len())?;
         let dirs = ds.experiences.iter().map(|e| e.direction).collect();
         data.push((ds.examples, dirs));
     }
@@ -146,6 +147,34 @@ fn prepare(args: &SweepArgs, path: &Path) -> miette::Result<Prepared> {
         symbols,
         data,
     })
+}
+
+/// A dataset file (collected now or by an earlier sweep into the same directory) holds
+/// what this sweep asks for: `--experiences` experiences when given, and at least the
+/// largest K.
+fn check_dataset(args: &SweepArgs, file: &Path, n: usize) -> miette::Result<()> {
+    if let Some(want) = args.experiences
+        && n as u64 != want
+    {
+        return Err(miette::miette!(
+            code = "capel::eval::dataset",
+            help = "an earlier sweep collected it with another `--experiences`: use another \
+                    output directory, or remove its `data/`",
+            "`{}` holds {n} experiences, but `--experiences` asks for {want}",
+            file.display()
+        ));
+    }
+    let k = args.ks.iter().copied().max().unwrap_or(0);
+    if k > n {
+        return Err(miette::miette!(
+            code = "capel::eval::dataset",
+            help = "K is at most the number of experiences per dataset: lower `--k`, or \
+                    collect more with `--experiences`",
+            "`{}` holds {n} experiences, fewer than K = {k}",
+            file.display()
+        ));
+    }
+    Ok(())
 }
 
 struct Job {

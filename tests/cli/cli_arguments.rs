@@ -209,6 +209,50 @@ fn eval_counts_are_at_least_one_and_k_ranges_bounded() {
     assert!(!Path::new(&out).join("runs.csv").exists());
 }
 
+/// A dataset an earlier sweep left in the output directory is checked like a new one:
+/// its size against `--experiences` and the largest K.
+#[test]
+fn eval_checks_a_reused_dataset_against_k_and_its_size() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("sweep");
+    std::fs::create_dir_all(out.join("data")).unwrap();
+    let data = out.join("data/box-handle-1.jsonl");
+    let sc = path(SCENARIO);
+    let o = capel(&["collect", &sc, "-n", "3", "-o", &data.display().to_string()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = out.display().to_string();
+    let sweep = [
+        "eval",
+        &sc,
+        "--datasets",
+        "1",
+        "--inits",
+        "1",
+        "--strategies",
+        "random",
+    ];
+    let with = |extra: &[&'static str]| -> Vec<String> {
+        sweep
+            .iter()
+            .chain(extra)
+            .map(|s| s.to_string())
+            .chain(["-o".to_string(), out.clone()])
+            .collect()
+    };
+    let args = with(&["--k", "5"]);
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    fails_with(&args, "than K = 5");
+    let args = with(&["--k", "2", "-n", "4"]);
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    fails_with(&args, "asks for 4");
+    assert!(
+        !Path::new(&out)
+            .join("runs")
+            .join("box-handle-d1-random-k2-i1.json")
+            .exists()
+    );
+}
+
 #[test]
 fn plan_discount_and_samples_checked() {
     let model = path("tests/fixtures/rules/box-handle-hand.rules");
