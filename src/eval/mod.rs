@@ -60,7 +60,9 @@ pub use planning::{
     prada_seed, read_run, replay,
 };
 pub use plots::{Fig6Point, azimuth_centre, plot_fig5, plot_fig6, plot_reliability};
-pub use report::{Pooled, Summary, pooled_calibration, read_runs, summarise, write_reports};
+pub use report::{
+    BestInit, Pooled, Summary, best_inits, pooled_calibration, read_runs, summarise, write_reports,
+};
 pub use sweep::{RunRecord, SweepArgs, merge, run_sweep};
 
 /// One state change to cause with a single action.

@@ -216,7 +216,84 @@ pub fn pooled_calibration(runs: &[RunRecord]) -> Vec<(String, Vec<Pooled>)> {
     out
 }
 
-fn summary_md(summaries: &[Summary], pooled: &[(String, Vec<Pooled>)]) -> String {
+/// The paper's reading of its sweep (Sec. VII-4): for a strategy and K, the best of the
+/// initialisations on each dataset.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BestInit {
+    pub scenario: String,
+    pub strategy: String,
+    pub k: usize,
+    /// Datasets with at least one run.
+    pub datasets: usize,
+    /// Datasets on which some initialisation reached the goal in every planning episode.
+    pub solved: usize,
+    /// The mean over datasets of the best initialisation's planning success.
+    pub best_planning: f64,
+}
+
+/// Per scenario, strategy and K (in [`summarise`]'s order): the best initialisation per
+/// dataset.
+pub fn best_inits(runs: &[RunRecord]) -> Vec<BestInit> {
+    summarise(runs)
+        .into_iter()
+        .map(|x| {
+            let group: Vec<&RunRecord> = runs
+                .iter()
+                .filter(|r| r.scenario == x.scenario && r.strategy == x.strategy && r.k == x.k)
+                .collect();
+            let mut datasets: Vec<u64> = group.iter().map(|r| r.dataset).collect();
+            datasets.sort_unstable();
+            datasets.dedup();
+            let best: Vec<f64> = datasets
+                .iter()
+                .map(|&d| {
+                    group
+                        .iter()
+                        .filter(|r| r.dataset == d)
+                        .map(|r| r.planning)
+                        .fold(0.0, f64::max)
+                })
+                .collect();
+            BestInit {
+                scenario: x.scenario,
+                strategy: x.strategy,
+                k: x.k,
+                datasets: best.len(),
+                solved: best.iter().filter(|&&p| p >= 1.0).count(),
+                best_planning: best.iter().sum::<f64>() / best.len().max(1) as f64,
+            }
+        })
+        .collect()
+}
+
+fn best_inits_md(rows: &[BestInit]) -> String {
+    let mut s = String::new();
+    let mut scenario = None;
+    for x in rows {
+        if scenario != Some(&x.scenario) {
+            scenario = Some(&x.scenario);
+            s.push_str(&format!(
+                "\n## {}: the best initialisation per dataset\n\n\
+                 `solved`: datasets on which some initialisation reached the goal in every \
+                 planning episode; `best planning`: the mean over datasets of the best \
+                 initialisation's planning success.\n\n\
+                 | strategy | K | solved | best planning |\n|---|---|---|---|\n",
+                x.scenario
+            ));
+        }
+        s.push_str(&format!(
+            "| {} | {} | {} of {} | {:.3} |\n",
+            x.strategy, x.k, x.solved, x.datasets, x.best_planning
+        ));
+    }
+    s
+}
+
+fn summary_md(
+    summaries: &[Summary],
+    best: &[BestInit],
+    pooled: &[(String, Vec<Pooled>)],
+) -> String {
     let mut s = String::from(
         "# Evaluation summary\n\nMean ± standard error over datasets and initialisations \
          (`runs` runs each). Success rates are fractions in [0, 1]; planning is each run's \
@@ -240,6 +317,7 @@ fn summary_md(summaries: &[Summary], pooled: &[(String, Vec<Pooled>)]) -> String
             x.strategy, x.k, x.runs, l.mean, l.se, c.mean, c.se, d.mean, d.se, p.mean, p.se, b.mean, b.se, e.mean, e.se
         ));
     }
+    s.push_str(&best_inits_md(best));
     for (scenario, rows) in pooled {
         s.push_str(&format!(
             "\n## {scenario}: calibration, all runs pooled (`reliability-{scenario}.svg`)\n\n\
@@ -306,7 +384,10 @@ pub fn write_reports(dir: &Path) -> miette::Result<()> {
     write("timings.csv", timings_csv(&runs))?;
     let summaries = summarise(&runs);
     let pooled = pooled_calibration(&runs);
-    write("summary.md", summary_md(&summaries, &pooled))?;
+    write(
+        "summary.md",
+        summary_md(&summaries, &best_inits(&runs), &pooled),
+    )?;
     if let Some(text) = effects_md(dir)? {
         write("effects.md", text)?;
     }

@@ -3,6 +3,7 @@
 #[path = "../support/mod.rs"]
 mod support;
 
+mod best_initialisation;
 mod eval_calibration;
 mod eval_replay;
 mod eval_scores_hand_model;
