@@ -102,9 +102,18 @@ pub struct Summary {
 
 /// Groups sorted runs by scenario, strategy and K.
 pub fn summarise(runs: &[RunRecord]) -> Vec<Summary> {
+    group_summaries(runs, |r| r.k)
+}
+
+/// Groups sorted runs by scenario and strategy, every K together (`k` is 0).
+pub fn summarise_over_k(runs: &[RunRecord]) -> Vec<Summary> {
+    group_summaries(runs, |_| 0)
+}
+
+fn group_summaries(runs: &[RunRecord], k_of: fn(&RunRecord) -> usize) -> Vec<Summary> {
     let mut keys: Vec<(String, usize, usize)> = runs
         .iter()
-        .map(|r| (r.scenario.clone(), strategy_rank(&r.strategy), r.k))
+        .map(|r| (r.scenario.clone(), strategy_rank(&r.strategy), k_of(r)))
         .collect();
     keys.sort();
     keys.dedup();
@@ -113,7 +122,7 @@ pub fn summarise(runs: &[RunRecord]) -> Vec<Summary> {
             let group: Vec<&RunRecord> = runs
                 .iter()
                 .filter(|r| {
-                    r.scenario == scenario && strategy_rank(&r.strategy) == rank && r.k == k
+                    r.scenario == scenario && strategy_rank(&r.strategy) == rank && k_of(r) == k
                 })
                 .collect();
             let col =
@@ -291,6 +300,7 @@ fn best_inits_md(rows: &[BestInit]) -> String {
 
 fn summary_md(
     summaries: &[Summary],
+    over_k: &[Summary],
     best: &[BestInit],
     pooled: &[(String, Vec<Pooled>)],
 ) -> String {
@@ -302,7 +312,10 @@ fn summary_md(
          (10 equal-width bins; README, Evaluation protocol).\n",
     );
     let mut scenario = None;
-    for x in summaries {
+    // Per scenario: every K together, then K by K.
+    let mut rows: Vec<&Summary> = over_k.iter().chain(summaries).collect();
+    rows.sort_by(|a, b| a.scenario.cmp(&b.scenario));
+    for x in rows {
         if scenario != Some(&x.scenario) {
             scenario = Some(&x.scenario);
             s.push_str(&format!(
@@ -310,11 +323,16 @@ fn summary_md(
                 x.scenario
             ));
         }
+        let k = if x.k == 0 {
+            "all".to_string()
+        } else {
+            x.k.to_string()
+        };
         let [l, c, d, p] = x.stats;
         let [b, e] = x.calibration;
         s.push_str(&format!(
             "| {} | {} | {} | {:.2} ± {:.2} | {:.3} ± {:.3} | {:.3} ± {:.3} | {:.3} ± {:.3} | {:.4} ± {:.4} | {:.4} ± {:.4} |\n",
-            x.strategy, x.k, x.runs, l.mean, l.se, c.mean, c.se, d.mean, d.se, p.mean, p.se, b.mean, b.se, e.mean, e.se
+            x.strategy, k, x.runs, l.mean, l.se, c.mean, c.se, d.mean, d.se, p.mean, p.se, b.mean, b.se, e.mean, e.se
         ));
     }
     s.push_str(&best_inits_md(best));
@@ -386,7 +404,12 @@ pub fn write_reports(dir: &Path) -> miette::Result<()> {
     let pooled = pooled_calibration(&runs);
     write(
         "summary.md",
-        summary_md(&summaries, &best_inits(&runs), &pooled),
+        summary_md(
+            &summaries,
+            &summarise_over_k(&runs),
+            &best_inits(&runs),
+            &pooled,
+        ),
     )?;
     if let Some(text) = effects_md(dir)? {
         write("effects.md", text)?;
