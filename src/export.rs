@@ -105,6 +105,15 @@ fn and(parts: &[String]) -> String {
     }
 }
 
+/// `(forall (?a - T) (forall (?b - U) body))`: one variable per quantifier, which
+/// every reader accepts (pddlgym's parser takes one).
+fn forall(params: &[String], body: String) -> String {
+    params
+        .iter()
+        .rev()
+        .fold(body, |inner, p| format!("(forall ({p}) {inner})"))
+}
+
 /// A probability as a plain decimal with a point (`0.8`, `1.0`, `0.0005`): the number
 /// syntax every PPDDL reader accepts (no exponent).
 pub fn decimal(p: f64) -> String {
@@ -264,31 +273,131 @@ impl<'a> RuleView<'a> {
     }
 }
 
+/// Literal `l` of `view` as a key over variable numbers (`map[i]` for the rule's
+/// variable `i`); `None` when a variable has no number.
+fn lit_key(l: &Literal, view: &RuleView<'_>, map: &[Option<usize>]) -> Option<(bool, String)> {
+    let mut key = l.atom.predicate.node.clone();
+    for t in &l.atom.args {
+        match t {
+            Term::Var(v) => {
+                let i = view.vars.iter().position(|x| *x == v.node)?;
+                key.push_str(&format!(" #{}", map.get(i).copied().flatten()?));
+            }
+            Term::Const(c) => {
+                key.push(' ');
+                key.push_str(&c.node);
+            }
+        }
+    }
+    Some((l.positive, key))
+}
+
+/// How many of `b`'s first deictic references equal `a`'s (the same restriction over
+/// the action's arguments and the earlier equal references): where `a`'s references
+/// pick out one object each, those of `b` pick out the same objects.
+fn shared_refs(a: &RuleView<'_>, b: &RuleView<'_>) -> usize {
+    if a.arity != b.arity {
+        return 0;
+    }
+    let ident: Vec<Option<usize>> = (0..a.vars.len()).map(Some).collect();
+    let keys = |lits: &[&Literal], view: &RuleView<'_>, map: &[Option<usize>]| {
+        let mut k: Vec<Option<(bool, String)>> =
+            lits.iter().map(|l| lit_key(l, view, map)).collect();
+        k.sort();
+        k
+    };
+    let mut map: Vec<Option<usize>> = vec![None; b.vars.len()];
+    for (i, m) in map.iter_mut().enumerate().take(b.arity) {
+        *m = Some(i);
+    }
+    let mut shared = 0;
+    for j in 0..a.refs.len().min(b.refs.len()) {
+        map[b.arity + j] = Some(a.arity + j);
+        let kb = keys(&b.refs[j], b, &map);
+        if kb.iter().any(Option::is_none) || kb != keys(&a.refs[j], a, &ident) {
+            break;
+        }
+        shared += 1;
+    }
+    shared
+}
+
+/// Whether rule `b` of an action covers no state that rule `a` covers, by the rules'
+/// text: `b`'s first deictic references equal `a`'s (the same restriction over the
+/// same earlier variables, so they pick out the same objects or none), and a literal of
+/// `b` over the action's arguments and those references contradicts one of `a`'s (its
+/// negation, or another type: the types are flat). Then the exclusion of `b` need not
+/// be written in `a`'s condition.
+fn disjoint(a: &RuleView<'_>, b: &RuleView<'_>, types: &[&str]) -> bool {
+    if a.arity != b.arity {
+        return false;
+    }
+    let ident: Vec<Option<usize>> = (0..a.vars.len()).map(Some).collect();
+    let shared = shared_refs(a, b);
+    let map: Vec<Option<usize>> = (0..b.vars.len())
+        .map(|i| (i < b.arity + shared).then_some(i))
+        .collect();
+    let own: Vec<(bool, String)> = a.pre.iter().filter_map(|l| lit_key(l, a, &ident)).collect();
+    let type_of = |(pos, key): &(bool, String)| -> Option<(String, String)> {
+        let (pred, arg) = key.split_once(' ')?;
+        (*pos && types.contains(&pred) && !arg.contains(' '))
+            .then(|| (pred.to_string(), arg.to_string()))
+    };
+    b.pre.iter().filter_map(|l| lit_key(l, b, &map)).any(|k| {
+        let negated = (!k.0, k.1.clone());
+        own.contains(&negated)
+            || type_of(&k).is_some_and(|(t, v)| {
+                own.iter()
+                    .filter_map(type_of)
+                    .any(|(t2, v2)| v2 == v && t2 != t)
+            })
+    })
+}
+
 /// Writes formulas over one rule with its variables renamed (`map[i]` for variable
 /// `i`, PPDDL text such as `?x` or `?q2`).
 struct Writer<'a> {
     types: &'a [&'a str],
+    /// The domain has types: variables are declared with one (`?y - plane`).
     typed: bool,
+    /// Type literals are written as formulas, `(exists (?ty - handle) (= ?y ?ty))`, and
+    /// every variable ranges over `object` (the one-action-per-learned-action form);
+    /// otherwise a variable's type is its declared type and type literals are dropped.
+    tests: bool,
 }
 
 impl Writer<'_> {
+    /// A type literal the form drops (its variable's declared type says it).
     fn is_type(&self, l: &Literal) -> bool {
-        self.typed && self.types.contains(&l.atom.predicate.node.as_str())
+        self.typed && !self.tests && self.types.contains(&l.atom.predicate.node.as_str())
+    }
+
+    /// Whether variables get their types from the rules' type literals.
+    fn typed_vars(&self) -> bool {
+        self.typed && !self.tests
     }
 
     fn lit(&self, l: &Literal, view: &RuleView<'_>, map: &[String]) -> String {
-        let mut s = format!("({}", l.atom.predicate.node);
-        for t in &l.atom.args {
-            s.push(' ');
-            match t {
+        let args: Vec<String> = l
+            .atom
+            .args
+            .iter()
+            .map(|t| match t {
                 Term::Var(v) => match view.vars.iter().position(|x| *x == v.node) {
-                    Some(i) => s.push_str(&map[i]),
-                    None => s.push_str(&format!("?{}", v.node)),
+                    Some(i) => map[i].clone(),
+                    None => format!("?{}", v.node),
                 },
-                Term::Const(c) => s.push_str(&c.node),
+                Term::Const(c) => c.node.clone(),
+            })
+            .collect();
+        let pred = l.atom.predicate.node.as_str();
+        let s = match args.as_slice() {
+            [a] if self.typed && self.tests && self.types.contains(&pred) => {
+                format!("(exists (?ty - {pred}) (= {a} ?ty))")
             }
-        }
-        s.push(')');
+            _ if args.is_empty() => format!("({pred})"),
+            _ => format!("({pred} {})", args.join(" ")),
+        };
         if l.positive { s } else { format!("(not {s})") }
     }
 
@@ -339,7 +448,7 @@ impl Writer<'_> {
         let r = &view.refs[j];
         let mut inner = map.to_vec();
         inner[v] = u.to_string();
-        let choices = if self.typed {
+        let choices = if self.typed_vars() {
             type_choices(&view.vars[v], r, self.types).map(|c| concrete(c, self.types))
         } else {
             Some(vec![None])
@@ -373,16 +482,20 @@ impl Writer<'_> {
     /// Rule `other` of the same action covers no example with action arguments `args`
     /// (typed): for every typing of its deictic variables, every binding falsifies one
     /// of its restrictions or context literals, or leaves a reference ambiguous. `None`
-    /// when it covers every state.
+    /// when it covers every state. `shared` names the objects of `other`'s first
+    /// references when they are known to be bound (they equal references of the rule
+    /// whose condition this is, see [`shared_refs`]): those are not quantified, their
+    /// uniqueness and distinctness hold already.
     fn excludes(
         &self,
         other: &RuleView<'_>,
         args: &[(String, Option<String>)],
+        shared: &[String],
         out: &mut Vec<String>,
     ) -> Option<()> {
         // Its type literals on the action arguments.
         for (i, (_, ty)) in args.iter().enumerate().take(other.arity) {
-            if !self.typed {
+            if !self.typed_vars() {
                 break;
             }
             let Some(choices) = type_choices(&other.vars[i], &other.pre, self.types) else {
@@ -392,20 +505,22 @@ impl Writer<'_> {
                 return Some(());
             }
         }
+        let bound = args.len() + shared.len();
         let mut map: Vec<String> = args.iter().map(|(n, _)| n.clone()).collect();
-        let deictic: Vec<String> = (0..other.refs.len())
+        map.extend(shared.iter().cloned());
+        let deictic: Vec<String> = (shared.len()..other.refs.len())
             .map(|j| format!("?q{}", j + 1))
             .collect();
         map.extend(deictic.iter().cloned());
-        let choices: Option<Vec<Vec<Option<String>>>> = if self.typed {
-            (other.arity..other.vars.len())
+        let choices: Option<Vec<Vec<Option<String>>>> = if self.typed_vars() {
+            (other.arity + shared.len()..other.vars.len())
                 .map(|v| {
                     type_choices(&other.vars[v], &other.pre, self.types)
                         .map(|c| concrete(c, self.types))
                 })
                 .collect()
         } else {
-            Some(vec![vec![None]; other.refs.len()])
+            Some(vec![vec![None]; deictic.len()])
         };
         let Some(choices) = choices else {
             return Some(());
@@ -415,24 +530,26 @@ impl Writer<'_> {
             let all: Vec<(String, Option<String>)> = args
                 .iter()
                 .cloned()
+                .chain(shared.iter().map(|n| (n.clone(), None)))
                 .chain(deictic.iter().cloned().zip(variant.iter().cloned()))
                 .collect();
-            for i in 0..all.len() {
-                for k in (i + 1).max(args.len())..all.len() {
+            for k in bound..all.len() {
+                for i in 0..k {
                     let (ti, tk) = (&all[i].1, &all[k].1);
                     if ti.is_none() || tk.is_none() || ti == tk {
                         alt.push(format!("(= {} {})", all[i].0, all[k].0));
                     }
                 }
             }
+            // The shared references' restrictions hold already.
+            let known: usize = other.refs[..shared.len()].iter().map(Vec::len).sum();
             alt.extend(
-                other
-                    .pre
+                other.pre[known..]
                     .iter()
                     .filter(|l| !self.is_type(l))
                     .map(|l| self.neg(l, other, &map)),
             );
-            for j in 0..other.refs.len() {
+            for j in shared.len()..other.refs.len() {
                 self.unique_ref(other, j, &map, &format!("?qu{}", j + 1), true, &mut alt);
             }
             if alt.is_empty() {
@@ -446,46 +563,80 @@ impl Writer<'_> {
                     .zip(&variant)
                     .map(|(q, t)| self.typed_var(q, t))
                     .collect();
-                out.push(format!(
-                    "(forall ({}) (or {}))",
-                    params.join(" "),
-                    alt.join(" ")
-                ));
+                out.push(forall(&params, format!("(or {})", alt.join(" "))));
             }
         }
         Some(())
     }
 }
 
-/// The PPDDL domain of `model` over `domain`'s types and predicates.
-pub fn ppddl_domain(model: &Model, domain: &Domain) -> String {
+/// How [`ppddl_domain`] writes a model's rules.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum PpddlForm {
+    /// One action per learned action `ck(?x)`; each rule is a conditional effect whose
+    /// condition is that the rule, and no other rule of the action, covers the state
+    /// (its deictic variables bound by a `forall` effect: at most one binding satisfies
+    /// it). Readers need `:conditional-effects` (plado, Fast Downward after
+    /// determinisation); the size grows with the rules, quadratically at most.
+    #[default]
+    Actions,
+    /// One action per rule and typing of its variables, capel's semantics as quantified
+    /// preconditions; for readers without conditional effects (pddlgym). The number of
+    /// actions grows with the product of the variables' type choices.
+    Rules,
+}
+
+/// The PPDDL domain of `model` over `domain`'s types and predicates, in `form`.
+pub fn ppddl_domain(model: &Model, domain: &Domain, form: PpddlForm) -> String {
     let model = &crate::syntax::canonical_model(model);
     let types: Vec<&str> = domain.types.iter().map(|t| t.node.as_str()).collect();
     let typed = !types.is_empty();
     let w = Writer {
         types: &types,
         typed,
+        tests: form == PpddlForm::Actions,
     };
     let mut s = String::new();
+    let (what, lines, conditional): (&str, &[&str], &str) = match form {
+        PpddlForm::Rules => (
+            "one action per NID rule",
+            &[
+                "; Preconditions are what capel's grounding requires of a rule instance: the action's",
+                "; objects are graspable, all variables name distinct objects, each deictic reference",
+                "; picks out exactly one object (no other satisfies its restriction), the context",
+                "; holds, and no other rule of the action covers the state (capel's default rule, no",
+                "; change, takes states two rules cover). Noise outcomes and the rest of each rule's",
+                "; probability are no change.",
+            ],
+            "",
+        ),
+        PpddlForm::Actions => (
+            "one action per learned action",
+            &[
+                "; The precondition is that the action's objects are graspable. Each rule is one",
+                "; conditional effect, its deictic variables bound by `forall`: it applies when its",
+                "; variables name distinct objects, each deictic reference picks out exactly one",
+                "; object (no other satisfies its restriction), the context holds, and no other rule",
+                "; of the action covers the state. When no rule applies (capel's default rule, also",
+                "; for states two rules cover) nothing changes. Type literals are written as",
+                "; `(exists (?ty - T) (= ?v ?ty))`. Noise outcomes and the rest of each rule's",
+                "; probability are no change.",
+            ],
+            " :conditional-effects",
+        ),
+    };
     let _ = writeln!(
         s,
-        "; capel model `{}` (domain `{}`) as a PPDDL domain: one action per NID rule.",
+        "; capel model `{}` (domain `{}`) as a PPDDL domain: {what}.",
         model.name.node, domain.name.node
     );
-    for line in [
-        "; Preconditions are what capel's grounding requires of a rule instance: the action's",
-        "; objects are graspable, all variables name distinct objects, each deictic reference",
-        "; picks out exactly one object (no other satisfies its restriction), the context",
-        "; holds, and no other rule of the action covers the state (capel's default rule, no",
-        "; change, takes states two rules cover). Noise outcomes and the rest of each rule's",
-        "; probability are no change.",
-    ] {
+    for line in lines {
         let _ = writeln!(s, "{line}");
     }
     let _ = writeln!(s, "(define (domain {})", ppddl_domain_name(model, domain));
     let _ = writeln!(
         s,
-        "  (:requirements :strips{} :equality :negative-preconditions :disjunctive-preconditions :quantified-preconditions :probabilistic-effects :rewards)",
+        "  (:requirements :strips{} :equality :negative-preconditions :disjunctive-preconditions :quantified-preconditions{conditional} :probabilistic-effects :rewards)",
         if typed { " :typing" } else { "" }
     );
     if typed {
@@ -506,21 +657,139 @@ pub fn ppddl_domain(model: &Model, domain: &Domain) -> String {
         );
     }
     let _ = writeln!(s, "  (:predicates {})", preds.join(" "));
+    match form {
+        PpddlForm::Rules => rule_actions(model, &w, &mut s),
+        PpddlForm::Actions => learned_actions(model, &w, &mut s),
+    }
+    s.push_str(")\n");
+    s
+}
+
+/// The variables of `view` as PPDDL variables (`?x`, `?y`, ...) and the renaming from
+/// the rule's names.
+fn rule_names(view: &RuleView<'_>) -> (Vec<String>, Vec<(String, String)>) {
+    let map: Vec<String> = (0..view.vars.len())
+        .map(|i| format!("?{}", var_name(i)))
+        .collect();
+    let names: Vec<(String, String)> = view
+        .vars
+        .iter()
+        .cloned()
+        .zip(map.iter().map(|m| m[1..].to_string()))
+        .collect();
+    (map, names)
+}
+
+/// `(probabilistic P1 E1 ...)` of a rule's outcomes that change something.
+fn probabilistic(effects: &[(f64, String)]) -> String {
+    format!(
+        "(probabilistic {})",
+        effects
+            .iter()
+            .map(|(p, e)| format!("{} {e}", decimal(*p)))
+            .collect::<Vec<_>>()
+            .join(" ")
+    )
+}
+
+/// [`PpddlForm::Actions`]: one action per learned action, its rules as conditional
+/// effects.
+fn learned_actions(model: &Model, w: &Writer<'_>, s: &mut String) {
+    for a in &model.actions {
+        let name = ppddl_name(&a.name.node);
+        let views: Vec<RuleView<'_>> = a.rules.iter().map(RuleView::new).collect();
+        let Some(arity) = views.first().map(|v| v.arity) else {
+            let _ = writeln!(
+                s,
+                "  ; {name}: no rule (only the default rule), not exported"
+            );
+            continue;
+        };
+        let args: Vec<(String, Option<String>)> = (0..arity)
+            .map(|i| (format!("?{}", var_name(i)), None))
+            .collect();
+        let mut branches: Vec<String> = Vec::new();
+        for (ri, r) in a.rules.iter().enumerate() {
+            let view = &views[ri];
+            let (map, names) = rule_names(view);
+            let effects = effects(r, &names, w.types);
+            if effects.is_empty() {
+                let _ = writeln!(
+                    s,
+                    "  ; {name} rule {}: predicts no change, no effect",
+                    ri + 1
+                );
+                continue;
+            }
+            // Deictic variables name objects other than the ones bound before them (the
+            // action's arguments are distinct in the precondition).
+            let mut conds: Vec<String> = Vec::new();
+            for j in arity..map.len() {
+                for earlier in &map[..j] {
+                    conds.push(format!("(not (= {earlier} {}))", map[j]));
+                }
+            }
+            conds.extend(view.pre.iter().map(|l| w.lit(l, view, &map)));
+            w.unique(view, &map, "u", &mut conds);
+            let mut possible = true;
+            for (oi, other) in views.iter().enumerate() {
+                let shared = &map[arity..arity + shared_refs(view, other)];
+                if oi != ri
+                    && !disjoint(view, other, w.types)
+                    && w.excludes(other, &args, shared, &mut conds).is_none()
+                {
+                    possible = false;
+                }
+            }
+            if !possible {
+                let _ = writeln!(
+                    s,
+                    "  ; {name} rule {}: another rule covers every state it does, no effect",
+                    ri + 1
+                );
+                continue;
+            }
+            let body = format!("(when {} {})", and(&conds), probabilistic(&effects));
+            if view.vars.len() > arity {
+                let params: Vec<String> =
+                    map[arity..].iter().map(|m| w.typed_var(m, &None)).collect();
+                branches.push(forall(&params, body));
+            } else {
+                branches.push(body);
+            }
+        }
+        if branches.is_empty() {
+            let _ = writeln!(s, "  ; {name}: no rule changes anything, not exported");
+            continue;
+        }
+        let mut pre: Vec<String> = args
+            .iter()
+            .map(|(n, _)| format!("({GRASPABLE} {n})"))
+            .collect();
+        w.distinct(&args, &mut pre);
+        let params: Vec<String> = args.iter().map(|(n, t)| w.typed_var(n, t)).collect();
+        let _ = writeln!(s, "  (:action {name}");
+        let _ = writeln!(s, "    :parameters ({})", params.join(" "));
+        let _ = writeln!(s, "    :precondition {}", and(&pre));
+        let _ = writeln!(s, "    :effect (and");
+        for b in &branches {
+            let _ = writeln!(s, "      {b}");
+        }
+        let _ = writeln!(s, "    ))");
+    }
+}
+
+/// [`PpddlForm::Rules`]: one action per rule and typing of its variables.
+fn rule_actions(model: &Model, w: &Writer<'_>, s: &mut String) {
+    let types = w.types;
+    let typed = w.typed;
     for a in &model.actions {
         let views: Vec<RuleView<'_>> = a.rules.iter().map(RuleView::new).collect();
         for (ri, r) in a.rules.iter().enumerate() {
             let view = &views[ri];
             let rule_name = format!("{}-r{}", ppddl_name(&a.name.node), ri + 1);
-            let map: Vec<String> = (0..view.vars.len())
-                .map(|i| format!("?{}", var_name(i)))
-                .collect();
-            let names: Vec<(String, String)> = view
-                .vars
-                .iter()
-                .cloned()
-                .zip(map.iter().map(|m| m[1..].to_string()))
-                .collect();
-            let effects = effects(r, &names, &types);
+            let (map, names) = rule_names(view);
+            let effects = effects(r, &names, types);
             if effects.is_empty() {
                 let _ = writeln!(s, "  ; {rule_name}: predicts no change, not exported");
                 continue;
@@ -528,7 +797,7 @@ pub fn ppddl_domain(model: &Model, domain: &Domain) -> String {
             let choices: Option<Vec<Vec<Option<String>>>> = if typed {
                 (0..view.vars.len())
                     .map(|v| {
-                        type_choices(&view.vars[v], &view.pre, &types).map(|c| concrete(c, &types))
+                        type_choices(&view.vars[v], &view.pre, types).map(|c| concrete(c, types))
                     })
                     .collect()
             } else {
@@ -542,14 +811,7 @@ pub fn ppddl_domain(model: &Model, domain: &Domain) -> String {
                 continue;
             };
             let variants = product(&choices);
-            let effect = format!(
-                "(and (probabilistic {}))",
-                effects
-                    .iter()
-                    .map(|(p, e)| format!("{} {e}", decimal(*p)))
-                    .collect::<Vec<_>>()
-                    .join(" ")
-            );
+            let effect = format!("(and {})", probabilistic(&effects));
             let mut written = 0;
             for variant in &variants {
                 let typed_vars: Vec<(String, Option<String>)> =
@@ -568,7 +830,7 @@ pub fn ppddl_domain(model: &Model, domain: &Domain) -> String {
                 let args = &typed_vars[..view.arity];
                 let mut possible = true;
                 for (oi, other) in views.iter().enumerate() {
-                    if oi != ri && w.excludes(other, args, &mut conds).is_none() {
+                    if oi != ri && w.excludes(other, args, &[], &mut conds).is_none() {
                         possible = false;
                     }
                 }
@@ -597,8 +859,6 @@ pub fn ppddl_domain(model: &Model, domain: &Domain) -> String {
             }
         }
     }
-    s.push_str(")\n");
-    s
 }
 
 /// `(pred a b)` as its predicate and arguments.

@@ -1,10 +1,10 @@
-//! `capel export [--format ppddl] MODEL.rules [--scenario S [--task T]] -o DIR`: the model as a
+//! `capel export [--format ppddl] [--form actions|rules] MODEL.rules [--scenario S [--task T]] -o DIR`: the model as a
 //! PPDDL domain (`DIR/domain.pddl`) and, with a scenario, the problem of `--task`
 //! (`DIR/problem.pddl`) or of every task (`DIR/problem-<task>.pddl`).
 
 use std::path::PathBuf;
 
-use crate::export::{PpddlTask, ppddl_domain, ppddl_domain_name, ppddl_problem};
+use crate::export::{PpddlForm, PpddlTask, ppddl_domain, ppddl_domain_name, ppddl_problem};
 use crate::load::load_model;
 use crate::plan::task_of;
 
@@ -16,6 +16,26 @@ pub enum ExportFormat {
     /// A PPDDL domain and problems (capel's grounding semantics, see README "Interop").
     #[default]
     Ppddl,
+}
+
+/// How the PPDDL domain writes the rules (see README "PPDDL export").
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum ExportForm {
+    /// One action per learned action, its rules as conditional effects (`when`).
+    #[default]
+    Actions,
+    /// One action per rule, capel's semantics as quantified preconditions (for readers
+    /// without conditional effects, such as pddlgym; large for learned models).
+    Rules,
+}
+
+impl From<ExportForm> for PpddlForm {
+    fn from(f: ExportForm) -> Self {
+        match f {
+            ExportForm::Actions => PpddlForm::Actions,
+            ExportForm::Rules => PpddlForm::Rules,
+        }
+    }
 }
 
 /// Export a model as a PPDDL domain and problems.
@@ -31,6 +51,9 @@ pub struct Args {
     /// The format to write (PPDDL is the only one).
     #[arg(long, value_enum, default_value_t)]
     pub format: ExportFormat,
+    /// How the domain writes the rules.
+    #[arg(long, value_enum, default_value_t)]
+    pub form: ExportForm,
     /// A scenario: also write its tasks' problems.
     #[arg(long)]
     pub scenario: Option<PathBuf>,
@@ -68,7 +91,7 @@ pub fn run(args: &Args) -> miette::Result<()> {
         eprintln!("wrote {}", path.display());
         Ok::<(), miette::Report>(())
     };
-    write("domain.pddl", &ppddl_domain(&m, &d))?;
+    write("domain.pddl", &ppddl_domain(&m, &d, args.form.into()))?;
     let Some(s) = scenario else {
         if task.is_some() {
             return Err(miette::miette!(

@@ -19,7 +19,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use capel::export::{PpddlTask, ppddl_domain, ppddl_domain_name, ppddl_problem};
+use capel::export::{PpddlForm, PpddlTask, ppddl_domain, ppddl_domain_name, ppddl_problem};
 use capel::logic::State;
 use capel::plan::{Planner, PradaParams, plan, successors};
 use capel::sim::Scene;
@@ -94,14 +94,20 @@ fn atoms_text(planner: &Planner, s: &State) -> Vec<String> {
 fn export(
     dir: &Path,
     name: &str,
-    model: &Model,
+    (model, form): (&Model, PpddlForm),
     domain: &Domain,
     problems: &[Problem],
     types: &[String],
 ) -> (Value, usize) {
     std::fs::create_dir_all(dir).unwrap();
     let domain_file = dir.join("domain.pddl");
-    std::fs::write(&domain_file, ppddl_domain(model, domain)).unwrap();
+    let text = ppddl_domain(model, domain, form);
+    std::fs::write(&domain_file, &text).unwrap();
+    eprintln!(
+        "{name}: {} actions, {} bytes",
+        text.matches("(:action ").count(),
+        text.len()
+    );
     let dname = ppddl_domain_name(model, domain);
     let mut out = Vec::new();
     let mut solved = 0;
@@ -196,8 +202,12 @@ fn export(
             "cases": cases,
         }));
     }
+    let form = match form {
+        PpddlForm::Actions => "actions",
+        PpddlForm::Rules => "rules",
+    };
     (
-        json!({"name": name, "domain": domain_file, "problems": out}),
+        json!({"name": name, "form": form, "domain": domain_file, "problems": out}),
         solved,
     )
 }
@@ -328,36 +338,44 @@ fn hand_models_step_to_their_goals_in_pddlgym_and_fast_downward_agrees() {
     std::fs::create_dir_all(&dir).unwrap();
     let furniture = read_domain(&root().join("domains/furniture/domain.capel"));
     let types = |d: &Domain| d.types.iter().map(|t| t.node.clone()).collect::<Vec<_>>();
-    let (bh, bh_solved) = export(
-        &dir.join("box-handle-hand"),
-        "box-handle-hand",
-        &read_model(&root().join("tests/fixtures/rules/box-handle-hand.rules")),
-        &furniture,
-        &scenario_problems(&root().join("domains/furniture/box-handle.scenario"), true),
-        &types(&furniture),
-    );
+    let bh_model = read_model(&root().join("tests/fixtures/rules/box-handle-hand.rules"));
     let rel = read_domain(&root().join("tests/fixtures/export/latches-rel.capel"));
-    let (lt, lt_solved) = export(
-        &dir.join("latches-hand"),
-        "latches-hand",
-        &read_model(&root().join("tests/fixtures/export/latches-hand.rules")),
-        &rel,
-        &latches_problems(),
-        &types(&rel),
-    );
-    assert_eq!(
-        (bh_solved, lt_solved),
-        (2, 3),
-        "capel solves every hand-written task"
-    );
-    let (stdout, ok) = run_judge(&json!({"exports": [bh, lt]}), &dir);
+    let lt_model = read_model(&root().join("tests/fixtures/export/latches-hand.rules"));
+    let mut exports = Vec::new();
+    for (form, suffix) in [(PpddlForm::Rules, "rules"), (PpddlForm::Actions, "actions")] {
+        let (bh, bh_solved) = export(
+            &dir.join(format!("box-handle-hand-{suffix}")),
+            &format!("box-handle-hand-{suffix}"),
+            (&bh_model, form),
+            &furniture,
+            &scenario_problems(&root().join("domains/furniture/box-handle.scenario"), true),
+            &types(&furniture),
+        );
+        let (lt, lt_solved) = export(
+            &dir.join(format!("latches-hand-{suffix}")),
+            &format!("latches-hand-{suffix}"),
+            (&lt_model, form),
+            &rel,
+            &latches_problems(),
+            &types(&rel),
+        );
+        assert_eq!(
+            (bh_solved, lt_solved),
+            (2, 3),
+            "capel solves every hand-written task"
+        );
+        exports.extend([bh, lt]);
+    }
+    let (stdout, ok) = run_judge(&json!({ "exports": exports }), &dir);
     assert!(ok, "a judge failed:\n{stdout}");
     let s = summary(&stdout);
-    assert_eq!(s["problems"], 5);
-    assert_eq!(s["stepped"], 5);
-    assert_eq!(s["fd_compared"], 5);
+    assert_eq!(s["problems"], 10);
+    assert_eq!(s["stepped"], 10);
+    assert_eq!(s["fd_compared"], 10);
     assert_eq!(s["rejected"], 0);
     assert_eq!(s["wrong_steps"], 0);
+    // pddlgym reads the per-rule form; it has no conditional effects.
+    assert_eq!(s["pddlgym_no_when"], 5);
 }
 
 fn capel(args: &[&str]) {
@@ -404,17 +422,30 @@ fn valid_under_capel(
         .any(|s| goal.iter().all(|&(atom, pos)| s.holds(atom) == pos))
 }
 
-/// The measurement over every scenario and 10 learned models each: tens of minutes
-/// (plado grounds every export), so run on demand:
-/// `cargo test --test ppddl_export_judges -- --ignored`.
+/// Two learned models per scenario (seeds 1 and 2): about 6 minutes, and plado 0.1.6
+/// steps some of them wrongly (README "PPDDL export"), so on demand.
+#[test]
+#[ignore = "minutes, and plado mis-evaluates quantified conditions on forall-effect variables"]
+fn exports_of_two_learned_models_per_scenario_parse_step_and_plan_like_capel() {
+    learned_models(2);
+}
+
+/// The measurement over every scenario and 10 learned models each (see README for its
+/// time), on demand: `cargo test --test interop -- --ignored learned`.
 #[test]
 #[ignore = "minutes: the measurement run over 10 learned models per scenario"]
 fn exports_of_learned_models_parse_step_and_plan_like_capel() {
+    learned_models(MODELS_PER_SCENARIO);
+}
+
+/// Learns `models` models (seeds `1..=models`) for every scenario of
+/// `domains/furniture/`, exports each (one action per learned action) and judges them.
+fn learned_models(models: u64) {
     if !judges_available() {
         return;
     }
     let (_keep, dir) = work_dir();
-    let dir = dir.join("learned");
+    let dir = dir.join(format!("learned-{models}"));
     std::fs::create_dir_all(&dir).unwrap();
     let domain_path = root().join("domains/furniture/domain.capel");
     let domain = read_domain(&domain_path);
@@ -437,7 +468,7 @@ fn exports_of_learned_models_parse_step_and_plan_like_capel() {
             "-o",
             data.to_str().unwrap(),
         ]);
-        for seed in 1..=MODELS_PER_SCENARIO {
+        for seed in 1..=models {
             let name = format!("{stem}-s{seed}");
             let rules = dir.join(format!("{name}.rules"));
             capel(&[
@@ -454,7 +485,14 @@ fn exports_of_learned_models_parse_step_and_plan_like_capel() {
             ]);
             let model = read_model(&rules);
             let problems = scenario_problems(sc, false);
-            let (e, n) = export(&dir.join(&name), &name, &model, &domain, &problems, &types);
+            let (e, n) = export(
+                &dir.join(&name),
+                &name,
+                (&model, PpddlForm::Actions),
+                &domain,
+                &problems,
+                &types,
+            );
             solved += n;
             exports.push(e);
             keep.push((name, model, problems));
@@ -508,8 +546,5 @@ fn exports_of_learned_models_parse_step_and_plan_like_capel() {
     );
     assert_eq!(s["rejected"], 0);
     assert_eq!(s["wrong_steps"], 0);
-    assert_eq!(
-        s["exports"].as_u64(),
-        Some(MODELS_PER_SCENARIO * scenarios.len() as u64)
-    );
+    assert_eq!(s["exports"].as_u64(), Some(models * scenarios.len() as u64));
 }

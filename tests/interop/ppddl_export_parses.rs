@@ -11,7 +11,9 @@
 
 use std::path::Path;
 
-use capel::export::{PpddlTask, decimal, ppddl_domain, ppddl_domain_name, ppddl_problem};
+use capel::export::{
+    PpddlForm, PpddlTask, decimal, ppddl_domain, ppddl_domain_name, ppddl_problem,
+};
 use capel::syntax::{parse_domain, parse_formula, parse_model};
 
 fn furniture() -> capel::syntax::ast::Domain {
@@ -32,7 +34,7 @@ fn box_handle_export_states_capel_semantics() {
         "m",
     )
     .unwrap();
-    let text = ppddl_domain(&model, &domain);
+    let text = ppddl_domain(&model, &domain, PpddlForm::Rules);
     assert!(text.contains(":typing :equality"), "{text}");
     assert!(
         text.contains("(:types frame plane handle knob latch1 latch2 box object)"),
@@ -67,6 +69,56 @@ fn box_handle_export_states_capel_semantics() {
         .windows(3)
         .any(|w| w[0].is_ascii_digit() && w[1] == b'e' && (w[2] == b'-' || w[2].is_ascii_digit()));
     assert!(!exponent, "decimal probabilities only: {text}");
+}
+
+#[test]
+fn learned_action_export_has_one_action_per_learned_action_and_rules_as_when_effects() {
+    let domain = furniture();
+    // Two rules over one reference: the second excludes the first on `blocked ?y`, so
+    // no exclusion is written; a third rule with another reference must be excluded.
+    let model = parse_model(
+        "(model m :domain furniture (action c1
+           (rule :action (c1 ?x) :deictic ((?y (and (partOf ?x ?y))))
+             :context (and (blocked ?y) (handle ?x)) :outcomes ((0.4 (and (not (blocked ?y))))))
+           (rule :action (c1 ?x) :deictic ((?y (and (partOf ?x ?y))))
+             :context (and (not (blocked ?y))) :outcomes ((0.5 (and (jointOpen ?y)))))
+           (rule :action (c1 ?x) :deictic ((?y (and (jointOpen ?y))))
+             :context (and) :outcomes ((1.0 (and)))))
+           (action c2 (rule :action (c2 ?x) :context (and) :outcomes ((1.0 (and))))))",
+        "m",
+    )
+    .unwrap();
+    let text = ppddl_domain(&model, &domain, PpddlForm::Actions);
+    assert!(text.contains(":conditional-effects"), "{text}");
+    assert!(
+        text.contains(
+            "(:action c1\n    :parameters (?x - object)\n    :precondition (and (graspable ?x))"
+        ),
+        "{text}"
+    );
+    assert_eq!(
+        text.matches("(:action ").count(),
+        1,
+        "c2 changes nothing: {text}"
+    );
+    let unique = "(forall (?u1 - object) (or (= ?u1 ?x) (= ?u1 ?y) (not (partOf ?x ?u1))))";
+    let third = "(forall (?q1 - object) (or (= ?x ?q1) (not (jointOpen ?q1)) (exists (?qu1 - object) (and (not (= ?qu1 ?x)) (not (= ?qu1 ?q1)) (jointOpen ?qu1)))))";
+    assert!(
+        text.contains(&format!(
+            "(forall (?y - object) (when (and (not (= ?x ?y)) (partOf ?x ?y) (blocked ?y) (exists (?ty - handle) (= ?x ?ty)) {unique} {third}) (probabilistic 0.4 (and (not (blocked ?y))))))"
+        )),
+        "rule 1: its reference unique, rule 2 contradicts it, rule 3 excluded: {text}"
+    );
+    assert!(
+        text.contains(&format!(
+            "(when (and (not (= ?x ?y)) (partOf ?x ?y) (not (blocked ?y)) {unique} {third}) (probabilistic 0.5 (and (jointOpen ?y))))"
+        )),
+        "rule 2: {text}"
+    );
+    assert!(
+        text.contains("; c1 rule 3: predicts no change, no effect"),
+        "{text}"
+    );
 }
 
 #[test]

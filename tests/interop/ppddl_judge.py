@@ -2,30 +2,35 @@
 
 usage: ppddl_judge.py MANIFEST.json
 
-The manifest lists exports, each a domain file and problems. For every export:
-  parse   pddlgym and plado parse the domain with each problem (plado also grounds it);
+The manifest lists exports, each a domain file (`form`: "actions", one action per
+learned action with conditional effects, or "rules", one action per rule) and problems.
+For every export:
+  parse   plado parses and grounds the domain with each problem; pddlgym parses it
+          (pddlgym 0.0.7 has no conditional effects: an "actions" export it rejects for
+          `when` alone is counted as `pddlgym_no_when`, any other rejection fails);
   cases   plado's successor distribution of every listed ground action (capel's
           `ck(o)`: the exported actions of ck whose first argument is o that plado's
           grounder finds applicable in the listed state) equals capel's (`successors`:
           probability per successor state, within 1e-6; capel's default rule is no
-          applicable action). plado, not pddlgym, because pddlgym evaluates quantified
-          preconditions by calling SWI-Prolog once per ground action (seconds per case);
+          applicable action or no effect). plado, not pddlgym, because pddlgym evaluates
+          quantified preconditions by calling SWI-Prolog once per ground action;
   step    (when asked) plado steps the problem to its goal with capel's plan: each
           step is applied (its outcome sampled) until the state changes, at most 50
-          times, and the goal must hold after the last step; pddlgym does the same, its
-          result recorded but not judged (its Prolog evaluation of the quantified
-          preconditions finds no applicable operator where plado and capel find one);
+          times, and the goal must hold after the last step; pddlgym does the same on
+          "rules" exports, its result recorded (`pddlgym_stepped_to_goal`), not judged;
   fd      (when a capel plan is given) Fast Downward (unified-planning's
-          `fast-downward-opt`) plans on the all-outcomes determinisation (one classical
-          action per probabilistic outcome); the plan must not be longer than capel's
-          plan up to its first step with positive goal probability (a shorter plan is
-          printed with `fd_shorter` and checked under capel's semantics by the caller).
+          `fast-downward` with `astar(blind())`, optimal) plans on the all-outcomes determinisation (one classical
+          action per probabilistic outcome, see `determinise`); the plan must not be
+          longer than capel's plan up to its first step with positive goal probability
+          (a shorter plan is printed with `fd_shorter` and checked under capel's
+          semantics by the caller).
 Prints one JSON line per problem and a summary; exits 1 when any check failed."""
 import json
 import os
 import re
 import sys
 import tempfile
+import time
 import warnings
 
 warnings.filterwarnings("ignore")
@@ -107,7 +112,7 @@ class Gym:
         """Applicable ground operators of capel action `action` on object `obj`."""
         out = []
         for name, op in sorted(self.domain.operators.items()):
-            if not re.fullmatch(re.escape(action.lower()) + r"-r\d+(-t\d+)?", name):
+            if not re.fullmatch(action_pattern(action), name):
                 continue
             pred = self.domain.predicates[name]
             first = op.params[0]
@@ -133,6 +138,12 @@ def product(lists):
     for x in lists[0]:
         for rest in product(lists[1:]):
             yield (x,) + rest
+
+
+def action_pattern(action):
+    """The exported actions of capel action `action`: `ck` (one action per learned
+    action) or `ck-rN`, `ck-rN-tJ` (one per rule and typing)."""
+    return re.escape(action.lower()) + r"(-r\d+(-t\d+)?)?"
 
 
 def lower_atoms(atoms):
@@ -166,6 +177,8 @@ class Plado:
     """plado's grounded semantics of an export: applicable ground actions (datalog) and
     their successors, for comparing every ground action with capel's."""
 
+    generators = {}
+
     def __init__(self, domain_file, problem_file):
         from plado.parser import parse_and_normalize
         from plado.semantics.applicable_actions_generator import ApplicableActionsGenerator
@@ -173,8 +186,15 @@ class Plado:
         from plado.semantics.task import State as PState, Task
         d, p = parse_and_normalize(domain_file, problem_file)
         self.task = Task(d, p)
-        self.applicable = ApplicableActionsGenerator(self.task)
-        self.successors = SuccessorGenerator(self.task)
+        # plado compiles one datalog program per action (seconds for a learned model);
+        # problems of one export with the same objects and static facts share them.
+        key = (domain_file, tuple(self.task.objects),
+               tuple(tuple(sorted(f)) for f in self.task.static_facts))
+        if key not in Plado.generators:
+            Plado.generators.clear()
+            Plado.generators[key] = (ApplicableActionsGenerator(self.task),
+                                     SuccessorGenerator(self.task))
+        self.applicable, self.successors = Plado.generators[key]
         self.PState = PState
         self.fluent = {self.task.predicates[i].name.lower(): i
                        for i in range(self.task.num_fluent_predicates)}
@@ -224,7 +244,7 @@ class Plado:
             case = dict(state=atoms, action=action, object=obj, successors=[])
             st, applicable = self.ground_actions(atoms)
             o = self.obj[obj.lower()]
-            pat = re.escape(action.lower()) + r"-r\d+(-t\d+)?"
+            pat = action_pattern(action)
             ops = [(i, a) for i, a in applicable
                    if re.fullmatch(pat, self.task.actions[i].name.lower()) and a[0] == o]
             if len(ops) != 1:
@@ -251,7 +271,7 @@ class Plado:
     def compare(self, case):
         st, applicable = self.ground_actions(case["state"])
         o = self.obj[case["object"].lower()]
-        pat = re.escape(case["action"].lower()) + r"-r\d+(-t\d+)?"
+        pat = action_pattern(case["action"])
         ops = [(i, args) for i, args in applicable
                if re.fullmatch(pat, self.task.actions[i].name.lower()) and args[0] == o]
         keep = lambda atoms: tuple(sorted(a for a in (x.lower() for x in atoms)
@@ -285,25 +305,43 @@ class Plado:
 
 def determinise(domain_file, problem_file, out_dir):
     """All-outcomes determinisation: each outcome of an action's probabilistic effect
-    becomes a classical action `NAME_dJ`; the problem loses its reward and metric."""
+    becomes a classical action; the problem loses its reward and metric.
+
+    One action per rule (`:effect (and (probabilistic P1 E1 ...))`): outcome J of
+    action A is `A_dJ`. One action per learned action (`:effect (and B1 ...)`, each
+    branch `(forall (V1) ... (when C (probabilistic P1 E1 ...)))` or `(when C ...)`):
+    outcome J of branch I is `A_bI_dJ`, whose parameters add the branch's VARS and
+    whose precondition adds C. The export makes at most one branch's condition hold in
+    a state, under one binding of its VARS, so these actions are exactly the outcomes
+    the probabilistic action can have."""
     d = sexp(open(domain_file).read())
     out = []
     for item in d:
         if isinstance(item, list) and item and item[0] == ":requirements":
             out.append([":requirements"] + [r for r in item[1:]
-                                            if r not in (":probabilistic-effects", ":rewards")])
+                                            if r not in (":probabilistic-effects", ":rewards",
+                                                         ":conditional-effects")])
         elif isinstance(item, list) and item and item[0] == ":action":
             name = item[1]
             props = dict(zip(item[2::2], item[3::2]))
             eff = props[":effect"]
             assert eff[0] == "and", "effect must be a top-level and"
-            outcomes = []
-            for e in eff[1:]:
+            for i, e in enumerate(eff[1:]):
+                params, pre = list(props[":parameters"]), props[":precondition"]
+                label = name
+                if e[0] in ("forall", "when"):
+                    while e[0] == "forall":
+                        params += e[1]
+                        e = e[2]
+                    assert e[0] == "when", "unexpected effect " + show(e)
+                    pre = ["and", pre, e[1]]
+                    e = e[2]
+                    label = f"{name}_b{i + 1}"
                 assert e[0] == "probabilistic", "unexpected effect " + show(e)
-                outcomes += [e[i + 1] for i in range(1, len(e), 2)]
-            for j, o in enumerate(outcomes):
-                out.append([":action", f"{name}_d{j + 1}", ":parameters", props[":parameters"],
-                            ":precondition", props[":precondition"], ":effect", o])
+                outcomes = [e[k + 1] for k in range(1, len(e), 2)]
+                for j, o in enumerate(outcomes):
+                    out.append([":action", f"{label}_d{j + 1}", ":parameters", params,
+                                ":precondition", pre, ":effect", o])
         else:
             out.append(item)
     p = sexp(open(problem_file).read())
@@ -321,14 +359,18 @@ def fd_plan(domain_file, problem_file):
     with tempfile.TemporaryDirectory() as tmp:
         dom, prob = determinise(domain_file, problem_file, tmp)
         problem = PDDLReader().parse_problem(dom, prob)
-        with OneshotPlanner(name="fast-downward-opt") as planner:
+        # A* with the blind heuristic: optimal like `fast-downward-opt` (LM-cut), which
+        # refuses the axioms the translator makes of quantified conditions it cannot
+        # compile away.
+        with OneshotPlanner(name="fast-downward",
+                            params={"fast_downward_search_config": "astar(blind())"}) as planner:
             res = planner.solve(problem)
     if res.plan is None:
         return None
     steps = []
     for a in res.plan.actions:
         name = a.action.name
-        capel = re.sub(r"-r\d+(-t\d+)?_d\d+$", "", name)
+        capel = re.sub(r"(-r\d+(-t\d+)?|_b\d+)?_d\d+$", "", name)
         steps.append((capel, str(a.actual_parameters[0]), name))
     return steps
 
@@ -337,23 +379,39 @@ def main():
     manifest = json.load(open(sys.argv[1]))
     failures = []
     summary = dict(exports=0, problems=0, rejected=0, wrong_steps=0, cases=0,
-                   stepped=0, fd_compared=0, fd_equal=0, fd_as_short=0, fd_failed=0)
+                   stepped=0, fd_compared=0, fd_equal=0, fd_as_short=0, fd_failed=0,
+                   pddlgym_no_when=0, pddlgym_stepped_to_goal=0, seconds=0.0)
+    start = time.time()
     for ex in manifest["exports"]:
         summary["exports"] += 1
         for pr in ex["problems"]:
             summary["problems"] += 1
             label = f"{ex['name']} {pr['task']}"
-            rec = dict(export=ex["name"], task=pr["task"])
+            rec = dict(export=ex["name"], form=ex.get("form"), task=pr["task"])
+            t0 = time.time()
             try:
-                gym = Gym(ex["domain"], pr["file"])
-                rec["pddlgym_operators"] = len(gym.domain.operators)
                 pl = Plado(ex["domain"], pr["file"])
                 rec["plado_actions"] = len(pl.task.actions)
             except Exception as e:  # a rejection: report it, go on with the next
                 summary["rejected"] += 1
-                failures.append(f"{label}: rejected: {type(e).__name__}: {e}")
+                failures.append(f"{label}: plado rejected: {type(e).__name__}: {e}")
                 print(json.dumps(rec | {"rejected": str(e)}))
                 continue
+            gym = None
+            try:
+                gym = Gym(ex["domain"], pr["file"])
+                rec["pddlgym_operators"] = len(gym.domain.operators)
+            except Exception as e:
+                if ex.get("form") == "actions" and "Predicate when is not defined" in str(e):
+                    # pddlgym 0.0.7 has no conditional effects: its effect parser reads
+                    # `(when ...)` as an atom of an undeclared predicate `when`.
+                    summary["pddlgym_no_when"] += 1
+                    rec["pddlgym"] = f"{type(e).__name__}: {e}"
+                else:
+                    summary["rejected"] += 1
+                    failures.append(f"{label}: pddlgym rejected: {type(e).__name__}: {e}")
+                    print(json.dumps(rec | {"rejected": str(e)}))
+                    continue
             wrong = [m for m in (pl.compare(c) for c in pr.get("cases", [])) if m]
             summary["cases"] += len(pr.get("cases", []))
             if wrong:
@@ -372,9 +430,10 @@ def main():
                 # pddlgym evaluates the quantified preconditions with SWI-Prolog; its
                 # result is recorded, not judged (see README: pddlgym 0.0.7 finds no
                 # applicable operator under `forall (or (= ..) (not ..))`).
-                msg = step_to_goal(gym, steps)
-                summary["pddlgym_stepped_to_goal"] = summary.get("pddlgym_stepped_to_goal", 0) + (msg is None)
-                rec["pddlgym_stepped"] = msg or "goal"
+                if gym is not None:
+                    msg = step_to_goal(gym, steps)
+                    summary["pddlgym_stepped_to_goal"] += msg is None
+                    rec["pddlgym_stepped"] = msg or "goal"
             if plan and pr.get("fd"):
                 summary["fd_compared"] += 1
                 fd = fd_plan(ex["domain"], pr["file"])
@@ -396,7 +455,9 @@ def main():
                 else:
                     summary["fd_failed"] += 1
                     failures.append(f"{label}: Fast Downward's plan {rec['fd_plan']} differs in length from capel's {rec['capel_plan']}")
+            rec["seconds"] = round(time.time() - t0, 2)
             print(json.dumps(rec))
+    summary["seconds"] = round(time.time() - start, 1)
     print("summary " + json.dumps(summary))
     for f in failures:
         print("FAIL " + f)
