@@ -538,6 +538,11 @@ fn learned_models(models: u64) {
             invalid.push(line.to_string());
         }
     }
+    eprintln!(
+        "{} of {} shorter Fast Downward plans capel cannot execute",
+        invalid.len(),
+        s["fd_shorter"].as_u64().unwrap_or(0)
+    );
     assert!(ok, "a judge failed:\n{stdout}");
     assert!(
         invalid.is_empty(),
