@@ -1,26 +1,25 @@
 //! Export: a model as a PPDDL domain (`:probabilistic-effects`), and a planning task as
 //! a PPDDL problem, for planners outside capel.
 //!
-//! Each NID rule becomes one action `ck-rN` whose parameters are the rule's variables
-//! (action arguments, then deictic references). Its precondition is what capel's
-//! grounding (`plan::Grounding`) requires of a rule instance: the action's objects are
-//! graspable (`(graspable ?x)`, listed in the problem), the variables name distinct
-//! objects (`(not (= ?x ?y))`, `:equality`), and the deictic restrictions and the
-//! context hold. The domain's types become PDDL types (`:typing`): a positive type
-//! literal on a variable is its parameter type; a variable with only negative type
-//! literals gets one action per type it may have (`ck-rN-tJ`), so that `(not (handle
-//! ?y))` keeps its meaning. Every effect is a top-level `(and (probabilistic ...))` over
-//! the outcomes that change something, with decimal probabilities; the noise outcome is
-//! folded into "no change", as is the rest of the probability mass. Rules that change
-//! nothing (and the default rule) become no action, named in a comment.
+//! The domain states capel's grounding semantics (`plan::Grounding`, `rules::Coverage`):
+//! a learned action applies to a graspable object (`(graspable ?x)`, listed in the
+//! problem); a rule covers a state when its variables name distinct objects
+//! (`:equality`), each deictic reference picks out exactly one object and the context
+//! holds; when no rule or more than one covers, capel's default rule predicts no change.
+//! Two forms ([`PpddlForm`]):
 //!
-//! Two parts of capel's semantics are not expressed (PPDDL has them only through
-//! quantified preconditions, which not every reader steps): a deictic reference must
-//! pick out exactly one object, and an example covered by two rules of one action falls
-//! to the default rule (no change). The exported domain lets a rule apply for every
-//! binding that satisfies it; in states where capel's references are unique and at
-//! most one rule of an action applies (the scenarios' task states and every state a
-//! plan reaches in the tests), the two agree.
+//! - [`PpddlForm::Actions`]: one action `ck(?x)` per learned action, each rule a
+//!   conditional effect `(forall (?y) (when C (probabilistic ...)))` whose condition `C`
+//!   is that this rule and no other covers; type literals are `(exists (?ty - T) (= ?v
+//!   ?ty))`.
+//! - [`PpddlForm::Rules`]: one action `ck-rN` per rule (`ck-rN-tJ` per typing of its
+//!   variables: a positive type literal is the parameter's type), `C` as the
+//!   precondition.
+//!
+//! Every effect is a top-level `(and ...)` over the outcomes that change something, with
+//! decimal probabilities; the noise outcome and the rest of the probability mass are
+//! "no change". Rules and actions that change nothing are not written (a comment names
+//! them).
 
 use std::collections::BTreeSet;
 use std::fmt::Write as _;
