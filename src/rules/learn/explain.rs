@@ -3,8 +3,12 @@
 //! literal over those variables as context), then trimmed greedily in the context of
 //! the rules learned so far.
 
+use std::rc::Rc;
+
 use crate::logic::{Example, Lit, ObjId, resolve_reference};
 
+use super::bits::Bits;
+use super::outcomes::Fit;
 use super::search::{Base, Cand};
 use super::workspace::{Workspace, tuples};
 
@@ -182,31 +186,39 @@ pub(crate) fn trim(
             s.and_with(&bits[j]);
             suffix[j] = s;
         }
+        // The best drop so far: score, tie key, position, coverage and fit; the
+        // candidate is built only for the one taken.
+        let mut best_drop: Option<(f64, (bool, Lit), usize, Bits, Rc<Fit>)> = None;
+        let ref_lits: usize = cur.refs.iter().map(Vec::len).sum();
         let mut prefix = valid;
         for j in 0..n {
             let mut cov = prefix.clone();
             cov.and_with(&suffix[j + 1]);
             let lit = cur.context[j];
-            let mut ctx = cur.context.clone();
-            ctx.remove(j);
             let fit = ws.fit(t, &cov);
-            let cand = Cand {
-                t,
-                refs: cur.refs.clone(),
-                context: ctx,
-                cov,
-                fit,
-            };
-            let s = in_context(&cand, base);
+            let lits = n - 1 + ref_lits + fit.literal_count();
+            let s = base.score_with_parts(&[], &[(&cov, &fit, lits)]);
             let key = (lit.positive(), lit);
             if s > score + 1e-12
-                && best
+                && best_drop
                     .as_ref()
                     .is_none_or(|b| s > b.0 + 1e-12 || (s > b.0 - 1e-12 && key < b.1))
             {
-                best = Some((s, key, cand));
+                best_drop = Some((s, key, j, cov, fit));
             }
             prefix.and_with(&bits[j]);
+        }
+        if let Some((s, key, j, cov, fit)) = best_drop {
+            let mut context = cur.context.clone();
+            context.remove(j);
+            let cand = Cand {
+                t,
+                refs: cur.refs.clone(),
+                context,
+                cov,
+                fit,
+            };
+            best = Some((s, key, cand));
         }
         if best.is_none() {
             for r in 0..cur.refs.len() {

@@ -193,14 +193,14 @@ pub fn induce_outcomes(
     covered: &[(&Example, &[ObjId], f64)],
     params: &ScoreParams,
 ) {
-    let fit = outcomes::induce_rows(covered, params);
+    let fit = outcomes::induce_rows(covered, params, &mut outcomes::MixtureMemo::default());
     rule.outcomes = fit.outcomes;
     rule.noise = fit.noise;
 }
 
 /// The weighted log-likelihood `rule` would reach on `covered` after outcome induction.
 pub fn induced_log_likelihood(covered: &[(&Example, &[ObjId], f64)], params: &ScoreParams) -> f64 {
-    outcomes::induce_rows(covered, params).ll
+    outcomes::induce_rows(covered, params, &mut outcomes::MixtureMemo::default()).ll
 }
 
 /// The most specific rule covering `ex` (untrimmed), with outcomes induced from `ex`

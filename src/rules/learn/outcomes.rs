@@ -10,7 +10,7 @@ use crate::rules::outcome::Outcome;
 use crate::rules::score::ScoreParams;
 
 use super::bits::Bits;
-use super::workspace::Workspace;
+use super::workspace::{FxMap, Workspace};
 
 /// Outcome search runs only while a rule has at most this many outcomes.
 const MAX_SEARCH_OUTCOMES: usize = 12;
@@ -43,6 +43,36 @@ struct Row<'e> {
     sub: &'e [ObjId],
     weight: f64,
     group: Option<usize>,
+    /// Whether the change is liftable: a change touching an object the rule does not
+    /// bind is explained by no outcome, only by noise.
+    liftable: bool,
+}
+
+/// Fitted mixtures by their patterns (mask, weight bits): the fit is a function of the
+/// patterns alone, and outcome induction meets the same patterns again and again (a
+/// REMOVE or ADD that changes no example's mask, a coverage with the same groups).
+#[derive(Default)]
+pub(crate) struct MixtureMemo {
+    fits: FxMap<Vec<(u64, u64)>, (Vec<f64>, f64)>,
+}
+
+impl MixtureMemo {
+    /// [`fit_mixture_floor`] of `pats` with `k` outcomes, remembered. Outcomes in no
+    /// pattern get probability 0 whatever `k` is, so the key leaves `k` out.
+    fn fit(&mut self, pats: &[Pattern], k: usize, params: &ScoreParams) -> (Vec<f64>, f64) {
+        let key: Vec<(u64, u64)> = pats.iter().map(|p| (p.mask, p.weight.to_bits())).collect();
+        let (probs, noise) = self.fits.entry(key).or_insert_with(|| {
+            let width = pats
+                .iter()
+                .map(|p| 64 - p.mask.leading_zeros() as usize)
+                .max()
+                .unwrap_or(0);
+            fit_mixture_floor(pats, width, params.p_min, params.noise_floor)
+        });
+        let mut out = probs.clone();
+        out.resize(k, 0.0);
+        (out, *noise)
+    }
 }
 
 /// The change of `ex` in terms of `sub`'s variables, sorted; `None` when it touches an
@@ -59,7 +89,7 @@ pub fn lifted_change(ex: &Example, sub: &[ObjId]) -> Option<Vec<Lit>> {
     Some(out)
 }
 
-pub(crate) fn induce(ws: &Workspace<'_>, t: usize, cov: &Bits) -> Fit {
+pub(crate) fn induce(ws: &Workspace<'_>, t: usize, cov: &Bits, memo: &mut MixtureMemo) -> Fit {
     let table = ws.table(t);
     let mut rows = Vec::new();
     for i in cov.iter() {
@@ -68,11 +98,15 @@ pub(crate) fn induce(ws: &Workspace<'_>, t: usize, cov: &Bits) -> Fit {
         }
         rows.push((ws.exs[i], table.sub(i), ws.w[i]));
     }
-    induce_rows(&rows, &ws.params)
+    induce_rows(&rows, &ws.params, memo)
 }
 
 /// Outcome induction over covered examples `(example, substitution, weight)`.
-pub(crate) fn induce_rows(covered: &[(&Example, &[ObjId], f64)], params: &ScoreParams) -> Fit {
+pub(crate) fn induce_rows(
+    covered: &[(&Example, &[ObjId], f64)],
+    params: &ScoreParams,
+    memo: &mut MixtureMemo,
+) -> Fit {
     // Distinct lifted changes, heaviest first (ties by literal order), at most 64.
     let mut weights: BTreeMap<Vec<Lit>, f64> = BTreeMap::new();
     let mut lifted = Vec::with_capacity(covered.len());
@@ -97,6 +131,7 @@ pub(crate) fn induce_rows(covered: &[(&Example, &[ObjId], f64)], params: &ScoreP
             sub,
             weight,
             group: l.as_ref().and_then(|l| group_of.get(l).copied()),
+            liftable: l.is_some(),
         })
         .collect();
     drop(group_of);
@@ -117,7 +152,7 @@ pub(crate) fn induce_rows(covered: &[(&Example, &[ObjId], f64)], params: &ScoreP
     };
     let alpha = params.alpha;
     let (mut probs, mut noise, mut ll, mut lits) =
-        evaluate(&rows, &masks, active, &outcomes, params);
+        evaluate(&rows, &masks, active, &outcomes, params, memo);
     // The alphas for which every decision below comes out the same, so that the fit
     // can be reused for them (cross-validation tries several alphas on one coverage).
     let mut range = (f64::NEG_INFINITY, f64::INFINITY);
@@ -132,7 +167,7 @@ pub(crate) fn induce_rows(covered: &[(&Example, &[ObjId], f64)], params: &ScoreP
                 .filter(|&j| active >> j & 1 == 1)
                 .collect();
             for &j in &act {
-                let (_, _, tl, tk) = evaluate(&rows, &masks, active & !(1 << j), &outcomes, params);
+                let (_, _, tl, tk) = evaluate(&rows, &masks, active & !(1 << j), &outcomes, params, memo);
                 let s = tl - alpha * tk;
                 if s > score + EPS && best.as_ref().is_none_or(|b| s > b.0) {
                     best = Some((s, trials.len(), Move::Remove(j)));
@@ -161,7 +196,7 @@ pub(crate) fn induce_rows(covered: &[(&Example, &[ObjId], f64)], params: &ScoreP
                             .map(|(&m, &c)| if c { m | 1 << j } else { m })
                             .collect();
                         let (_, _, tl, tk) =
-                            evaluate(&rows, &trial, active | 1 << j, &outcomes, params);
+                            evaluate(&rows, &trial, active | 1 << j, &outcomes, params, memo);
                         let s = tl - alpha * tk;
                         let union = outcomes.pop().unwrap_or_default();
                         if s > score + EPS && best.as_ref().is_none_or(|b| s > b.0) {
@@ -192,7 +227,7 @@ pub(crate) fn induce_rows(covered: &[(&Example, &[ObjId], f64)], params: &ScoreP
                     active |= 1 << j;
                 }
             }
-            (probs, noise, ll, lits) = evaluate(&rows, &masks, active, &outcomes, params);
+            (probs, noise, ll, lits) = evaluate(&rows, &masks, active, &outcomes, params, memo);
         }
     }
 
@@ -289,7 +324,8 @@ fn column(rows: &[Row<'_>], outcomes: &[Vec<Lit>], j: usize) -> Vec<bool> {
                 outcome_explains(o, r.ex, r.sub)
             }
             Some(_) => false,
-            // Not liftable, or a change dropped by the 64-outcome cap.
+            None if !r.liftable => false,
+            // A change dropped by the 64-outcome cap.
             None => outcome_explains(o, r.ex, r.sub),
         })
         .collect()
@@ -313,9 +349,10 @@ fn evaluate(
     active: u64,
     outcomes: &[Vec<Lit>],
     params: &ScoreParams,
+    memo: &mut MixtureMemo,
 ) -> (Vec<f64>, f64, f64, f64) {
     let pats = patterns(rows, masks, active);
-    let (probs, noise) = fit_mixture_floor(&pats, outcomes.len(), params.p_min, params.noise_floor);
+    let (probs, noise) = memo.fit(&pats, outcomes.len(), params);
     let ll = mixture_log_likelihood(&pats, &probs, noise, params.p_min);
     let lits: usize = outcomes
         .iter()

@@ -155,6 +155,15 @@ impl Base {
     /// The score after removing the rules `remove` and every rule that overlaps an
     /// added one, then adding `add` (whose coverages must be disjoint).
     pub fn score_with(&self, remove: &[usize], add: &[&Cand]) -> f64 {
+        let parts: Vec<(&Bits, &Fit, usize)> = add
+            .iter()
+            .map(|a| (&a.cov, &*a.fit, a.literal_count()))
+            .collect();
+        self.score_with_parts(remove, &parts)
+    }
+
+    /// [`Base::score_with`] for added rules given as (coverage, fit, literal count).
+    pub fn score_with_parts(&self, remove: &[usize], add: &[(&Bits, &Fit, usize)]) -> f64 {
         let mut gone = vec![false; self.rules.len()];
         for &j in remove {
             gone[j] = true;
@@ -165,17 +174,17 @@ impl Base {
             self.sum_void,
             self.sum_changed,
         );
-        for a in add {
-            for i in a.cov.iter() {
+        for &(cov, fit, n) in add {
+            for i in cov.iter() {
                 let o = self.owner[i];
                 if o != NO_RULE {
                     gone[o as usize] = true;
                 }
             }
-            ll += a.fit.ll;
-            lits += a.literal_count() as f64;
-            void += a.fit.void;
-            changed += a.fit.changed;
+            ll += fit.ll;
+            lits += n as f64;
+            void += fit.void;
+            changed += fit.changed;
         }
         for (j, r) in self.rules.iter().enumerate() {
             if gone[j] {

@@ -11,7 +11,7 @@ use crate::rules::DefaultRule;
 use crate::rules::score::ScoreParams;
 
 use super::bits::Bits;
-use super::outcomes::{Fit, induce};
+use super::outcomes::{Fit, MixtureMemo, induce};
 use super::search::RuleKey;
 
 /// The Fx hash (rustc's): the caches are keyed by integers and bit sets built here, so
@@ -77,8 +77,10 @@ pub(crate) struct Workspace<'a> {
     tables: Vec<Table>,
     table_index: FxMap<Vec<Vec<Lit>>, usize>,
     lit_bits: FxMap<(usize, Lit), Rc<Bits>>,
-    /// Fits by coverage; a coverage's examples and weights are the same in every fold.
-    fits: FxMap<(usize, Bits), Vec<Rc<Fit>>>,
+    /// Fits by table and coverage; a coverage's examples and weights are the same in
+    /// every fold.
+    fits: Vec<FxMap<Bits, Vec<Rc<Fit>>>>,
+    memo: MixtureMemo,
     universes: FxMap<usize, Rc<Vec<Lit>>>,
 }
 
@@ -110,7 +112,8 @@ impl<'a> Workspace<'a> {
             tables: Vec::new(),
             table_index: FxMap::default(),
             lit_bits: FxMap::default(),
-            fits: FxMap::default(),
+            fits: Vec::new(),
+            memo: MixtureMemo::default(),
             universes: FxMap::default(),
         }
     }
@@ -194,6 +197,7 @@ impl<'a> Workspace<'a> {
         };
         let t = self.tables.len();
         self.tables.push(table);
+        self.fits.push(FxMap::default());
         self.table_index.insert(refs.to_vec(), t);
         t
     }
@@ -261,10 +265,45 @@ impl<'a> Workspace<'a> {
         rc
     }
 
-    /// The active examples a rule with references `t` and this context covers.
+    /// The active examples a rule with references `t` and this context covers. A table
+    /// not yet computed everywhere is computed only where the context's literals over
+    /// the variables of its longest computed ancestor hold (the bindings of an ancestor
+    /// are a prefix of the table's), and its other literals are tested directly.
     pub fn coverage(&mut self, t: usize, context: &[Lit]) -> Bits {
-        let mut cov = self.coverage_all(t, context);
-        cov.and_with(&self.active);
+        let n = self.n();
+        if self.tables[t].computed.count() == n {
+            let mut cov = self.coverage_all(t, context);
+            cov.and_with(&self.active);
+            return cov;
+        }
+        let mut anc = t;
+        while let Some((p, _)) = &self.tables[anc].parent {
+            anc = *p;
+            if self.tables[anc].computed.count() == n {
+                break;
+            }
+        }
+        let bound = self.tables[anc].nvars;
+        let mut mask = self.tables[anc].valid.clone();
+        mask.and_with(&self.active);
+        let mut rest = Vec::new();
+        for &l in context {
+            if l.max_var().is_none_or(|v| (v as usize) < bound) {
+                let b = self.lit_bits(anc, l);
+                mask.and_with(&b);
+            } else {
+                rest.push(l);
+            }
+        }
+        self.ensure(t, &mask);
+        let table = &self.tables[t];
+        mask.and_with(&table.valid);
+        let mut cov = Bits::zeros(n);
+        for i in mask.iter() {
+            if rest.iter().all(|l| l.holds(&self.exs[i].before, table.sub(i))) {
+                cov.set(i);
+            }
+        }
         cov
     }
 
@@ -272,8 +311,7 @@ impl<'a> Workspace<'a> {
     /// for every alpha in its [`Fit::alpha_range`].
     pub fn fit(&mut self, t: usize, cov: &Bits) -> Rc<Fit> {
         let alpha = self.params.alpha;
-        let key = (t, cov.clone());
-        if let Some(fs) = self.fits.get(&key)
+        if let Some(fs) = self.fits[t].get(cov)
             && let Some(f) = fs
                 .iter()
                 .find(|f| f.alpha_range.0 <= alpha && alpha <= f.alpha_range.1)
@@ -281,8 +319,10 @@ impl<'a> Workspace<'a> {
             return f.clone();
         }
         self.ensure(t, cov);
-        let fit = Rc::new(induce(self, t, cov));
-        self.fits.entry(key).or_default().push(fit.clone());
+        let mut memo = std::mem::take(&mut self.memo);
+        let fit = Rc::new(induce(self, t, cov, &mut memo));
+        self.memo = memo;
+        self.fits[t].entry(cov.clone()).or_default().push(fit.clone());
         fit
     }
 
