@@ -331,14 +331,22 @@ fn column(rows: &[Row<'_>], outcomes: &[Vec<Lit>], j: usize) -> Vec<bool> {
         .collect()
 }
 
+/// The rows' weights summed by mask (in row order), ordered by mask. Few distinct
+/// masks: a linear scan beats a map.
 fn patterns(rows: &[Row<'_>], masks: &[u64], active: u64) -> Vec<Pattern> {
-    let mut agg: BTreeMap<u64, f64> = BTreeMap::new();
+    let mut agg: Vec<Pattern> = Vec::new();
     for (r, &m) in rows.iter().zip(masks) {
-        *agg.entry(m & active).or_insert(0.0) += r.weight;
+        let mask = m & active;
+        match agg.iter_mut().find(|p| p.mask == mask) {
+            Some(p) => p.weight += r.weight,
+            None => agg.push(Pattern {
+                mask,
+                weight: 0.0 + r.weight,
+            }),
+        }
     }
-    agg.into_iter()
-        .map(|(mask, weight)| Pattern { mask, weight })
-        .collect()
+    agg.sort_unstable_by_key(|p| p.mask);
+    agg
 }
 
 /// The fitted probabilities and noise of the active outcomes, their log-likelihood

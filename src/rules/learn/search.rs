@@ -15,9 +15,9 @@ use crate::rules::score::ScoreParams;
 
 use super::Operator;
 use super::bits::Bits;
-use super::explain::{most_specific, trim};
+use super::explain::trim;
 use super::outcomes::Fit;
-use super::workspace::{FxMap, Workspace};
+use super::workspace::Workspace;
 
 /// A rule's deictic restrictions and context.
 pub(crate) type RuleKey = (Vec<Vec<Lit>>, Vec<Lit>);
@@ -268,33 +268,22 @@ pub(crate) fn run(ws: &mut Workspace<'_>, seed: u64, max_refs: usize, max_steps:
         for r in &rules {
             covered.or_with(&r.cov);
         }
-        let mut seen: FxMap<RuleKey, ()> = FxMap::default();
-        let mut explained: FxMap<RuleKey, Option<Cand>> = FxMap::default();
+        // Each distinct most specific rule is trimmed once per step (trimming depends
+        // on the current rules).
+        let mut seen = vec![false; ws.explain_rules.len()];
         for &i in &order {
             if covered.get(i) || ws.void.get(i) || ws.w[i] <= 0.0 {
                 continue;
             }
-            let key = match &ws.explain_keys[i] {
-                Some(k) => k.clone(),
-                None => {
-                    let k = most_specific(ws.exs[i], &ws.preds, max_refs);
-                    ws.explain_keys[i] = Some(k.clone());
-                    k
-                }
-            };
-            if seen.insert(key.clone(), ()).is_some() {
+            let id = ws.explain_id(i, max_refs);
+            if seen.len() <= id {
+                seen.resize(id + 1, false);
+            }
+            if std::mem::replace(&mut seen[id], true) {
                 continue;
             }
-            // Trimming depends on the current rules, so trims are cached per step.
-            let cand = match explained.get(&key) {
-                Some(c) => c.clone(),
-                None => {
-                    let c = trim(ws, key.0.clone(), key.1.clone(), &base);
-                    explained.insert(key, c.clone());
-                    c
-                }
-            };
-            if let Some(c) = cand {
+            let (refs, context) = ws.explain_rules[id].clone();
+            if let Some(c) = trim(ws, refs, context, &base) {
                 consider(ws, Operator::ExplainExamples, &[], vec![c], &mut best);
             }
         }

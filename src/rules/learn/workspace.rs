@@ -11,6 +11,7 @@ use crate::rules::DefaultRule;
 use crate::rules::score::ScoreParams;
 
 use super::bits::Bits;
+use super::explain::most_specific;
 use super::outcomes::{Fit, MixtureMemo, induce};
 use super::search::RuleKey;
 
@@ -72,8 +73,11 @@ pub(crate) struct Workspace<'a> {
     /// The examples rules are learned from (all but a held-out fold); binding tables
     /// and literal bits span every example, coverages only these.
     active: Bits,
-    /// Per example, the most specific rule ExplainExamples builds from it.
-    pub explain_keys: Vec<Option<RuleKey>>,
+    /// Per example, the number of the most specific rule ExplainExamples builds from
+    /// it in `explain_rules` (examples with the same rule share it).
+    explain_ids: Vec<Option<usize>>,
+    pub explain_rules: Vec<RuleKey>,
+    explain_index: FxMap<RuleKey, usize>,
     tables: Vec<Table>,
     table_index: FxMap<Vec<Vec<Lit>>, usize>,
     lit_bits: FxMap<(usize, Lit), Rc<Bits>>,
@@ -101,7 +105,9 @@ impl<'a> Workspace<'a> {
         }
         let active = positive(&w);
         Workspace {
-            explain_keys: vec![None; n],
+            explain_ids: vec![None; n],
+            explain_rules: Vec::new(),
+            explain_index: FxMap::default(),
             active,
             exs,
             w,
@@ -116,6 +122,21 @@ impl<'a> Workspace<'a> {
             memo: MixtureMemo::default(),
             universes: FxMap::default(),
         }
+    }
+
+    /// The number in `explain_rules` of example `i`'s most specific rule.
+    pub fn explain_id(&mut self, i: usize, max_refs: usize) -> usize {
+        if let Some(id) = self.explain_ids[i] {
+            return id;
+        }
+        let key = most_specific(self.exs[i], &self.preds, max_refs);
+        let next = self.explain_rules.len();
+        let id = *self.explain_index.entry(key.clone()).or_insert(next);
+        if id == next {
+            self.explain_rules.push(key);
+        }
+        self.explain_ids[i] = Some(id);
+        id
     }
 
     pub fn n(&self) -> usize {
