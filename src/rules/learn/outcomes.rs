@@ -136,9 +136,12 @@ pub(crate) fn induce_rows(
         .collect();
     drop(group_of);
 
+    let groups = outcomes.clone();
+    // Which rows each union tried by ADD explains: a function of the union alone.
+    let mut unions: BTreeMap<Vec<Lit>, Vec<bool>> = BTreeMap::new();
     let mut masks: Vec<u64> = vec![0; rows.len()];
     for j in 0..outcomes.len() {
-        let col = column(&rows, &outcomes, j);
+        let col = column(&rows, &groups, &groups[j]);
         for (m, c) in masks.iter_mut().zip(col) {
             if c {
                 *m |= 1 << j;
@@ -188,8 +191,15 @@ pub(crate) fn induce_rows(
                             continue;
                         }
                         let j = outcomes.len();
+                        let col = match unions.get(&union) {
+                            Some(c) => c.clone(),
+                            None => {
+                                let c = column(&rows, &groups, &union);
+                                unions.insert(union.clone(), c.clone());
+                                c
+                            }
+                        };
                         outcomes.push(union);
-                        let col = column(&rows, &outcomes, j);
                         let trial: Vec<u64> = masks
                             .iter()
                             .zip(&col)
@@ -309,17 +319,17 @@ enum Move {
     Add(Vec<Lit>, Vec<bool>),
 }
 
-/// Which rows outcome `j` explains. Only rows whose own change is part of outcome `j`
-/// can be explained by it, which the group test decides without touching the states.
-fn column(rows: &[Row<'_>], outcomes: &[Vec<Lit>], j: usize) -> Vec<bool> {
-    let o = &outcomes[j];
-    let candidate: Vec<bool> = outcomes
+/// Which rows outcome `o` explains (`groups`: the distinct lifted changes, which rows'
+/// `group` numbers). Only rows whose own change is part of `o` can be explained by it,
+/// which the group test decides without touching the states.
+fn column(rows: &[Row<'_>], groups: &[Vec<Lit>], o: &[Lit]) -> Vec<bool> {
+    let candidate: Vec<bool> = groups
         .iter()
         .map(|g| g.iter().all(|l| o.binary_search(l).is_ok()))
         .collect();
     rows.iter()
         .map(|r| match r.group {
-            Some(g) if g == j => true,
+            Some(g) if groups.get(g).is_some_and(|x| x.as_slice() == o) => true,
             Some(g) if candidate.get(g).copied().unwrap_or(false) => {
                 outcome_explains(o, r.ex, r.sub)
             }
