@@ -170,7 +170,8 @@ pub(crate) fn induce_rows(
                 .filter(|&j| active >> j & 1 == 1)
                 .collect();
             for &j in &act {
-                let (_, _, tl, tk) = evaluate(&rows, &masks, active & !(1 << j), &outcomes, params, memo);
+                let (_, _, tl, tk) =
+                    evaluate(&rows, &masks, active & !(1 << j), &outcomes, params, memo);
                 let s = tl - alpha * tk;
                 if s > score + EPS && best.as_ref().is_none_or(|b| s > b.0) {
                     best = Some((s, trials.len(), Move::Remove(j)));

@@ -321,7 +321,10 @@ impl<'a> Workspace<'a> {
         mask.and_with(&table.valid);
         let mut cov = Bits::zeros(n);
         for i in mask.iter() {
-            if rest.iter().all(|l| l.holds(&self.exs[i].before, table.sub(i))) {
+            if rest
+                .iter()
+                .all(|l| l.holds(&self.exs[i].before, table.sub(i)))
+            {
                 cov.set(i);
             }
         }
@@ -343,7 +346,10 @@ impl<'a> Workspace<'a> {
         let mut memo = std::mem::take(&mut self.memo);
         let fit = Rc::new(induce(self, t, cov, &mut memo));
         self.memo = memo;
-        self.fits[t].entry(cov.clone()).or_default().push(fit.clone());
+        self.fits[t]
+            .entry(cov.clone())
+            .or_default()
+            .push(fit.clone());
         fit
     }
 
