@@ -155,6 +155,9 @@ fn relational_restriction(
     Some(restriction)
 }
 
+/// A context drop: its score, tie key, position, coverage and fit.
+type ContextDrop = (f64, (bool, Lit), usize, Bits, Rc<Fit>);
+
 /// The score of the current rule set with `c` integrated: `c` replaces every rule it
 /// overlaps, the default rule takes what no rule covers.
 fn in_context(c: &Cand, base: &Base) -> f64 {
@@ -188,7 +191,7 @@ pub(crate) fn trim(
         }
         // The best drop so far: score, tie key, position, coverage and fit; the
         // candidate is built only for the one taken.
-        let mut best_drop: Option<(f64, (bool, Lit), usize, Bits, Rc<Fit>)> = None;
+        let mut best_drop: Option<ContextDrop> = None;
         let ref_lits: usize = cur.refs.iter().map(Vec::len).sum();
         let mut prefix = valid;
         for j in 0..n {

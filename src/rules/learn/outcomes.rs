@@ -48,12 +48,15 @@ struct Row<'e> {
     liftable: bool,
 }
 
+/// Outcome probabilities and the noise probability.
+type Mixture = (Vec<f64>, f64);
+
 /// Fitted mixtures by their patterns (mask, weight bits): the fit is a function of the
 /// patterns alone, and outcome induction meets the same patterns again and again (a
 /// REMOVE or ADD that changes no example's mask, a coverage with the same groups).
 #[derive(Default)]
 pub(crate) struct MixtureMemo {
-    fits: FxMap<Vec<(u64, u64)>, (Vec<f64>, f64)>,
+    fits: FxMap<Vec<(u64, u64)>, Mixture>,
 }
 
 impl MixtureMemo {
