@@ -10,7 +10,7 @@ use crate::rules::outcome::Outcome;
 use crate::rules::score::ScoreParams;
 
 use super::bits::Bits;
-use super::workspace::Workspace;
+use super::workspace::{FxMap, Workspace};
 
 /// Outcome search runs only while a rule has at most this many outcomes.
 const MAX_SEARCH_OUTCOMES: usize = 12;
@@ -43,6 +43,39 @@ struct Row<'e> {
     sub: &'e [ObjId],
     weight: f64,
     group: Option<usize>,
+    /// Whether the change is liftable: a change touching an object the rule does not
+    /// bind is explained by no outcome, only by noise.
+    liftable: bool,
+}
+
+/// Outcome probabilities and the noise probability.
+type Mixture = (Vec<f64>, f64);
+
+/// Fitted mixtures by their patterns (mask, weight bits): the fit is a function of the
+/// patterns alone, and outcome induction meets the same patterns again and again (a
+/// REMOVE or ADD that changes no example's mask, a coverage with the same groups).
+#[derive(Default)]
+pub(crate) struct MixtureMemo {
+    fits: FxMap<Vec<(u64, u64)>, Mixture>,
+}
+
+impl MixtureMemo {
+    /// [`fit_mixture_floor`] of `pats` with `k` outcomes, remembered. Outcomes in no
+    /// pattern get probability 0 whatever `k` is, so the key leaves `k` out.
+    fn fit(&mut self, pats: &[Pattern], k: usize, params: &ScoreParams) -> (Vec<f64>, f64) {
+        let key: Vec<(u64, u64)> = pats.iter().map(|p| (p.mask, p.weight.to_bits())).collect();
+        let (probs, noise) = self.fits.entry(key).or_insert_with(|| {
+            let width = pats
+                .iter()
+                .map(|p| 64 - p.mask.leading_zeros() as usize)
+                .max()
+                .unwrap_or(0);
+            fit_mixture_floor(pats, width, params.p_min, params.noise_floor)
+        });
+        let mut out = probs.clone();
+        out.resize(k, 0.0);
+        (out, *noise)
+    }
 }
 
 /// The change of `ex` in terms of `sub`'s variables, sorted; `None` when it touches an
@@ -59,7 +92,7 @@ pub fn lifted_change(ex: &Example, sub: &[ObjId]) -> Option<Vec<Lit>> {
     Some(out)
 }
 
-pub(crate) fn induce(ws: &Workspace<'_>, t: usize, cov: &Bits) -> Fit {
+pub(crate) fn induce(ws: &Workspace<'_>, t: usize, cov: &Bits, memo: &mut MixtureMemo) -> Fit {
     let table = ws.table(t);
     let mut rows = Vec::new();
     for i in cov.iter() {
@@ -68,11 +101,15 @@ pub(crate) fn induce(ws: &Workspace<'_>, t: usize, cov: &Bits) -> Fit {
         }
         rows.push((ws.exs[i], table.sub(i), ws.w[i]));
     }
-    induce_rows(&rows, &ws.params)
+    induce_rows(&rows, &ws.params, memo)
 }
 
 /// Outcome induction over covered examples `(example, substitution, weight)`.
-pub(crate) fn induce_rows(covered: &[(&Example, &[ObjId], f64)], params: &ScoreParams) -> Fit {
+pub(crate) fn induce_rows(
+    covered: &[(&Example, &[ObjId], f64)],
+    params: &ScoreParams,
+    memo: &mut MixtureMemo,
+) -> Fit {
     // Distinct lifted changes, heaviest first (ties by literal order), at most 64.
     let mut weights: BTreeMap<Vec<Lit>, f64> = BTreeMap::new();
     let mut lifted = Vec::with_capacity(covered.len());
@@ -97,13 +134,17 @@ pub(crate) fn induce_rows(covered: &[(&Example, &[ObjId], f64)], params: &ScoreP
             sub,
             weight,
             group: l.as_ref().and_then(|l| group_of.get(l).copied()),
+            liftable: l.is_some(),
         })
         .collect();
     drop(group_of);
 
+    let groups = outcomes.clone();
+    // Which rows each union tried by ADD explains: a function of the union alone.
+    let mut unions: BTreeMap<Vec<Lit>, Vec<bool>> = BTreeMap::new();
     let mut masks: Vec<u64> = vec![0; rows.len()];
     for j in 0..outcomes.len() {
-        let col = column(&rows, &outcomes, j);
+        let col = column(&rows, &groups, &groups[j]);
         for (m, c) in masks.iter_mut().zip(col) {
             if c {
                 *m |= 1 << j;
@@ -117,7 +158,7 @@ pub(crate) fn induce_rows(covered: &[(&Example, &[ObjId], f64)], params: &ScoreP
     };
     let alpha = params.alpha;
     let (mut probs, mut noise, mut ll, mut lits) =
-        evaluate(&rows, &masks, active, &outcomes, params);
+        evaluate(&rows, &masks, active, &outcomes, params, memo);
     // The alphas for which every decision below comes out the same, so that the fit
     // can be reused for them (cross-validation tries several alphas on one coverage).
     let mut range = (f64::NEG_INFINITY, f64::INFINITY);
@@ -132,7 +173,8 @@ pub(crate) fn induce_rows(covered: &[(&Example, &[ObjId], f64)], params: &ScoreP
                 .filter(|&j| active >> j & 1 == 1)
                 .collect();
             for &j in &act {
-                let (_, _, tl, tk) = evaluate(&rows, &masks, active & !(1 << j), &outcomes, params);
+                let (_, _, tl, tk) =
+                    evaluate(&rows, &masks, active & !(1 << j), &outcomes, params, memo);
                 let s = tl - alpha * tk;
                 if s > score + EPS && best.as_ref().is_none_or(|b| s > b.0) {
                     best = Some((s, trials.len(), Move::Remove(j)));
@@ -153,15 +195,22 @@ pub(crate) fn induce_rows(covered: &[(&Example, &[ObjId], f64)], params: &ScoreP
                             continue;
                         }
                         let j = outcomes.len();
+                        let col = match unions.get(&union) {
+                            Some(c) => c.clone(),
+                            None => {
+                                let c = column(&rows, &groups, &union);
+                                unions.insert(union.clone(), c.clone());
+                                c
+                            }
+                        };
                         outcomes.push(union);
-                        let col = column(&rows, &outcomes, j);
                         let trial: Vec<u64> = masks
                             .iter()
                             .zip(&col)
                             .map(|(&m, &c)| if c { m | 1 << j } else { m })
                             .collect();
                         let (_, _, tl, tk) =
-                            evaluate(&rows, &trial, active | 1 << j, &outcomes, params);
+                            evaluate(&rows, &trial, active | 1 << j, &outcomes, params, memo);
                         let s = tl - alpha * tk;
                         let union = outcomes.pop().unwrap_or_default();
                         if s > score + EPS && best.as_ref().is_none_or(|b| s > b.0) {
@@ -192,7 +241,7 @@ pub(crate) fn induce_rows(covered: &[(&Example, &[ObjId], f64)], params: &ScoreP
                     active |= 1 << j;
                 }
             }
-            (probs, noise, ll, lits) = evaluate(&rows, &masks, active, &outcomes, params);
+            (probs, noise, ll, lits) = evaluate(&rows, &masks, active, &outcomes, params, memo);
         }
     }
 
@@ -274,35 +323,44 @@ enum Move {
     Add(Vec<Lit>, Vec<bool>),
 }
 
-/// Which rows outcome `j` explains. Only rows whose own change is part of outcome `j`
-/// can be explained by it, which the group test decides without touching the states.
-fn column(rows: &[Row<'_>], outcomes: &[Vec<Lit>], j: usize) -> Vec<bool> {
-    let o = &outcomes[j];
-    let candidate: Vec<bool> = outcomes
+/// Which rows outcome `o` explains (`groups`: the distinct lifted changes, which rows'
+/// `group` numbers). Only rows whose own change is part of `o` can be explained by it,
+/// which the group test decides without touching the states.
+fn column(rows: &[Row<'_>], groups: &[Vec<Lit>], o: &[Lit]) -> Vec<bool> {
+    let candidate: Vec<bool> = groups
         .iter()
         .map(|g| g.iter().all(|l| o.binary_search(l).is_ok()))
         .collect();
     rows.iter()
         .map(|r| match r.group {
-            Some(g) if g == j => true,
+            Some(g) if groups.get(g).is_some_and(|x| x.as_slice() == o) => true,
             Some(g) if candidate.get(g).copied().unwrap_or(false) => {
                 outcome_explains(o, r.ex, r.sub)
             }
             Some(_) => false,
-            // Not liftable, or a change dropped by the 64-outcome cap.
+            None if !r.liftable => false,
+            // A change dropped by the 64-outcome cap.
             None => outcome_explains(o, r.ex, r.sub),
         })
         .collect()
 }
 
+/// The rows' weights summed by mask (in row order), ordered by mask. Few distinct
+/// masks: a linear scan beats a map.
 fn patterns(rows: &[Row<'_>], masks: &[u64], active: u64) -> Vec<Pattern> {
-    let mut agg: BTreeMap<u64, f64> = BTreeMap::new();
+    let mut agg: Vec<Pattern> = Vec::new();
     for (r, &m) in rows.iter().zip(masks) {
-        *agg.entry(m & active).or_insert(0.0) += r.weight;
+        let mask = m & active;
+        match agg.iter_mut().find(|p| p.mask == mask) {
+            Some(p) => p.weight += r.weight,
+            None => agg.push(Pattern {
+                mask,
+                weight: 0.0 + r.weight,
+            }),
+        }
     }
-    agg.into_iter()
-        .map(|(mask, weight)| Pattern { mask, weight })
-        .collect()
+    agg.sort_unstable_by_key(|p| p.mask);
+    agg
 }
 
 /// The fitted probabilities and noise of the active outcomes, their log-likelihood
@@ -313,9 +371,10 @@ fn evaluate(
     active: u64,
     outcomes: &[Vec<Lit>],
     params: &ScoreParams,
+    memo: &mut MixtureMemo,
 ) -> (Vec<f64>, f64, f64, f64) {
     let pats = patterns(rows, masks, active);
-    let (probs, noise) = fit_mixture_floor(&pats, outcomes.len(), params.p_min, params.noise_floor);
+    let (probs, noise) = memo.fit(&pats, outcomes.len(), params);
     let ll = mixture_log_likelihood(&pats, &probs, noise, params.p_min);
     let lits: usize = outcomes
         .iter()
