@@ -10,6 +10,7 @@
 
 use std::path::Path;
 
+use capel::logic::State;
 use capel::plan::{Planner, PradaParams, plan};
 use capel::syntax::{parse_domain, parse_formula, parse_model};
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -63,15 +64,23 @@ fn bench(c: &mut Criterion) {
     .map(|s| s.to_string())
     .collect();
     let start = p.state(&atoms).unwrap();
-    let (goal, _) = p
-        .goal(&parse_formula("(and (jointOpen o2) (jointOpen o5))", "goal").unwrap())
-        .unwrap();
-    let belief = p.belief(&start);
+    bench_decision(
+        c,
+        "prada_decision_12_actions_6_objects_h5_500",
+        &mut p,
+        &start,
+        "(and (jointOpen o2) (jointOpen o5))",
+    );
+}
+
+/// One PRADA decision (horizon 5, 500 samples, seed 1) from `start` towards `goal`.
+fn bench_decision(c: &mut Criterion, name: &str, p: &mut Planner, start: &State, goal: &str) {
+    let (goal, _) = p.goal(&parse_formula(goal, "goal").unwrap()).unwrap();
+    let belief = p.belief(start);
     let instances: usize = p.grounding.actions.iter().map(|a| a.instances.len()).sum();
     eprintln!(
-        "{} ground actions, {} ground rule instances",
-        p.grounding.actions.len(),
-        instances
+        "{name}: {} ground actions, {instances} ground rule instances",
+        p.grounding.actions.len()
     );
     let params = PradaParams {
         horizon: 5,
@@ -79,7 +88,7 @@ fn bench(c: &mut Criterion) {
         seed: 1,
         ..PradaParams::default()
     };
-    c.bench_function("prada_decision_12_actions_6_objects_h5_500", |b| {
+    c.bench_function(name, |b| {
         b.iter(|| plan(&p.grounding, &belief, &goal, &params))
     });
 }
@@ -98,25 +107,13 @@ fn bench_learned_latches(c: &mut Criterion) {
         .world(scene.config_index("both-locked").unwrap())
         .unwrap();
     let start = p.state(&capel::sim::relational_state(&world)).unwrap();
-    let (goal, _) = p
-        .goal(&parse_formula("(and (jointOpen o2))", "goal").unwrap())
-        .unwrap();
-    let belief = p.belief(&start);
-    let instances: usize = p.grounding.actions.iter().map(|a| a.instances.len()).sum();
-    eprintln!(
-        "latches: {} ground actions, {} ground rule instances",
-        p.grounding.actions.len(),
-        instances
+    bench_decision(
+        c,
+        "prada_decision_learned_latches_k9_h5_500",
+        &mut p,
+        &start,
+        "(and (jointOpen o2))",
     );
-    let params = PradaParams {
-        horizon: 5,
-        samples: 500,
-        seed: 1,
-        ..PradaParams::default()
-    };
-    c.bench_function("prada_decision_learned_latches_k9_h5_500", |b| {
-        b.iter(|| plan(&p.grounding, &belief, &goal, &params))
-    });
 }
 
 criterion_group!(benches, bench, bench_learned_latches);
