@@ -154,6 +154,15 @@ impl Grounding {
         }
     }
 
+    /// Every change some outcome of some rule instance makes.
+    pub fn outcome_literals(&self) -> impl Iterator<Item = GLit> + '_ {
+        self.actions
+            .iter()
+            .flat_map(|a| &a.instances)
+            .flat_map(|i| &i.outcomes)
+            .flat_map(|(_, ch)| ch.iter().copied())
+    }
+
     /// The same grounding without what can never matter from `start`: an atom that is
     /// false in `start` and that no outcome makes true keeps a marginal of exactly 0.0
     /// through every [`Belief::step`](super::belief::Belief::step), so an instance that
@@ -164,15 +173,9 @@ impl Grounding {
     /// ground actions keep their indices.
     pub fn live(&self, start: &[f64]) -> Grounding {
         let mut can_become_true = vec![false; self.atoms.len()];
-        for a in &self.actions {
-            for i in &a.instances {
-                for (_, ch) in &i.outcomes {
-                    for &(atom, positive) in ch {
-                        if positive && let Some(slot) = can_become_true.get_mut(atom) {
-                            *slot = true;
-                        }
-                    }
-                }
+        for (atom, positive) in self.outcome_literals() {
+            if positive && let Some(slot) = can_become_true.get_mut(atom) {
+                *slot = true;
             }
         }
         let never = |atom: usize| {

@@ -168,14 +168,8 @@ impl Planner {
     /// changes, such as an object's type) to differ from `state`.
     pub fn goal_reachable(&self, goal: &[GLit], state: &State) -> bool {
         let mut changeable = vec![false; self.grounding.atoms.len()];
-        for a in &self.grounding.actions {
-            for i in &a.instances {
-                for (_, ch) in &i.outcomes {
-                    for &(atom, _) in ch {
-                        changeable[atom] = true;
-                    }
-                }
-            }
+        for (atom, _) in self.grounding.outcome_literals() {
+            changeable[atom] = true;
         }
         let holds = |(atom, positive): GLit| state.holds(self.grounding.atoms[atom]) == positive;
         let feasible = |i: &Instance| i.pre.iter().all(|&l| changeable[l.0] || holds(l));
