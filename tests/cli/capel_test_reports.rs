@@ -10,9 +10,7 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-fn root() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-}
+use crate::support::root;
 
 fn capel(args: &[&str], threads: &str) -> Output {
     Command::new(env!("CARGO_BIN_EXE_capel"))

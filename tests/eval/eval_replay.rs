@@ -21,9 +21,7 @@ use capel::load::{load_model, load_scenario};
 use capel::sim::Scene;
 use capel::syntax::{parse_model, print_model};
 
-fn root() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-}
+use crate::support::root;
 
 #[test]
 fn hand_model_episodes_replay_to_the_recorded_outcome() {

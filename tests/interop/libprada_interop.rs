@@ -27,9 +27,7 @@ use capel::rules::RuleSet;
 use capel::syntax::ast::{Domain, File, Model};
 use capel::syntax::{parse_domain, parse_model, print_checked, source};
 
-fn root() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-}
+use crate::support::root;
 
 fn peer() -> Option<PathBuf> {
     let p = root().join("../shared/peer-push");

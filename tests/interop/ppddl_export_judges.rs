@@ -31,9 +31,7 @@ const MODELS_PER_SCENARIO: u64 = 10;
 /// States per task whose ground actions are compared (the start and what plans reach).
 const MAX_STATES: usize = 4;
 
-fn root() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-}
+use crate::support::root;
 
 fn judges_available() -> bool {
     let ok = Command::new("python3")

@@ -9,6 +9,13 @@
     reason = "test helpers fail loudly; each test crate uses some of them"
 )]
 
+use std::path::Path;
+
 pub mod capel_world;
 pub mod learner;
 pub mod sim;
+
+/// The project's root, where `domains/`, `urdf/` and `tests/fixtures/` are.
+pub fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}

@@ -8,16 +8,13 @@
     reason = "test code: a failure should stop the run"
 )]
 
-use std::path::Path;
 use std::process::Command;
 
 use capel::experience::read_examples;
 use capel::load::load_domain;
 use capel::logic::Symbols;
 
-fn root() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-}
+use crate::support::root;
 
 /// The problems of one file as (code, the text of its span).
 fn problems(file: &str) -> Vec<(String, String)> {
