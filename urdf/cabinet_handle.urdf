@@ -3,9 +3,9 @@
 <robot name="cabinet_handle">
   <link name="frame">
     <inertial>
-      <origin xyz="-0.2 0 0.3" rpy="0 0 0"/>
+      <origin xyz="-0.165737 0 0.283421" rpy="0 0 0"/>
       <mass value="10.0"/>
-      <inertia ixx="0.4613333" ixy="0" ixz="0" iyy="0.4333333" iyz="0" izz="0.2946667"/>
+      <inertia ixx="0.583627" ixy="0" ixz="0.0714116" iyy="0.585021" iyz="0" izz="0.540988"/>
     </inertial>
     <visual>
       <origin xyz="-0.2 0 0.3" rpy="0 0 0"/>
@@ -44,9 +44,9 @@
   </link>
   <link name="handle">
     <inertial>
-      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <origin xyz="0 -0.06 0" rpy="0 0 0"/>
       <mass value="0.2"/>
-      <inertia ixx="0.00096" ixy="0" ixz="0" iyy="0.0005" iyz="0" izz="0.00096"/>
+      <inertia ixx="0.000250417" ixy="0" ixz="0" iyy="0.0000170833" iyz="0" izz="0.000246667"/>
     </inertial>
     <visual>
       <origin xyz="0 -0.06 0" rpy="0 0 0"/>
@@ -72,6 +72,6 @@
     <origin xyz="0.03 0.34 0" rpy="0 0 0"/>
     <axis xyz="-1 0 0"/>
     <limit lower="-0.8" upper="0.0" effort="100" velocity="2"/>
-    <dynamics damping="0.02" friction="0.15"/>
+    <dynamics damping="0.02" friction="0.25"/>
   </joint>
 </robot>
