@@ -45,7 +45,7 @@ const FILES: &[(&str, &str)] = &[
 /// then closing and locking the door.
 #[derive(clap::Args)]
 #[command(after_help = "Example: capel demo --seed 2 -o demo-out\n\
-                        Exit status: 0 both tasks reached, 1 not, 2 an error.")]
+                        Exit status: 0 the demo ran (it reports which goals were reached), 2 an error.")]
 pub struct Args {
     /// Seed of the collection, the clustering and the planner.
     #[arg(long, default_value_t = 1)]
@@ -69,8 +69,9 @@ fn io_error(path: &Path, e: std::io::Error) -> miette::Report {
     )
 }
 
-/// Runs the demo; `Ok(true)` when both tasks reached their goals.
-pub fn run(args: &Args) -> miette::Result<bool> {
+/// Runs the demo. Goals the learned model does not reach are reported, not an error: the
+/// demo shows what the method learns, `capel test` holds expectations.
+pub fn run(args: &Args) -> miette::Result<()> {
     let start = Instant::now();
     parse::positive("--k", args.k as u64)?;
     if let Some(n) = args.experiences {
@@ -159,6 +160,9 @@ pub fn run(args: &Args) -> miette::Result<bool> {
     }
 
     // 3. Plan and act: open the door, then close and lock it, in one simulated world.
+    // The second task goes on from where the first left the door; when the first did
+    // not reach its goal, the world is set to the second task's own start instead, so
+    // that its goal is not reached by doing nothing.
     let mut planner = planner_for(&model, &domain, &scene)?;
     let (config, _, _) = task_of(&scenario, Some("open-door"), None, None)?;
     let mut world = scene.world(scene.config_index(&config)?)?;
@@ -167,14 +171,20 @@ pub fn run(args: &Args) -> miette::Result<bool> {
         seed: args.seed,
         ..PradaParams::default()
     };
-    let mut all = true;
-    for task in ["open-door", "close-and-lock"] {
-        let (_, goal_conj, max) = task_of(&scenario, Some(task), None, None)?;
+    let mut reached = 0;
+    let tasks = ["open-door", "close-and-lock"];
+    let mut previous_reached = true;
+    for task in tasks {
+        let (from, goal_conj, max) = task_of(&scenario, Some(task), None, None)?;
         let (goal, _) = planner.goal(&goal_conj)?;
         outln!(
             "task {task}: goal {} (at most {max} actions)",
             print_conjunction(&goal_conj)
         );
+        if !previous_reached {
+            world = scene.world(scene.config_index(&from)?)?;
+            outln!("  (the previous task did not reach its goal: starting from `{from}`)");
+        }
         let e = plan_and_execute(
             &mut planner,
             &mut world,
@@ -203,12 +213,19 @@ pub fn run(args: &Args) -> miette::Result<bool> {
             "  {}\n",
             if e.reached {
                 format!("reached after {} actions", e.steps.len())
+            } else if e.gave_up {
+                "not reached: no plan reaches the goal in the actions left".to_string()
             } else {
                 "not reached".to_string()
             }
         );
-        all &= e.reached;
+        previous_reached = e.reached;
+        reached += usize::from(e.reached);
     }
-    outln!("demo finished in {:.1} s", start.elapsed().as_secs_f64());
-    Ok(all)
+    outln!(
+        "demo finished in {:.1} s: {reached} of {} goals reached",
+        start.elapsed().as_secs_f64(),
+        tasks.len()
+    );
+    Ok(())
 }

@@ -1,5 +1,6 @@
 //! The README's first command, `capel demo`, runs the main job on the embedded box-handle
-//! scenario: it checks the embedded files, collects, learns, plans and executes both tasks.
+//! scenario: it checks the embedded files, collects, learns, plans and executes both tasks,
+//! and exits 0 whether or not the learned model reaches their goals (it reports which).
 
 #![allow(
     clippy::unwrap_used,
@@ -21,4 +22,8 @@ fn the_demo_runs_end_to_end_and_reports_both_tasks() {
     assert!(text.contains("task open-door"), "{text}");
     assert!(text.contains("task close-and-lock"), "{text}");
     assert!(text.contains("demo finished"), "{text}");
+    // Each task reports its outcome, and the tally says how many goals were reached.
+    let outcomes = text.matches("  reached after ").count() + text.matches("  not reached").count();
+    assert_eq!(outcomes, 2, "{text}");
+    assert!(text.contains(" of 2 goals reached"), "{text}");
 }
