@@ -204,8 +204,13 @@ pub struct Mismatch {
 pub fn check(path: &Path) -> Result<Vec<Mismatch>, InertiaError> {
     let p = path.display().to_string();
     let robot = read(path, &p)?;
+    Ok(mismatches(&robot, &compute_robot(&robot, &p)?))
+}
+
+/// How `robot`'s inertials differ from the computed ones, `wants`.
+fn mismatches(robot: &urdf_rs::Robot, wants: &[Inertial]) -> Vec<Mismatch> {
     let mut out = Vec::new();
-    for want in compute_robot(&robot, &p)? {
+    for want in wants {
         let Some(link) = robot.links.iter().find(|l| l.name == want.link) else {
             continue;
         };
@@ -258,7 +263,7 @@ pub fn check(path: &Path) -> Result<Vec<Mismatch>, InertiaError> {
             });
         }
     }
-    Ok(out)
+    out
 }
 
 /// `text` with every computed link's `<inertial>` origin and inertia replaced.
@@ -272,8 +277,10 @@ pub fn rewrite(path: &Path, text_in: &str) -> Result<String, InertiaError> {
         };
         let head = format!("<link name=\"{}\"", want.link);
         let at = s.find(&head).ok_or_else(err)?;
-        let start = at + s[at..].find("<inertial>").ok_or_else(err)?;
-        let end = start + s[start..].find("</inertial>").ok_or_else(err)?;
+        // The link's own element: its `<inertial>`, not a later link's.
+        let link_end = at + s[at..].find("</link>").ok_or_else(err)?;
+        let start = at + s[at..link_end].find("<inertial>").ok_or_else(err)?;
+        let end = start + s[start..link_end].find("</inertial>").ok_or_else(err)?;
         let block = &s[start..end];
         let origin = format!(
             "<origin xyz=\"{} {} {}\" rpy=\"0 0 0\"/>",
@@ -293,14 +300,190 @@ pub fn rewrite(path: &Path, text_in: &str) -> Result<String, InertiaError> {
         let new_block = match replace(block, "<origin ", &origin) {
             Some(b) => b,
             None => {
-                // No origin: add one before the mass.
+                // No origin: add one before the mass, on a line of its own when the
+                // mass has one, else beside it.
                 let a = block.find("<mass").ok_or_else(err)?;
-                let indent = block[..a].rsplit('\n').next().unwrap_or("      ");
-                format!("{}{origin}\n{indent}{}", &block[..a], &block[a..])
+                let line = block[..a].rsplit('\n').next().unwrap_or("");
+                if line.chars().all(char::is_whitespace) && block[..a].contains('\n') {
+                    format!("{}{origin}\n{line}{}", &block[..a], &block[a..])
+                } else {
+                    format!("{}{origin}{}", &block[..a], &block[a..])
+                }
             }
         };
         let new_block = replace(&new_block, "<inertia ", &inertia).ok_or_else(err)?;
         s.replace_range(start..end, &new_block);
     }
+    // What is written must read back as URDF with the computed values.
+    let robot = urdf_rs::read_from_string(&s).map_err(|e| InertiaError::Read {
+        path: format!("{p} (as rewritten)"),
+        message: e.to_string(),
+    })?;
+    if let Some(m) = mismatches(&robot, &compute_robot(&robot, &p)?).first() {
+        return Err(InertiaError::Rewrite {
+            path: p,
+            link: m.link.clone(),
+        });
+    }
     Ok(s)
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(
+        clippy::unwrap_used,
+        reason = "test code: a failure should stop the test"
+    )]
+
+    use super::*;
+
+    fn urdf_file(text: &str) -> tempfile::NamedTempFile {
+        let f = tempfile::Builder::new().suffix(".urdf").tempfile().unwrap();
+        std::fs::write(f.path(), text).unwrap();
+        f
+    }
+
+    fn one_link(inertial: &str, collisions: &str) -> String {
+        format!(
+            "<?xml version=\"1.0\"?>\n<robot name=\"r\">\n  <link name=\"l\">\n    {inertial}\n{collisions}  </link>\n</robot>\n"
+        )
+    }
+
+    fn collision(xyz: &str, rpy: &str, size: &str) -> String {
+        format!(
+            "    <collision><origin xyz=\"{xyz}\" rpy=\"{rpy}\"/><geometry><box size=\"{size}\"/></geometry></collision>\n"
+        )
+    }
+
+    const PLACEHOLDER: &str = "<inertial><mass value=\"2.0\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial>";
+
+    fn close(a: f64, b: f64) -> bool {
+        (a - b).abs() < 1e-12
+    }
+
+    #[test]
+    fn a_box_gets_the_solid_cuboid_tensor_about_its_centre() {
+        let f = urdf_file(&one_link(
+            PLACEHOLDER,
+            &collision("0.1 0 0", "0 0 0", "0.1 0.2 0.3"),
+        ));
+        let [i] = compute(f.path()).unwrap().try_into().unwrap();
+        assert!(close(i.com[0], 0.1) && close(i.com[1], 0.0) && close(i.com[2], 0.0));
+        let m = 2.0 / 12.0;
+        let want = [
+            m * (0.04 + 0.09),
+            0.0,
+            0.0,
+            m * (0.01 + 0.09),
+            0.0,
+            m * (0.01 + 0.04),
+        ];
+        for (got, want) in i.inertia.iter().zip(want) {
+            assert!(close(*got, want), "{:?}", i.inertia);
+        }
+    }
+
+    #[test]
+    fn a_box_turned_a_quarter_about_z_swaps_its_x_and_y_moments() {
+        let straight = urdf_file(&one_link(
+            PLACEHOLDER,
+            &collision("0 0 0", "0 0 0", "0.1 0.2 0.3"),
+        ));
+        let turned = urdf_file(&one_link(
+            PLACEHOLDER,
+            &collision("0 0 0", "0 0 1.5707963267948966", "0.1 0.2 0.3"),
+        ));
+        let [a] = compute(straight.path()).unwrap().try_into().unwrap();
+        let [b] = compute(turned.path()).unwrap().try_into().unwrap();
+        assert!(close(a.inertia[0], b.inertia[3]), "{a:?} {b:?}");
+        assert!(close(a.inertia[3], b.inertia[0]), "{a:?} {b:?}");
+        assert!(close(a.inertia[5], b.inertia[5]), "{a:?} {b:?}");
+        assert!(b.inertia[1].abs() < 1e-12, "{b:?}");
+    }
+
+    #[test]
+    fn two_boxes_share_the_mass_by_volume_about_their_common_centre() {
+        // A cube of side 0.2 at x = 0 and one of side 0.1 at x = 0.45: 8 to 1 by volume.
+        let f = urdf_file(&one_link(
+            PLACEHOLDER,
+            &(collision("0 0 0", "0 0 0", "0.2 0.2 0.2")
+                + &collision("0.45 0 0", "0 0 0", "0.1 0.1 0.1")),
+        ));
+        let [i] = compute(f.path()).unwrap().try_into().unwrap();
+        let (m1, m2) = (2.0 * 8.0 / 9.0, 2.0 / 9.0);
+        let com = m2 * 0.45 / 2.0;
+        assert!(close(i.com[0], com), "{i:?}");
+        // Parallel axes: about y, each cube's own moment plus m d^2.
+        let iyy = m1 * 0.08 / 12.0 + m1 * com * com + m2 * 0.02 / 12.0 + m2 * (0.45 - com).powi(2);
+        assert!(close(i.inertia[3], iyy), "{i:?}");
+        assert!(
+            close(i.inertia[0], m1 * 0.08 / 12.0 + m2 * 0.02 / 12.0),
+            "{i:?}"
+        );
+    }
+
+    #[test]
+    fn rewriting_a_one_line_inertial_without_an_origin_gives_urdf_that_checks_clean() {
+        let text = one_link(PLACEHOLDER, &collision("0 0.05 0", "0 0 0", "0.1 0.2 0.3"));
+        let f = urdf_file(&text);
+        assert!(!check(f.path()).unwrap().is_empty());
+        let new = rewrite(f.path(), &text).unwrap();
+        assert!(
+            new.contains("<inertial><origin xyz=\"0 0.05 0\" rpy=\"0 0 0\"/><mass value=\"2.0\"/>"),
+            "{new}"
+        );
+        // Only the inertial line changed.
+        let changed: Vec<_> = text
+            .lines()
+            .zip(new.lines())
+            .filter(|(a, b)| a != b)
+            .collect();
+        assert_eq!(changed.len(), 1, "{new}");
+        assert_eq!(text.lines().count(), new.lines().count(), "{new}");
+        std::fs::write(f.path(), &new).unwrap();
+        assert_eq!(check(f.path()).unwrap(), vec![]);
+        // Rewriting what was rewritten changes nothing.
+        assert_eq!(rewrite(f.path(), &new).unwrap(), new);
+    }
+
+    #[test]
+    fn rewriting_a_multi_line_inertial_without_an_origin_puts_it_on_its_own_line() {
+        let inertial = "<inertial>\n      <mass value=\"2.0\"/>\n      <inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/>\n    </inertial>";
+        let text = one_link(inertial, &collision("0 0 0", "0 0 0", "0.1 0.2 0.3"));
+        let f = urdf_file(&text);
+        let new = rewrite(f.path(), &text).unwrap();
+        assert!(
+            new.contains("<inertial>\n      <origin xyz=\"0 0 0\" rpy=\"0 0 0\"/>\n      <mass value=\"2.0\"/>"),
+            "{new}"
+        );
+        std::fs::write(f.path(), &new).unwrap();
+        assert_eq!(check(f.path()).unwrap(), vec![]);
+    }
+
+    #[test]
+    fn a_rotated_inertial_frame_and_a_wrong_centre_are_reported() {
+        let inertial = "<inertial><origin xyz=\"0 0 0\" rpy=\"0 0 0.3\"/><mass value=\"2.0\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial>";
+        let f = urdf_file(&one_link(
+            inertial,
+            &collision("0.2 0 0", "0 0 0", "0.1 0.1 0.1"),
+        ));
+        let what: Vec<String> = check(f.path())
+            .unwrap()
+            .into_iter()
+            .map(|m| m.what)
+            .collect();
+        assert!(what.iter().any(|w| w.contains("rotated")), "{what:?}");
+        assert!(
+            what.iter().any(|w| w.starts_with("centre of mass x is 0")),
+            "{what:?}"
+        );
+        assert!(what.iter().any(|w| w.starts_with("ixx is 1")), "{what:?}");
+    }
+
+    #[test]
+    fn the_triangle_inequality_is_checked_on_the_principal_moments() {
+        assert!(triangle_holds(&[0.2, 0.0, 0.0, 0.3, 0.0, 0.4]));
+        // MuJoCo's rejection of the drawer before its tensor was computed.
+        assert!(!triangle_holds(&[0.01, 0.0, 0.0, 0.02, 0.0, 0.04]));
+    }
 }
