@@ -24,13 +24,14 @@ pub fn source(path: &str, text: &str) -> Source {
     })
 }
 
-/// Lines longer than this many bytes are shown cut around the span.
-const LONG_LINE: usize = 1_000;
+/// Lines longer than this many bytes (wider than a terminal; a JSON Lines experience is
+/// 500 to 2,000) are shown cut around the span, and are not shown as context.
+const LONG_LINE: usize = 240;
 /// How much of a long line is shown: bytes before the span's start, and in all.
 const SHOWN_BEFORE: usize = 60;
 const SHOWN: usize = 200;
 
-/// A named file text for miette. A long line (a 1 MB JSON line, a fuzzed file) is shown
+/// A named file text for miette. A long line (a JSON Lines experience, a fuzzed file) is shown
 /// as a window around the span: miette cannot draw a label past column 65,535, and a
 /// megabyte of context helps no one. The problem's span itself is kept whole.
 #[derive(Debug)]

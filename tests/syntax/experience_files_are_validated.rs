@@ -120,3 +120,31 @@ fn learn_rules_refuses_an_empty_file_and_writes_nothing() {
     assert!(err.contains("capel::experience::empty"), "{err}");
     assert!(!out.exists());
 }
+
+#[test]
+fn a_problem_in_a_long_line_shows_a_window_of_it_and_no_neighbouring_lines() {
+    // Experiences of a real dataset are 500 to 2,000 bytes a line.
+    let atoms: Vec<String> = (0..20).map(|i| format!("\"(joint o{i})\"")).collect();
+    let line = |object: &str| {
+        format!(
+            "{{\"object\": \"{object}\", \"direction\": [1.0, 0.0, 0.0], \"before\": [{a}], \"after\": [{a}]}}\n",
+            a = atoms.join(", ")
+        )
+    };
+    let text = format!("{}{}{}", line("o1"), line("nowhere"), line("o2"));
+    assert!(text.lines().all(|l| (500..1_000).contains(&l.len())));
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("long.jsonl");
+    std::fs::write(&path, &text).unwrap();
+    let domain = load_domain(&root().join("domains/furniture/domain.capel")).unwrap();
+    let mut symbols = Symbols::from_domain(&domain).unwrap();
+    let diags = read_examples(&path, &mut symbols).unwrap_err();
+    assert_eq!(diags.problems.len(), 1, "{}", diags.render_plain());
+    let report = diags.render_plain();
+    assert!(report.contains("\"nowhere\""), "{report}");
+    assert!(
+        !report.contains("\"o1\"") && !report.contains("\"o2\""),
+        "{report}"
+    );
+    assert!(report.lines().all(|l| l.chars().count() < 300), "{report}");
+}
