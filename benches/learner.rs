@@ -10,7 +10,7 @@
 //! - `learn_synthetic`: 1,000 and 10,000 experiences of a synthetic push world (6
 //!   objects, 12 unary and binary predicates, 2 actions) sampled from four hand-written
 //!   rules, two with deictic references; the learned and refitted ground-truth scores
-//!   are printed.
+//!   are printed (and the learned rules when `$CAPEL_BENCH_RULES` is set).
 
 #![allow(
     clippy::unwrap_used,
@@ -221,6 +221,16 @@ fn bench_synthetic(c: &mut Criterion) {
             rules_of(&r),
             r.alpha
         );
+        if std::env::var_os("CAPEL_BENCH_RULES").is_some() {
+            let model = capel::syntax::ast::Model {
+                name: capel::syntax::Spanned::unspanned(format!("synthetic-{n}")),
+                header: Default::default(),
+                actions: r.reports.iter().map(|x| x.rule_set.to_ast(&w.symbols)).collect(),
+                comments: Default::default(),
+                loc: Default::default(),
+            };
+            eprintln!("{}", capel::syntax::print_model(&model));
+        }
         group.bench_with_input(BenchmarkId::from_parameter(n), &examples, |b, ex| {
             b.iter(|| learn_all(&w.symbols, &actions, ex, &params))
         });

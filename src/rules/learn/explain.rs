@@ -9,7 +9,7 @@ use crate::logic::{Example, Lit, ObjId, resolve_reference};
 
 use super::bits::Bits;
 use super::outcomes::Fit;
-use super::search::{Base, Cand};
+use super::search::{Base, Cand, drop_ref};
 use super::workspace::{Workspace, tuples};
 
 /// References and context of the most specific rule that covers `ex`. References go
@@ -153,6 +153,49 @@ fn relational_restriction(
     }
     restriction.sort_unstable();
     Some(restriction)
+}
+
+/// The references of `c` nothing speaks of, highest first: a reference is used when
+/// its variable appears in the context or an outcome, or in the restriction of a used
+/// reference. An unused reference only narrows the coverage to examples where its
+/// object is unique (trimming drops literals, never a reference), so ExplainExamples
+/// also trims the most specific rule without it.
+pub(crate) fn unused_refs(c: &Cand, arity: usize) -> Vec<usize> {
+    let var_of = |r: usize| (arity + r) as u8;
+    let mut used = vec![false; c.refs.len()];
+    let outcomes = c.fit.outcomes.iter().flat_map(|o| &o.changes);
+    for l in c.context.iter().chain(outcomes) {
+        for (r, u) in used.iter_mut().enumerate() {
+            *u |= l.mentions_var(var_of(r));
+        }
+    }
+    // A restriction mentions only earlier variables, so one pass from the last reference
+    // closes the set.
+    for r in (0..c.refs.len()).rev() {
+        if used[r] {
+            for l in &c.refs[r] {
+                for (q, u) in used.iter_mut().enumerate().take(r) {
+                    *u |= l.mentions_var(var_of(q));
+                }
+            }
+        }
+    }
+    (0..c.refs.len()).rev().filter(|&r| !used[r]).collect()
+}
+
+/// `refs` and `context` without the references `drop` (highest first), or `None` when
+/// a kept restriction would empty.
+pub(crate) fn without_refs(
+    arity: usize,
+    refs: &[Vec<Lit>],
+    context: &[Lit],
+    drop: &[usize],
+) -> Option<(Vec<Vec<Lit>>, Vec<Lit>)> {
+    let mut out = (refs.to_vec(), context.to_vec());
+    for &r in drop {
+        out = drop_ref(arity, &out.0, &out.1, r)?;
+    }
+    Some(out)
 }
 
 /// A context drop: its score, tie key, position, coverage and fit.

@@ -3,6 +3,7 @@
 //! SplitOnLits while the score improves. A new rule replaces every rule that covers one
 //! of its examples, so rules cover disjoint training examples.
 
+use std::collections::HashSet;
 use std::rc::Rc;
 
 use rand::SeedableRng;
@@ -15,7 +16,7 @@ use crate::rules::score::ScoreParams;
 
 use super::Operator;
 use super::bits::Bits;
-use super::explain::trim;
+use super::explain::{trim, unused_refs, without_refs};
 use super::outcomes::Fit;
 use super::workspace::Workspace;
 
@@ -271,6 +272,8 @@ pub(crate) fn run(ws: &mut Workspace<'_>, seed: u64, max_refs: usize, max_steps:
         // Each distinct most specific rule is trimmed once per step (trimming depends
         // on the current rules).
         let mut seen = vec![false; ws.explain_rules.len()];
+        // Most specific rules without their unused references, trimmed this step.
+        let mut tried: HashSet<RuleKey> = HashSet::new();
         for &i in &order {
             if covered.get(i) || ws.void.get(i) || ws.w[i] <= 0.0 {
                 continue;
@@ -283,7 +286,21 @@ pub(crate) fn run(ws: &mut Workspace<'_>, seed: u64, max_refs: usize, max_steps:
                 continue;
             }
             let (refs, context) = ws.explain_rules[id].clone();
-            if let Some(c) = trim(ws, refs, context, &base) {
+            let Some(c) = trim(ws, refs.clone(), context.clone(), &base) else {
+                continue;
+            };
+            let unused = unused_refs(&c, ws.arity);
+            let full_cov = c.cov.clone();
+            consider(ws, Operator::ExplainExamples, &[], vec![c], &mut best);
+            // Without the unused references: a competitor only when it covers other
+            // examples (a reference that names an object wherever the rule applies
+            // costs nothing but a literal, and AddLits may still need its variable).
+            if !unused.is_empty()
+                && let Some((refs, context)) = without_refs(ws.arity, &refs, &context, &unused)
+                && tried.insert((refs.clone(), context.clone()))
+                && let Some(c) = trim(ws, refs, context, &base)
+                && c.cov != full_cov
+            {
                 consider(ws, Operator::ExplainExamples, &[], vec![c], &mut best);
             }
         }
@@ -440,7 +457,7 @@ fn simplify(
 
 /// The references and context without reference `r`: literals that mention its
 /// variable go, later variables shift down. `None` when a later restriction empties.
-fn drop_ref(
+pub(crate) fn drop_ref(
     arity: usize,
     refs: &[Vec<Lit>],
     context: &[Lit],
