@@ -45,6 +45,18 @@ impl Bits {
         }
     }
 
+    /// Sets `self` to `a & b` (all three of one size) without allocating.
+    pub fn assign_and(&mut self, a: &Bits, b: &Bits) {
+        for ((s, x), y) in self.words.iter_mut().zip(&a.words).zip(&b.words) {
+            *s = x & y;
+        }
+    }
+
+    /// Sets `self` to `other` (of the same size) without allocating.
+    pub fn assign(&mut self, other: &Bits) {
+        self.words.copy_from_slice(&other.words);
+    }
+
     pub fn or_with(&mut self, other: &Bits) {
         for (a, b) in self.words.iter_mut().zip(&other.words) {
             *a |= *b;

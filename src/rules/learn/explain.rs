@@ -219,6 +219,10 @@ pub(crate) fn trim(
 ) -> Option<Cand> {
     let mut cur = Cand::build(ws, refs, context)?;
     let mut score = in_context(&cur, base);
+    // Scratch bit sets, reused by every round (the context only shrinks).
+    let mut suffix: Vec<Bits> = Vec::new();
+    let mut prefix = Bits::zeros(ws.n());
+    let mut cov = Bits::zeros(ws.n());
     loop {
         let mut best: Option<(f64, (bool, Lit), Cand)> = None;
         // Context drops: coverage without literal j via prefix and suffix intersections.
@@ -226,20 +230,20 @@ pub(crate) fn trim(
         let bits: Vec<_> = cur.context.iter().map(|&l| ws.lit_bits(t, l)).collect();
         let n = cur.context.len();
         let valid = ws.valid_active(t);
-        let mut suffix = vec![valid.clone(); n + 1];
+        suffix.truncate(n + 1);
+        suffix.resize(n + 1, Bits::zeros(ws.n()));
+        suffix[n].assign(&valid);
         for j in (0..n).rev() {
-            let mut s = suffix[j + 1].clone();
-            s.and_with(&bits[j]);
-            suffix[j] = s;
+            let (lo, hi) = suffix.split_at_mut(j + 1);
+            lo[j].assign_and(&hi[0], &bits[j]);
         }
         // The best drop so far: score, tie key, position, coverage and fit; the
         // candidate is built only for the one taken.
         let mut best_drop: Option<ContextDrop> = None;
         let ref_lits: usize = cur.refs.iter().map(Vec::len).sum();
-        let mut prefix = valid;
+        prefix.assign(&valid);
         for j in 0..n {
-            let mut cov = prefix.clone();
-            cov.and_with(&suffix[j + 1]);
+            cov.assign_and(&prefix, &suffix[j + 1]);
             let lit = cur.context[j];
             let fit = ws.fit(t, &cov);
             let lits = n - 1 + ref_lits + fit.literal_count();
@@ -250,7 +254,7 @@ pub(crate) fn trim(
                     .as_ref()
                     .is_none_or(|b| s > b.0 + 1e-12 || (s > b.0 - 1e-12 && key < b.1))
             {
-                best_drop = Some((s, key, j, cov, fit));
+                best_drop = Some((s, key, j, cov.clone(), fit));
             }
             prefix.and_with(&bits[j]);
         }

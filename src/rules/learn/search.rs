@@ -286,17 +286,18 @@ pub(crate) fn run(ws: &mut Workspace<'_>, seed: u64, max_refs: usize, max_steps:
                 continue;
             }
             let (refs, context) = ws.explain_rules[id].clone();
-            let Some(c) = trim(ws, refs.clone(), context.clone(), &base) else {
+            let Some(c) = trim(ws, refs, context, &base) else {
                 continue;
             };
             let unused = unused_refs(&c, ws.arity);
-            let full_cov = c.cov.clone();
+            let full_cov = (!unused.is_empty()).then(|| c.cov.clone());
             consider(ws, Operator::ExplainExamples, &[], vec![c], &mut best);
             // Without the unused references: a competitor only when it covers other
             // examples (a reference that names an object wherever the rule applies
             // costs nothing but a literal, and AddLits may still need its variable).
-            if !unused.is_empty()
-                && let Some((refs, context)) = without_refs(ws.arity, &refs, &context, &unused)
+            let (refs, context) = &ws.explain_rules[id];
+            if let Some(full_cov) = full_cov
+                && let Some((refs, context)) = without_refs(ws.arity, refs, context, &unused)
                 && tried.insert((refs.clone(), context.clone()))
                 && let Some(c) = trim(ws, refs, context, &base)
                 && c.cov != full_cov
