@@ -165,9 +165,9 @@ impl Base {
 
     /// [`Base::score_with`] for added rules given as (coverage, fit, literal count).
     pub fn score_with_parts(&self, remove: &[usize], add: &[(&Bits, &Fit, usize)]) -> f64 {
-        let mut gone = vec![false; self.rules.len()];
+        let mut gone = Marks::new(self.rules.len());
         for &j in remove {
-            gone[j] = true;
+            gone.set(j);
         }
         let (mut ll, mut lits, mut void, mut changed) = (
             self.sum_ll,
@@ -179,7 +179,7 @@ impl Base {
             for i in cov.iter() {
                 let o = self.owner[i];
                 if o != NO_RULE {
-                    gone[o as usize] = true;
+                    gone.set(o as usize);
                 }
             }
             ll += fit.ll;
@@ -188,7 +188,7 @@ impl Base {
             changed += fit.changed;
         }
         for (j, r) in self.rules.iter().enumerate() {
-            if gone[j] {
+            if gone.get(j) {
                 ll -= r.0;
                 lits -= r.1 as f64;
                 void -= r.2;
@@ -216,6 +216,36 @@ impl Base {
             }
         }
         keep
+    }
+}
+
+/// A set of rule numbers: a word for up to 128 rules (no allocation in the search's
+/// innermost pricing), a vector beyond.
+struct Marks {
+    small: u128,
+    big: Vec<bool>,
+}
+
+impl Marks {
+    fn new(n: usize) -> Self {
+        Marks {
+            small: 0,
+            big: if n > 128 { vec![false; n] } else { Vec::new() },
+        }
+    }
+
+    fn set(&mut self, j: usize) {
+        match self.big.get_mut(j) {
+            Some(b) => *b = true,
+            None => self.small |= 1 << j,
+        }
+    }
+
+    fn get(&self, j: usize) -> bool {
+        match self.big.get(j) {
+            Some(&b) => b,
+            None => self.small >> j & 1 == 1,
+        }
     }
 }
 
