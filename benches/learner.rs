@@ -225,7 +225,11 @@ fn bench_synthetic(c: &mut Criterion) {
             let model = capel::syntax::ast::Model {
                 name: capel::syntax::Spanned::unspanned(format!("synthetic-{n}")),
                 header: Default::default(),
-                actions: r.reports.iter().map(|x| x.rule_set.to_ast(&w.symbols)).collect(),
+                actions: r
+                    .reports
+                    .iter()
+                    .map(|x| x.rule_set.to_ast(&w.symbols))
+                    .collect(),
                 comments: Default::default(),
                 loc: Default::default(),
             };
