@@ -37,7 +37,8 @@ pub struct LearnRulesOptions<'a> {
     pub name: String,
 }
 
-/// Learns one rule set per action of the experiences (no clustering) and returns the
+/// Learns one rule set per action of the experiences (no clustering; ExplainExamples
+/// with [`LearnParams::retrim_unused_refs`], whatever `args.params` says) and returns the
 /// model, its header saying how (`:strategy rules`, alpha, folds, validation likelihood).
 pub fn learn_rules_model(args: &LearnRulesOptions<'_>) -> Result<Model, Diagnostics> {
     let domain = args.domain;
@@ -58,19 +59,24 @@ pub fn learn_rules_model(args: &LearnRulesOptions<'_>) -> Result<Model, Diagnost
     }
     let refs: Vec<&Example> = data.examples.iter().collect();
     let weights = vec![1.0; refs.len()];
+    // One rule set per action, the learner's own use: both trims of ExplainExamples.
+    let params = LearnParams {
+        retrim_unused_refs: true,
+        ..args.params
+    };
     let action_ids: Vec<_> = symbols
         .actions()
         .map(|(a, _)| a)
         .filter(|&a| refs.iter().any(|e| e.action == a))
         .collect();
-    let mut alpha = args.params.alpha;
-    let mut cost = args.params.default_cost;
+    let mut alpha = params.alpha;
+    let mut cost = params.default_cost;
     let mut validation = None;
     let mut folds = None;
     let reports = match &args.auto {
         Some(search) => {
             let shared =
-                learn_rule_sets_auto(&refs, &weights, &action_ids, &symbols, &args.params, search);
+                learn_rule_sets_auto(&refs, &weights, &action_ids, &symbols, &params, search);
             alpha = shared.alpha;
             cost = shared.default_cost;
             validation = shared.validation_ll;
@@ -79,7 +85,7 @@ pub fn learn_rules_model(args: &LearnRulesOptions<'_>) -> Result<Model, Diagnost
         }
         None => action_ids
             .iter()
-            .map(|&a| learn_rule_set(&refs, &weights, a, &symbols, &args.params))
+            .map(|&a| learn_rule_set(&refs, &weights, a, &symbols, &params))
             .collect(),
     };
     let mut actions = Vec::new();

@@ -6,6 +6,7 @@
 
 #![allow(
     clippy::unwrap_used,
+    clippy::panic,
     reason = "test code: a failure should stop the run"
 )]
 
@@ -123,14 +124,22 @@ fn probability(rs: &RuleSet, ex: &Example) -> f64 {
 
 #[test]
 fn the_learned_model_names_the_knobs_door_through_part_of() {
+    // Both ways ExplainExamples may treat references nothing speaks of: the latch's
+    // reference must survive either.
+    for retrim_unused_refs in [false, true] {
+        learns_the_part_of_model(LearnParams {
+            seed: 3,
+            retrim_unused_refs,
+            ..LearnParams::default()
+        });
+    }
+}
+
+fn learns_the_part_of_model(params: LearnParams) {
     let w = world();
     let examples = w.random(800, 11);
     let refs: Vec<&Example> = examples.iter().collect();
     let weights = vec![1.0; refs.len()];
-    let params = LearnParams {
-        seed: 3,
-        ..LearnParams::default()
-    };
     let auto = learn_rule_set_auto(
         &refs,
         &weights,
@@ -162,7 +171,7 @@ fn the_learned_model_names_the_knobs_door_through_part_of() {
         let p_open = probability(rs, &opens);
         assert!(
             (0.8..=0.98).contains(&p_open),
-            "cabinet {c}: P(door opens) = {p_open}\n{printed}"
+            "cabinet {c}: P(door opens) = {p_open} ({params:?})\n{printed}"
         );
         assert!(probability(rs, &stays) > 0.02 && probability(rs, &stays) < 0.2);
         // The rule that predicts it reaches the door through `partOf`.

@@ -257,7 +257,7 @@ impl<'a> AlphaSelection<'a> {
             let (active, w, _) = &self.folds[f];
             self.ws.restart(active.clone(), w.clone(), alpha);
             let p = &self.params;
-            let found = search::run(&mut self.ws, p.seed, p.max_refs, p.max_steps);
+            let found = search::run(&mut self.ws, p);
             let mut covered = Bits::zeros(n);
             for c in &found.rules {
                 covered.or_with(&c.cov);

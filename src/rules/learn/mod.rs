@@ -68,6 +68,11 @@ pub struct LearnParams {
     pub max_refs: usize,
     /// At most this many accepted search steps.
     pub max_steps: usize,
+    /// ExplainExamples also trims each most specific rule without the references its
+    /// trimmed form leaves unused, and keeps the better when the coverages differ
+    /// (README "References through relations"). `capel learn-rules` turns it on; CAPEL's
+    /// clustering and final models leave it off (it changes the furniture models).
+    pub retrim_unused_refs: bool,
 }
 
 impl Default for LearnParams {
@@ -80,6 +85,7 @@ impl Default for LearnParams {
             seed: 0,
             max_refs: 3,
             max_steps: 200,
+            retrim_unused_refs: false,
         }
     }
 }
@@ -160,7 +166,7 @@ fn learn_in(
     params: &LearnParams,
 ) -> LearnReport {
     let initial_score = search::score_of(ws, &[]);
-    let found = search::run(ws, params.seed, params.max_refs, params.max_steps);
+    let found = search::run(ws, params);
     let mut rules = Vec::with_capacity(found.rules.len());
     let mut covered = bits::Bits::zeros(ws.n());
     let mut ll = 0.0;

@@ -260,7 +260,8 @@ struct Best {
     rules: Vec<Cand>,
 }
 
-pub(crate) fn run(ws: &mut Workspace<'_>, seed: u64, max_refs: usize, max_steps: usize) -> Search {
+pub(crate) fn run(ws: &mut Workspace<'_>, params: &super::LearnParams) -> Search {
+    let (seed, max_refs, max_steps) = (params.seed, params.max_refs, params.max_steps);
     let mut order: Vec<usize> = (0..ws.n()).collect();
     order.shuffle(&mut ChaCha8Rng::seed_from_u64(seed));
 
@@ -319,7 +320,11 @@ pub(crate) fn run(ws: &mut Workspace<'_>, seed: u64, max_refs: usize, max_steps:
             let Some(c) = trim(ws, refs, context, &base) else {
                 continue;
             };
-            let unused = unused_refs(&c, ws.arity);
+            let unused = if params.retrim_unused_refs {
+                unused_refs(&c, ws.arity)
+            } else {
+                Vec::new()
+            };
             let full_cov = (!unused.is_empty()).then(|| c.cov.clone());
             consider(ws, Operator::ExplainExamples, &[], vec![c], &mut best);
             // Without the unused references: a competitor only when it covers other
