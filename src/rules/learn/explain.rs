@@ -9,7 +9,7 @@ use crate::logic::{Example, Lit, ObjId, resolve_reference};
 
 use super::bits::Bits;
 use super::outcomes::Fit;
-use super::search::{Base, Cand};
+use super::search::{Base, Cand, drop_ref};
 use super::workspace::{Workspace, tuples};
 
 /// References and context of the most specific rule that covers `ex`. References go
@@ -155,6 +155,49 @@ fn relational_restriction(
     Some(restriction)
 }
 
+/// The references of `c` nothing speaks of, highest first: a reference is used when
+/// its variable appears in the context or an outcome, or in the restriction of a used
+/// reference. An unused reference only narrows the coverage to examples where its
+/// object is unique (trimming drops literals, never a reference), so ExplainExamples
+/// also trims the most specific rule without it.
+pub(crate) fn unused_refs(c: &Cand, arity: usize) -> Vec<usize> {
+    let var_of = |r: usize| (arity + r) as u8;
+    let mut used = vec![false; c.refs.len()];
+    let outcomes = c.fit.outcomes.iter().flat_map(|o| &o.changes);
+    for l in c.context.iter().chain(outcomes) {
+        for (r, u) in used.iter_mut().enumerate() {
+            *u |= l.mentions_var(var_of(r));
+        }
+    }
+    // A restriction mentions only earlier variables, so one pass from the last reference
+    // closes the set.
+    for r in (0..c.refs.len()).rev() {
+        if used[r] {
+            for l in &c.refs[r] {
+                for (q, u) in used.iter_mut().enumerate().take(r) {
+                    *u |= l.mentions_var(var_of(q));
+                }
+            }
+        }
+    }
+    (0..c.refs.len()).rev().filter(|&r| !used[r]).collect()
+}
+
+/// `refs` and `context` without the references `drop` (highest first), or `None` when
+/// a kept restriction would empty.
+pub(crate) fn without_refs(
+    arity: usize,
+    refs: &[Vec<Lit>],
+    context: &[Lit],
+    drop: &[usize],
+) -> Option<(Vec<Vec<Lit>>, Vec<Lit>)> {
+    let mut out = (refs.to_vec(), context.to_vec());
+    for &r in drop {
+        out = drop_ref(arity, &out.0, &out.1, r)?;
+    }
+    Some(out)
+}
+
 /// A context drop: its score, tie key, position, coverage and fit.
 type ContextDrop = (f64, (bool, Lit), usize, Bits, Rc<Fit>);
 
@@ -176,6 +219,10 @@ pub(crate) fn trim(
 ) -> Option<Cand> {
     let mut cur = Cand::build(ws, refs, context)?;
     let mut score = in_context(&cur, base);
+    // Scratch bit sets, reused by every round (the context only shrinks).
+    let mut suffix: Vec<Bits> = Vec::new();
+    let mut prefix = Bits::zeros(ws.n());
+    let mut cov = Bits::zeros(ws.n());
     loop {
         let mut best: Option<(f64, (bool, Lit), Cand)> = None;
         // Context drops: coverage without literal j via prefix and suffix intersections.
@@ -183,20 +230,20 @@ pub(crate) fn trim(
         let bits: Vec<_> = cur.context.iter().map(|&l| ws.lit_bits(t, l)).collect();
         let n = cur.context.len();
         let valid = ws.valid_active(t);
-        let mut suffix = vec![valid.clone(); n + 1];
+        suffix.truncate(n + 1);
+        suffix.resize(n + 1, Bits::zeros(ws.n()));
+        suffix[n].assign(&valid);
         for j in (0..n).rev() {
-            let mut s = suffix[j + 1].clone();
-            s.and_with(&bits[j]);
-            suffix[j] = s;
+            let (lo, hi) = suffix.split_at_mut(j + 1);
+            lo[j].assign_and(&hi[0], &bits[j]);
         }
         // The best drop so far: score, tie key, position, coverage and fit; the
         // candidate is built only for the one taken.
         let mut best_drop: Option<ContextDrop> = None;
         let ref_lits: usize = cur.refs.iter().map(Vec::len).sum();
-        let mut prefix = valid;
+        prefix.assign(&valid);
         for j in 0..n {
-            let mut cov = prefix.clone();
-            cov.and_with(&suffix[j + 1]);
+            cov.assign_and(&prefix, &suffix[j + 1]);
             let lit = cur.context[j];
             let fit = ws.fit(t, &cov);
             let lits = n - 1 + ref_lits + fit.literal_count();
@@ -207,7 +254,7 @@ pub(crate) fn trim(
                     .as_ref()
                     .is_none_or(|b| s > b.0 + 1e-12 || (s > b.0 - 1e-12 && key < b.1))
             {
-                best_drop = Some((s, key, j, cov, fit));
+                best_drop = Some((s, key, j, cov.clone(), fit));
             }
             prefix.and_with(&bits[j]);
         }

@@ -3,6 +3,7 @@
 //! SplitOnLits while the score improves. A new rule replaces every rule that covers one
 //! of its examples, so rules cover disjoint training examples.
 
+use std::collections::HashSet;
 use std::rc::Rc;
 
 use rand::SeedableRng;
@@ -15,7 +16,7 @@ use crate::rules::score::ScoreParams;
 
 use super::Operator;
 use super::bits::Bits;
-use super::explain::trim;
+use super::explain::{trim, unused_refs, without_refs};
 use super::outcomes::Fit;
 use super::workspace::Workspace;
 
@@ -164,9 +165,9 @@ impl Base {
 
     /// [`Base::score_with`] for added rules given as (coverage, fit, literal count).
     pub fn score_with_parts(&self, remove: &[usize], add: &[(&Bits, &Fit, usize)]) -> f64 {
-        let mut gone = vec![false; self.rules.len()];
+        let mut gone = Marks::new(self.rules.len());
         for &j in remove {
-            gone[j] = true;
+            gone.set(j);
         }
         let (mut ll, mut lits, mut void, mut changed) = (
             self.sum_ll,
@@ -178,7 +179,7 @@ impl Base {
             for i in cov.iter() {
                 let o = self.owner[i];
                 if o != NO_RULE {
-                    gone[o as usize] = true;
+                    gone.set(o as usize);
                 }
             }
             ll += fit.ll;
@@ -187,7 +188,7 @@ impl Base {
             changed += fit.changed;
         }
         for (j, r) in self.rules.iter().enumerate() {
-            if gone[j] {
+            if gone.get(j) {
                 ll -= r.0;
                 lits -= r.1 as f64;
                 void -= r.2;
@@ -218,6 +219,36 @@ impl Base {
     }
 }
 
+/// A set of rule numbers: a word for up to 128 rules (no allocation in the search's
+/// innermost pricing), a vector beyond.
+struct Marks {
+    small: u128,
+    big: Vec<bool>,
+}
+
+impl Marks {
+    fn new(n: usize) -> Self {
+        Marks {
+            small: 0,
+            big: if n > 128 { vec![false; n] } else { Vec::new() },
+        }
+    }
+
+    fn set(&mut self, j: usize) {
+        match self.big.get_mut(j) {
+            Some(b) => *b = true,
+            None => self.small |= 1 << j,
+        }
+    }
+
+    fn get(&self, j: usize) -> bool {
+        match self.big.get(j) {
+            Some(&b) => b,
+            None => self.small >> j & 1 == 1,
+        }
+    }
+}
+
 pub(crate) struct Search {
     pub rules: Vec<Cand>,
     pub trace: Vec<(Operator, f64)>,
@@ -229,7 +260,8 @@ struct Best {
     rules: Vec<Cand>,
 }
 
-pub(crate) fn run(ws: &mut Workspace<'_>, seed: u64, max_refs: usize, max_steps: usize) -> Search {
+pub(crate) fn run(ws: &mut Workspace<'_>, params: &super::LearnParams) -> Search {
+    let (seed, max_refs, max_steps) = (params.seed, params.max_refs, params.max_steps);
     let mut order: Vec<usize> = (0..ws.n()).collect();
     order.shuffle(&mut ChaCha8Rng::seed_from_u64(seed));
 
@@ -271,6 +303,8 @@ pub(crate) fn run(ws: &mut Workspace<'_>, seed: u64, max_refs: usize, max_steps:
         // Each distinct most specific rule is trimmed once per step (trimming depends
         // on the current rules).
         let mut seen = vec![false; ws.explain_rules.len()];
+        // Most specific rules without their unused references, trimmed this step.
+        let mut tried: HashSet<RuleKey> = HashSet::new();
         for &i in &order {
             if covered.get(i) || ws.void.get(i) || ws.w[i] <= 0.0 {
                 continue;
@@ -283,7 +317,26 @@ pub(crate) fn run(ws: &mut Workspace<'_>, seed: u64, max_refs: usize, max_steps:
                 continue;
             }
             let (refs, context) = ws.explain_rules[id].clone();
-            if let Some(c) = trim(ws, refs, context, &base) {
+            let Some(c) = trim(ws, refs, context, &base) else {
+                continue;
+            };
+            let unused = if params.retrim_unused_refs {
+                unused_refs(&c, ws.arity)
+            } else {
+                Vec::new()
+            };
+            let full_cov = (!unused.is_empty()).then(|| c.cov.clone());
+            consider(ws, Operator::ExplainExamples, &[], vec![c], &mut best);
+            // Without the unused references: a competitor only when it covers other
+            // examples (a reference that names an object wherever the rule applies
+            // costs nothing but a literal, and AddLits may still need its variable).
+            let (refs, context) = &ws.explain_rules[id];
+            if let Some(full_cov) = full_cov
+                && let Some((refs, context)) = without_refs(ws.arity, refs, context, &unused)
+                && tried.insert((refs.clone(), context.clone()))
+                && let Some(c) = trim(ws, refs, context, &base)
+                && c.cov != full_cov
+            {
                 consider(ws, Operator::ExplainExamples, &[], vec![c], &mut best);
             }
         }
@@ -440,7 +493,7 @@ fn simplify(
 
 /// The references and context without reference `r`: literals that mention its
 /// variable go, later variables shift down. `None` when a later restriction empties.
-fn drop_ref(
+pub(crate) fn drop_ref(
     arity: usize,
     refs: &[Vec<Lit>],
     context: &[Lit],
