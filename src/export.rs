@@ -408,6 +408,70 @@ impl Writer<'_> {
         }
     }
 
+    /// That `new` names an object other than every one of `earlier`. In the
+    /// one-action-per-learned-action form one formula, `(exists (?dN - object) (and (= ?dN
+    /// new) (not (= ?dN e1)) ...))`, which means `(not (= new e1)) ...` and mentions all
+    /// of them; otherwise those literals. plado 0.1.6 needs the one formula: its datalog
+    /// planner (`datalog/evaluator/planner.py`) joins a clause's positive atoms by
+    /// connected components of shared variables (equalities are filters, not atoms) and
+    /// drops a negated atom whose variables lie in two components, so `(forall (?u) (or
+    /// (= ?u ?x) (= ?u ?y) (not R)))` next to unary literals of `?x` and `?y` would be
+    /// read as true. The formula becomes a derived atom over `new` and `earlier` and
+    /// connects them. (The per-rule form keeps the literals: unified-planning's Fast
+    /// Downward writer turns the formula over typed parameters into a `true` it cannot
+    /// write.)
+    fn other_than(&self, new: &str, earlier: &[String]) -> Vec<String> {
+        if !self.tests {
+            return earlier
+                .iter()
+                .map(|e| format!("(not (= {new} {e}))"))
+                .collect();
+        }
+        let d = format!("?d{}", new.trim_start_matches('?'));
+        let mut body = vec![format!("(= {d} {new})")];
+        body.extend(earlier.iter().map(|e| format!("(not (= {d} {e}))")));
+        vec![format!(
+            "(exists ({}) {})",
+            self.typed_var(&d, &None),
+            and(&body)
+        )]
+    }
+
+    /// The negation of [`Writer::other_than`] as disjuncts: `new` names one of
+    /// `earlier`'s objects, `(forall (?dN - object) (or (not (= ?dN new)) (= ?dN e1)
+    /// ...))` (pddlgym has no negated `exists`; plado reads it as the negated derived
+    /// atom), or `(= new e1) ...`.
+    fn one_of(&self, new: &str, earlier: &[String]) -> Vec<String> {
+        if !self.tests {
+            return earlier.iter().map(|e| format!("(= {new} {e})")).collect();
+        }
+        let d = format!("?d{}", new.trim_start_matches('?'));
+        let mut alt = vec![format!("(not (= {d} {new}))")];
+        alt.extend(earlier.iter().map(|e| format!("(= {d} {e})")));
+        vec![format!(
+            "(forall ({}) (or {}))",
+            self.typed_var(&d, &None),
+            alt.join(" ")
+        )]
+    }
+
+    /// The PPDDL variables of `l` (renamed by `map`), each once.
+    fn vars_of(&self, l: &Literal, view: &RuleView<'_>, map: &[String]) -> Vec<String> {
+        let mut out: Vec<String> = Vec::new();
+        for t in &l.atom.args {
+            if let Term::Var(v) = t {
+                let name = match view.vars.iter().position(|x| *x == v.node) {
+                    Some(i) => map[i].clone(),
+                    None => format!("?{}", v.node),
+                };
+                if !out.contains(&name) {
+                    out.push(name);
+                }
+            }
+        }
+        out
+    }
+
     /// `(not (= a b))` for every pair of `vars` whose types may coincide.
     fn distinct(&self, vars: &[(String, Option<String>)], out: &mut Vec<String>) {
         for i in 0..vars.len() {
@@ -457,13 +521,11 @@ impl Writer<'_> {
         for ty in choices {
             let var = self.typed_var(u, &ty);
             if negate {
-                let mut body: Vec<String> = (0..=v)
-                    .map(|b| format!("(not (= {u} {}))", map[b]))
-                    .collect();
+                let mut body = self.other_than(u, &map[..=v]);
                 body.extend(lits.iter().map(|l| self.lit(l, view, &inner)));
                 out.push(format!("(exists ({var}) {})", and(&body)));
             } else {
-                let mut alt: Vec<String> = (0..=v).map(|b| format!("(= {u} {})", map[b])).collect();
+                let mut alt = self.one_of(u, &map[..=v]);
                 alt.extend(lits.iter().map(|l| self.neg(l, view, &inner)));
                 out.push(format!("(forall ({var}) (or {}))", alt.join(" ")));
             }
@@ -532,7 +594,12 @@ impl Writer<'_> {
                 .chain(shared.iter().map(|n| (n.clone(), None)))
                 .chain(deictic.iter().cloned().zip(variant.iter().cloned()))
                 .collect();
+            let names: Vec<String> = all.iter().map(|(n, _)| n.clone()).collect();
             for k in bound..all.len() {
+                if self.tests {
+                    alt.extend(self.one_of(&names[k], &names[..k]));
+                    continue;
+                }
                 for i in 0..k {
                     let (ti, tk) = (&all[i].1, &all[k].1);
                     if ti.is_none() || tk.is_none() || ti == tk {
@@ -542,12 +609,26 @@ impl Writer<'_> {
             }
             // The shared references' restrictions hold already.
             let known: usize = other.refs[..shared.len()].iter().map(Vec::len).sum();
-            alt.extend(
-                other.pre[known..]
-                    .iter()
-                    .filter(|l| !self.is_type(l))
-                    .map(|l| self.neg(l, other, &map)),
-            );
+            for l in other.pre[known..].iter().filter(|l| !self.is_type(l)) {
+                let neg = self.neg(l, other, &map);
+                let vars = self.vars_of(l, other, &map);
+                if let Some((last, rest)) = vars.split_last()
+                    && self.tests
+                    && deictic.is_empty()
+                    && l.positive
+                    && !rest.is_empty()
+                {
+                    // A disjunct of its own (plado makes it a clause): the
+                    // distinctness of its variables (the action's arguments and
+                    // bound references, distinct here) connects them, see
+                    // [`Writer::other_than`].
+                    let mut both = vec![neg];
+                    both.extend(self.other_than(last, rest));
+                    alt.push(and(&both));
+                } else {
+                    alt.push(neg);
+                }
+            }
             for j in shared.len()..other.refs.len() {
                 self.unique_ref(other, j, &map, &format!("?qu{}", j + 1), true, &mut alt);
             }
@@ -724,9 +805,7 @@ fn learned_actions(model: &Model, w: &Writer<'_>, s: &mut String) {
             // action's arguments are distinct in the precondition).
             let mut conds: Vec<String> = Vec::new();
             for j in arity..map.len() {
-                for earlier in &map[..j] {
-                    conds.push(format!("(not (= {earlier} {}))", map[j]));
-                }
+                conds.extend(w.other_than(&map[j], &map[..j]));
             }
             conds.extend(view.pre.iter().map(|l| w.lit(l, view, &map)));
             w.unique(view, &map, "u", &mut conds);

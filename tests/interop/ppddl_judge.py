@@ -173,6 +173,53 @@ def step_to_goal(gym, plan, seed=0):
 
 # ------------------------------------------------------------------ plado
 
+def pruned(task, conditions):
+    """`task` with only the derived predicates that `conditions` refer to, directly or
+    through other derived predicates. plado compiles every derived predicate of the
+    task into the datalog program of each action (its `SuccessorGenerator` builds one
+    program per action); the others cannot change what the program derives for these
+    conditions (stratified datalog: a relation depends only on the ones it refers to),
+    so leaving them out gives the same successors in a fraction of the time (an
+    export's `forall`s and `or`s become hundreds of derived predicates, a few per
+    action)."""
+    import copy
+    by_id = {}
+    for dp in task.derived_predicates:
+        by_id.setdefault(dp.id, []).append(dp)
+
+    def refs(cond):
+        return {a.predicate for a in (*cond.atoms, *cond.negated_atoms)}
+
+    todo = set().union(*(refs(c) for c in conditions)) if conditions else set()
+    seen = set()
+    while todo:
+        r = todo.pop()
+        if r in seen:
+            continue
+        seen.add(r)
+        for dp in by_id.get(r, []):
+            todo |= refs(dp.condition) - seen
+    out = copy.copy(task)
+    out.derived_predicates = tuple(dp for dp in task.derived_predicates if dp.id in seen)
+    return out
+
+
+class Successors:
+    """plado's `SuccessorGenerator`, each action's generator built over the derived
+    predicates that action's effect conditions use (`pruned`)."""
+
+    def __init__(self, task):
+        from plado.semantics.successor_generator import ActionSuccessorGenerator
+        self.gens = []
+        for action in task.actions:
+            conds = [ce.condition for eff in action.effect.effects
+                     for _, out in eff.outcomes for ce in out]
+            self.gens.append(ActionSuccessorGenerator(pruned(task, conds), action))
+
+    def __call__(self, state, ground_action):
+        return self.gens[ground_action[0]](state, ground_action[1])
+
+
 class Plado:
     """plado's grounded semantics of an export: applicable ground actions (datalog) and
     their successors, for comparing every ground action with capel's."""
@@ -182,7 +229,6 @@ class Plado:
     def __init__(self, domain_file, problem_file):
         from plado.parser import parse_and_normalize
         from plado.semantics.applicable_actions_generator import ApplicableActionsGenerator
-        from plado.semantics.successor_generator import SuccessorGenerator
         from plado.semantics.task import State as PState, Task
         d, p = parse_and_normalize(domain_file, problem_file)
         self.task = Task(d, p)
@@ -192,8 +238,9 @@ class Plado:
                tuple(tuple(sorted(f)) for f in self.task.static_facts))
         if key not in Plado.generators:
             Plado.generators.clear()
-            Plado.generators[key] = (ApplicableActionsGenerator(self.task),
-                                     SuccessorGenerator(self.task))
+            Plado.generators[key] = (
+                ApplicableActionsGenerator(pruned(self.task, [a.precondition for a in self.task.actions])),
+                Successors(self.task))
         self.applicable, self.successors = Plado.generators[key]
         self.PState = PState
         self.fluent = {self.task.predicates[i].name.lower(): i
