@@ -1,5 +1,5 @@
 //! Third-party judges of the PPDDL export (`tests/interop/ppddl_judge.py`: pddlgym, plado,
-//! Fast Downward through unified-planning): every export parses, pddlgym's successor
+//! Fast Downward, the build up-fast-downward ships): every export parses, pddlgym's successor
 //! distributions equal capel's in the task states and the states capel's plans reach,
 //! pddlgym steps the box-handle and the relational latches tasks to their goals with
 //! capel's plans, and Fast Downward's plan on the all-outcomes determinisation is capel's

@@ -18,10 +18,10 @@ For every export:
           step is applied (its outcome sampled) until the state changes, at most 50
           times, and the goal must hold after the last step; pddlgym does the same on
           "rules" exports, its result recorded (`pddlgym_stepped_to_goal`), not judged;
-  fd      (when a capel plan is given) Fast Downward (unified-planning's
-          `fast-downward` with `astar(blind())`, optimal) plans on the all-outcomes determinisation (one classical
-          action per probabilistic outcome, see `determinise`); the plan must not be
-          longer than capel's plan up to its first step with positive goal probability
+  fd      (when a capel plan is given) Fast Downward (the driver up-fast-downward
+          ships, `astar(blind())`, optimal) plans on the all-outcomes determinisation
+          (one classical action per probabilistic outcome, see `determinise`); the plan
+          must not be longer than capel's plan up to its first step with positive goal probability
           (a shorter plan is printed with `fd_shorter` and checked under capel's
           semantics by the caller).
 Prints one JSON line per problem and a summary; exits 1 when any check failed."""
@@ -400,25 +400,33 @@ def determinise(domain_file, problem_file, out_dir):
 
 
 def fd_plan(domain_file, problem_file):
-    from unified_planning.io import PDDLReader
-    from unified_planning.shortcuts import OneshotPlanner, get_environment
-    get_environment().credits_stream = None
+    """Fast Downward's optimal plan on the determinisation, `None` when it proves there is
+    none. The driver up-fast-downward ships is run on the determinised files directly
+    (unified-planning's PDDL reader took most of the time on learned models' deeply
+    quantified conditions, 50 of 70 s on a latches problem)."""
+    import subprocess
+    import up_fast_downward
+    driver = os.path.join(os.path.dirname(up_fast_downward.__file__), "downward",
+                          "fast-downward.py")
     with tempfile.TemporaryDirectory() as tmp:
         dom, prob = determinise(domain_file, problem_file, tmp)
-        problem = PDDLReader().parse_problem(dom, prob)
+        plan_file = os.path.join(tmp, "plan")
         # A* with the blind heuristic: optimal like `fast-downward-opt` (LM-cut), which
         # refuses the axioms the translator makes of quantified conditions it cannot
         # compile away.
-        with OneshotPlanner(name="fast-downward",
-                            params={"fast_downward_search_config": "astar(blind())"}) as planner:
-            res = planner.solve(problem)
-    if res.plan is None:
-        return None
+        res = subprocess.run([sys.executable, driver, "--plan-file", plan_file, dom, prob,
+                              "--search", "astar(blind())"],
+                             capture_output=True, text=True, cwd=tmp)
+        if res.returncode in (10, 11, 12):  # unsolvable (translator, search proof, search)
+            return None
+        if res.returncode != 0 or not os.path.exists(plan_file):
+            raise RuntimeError(f"fast-downward exit {res.returncode}: {res.stdout[-2000:]}{res.stderr[-2000:]}")
+        lines = [l.strip() for l in open(plan_file) if l.strip().startswith("(")]
     steps = []
-    for a in res.plan.actions:
-        name = a.action.name
+    for line in lines:
+        name, *args = line.strip("()").split()
         capel = re.sub(r"(-r\d+(-t\d+)?|_b\d+)?_d\d+$", "", name)
-        steps.append((capel, str(a.actual_parameters[0]), name))
+        steps.append((capel, args[0], name))
     return steps
 
 
