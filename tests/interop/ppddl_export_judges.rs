@@ -551,3 +551,34 @@ fn learned_models(models: u64) {
     assert_eq!(s["wrong_steps"], 0);
     assert_eq!(s["exports"].as_u64(), Some(models * scenarios.len() as u64));
 }
+
+/// A model whose deictic references are over unary predicates only (no literal links
+/// `?y` to `?x`), so plado's datalog sees the uniqueness of a reference as a negated
+/// atom over otherwise unconnected variables (README "PPDDL export"): in the box-handle
+/// start states one reference is ambiguous and capel applies no rule; plado must agree.
+#[test]
+fn unlinked_deictic_references_step_like_capel_in_plado() {
+    if !judges_available() {
+        return;
+    }
+    let (_keep, dir) = work_dir();
+    let dir = dir.join("unlinked");
+    std::fs::create_dir_all(&dir).unwrap();
+    let furniture = read_domain(&root().join("domains/furniture/domain.capel"));
+    let types: Vec<String> = furniture.types.iter().map(|t| t.node.clone()).collect();
+    let model = read_model(&root().join("tests/fixtures/export/ambiguous-refs.rules"));
+    let (e, _) = export(
+        &dir.join("ambiguous-refs"),
+        "ambiguous-refs",
+        (&model, PpddlForm::Actions),
+        &furniture,
+        &scenario_problems(&root().join("domains/furniture/box-handle.scenario"), false),
+        &types,
+    );
+    let (stdout, ok) = run_judge(&json!({ "exports": [e] }), &dir);
+    assert!(ok, "a judge failed:\n{stdout}");
+    let s = summary(&stdout);
+    assert_eq!(s["problems"], 2);
+    assert_eq!(s["rejected"], 0);
+    assert_eq!(s["wrong_steps"], 0);
+}
