@@ -101,17 +101,19 @@ fn learned_action_export_has_one_action_per_learned_action_and_rules_as_when_eff
         1,
         "c2 changes nothing: {text}"
     );
-    let unique = "(forall (?u1 - object) (or (= ?u1 ?x) (= ?u1 ?y) (not (partOf ?x ?u1))))";
-    let third = "(forall (?q1 - object) (or (= ?x ?q1) (not (jointOpen ?q1)) (exists (?qu1 - object) (and (not (= ?qu1 ?x)) (not (= ?qu1 ?q1)) (jointOpen ?qu1)))))";
+    // Distinctness as one formula over the variables (plado links them through it).
+    let distinct = "(exists (?dy - object) (and (= ?dy ?y) (not (= ?dy ?x))))";
+    let unique = "(forall (?u1 - object) (or (forall (?du1 - object) (or (not (= ?du1 ?u1)) (= ?du1 ?x) (= ?du1 ?y))) (not (partOf ?x ?u1))))";
+    let third = "(forall (?q1 - object) (or (forall (?dq1 - object) (or (not (= ?dq1 ?q1)) (= ?dq1 ?x))) (not (jointOpen ?q1)) (exists (?qu1 - object) (and (exists (?dqu1 - object) (and (= ?dqu1 ?qu1) (not (= ?dqu1 ?x)) (not (= ?dqu1 ?q1)))) (jointOpen ?qu1)))))";
     assert!(
         text.contains(&format!(
-            "(forall (?y - object) (when (and (not (= ?x ?y)) (partOf ?x ?y) (blocked ?y) (exists (?ty - handle) (= ?x ?ty)) {unique} {third}) (probabilistic 0.4 (and (not (blocked ?y))))))"
+            "(forall (?y - object) (when (and {distinct} (partOf ?x ?y) (blocked ?y) (exists (?ty - handle) (= ?x ?ty)) {unique} {third}) (probabilistic 0.4 (and (not (blocked ?y))))))"
         )),
         "rule 1: its reference unique, rule 2 contradicts it, rule 3 excluded: {text}"
     );
     assert!(
         text.contains(&format!(
-            "(when (and (not (= ?x ?y)) (partOf ?x ?y) (not (blocked ?y)) {unique} {third}) (probabilistic 0.5 (and (jointOpen ?y))))"
+            "(when (and {distinct} (partOf ?x ?y) (not (blocked ?y)) {unique} {third}) (probabilistic 0.5 (and (jointOpen ?y))))"
         )),
         "rule 2: {text}"
     );
