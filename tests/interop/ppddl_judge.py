@@ -18,10 +18,10 @@ For every export:
           step is applied (its outcome sampled) until the state changes, at most 50
           times, and the goal must hold after the last step; pddlgym does the same on
           "rules" exports, its result recorded (`pddlgym_stepped_to_goal`), not judged;
-  fd      (when a capel plan is given) Fast Downward (unified-planning's
-          `fast-downward` with `astar(blind())`, optimal) plans on the all-outcomes determinisation (one classical
-          action per probabilistic outcome, see `determinise`); the plan must not be
-          longer than capel's plan up to its first step with positive goal probability
+  fd      (when a capel plan is given) Fast Downward (the driver up-fast-downward
+          ships, `astar(blind())`, optimal) plans on the all-outcomes determinisation
+          (one classical action per probabilistic outcome, see `determinise`); the plan
+          must not be longer than capel's plan up to its first step with positive goal probability
           (a shorter plan is printed with `fd_shorter` and checked under capel's
           semantics by the caller).
 Prints one JSON line per problem and a summary; exits 1 when any check failed."""
@@ -173,6 +173,53 @@ def step_to_goal(gym, plan, seed=0):
 
 # ------------------------------------------------------------------ plado
 
+def pruned(task, conditions):
+    """`task` with only the derived predicates that `conditions` refer to, directly or
+    through other derived predicates. plado compiles every derived predicate of the
+    task into the datalog program of each action (its `SuccessorGenerator` builds one
+    program per action); the others cannot change what the program derives for these
+    conditions (stratified datalog: a relation depends only on the ones it refers to),
+    so leaving them out gives the same successors in a fraction of the time (an
+    export's `forall`s and `or`s become hundreds of derived predicates, a few per
+    action)."""
+    import copy
+    by_id = {}
+    for dp in task.derived_predicates:
+        by_id.setdefault(dp.id, []).append(dp)
+
+    def refs(cond):
+        return {a.predicate for a in (*cond.atoms, *cond.negated_atoms)}
+
+    todo = set().union(*(refs(c) for c in conditions)) if conditions else set()
+    seen = set()
+    while todo:
+        r = todo.pop()
+        if r in seen:
+            continue
+        seen.add(r)
+        for dp in by_id.get(r, []):
+            todo |= refs(dp.condition) - seen
+    out = copy.copy(task)
+    out.derived_predicates = tuple(dp for dp in task.derived_predicates if dp.id in seen)
+    return out
+
+
+class Successors:
+    """plado's `SuccessorGenerator`, each action's generator built over the derived
+    predicates that action's effect conditions use (`pruned`)."""
+
+    def __init__(self, task):
+        from plado.semantics.successor_generator import ActionSuccessorGenerator
+        self.gens = []
+        for action in task.actions:
+            conds = [ce.condition for eff in action.effect.effects
+                     for _, out in eff.outcomes for ce in out]
+            self.gens.append(ActionSuccessorGenerator(pruned(task, conds), action))
+
+    def __call__(self, state, ground_action):
+        return self.gens[ground_action[0]](state, ground_action[1])
+
+
 class Plado:
     """plado's grounded semantics of an export: applicable ground actions (datalog) and
     their successors, for comparing every ground action with capel's."""
@@ -182,7 +229,6 @@ class Plado:
     def __init__(self, domain_file, problem_file):
         from plado.parser import parse_and_normalize
         from plado.semantics.applicable_actions_generator import ApplicableActionsGenerator
-        from plado.semantics.successor_generator import SuccessorGenerator
         from plado.semantics.task import State as PState, Task
         d, p = parse_and_normalize(domain_file, problem_file)
         self.task = Task(d, p)
@@ -192,8 +238,9 @@ class Plado:
                tuple(tuple(sorted(f)) for f in self.task.static_facts))
         if key not in Plado.generators:
             Plado.generators.clear()
-            Plado.generators[key] = (ApplicableActionsGenerator(self.task),
-                                     SuccessorGenerator(self.task))
+            Plado.generators[key] = (
+                ApplicableActionsGenerator(pruned(self.task, [a.precondition for a in self.task.actions])),
+                Successors(self.task))
         self.applicable, self.successors = Plado.generators[key]
         self.PState = PState
         self.fluent = {self.task.predicates[i].name.lower(): i
@@ -353,25 +400,33 @@ def determinise(domain_file, problem_file, out_dir):
 
 
 def fd_plan(domain_file, problem_file):
-    from unified_planning.io import PDDLReader
-    from unified_planning.shortcuts import OneshotPlanner, get_environment
-    get_environment().credits_stream = None
+    """Fast Downward's optimal plan on the determinisation, `None` when it proves there is
+    none. The driver up-fast-downward ships is run on the determinised files directly
+    (unified-planning's PDDL reader took most of the time on learned models' deeply
+    quantified conditions, 50 of 70 s on a latches problem)."""
+    import subprocess
+    import up_fast_downward
+    driver = os.path.join(os.path.dirname(up_fast_downward.__file__), "downward",
+                          "fast-downward.py")
     with tempfile.TemporaryDirectory() as tmp:
         dom, prob = determinise(domain_file, problem_file, tmp)
-        problem = PDDLReader().parse_problem(dom, prob)
+        plan_file = os.path.join(tmp, "plan")
         # A* with the blind heuristic: optimal like `fast-downward-opt` (LM-cut), which
         # refuses the axioms the translator makes of quantified conditions it cannot
         # compile away.
-        with OneshotPlanner(name="fast-downward",
-                            params={"fast_downward_search_config": "astar(blind())"}) as planner:
-            res = planner.solve(problem)
-    if res.plan is None:
-        return None
+        res = subprocess.run([sys.executable, driver, "--plan-file", plan_file, dom, prob,
+                              "--search", "astar(blind())"],
+                             capture_output=True, text=True, cwd=tmp)
+        if res.returncode in (10, 11, 12):  # unsolvable (translator, search proof, search)
+            return None
+        if res.returncode != 0 or not os.path.exists(plan_file):
+            raise RuntimeError(f"fast-downward exit {res.returncode}: {res.stdout[-2000:]}{res.stderr[-2000:]}")
+        lines = [l.strip() for l in open(plan_file) if l.strip().startswith("(")]
     steps = []
-    for a in res.plan.actions:
-        name = a.action.name
+    for line in lines:
+        name, *args = line.strip("()").split()
         capel = re.sub(r"(-r\d+(-t\d+)?|_b\d+)?_d\d+$", "", name)
-        steps.append((capel, str(a.actual_parameters[0]), name))
+        steps.append((capel, args[0], name))
     return steps
 
 
