@@ -21,7 +21,7 @@ use std::process::Command;
 
 use capel::export::{PpddlForm, PpddlTask, ppddl_domain, ppddl_domain_name, ppddl_problem};
 use capel::logic::State;
-use capel::plan::{Planner, PradaParams, plan, successors};
+use capel::plan::{Goal, Planner, PradaParams, plan, successors};
 use capel::sim::Scene;
 use capel::syntax::ast::{Domain, Model};
 use capel::syntax::{parse_domain, parse_formula, parse_model, parse_scenario};
@@ -117,9 +117,8 @@ fn export(
         let grasp: Vec<&str> = t.graspable.iter().map(String::as_str).collect();
         let mut planner = Planner::new(model, domain, &objects, &grasp).unwrap();
         let start = planner.state(&t.atoms).unwrap();
-        let (goal, _) = planner.goal(&t.goal).unwrap();
+        let (goal, exact) = planner.goal(&t.goal).unwrap();
         let mut steps: Vec<(String, String)> = Vec::new();
-        let mut goal_step = None;
         if planner.goal_reachable(&goal, &start) {
             let params = PradaParams {
                 horizon: t.max_actions,
@@ -127,17 +126,15 @@ fn export(
                 ..PradaParams::default()
             };
             let pl = plan(&planner.grounding, &planner.belief(&start), &goal, &params);
-            for (i, s) in pl.steps.iter().enumerate() {
+            for s in &pl.steps {
                 let ga = &planner.grounding.actions[s.action];
                 steps.push((
                     planner.names[ga.action].clone(),
                     planner.symbols.object_name(ga.object).to_string(),
                 ));
-                if goal_step.is_none() && s.goal > 0.0 {
-                    goal_step = Some(i + 1);
-                }
             }
         }
+        let goal_step = exact_goal_step(&planner, &start, &exact, &steps);
         if goal_step.is_some() {
             solved += 1;
         }
@@ -388,6 +385,38 @@ fn capel(args: &[&str]) {
     );
 }
 
+/// The yardstick for a planner's plan length: the shortest prefix of capel's plan
+/// `steps` after which the goal holds in some state the prefix reaches with positive
+/// probability under capel's exact successors. (PRADA's own goal probability multiplies
+/// the goal atoms' marginals, which is positive where no reachable state holds them all,
+/// e.g. one push that closes one door or the other.)
+fn exact_goal_step(
+    planner: &Planner,
+    start: &State,
+    goal: &Goal,
+    steps: &[(String, String)],
+) -> Option<usize> {
+    let holds = |s: &State| goal.iter().all(|&(atom, pos)| s.holds(atom) == pos);
+    let mut frontier = vec![start.clone()];
+    for (i, (a, o)) in steps.iter().enumerate() {
+        let ai = planner.names.iter().position(|n| n == a)?;
+        let oi = planner.symbols.object(o)?;
+        let mut next: Vec<State> = Vec::new();
+        for s in &frontier {
+            for (p, s2) in successors(&planner.rule_sets[ai], oi, s) {
+                if p > 0.0 && !next.contains(&s2) && next.len() < MAX_STATES {
+                    next.push(s2);
+                }
+            }
+        }
+        if next.iter().any(holds) {
+            return Some(i + 1);
+        }
+        frontier = next;
+    }
+    None
+}
+
 /// A Fast Downward plan shorter than capel's must reach the goal with positive
 /// probability under capel's own semantics (all-outcomes reachability).
 fn valid_under_capel(
@@ -420,10 +449,10 @@ fn valid_under_capel(
         .any(|s| goal.iter().all(|&(atom, pos)| s.holds(atom) == pos))
 }
 
-/// Two learned models per scenario (seeds 1 and 2): about 6 minutes, and plado 0.1.6
-/// steps some of them wrongly (README "PPDDL export"), so on demand.
+/// Two learned models per scenario (seeds 1 and 2): about 8 minutes of judges, so on
+/// demand: `cargo test --test interop -- --ignored two_learned`.
 #[test]
-#[ignore = "minutes, and plado mis-evaluates quantified conditions on forall-effect variables"]
+#[ignore = "about 8 minutes of judges, over the CI budget"]
 fn exports_of_two_learned_models_per_scenario_parse_step_and_plan_like_capel() {
     learned_models(2);
 }
