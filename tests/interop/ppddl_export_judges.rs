@@ -449,10 +449,9 @@ fn valid_under_capel(
         .any(|s| goal.iter().all(|&(atom, pos)| s.holds(atom) == pos))
 }
 
-/// Two learned models per scenario (seeds 1 and 2): about 8 minutes of judges, so on
-/// demand: `cargo test --test interop -- --ignored two_learned`.
+/// Two learned models per scenario (seeds 1 and 2): about 3.5 minutes on one core, most
+/// of it plado and Fast Downward.
 #[test]
-#[ignore = "about 8 minutes of judges, over the CI budget"]
 fn exports_of_two_learned_models_per_scenario_parse_step_and_plan_like_capel() {
     learned_models(2);
 }
