@@ -266,11 +266,20 @@ fn mismatches(robot: &urdf_rs::Robot, wants: &[Inertial]) -> Vec<Mismatch> {
     out
 }
 
-/// `text` with every computed link's `<inertial>` origin and inertia replaced.
+/// A URDF text read from `p`.
+fn parse(text: &str, p: &str) -> Result<urdf_rs::Robot, InertiaError> {
+    urdf_rs::read_from_string(text).map_err(|e| InertiaError::Read {
+        path: p.to_string(),
+        message: e.to_string(),
+    })
+}
+
+/// `text_in` (the text of `path`) with every computed link's `<inertial>` origin and
+/// inertia replaced.
 pub fn rewrite(path: &Path, text_in: &str) -> Result<String, InertiaError> {
     let p = path.display().to_string();
     let mut s = text_in.to_string();
-    for want in compute(path)? {
+    for want in compute_robot(&parse(text_in, &p)?, &p)? {
         let err = || InertiaError::Rewrite {
             path: p.clone(),
             link: want.link.clone(),
@@ -315,10 +324,7 @@ pub fn rewrite(path: &Path, text_in: &str) -> Result<String, InertiaError> {
         s.replace_range(start..end, &new_block);
     }
     // What is written must read back as URDF with the computed values.
-    let robot = urdf_rs::read_from_string(&s).map_err(|e| InertiaError::Read {
-        path: format!("{p} (as rewritten)"),
-        message: e.to_string(),
-    })?;
+    let robot = parse(&s, &format!("{p} (as rewritten)"))?;
     if let Some(m) = mismatches(&robot, &compute_robot(&robot, &p)?).first() {
         return Err(InertiaError::Rewrite {
             path: p,
