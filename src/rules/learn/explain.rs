@@ -223,11 +223,17 @@ pub(crate) fn trim(
     let mut suffix: Vec<Bits> = Vec::new();
     let mut prefix = Bits::zeros(ws.n());
     let mut cov = Bits::zeros(ws.n());
+    // The context literals' bits, kept in step with `cur.context` while the table stays.
+    let mut bits: Vec<Rc<Bits>> = Vec::new();
+    let mut bits_of = usize::MAX;
     loop {
         let mut best: Option<(f64, (bool, Lit), Cand)> = None;
         // Context drops: coverage without literal j via prefix and suffix intersections.
         let t = cur.t;
-        let bits: Vec<_> = cur.context.iter().map(|&l| ws.lit_bits(t, l)).collect();
+        if bits_of != t {
+            bits = cur.context.iter().map(|&l| ws.lit_bits(t, l)).collect();
+            bits_of = t;
+        }
         let n = cur.context.len();
         let valid = ws.valid_active(t);
         suffix.truncate(n + 1);
@@ -241,13 +247,23 @@ pub(crate) fn trim(
         // candidate is built only for the one taken.
         let mut best_drop: Option<ContextDrop> = None;
         let ref_lits: usize = cur.refs.iter().map(Vec::len).sum();
+        // A drop that leaves the coverage as it is keeps the fit: one price for all.
+        let same = {
+            let fit = ws.fit(t, &cur.cov);
+            let lits = n.saturating_sub(1) + ref_lits + fit.literal_count();
+            (base.score_with_parts(&[], &[(&cur.cov, &fit, lits)]), fit)
+        };
         prefix.assign(&valid);
         for j in 0..n {
             cov.assign_and(&prefix, &suffix[j + 1]);
             let lit = cur.context[j];
-            let fit = ws.fit(t, &cov);
-            let lits = n - 1 + ref_lits + fit.literal_count();
-            let s = base.score_with_parts(&[], &[(&cov, &fit, lits)]);
+            let (s, fit) = if cov == cur.cov {
+                (same.0, same.1.clone())
+            } else {
+                let fit = ws.fit(t, &cov);
+                let lits = n - 1 + ref_lits + fit.literal_count();
+                (base.score_with_parts(&[], &[(&cov, &fit, lits)]), fit)
+            };
             let key = (lit.positive(), lit);
             if s > score + 1e-12
                 && best_drop
@@ -261,6 +277,7 @@ pub(crate) fn trim(
         if let Some((s, key, j, cov, fit)) = best_drop {
             let mut context = cur.context.clone();
             context.remove(j);
+            bits.remove(j);
             let cand = Cand {
                 t,
                 refs: cur.refs.clone(),
@@ -279,8 +296,25 @@ pub(crate) fn trim(
                     let lit = cur.refs[r][j];
                     let mut refs = cur.refs.clone();
                     refs[r].remove(j);
-                    let Some(cand) = Cand::build(ws, refs, cur.context.clone()) else {
-                        continue;
+                    let t = ws.table_of(&refs);
+                    let cov = ws.coverage(t, &cur.context);
+                    // A reference with fewer restriction literals that is still unique
+                    // names the same object, so on the same coverage the substitutions,
+                    // and with them the fit, are the ones of `cur`.
+                    let cand = if cov == cur.cov {
+                        Cand {
+                            t,
+                            refs,
+                            context: cur.context.clone(),
+                            cov,
+                            fit: cur.fit.clone(),
+                        }
+                    } else {
+                        let Some(cand) = Cand::with_cov(ws, t, refs, cur.context.clone(), cov)
+                        else {
+                            continue;
+                        };
+                        cand
                     };
                     let s = in_context(&cand, base);
                     let key = (lit.positive(), lit);

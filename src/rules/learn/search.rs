@@ -41,7 +41,7 @@ impl Cand {
         Cand::with_cov(ws, t, refs, context, cov)
     }
 
-    fn with_cov(
+    pub(crate) fn with_cov(
         ws: &mut Workspace<'_>,
         t: usize,
         refs: Vec<Vec<Lit>>,
