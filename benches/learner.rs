@@ -160,10 +160,7 @@ fn bench_push_world(c: &mut Criterion) {
     let mut symbols = Symbols::from_domain(&domain).unwrap();
     let all = read_examples(&path, &mut symbols).unwrap().examples;
     let actions: Vec<ActionId> = symbols.actions().map(|(a, _)| a).collect();
-    let params = LearnParams {
-        retrim_unused_refs: true,
-        ..LearnParams::default()
-    };
+    let params = LearnParams::learn_rules();
     let mut group = c.benchmark_group("learn_push_world");
     group.sample_size(10);
     for n in [100usize, 300, 1000] {
@@ -197,10 +194,7 @@ fn bench_push_world(c: &mut Criterion) {
 
 fn bench_synthetic(c: &mut Criterion) {
     let mut w = world();
-    let params = LearnParams {
-        retrim_unused_refs: true,
-        ..LearnParams::default()
-    };
+    let params = LearnParams::learn_rules();
     let actions: Vec<ActionId> = w.truth.iter().map(|r| r.action).collect();
     let mut group = c.benchmark_group("learn_synthetic");
     group.sample_size(10);

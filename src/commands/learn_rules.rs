@@ -46,6 +46,11 @@ pub struct Args {
     /// At most this many deictic references per rule.
     #[arg(long, default_value_t = LearnParams::default().max_refs)]
     pub max_refs: usize,
+    /// Most specific rules ExplainExamples trims per lifted change in one round (a
+    /// number from 1), or `all`: every example's in one round, as Pasula et al. (see
+    /// README "Rule learning").
+    #[arg(long, default_value_t = Budget(LearnParams::learn_rules().explain_budget), value_parser = explain_budget)]
+    pub explain_budget: Budget,
     /// Seed of the learner's random choices.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
@@ -67,6 +72,31 @@ fn default_cost(s: &str) -> Result<Cost, String> {
         .ok_or_else(|| format!("unknown default cost `{s}`; use `auto`, `fitted` or `prada`"))
 }
 
+/// `--explain-budget`: a number from 1, or `all` (`usize::MAX`).
+#[derive(Clone, Copy, Debug)]
+pub struct Budget(usize);
+
+impl std::fmt::Display for Budget {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.0 {
+            usize::MAX => f.write_str("all"),
+            n => write!(f, "{n}"),
+        }
+    }
+}
+
+fn explain_budget(s: &str) -> Result<Budget, String> {
+    if s == "all" {
+        return Ok(Budget(usize::MAX));
+    }
+    match s.parse::<usize>() {
+        Ok(n) if n >= 1 => Ok(Budget(n)),
+        _ => Err(format!(
+            "`{s}` is not a budget; use a number from 1 or `all`"
+        )),
+    }
+}
+
 impl Args {
     /// The learner's settings, each number checked.
     fn settings(&self) -> Result<(LearnParams, Option<AlphaSearch>), Diagnostics> {
@@ -85,8 +115,9 @@ impl Args {
             noise_floor: self.noise_floor,
             default_cost: self.default_cost.0.unwrap_or_default(),
             max_refs: self.max_refs,
+            explain_budget: self.explain_budget.0,
             seed: self.seed,
-            ..Default::default()
+            ..LearnParams::learn_rules()
         };
         let auto = self.alpha.0.is_none().then(|| {
             let search = AlphaSearch {
@@ -127,4 +158,18 @@ pub fn run(args: &Args) -> miette::Result<()> {
         name: model_name(&args.output, "learned"),
     };
     learn_to_file(&options, &args.output)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::explain_budget;
+
+    #[test]
+    fn explain_budget_is_a_positive_number_or_all() {
+        assert_eq!(explain_budget("3").map(|b| b.0), Ok(3));
+        assert_eq!(explain_budget("all").map(|b| b.0), Ok(usize::MAX));
+        for bad in ["0", "-1", "many", ""] {
+            assert!(explain_budget(bad).is_err(), "{bad}");
+        }
+    }
 }

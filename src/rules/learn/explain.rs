@@ -9,10 +9,11 @@ use crate::logic::{Example, Lit, ObjId, resolve_reference};
 
 use super::bits::Bits;
 use super::outcomes::Fit;
-use super::search::{Base, Cand, drop_ref};
+use super::search::{Base, Cand, RuleKey, drop_ref};
 use super::workspace::{Workspace, tuples};
 
-/// References and context of the most specific rule that covers `ex`. References go
+/// References and context of the most specific rule that covers `ex`, and the objects
+/// its variables name in `ex` (arguments, then references). References go
 /// first to the objects that changed (restricted by every positive literal over them
 /// and the variables bound before), then to objects reached through a relation (a true
 /// atom of arity two or more) from a bound object: the action's argument, a changed
@@ -24,7 +25,7 @@ pub(crate) fn most_specific(
     ex: &Example,
     preds: &[(crate::logic::PredId, usize)],
     max_refs: usize,
-) -> (Vec<Vec<Lit>>, Vec<Lit>) {
+) -> (RuleKey, Vec<ObjId>) {
     let mut sub: Vec<ObjId> = ex.args.clone();
     let mut changed: Vec<ObjId> = ex
         .added
@@ -95,7 +96,7 @@ pub(crate) fn most_specific(
         }
     }
     context.sort_unstable();
-    (refs, context)
+    ((refs, context), sub)
 }
 
 /// The literals over a new variable bound to `o` (and the variables of `sub`) that

@@ -73,6 +73,15 @@ pub struct LearnParams {
     /// (README "References through relations"). `capel learn-rules` turns it on; CAPEL's
     /// clustering and final models leave it off (it changes the furniture models).
     pub retrim_unused_refs: bool,
+    /// In one round, ExplainExamples trims at most this many most specific rules per
+    /// lifted change, going on where the change's last round stopped; a step runs
+    /// further rounds only while no operator improves the score, so the search still
+    /// stops only where no example's rule improves it. `usize::MAX` (the default):
+    /// every example in one round, as Pasula et al. `capel learn-rules` uses 1 (README
+    /// "Rule learning": the same models at a fraction of the time); CAPEL keeps
+    /// `usize::MAX`, because at its alpha of 1e-5 the many near-ties between rules fall
+    /// otherwise in 25 of 425 sweep runs.
+    pub explain_budget: usize,
 }
 
 impl Default for LearnParams {
@@ -86,11 +95,22 @@ impl Default for LearnParams {
             max_refs: 3,
             max_steps: 200,
             retrim_unused_refs: false,
+            explain_budget: usize::MAX,
         }
     }
 }
 
 impl LearnParams {
+    /// What `capel learn-rules` learns with: both trims of ExplainExamples and an
+    /// explain budget of 1 (CAPEL's clustering and final models use the default).
+    pub fn learn_rules() -> Self {
+        LearnParams {
+            retrim_unused_refs: true,
+            explain_budget: 1,
+            ..LearnParams::default()
+        }
+    }
+
     pub fn score_params(&self) -> ScoreParams {
         ScoreParams {
             alpha: self.alpha,
@@ -213,7 +233,7 @@ pub fn induced_log_likelihood(covered: &[(&Example, &[ObjId], f64)], params: &Sc
 /// alone: CAPEL's "add a new rule" edit.
 pub fn explain_example(ex: &Example, symbols: &Symbols, params: &LearnParams) -> Rule {
     let preds: Vec<_> = symbols.predicates().collect();
-    let (refs, context) = explain::most_specific(ex, &preds, params.max_refs);
+    let ((refs, context), _) = explain::most_specific(ex, &preds, params.max_refs);
     let mut rule = Rule::new(ex.action, ex.args.len(), refs, context);
     if let Some(sub) = rule.bind(ex) {
         induce_outcomes(

@@ -267,6 +267,8 @@ pub(crate) fn run(ws: &mut Workspace<'_>, params: &super::LearnParams) -> Search
 
     let mut rules: Vec<Cand> = Vec::new();
     let mut score = score_of(ws, &[]);
+    // Per lifted change, the position in `order` where ExplainExamples goes on.
+    let mut cursor: Vec<usize> = Vec::new();
     let mut trace = Vec::new();
     for _ in 0..max_steps {
         let mut best: Option<Best> = None;
@@ -305,41 +307,76 @@ pub(crate) fn run(ws: &mut Workspace<'_>, params: &super::LearnParams) -> Search
         let mut seen = vec![false; ws.explain_rules.len()];
         // Most specific rules without their unused references, trimmed this step.
         let mut tried: HashSet<RuleKey> = HashSet::new();
-        for &i in &order {
-            if covered.get(i) || ws.void.get(i) || ws.w[i] <= 0.0 {
-                continue;
-            }
-            let id = ws.explain_id(i, max_refs);
-            if seen.len() <= id {
-                seen.resize(id + 1, false);
-            }
-            if std::mem::replace(&mut seen[id], true) {
-                continue;
-            }
-            let (refs, context) = ws.explain_rules[id].clone();
-            let Some(c) = trim(ws, refs, context, &base) else {
-                continue;
+        // One round: for every lifted change, the next `explain_budget` most specific
+        // rules not trimmed this step, in `order` from where the change's last round
+        // stopped. Whether some change stopped at its budget.
+        let mut explain_round =
+            |ws: &mut Workspace<'_>, best: &mut Option<Best>, cursor: &mut Vec<usize>| -> bool {
+                let mut spent: Vec<usize> = vec![0; cursor.len()];
+                let mut last: Vec<usize> = vec![0; cursor.len()];
+                for lap in [true, false] {
+                    for (p, &i) in order.iter().enumerate() {
+                        if covered.get(i) || ws.void.get(i) || ws.w[i] <= 0.0 {
+                            continue;
+                        }
+                        let (id, change) = ws.explain_id(i, max_refs);
+                        if cursor.len() <= change {
+                            cursor.resize(change + 1, 0);
+                            spent.resize(change + 1, 0);
+                            last.resize(change + 1, 0);
+                        }
+                        if (p >= cursor[change]) != lap || spent[change] >= params.explain_budget {
+                            continue;
+                        }
+                        if seen.len() <= id {
+                            seen.resize(id + 1, false);
+                        }
+                        if std::mem::replace(&mut seen[id], true) {
+                            continue;
+                        }
+                        spent[change] += 1;
+                        last[change] = p;
+                        let (refs, context) = ws.explain_rules[id].clone();
+                        let Some(c) = trim(ws, refs, context, &base) else {
+                            continue;
+                        };
+                        let unused = if params.retrim_unused_refs {
+                            unused_refs(&c, ws.arity)
+                        } else {
+                            Vec::new()
+                        };
+                        let full_cov = (!unused.is_empty()).then(|| c.cov.clone());
+                        consider(ws, Operator::ExplainExamples, &[], vec![c], best);
+                        // Without the unused references: a competitor only when it covers
+                        // other examples (a reference that names an object wherever the rule
+                        // applies costs nothing but a literal, and AddLits may still need
+                        // its variable).
+                        let (refs, context) = &ws.explain_rules[id];
+                        if let Some(full_cov) = full_cov
+                            && let Some((refs, context)) =
+                                without_refs(ws.arity, refs, context, &unused)
+                            && tried.insert((refs.clone(), context.clone()))
+                            && let Some(c) = trim(ws, refs, context, &base)
+                            && c.cov != full_cov
+                        {
+                            consider(ws, Operator::ExplainExamples, &[], vec![c], best);
+                        }
+                    }
+                }
+                // A change cut short goes on after its last example next round (or step);
+                // one that ran out of examples starts again from the beginning.
+                let mut cut = false;
+                for (c, cur) in cursor.iter_mut().enumerate() {
+                    if spent[c] >= params.explain_budget {
+                        *cur = last[c] + 1;
+                        cut = true;
+                    } else {
+                        *cur = 0;
+                    }
+                }
+                cut
             };
-            let unused = if params.retrim_unused_refs {
-                unused_refs(&c, ws.arity)
-            } else {
-                Vec::new()
-            };
-            let full_cov = (!unused.is_empty()).then(|| c.cov.clone());
-            consider(ws, Operator::ExplainExamples, &[], vec![c], &mut best);
-            // Without the unused references: a competitor only when it covers other
-            // examples (a reference that names an object wherever the rule applies
-            // costs nothing but a literal, and AddLits may still need its variable).
-            let (refs, context) = &ws.explain_rules[id];
-            if let Some(full_cov) = full_cov
-                && let Some((refs, context)) = without_refs(ws.arity, refs, context, &unused)
-                && tried.insert((refs.clone(), context.clone()))
-                && let Some(c) = trim(ws, refs, context, &base)
-                && c.cov != full_cov
-            {
-                consider(ws, Operator::ExplainExamples, &[], vec![c], &mut best);
-            }
-        }
+        let mut more = explain_round(ws, &mut best, &mut cursor);
 
         for (ri, rule) in rules.clone().into_iter().enumerate() {
             consider(ws, Operator::DropRules, &[ri], vec![], &mut best);
@@ -447,6 +484,11 @@ pub(crate) fn run(ws: &mut Workspace<'_>, params: &super::LearnParams) -> Search
                     }
                 }
             }
+        }
+
+        // Nothing improves: explain the examples the budget left out, round by round.
+        while best.is_none() && more {
+            more = explain_round(ws, &mut best, &mut cursor);
         }
 
         match best {

@@ -12,7 +12,7 @@ use crate::rules::score::ScoreParams;
 
 use super::bits::Bits;
 use super::explain::most_specific;
-use super::outcomes::{Fit, MixtureMemo, induce};
+use super::outcomes::{Fit, MixtureMemo, induce, lifted_change};
 use super::search::RuleKey;
 
 /// The Fx hash (rustc's): the caches are keyed by integers and bit sets built here, so
@@ -74,8 +74,10 @@ pub(crate) struct Workspace<'a> {
     /// and literal bits span every example, coverages only these.
     active: Bits,
     /// Per example, the number of the most specific rule ExplainExamples builds from
-    /// it in `explain_rules` (examples with the same rule share it).
-    explain_ids: Vec<Option<usize>>,
+    /// it in `explain_rules` (examples with the same rule share it), and the number of
+    /// its change lifted onto that rule's variables.
+    explain_ids: Vec<Option<(usize, usize)>>,
+    change_index: FxMap<Option<Vec<Lit>>, usize>,
     pub explain_rules: Vec<RuleKey>,
     explain_index: FxMap<RuleKey, usize>,
     tables: Vec<Table>,
@@ -106,6 +108,7 @@ impl<'a> Workspace<'a> {
         let active = positive(&w);
         Workspace {
             explain_ids: vec![None; n],
+            change_index: FxMap::default(),
             explain_rules: Vec::new(),
             explain_index: FxMap::default(),
             active,
@@ -124,19 +127,26 @@ impl<'a> Workspace<'a> {
         }
     }
 
-    /// The number in `explain_rules` of example `i`'s most specific rule.
-    pub fn explain_id(&mut self, i: usize, max_refs: usize) -> usize {
-        if let Some(id) = self.explain_ids[i] {
-            return id;
+    /// The number in `explain_rules` of example `i`'s most specific rule, and the
+    /// number of `i`'s lifted change (examples that change alike in terms of their most
+    /// specific rules' variables share it).
+    pub fn explain_id(&mut self, i: usize, max_refs: usize) -> (usize, usize) {
+        if let Some(ids) = self.explain_ids[i] {
+            return ids;
         }
-        let key = most_specific(self.exs[i], &self.preds, max_refs);
+        let (key, sub) = most_specific(self.exs[i], &self.preds, max_refs);
         let next = self.explain_rules.len();
         let id = *self.explain_index.entry(key.clone()).or_insert(next);
         if id == next {
             self.explain_rules.push(key);
         }
-        self.explain_ids[i] = Some(id);
-        id
+        let next = self.change_index.len();
+        let change = *self
+            .change_index
+            .entry(lifted_change(self.exs[i], &sub))
+            .or_insert(next);
+        self.explain_ids[i] = Some((id, change));
+        (id, change)
     }
 
     pub fn n(&self) -> usize {
