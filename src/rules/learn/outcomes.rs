@@ -140,11 +140,12 @@ pub(crate) fn induce_rows(
     drop(group_of);
 
     let groups = outcomes.clone();
+    let mut literals = Literals::new(&groups, rows.len());
     // Which rows each union tried by ADD explains: a function of the union alone.
     let mut unions: BTreeMap<Vec<Lit>, Vec<bool>> = BTreeMap::new();
     let mut masks: Vec<u64> = vec![0; rows.len()];
     for j in 0..outcomes.len() {
-        let col = column(&rows, &groups, &groups[j]);
+        let col = column(&rows, &groups, &groups[j], &mut literals);
         for (m, c) in masks.iter_mut().zip(col) {
             if c {
                 *m |= 1 << j;
@@ -198,7 +199,7 @@ pub(crate) fn induce_rows(
                         let col = match unions.get(&union) {
                             Some(c) => c.clone(),
                             None => {
-                                let c = column(&rows, &groups, &union);
+                                let c = column(&rows, &groups, &union, &mut literals);
                                 unions.insert(union.clone(), c.clone());
                                 c
                             }
@@ -326,23 +327,88 @@ enum Move {
 /// Which rows outcome `o` explains (`groups`: the distinct lifted changes, which rows'
 /// `group` numbers). Only rows whose own change is part of `o` can be explained by it,
 /// which the group test decides without touching the states.
-fn column(rows: &[Row<'_>], groups: &[Vec<Lit>], o: &[Lit]) -> Vec<bool> {
+fn column(
+    rows: &[Row<'_>],
+    groups: &[Vec<Lit>],
+    o: &[Lit],
+    lits: &mut Option<Literals>,
+) -> Vec<bool> {
     let candidate: Vec<bool> = groups
         .iter()
         .map(|g| g.iter().all(|l| o.binary_search(l).is_ok()))
         .collect();
+    let mask = lits.as_ref().and_then(|l| l.mask(o));
+    let mut explains = |i: usize, r: &Row<'_>| match (lits.as_mut(), mask) {
+        (Some(l), Some(m)) => l.explains(m, i, r),
+        _ => outcome_explains(o, r.ex, r.sub),
+    };
     rows.iter()
-        .map(|r| match r.group {
+        .enumerate()
+        .map(|(i, r)| match r.group {
             Some(g) if groups.get(g).is_some_and(|x| x.as_slice() == o) => true,
-            Some(g) if candidate.get(g).copied().unwrap_or(false) => {
-                outcome_explains(o, r.ex, r.sub)
-            }
+            Some(g) if candidate.get(g).copied().unwrap_or(false) => explains(i, r),
             Some(_) => false,
             None if !r.liftable => false,
             // A change dropped by the 64-outcome cap.
-            None => outcome_explains(o, r.ex, r.sub),
+            None => explains(i, r),
         })
         .collect()
+}
+
+/// [`outcome_explains`] literal by literal, for outcomes made of the literals of the
+/// observed changes: per row (computed when first asked), bit `k` of `ok` when literal
+/// `k` holds afterwards as it says, and of `changed` when its atom changed. An outcome
+/// explains a row when all its literals are ok and they name all of the row's changes.
+struct Literals {
+    /// Sorted and distinct, at most 128.
+    lits: Vec<Lit>,
+    rows: Vec<Option<(u128, u128)>>,
+}
+
+impl Literals {
+    /// `None` when the changes have more than 128 distinct literals.
+    fn new(groups: &[Vec<Lit>], rows: usize) -> Option<Self> {
+        let mut lits: Vec<Lit> = groups.iter().flatten().copied().collect();
+        lits.sort_unstable();
+        lits.dedup();
+        (lits.len() <= 128).then(|| Literals {
+            lits,
+            rows: vec![None; rows],
+        })
+    }
+
+    /// The bits of `o`'s literals; `None` when one is not among them or repeats.
+    fn mask(&self, o: &[Lit]) -> Option<u128> {
+        let mut m = 0u128;
+        for l in o {
+            let bit = 1u128 << self.lits.binary_search(l).ok()?;
+            if m & bit != 0 {
+                return None;
+            }
+            m |= bit;
+        }
+        Some(m)
+    }
+
+    fn explains(&mut self, mask: u128, i: usize, r: &Row<'_>) -> bool {
+        let (ok, changed) = *self.rows[i].get_or_insert_with(|| {
+            let (mut ok, mut changed) = (0u128, 0u128);
+            for (k, l) in self.lits.iter().enumerate() {
+                if let Some(atom) = l.ground(r.sub) {
+                    let after = r.ex.after.holds(atom);
+                    if after == l.positive() {
+                        ok |= 1 << k;
+                    }
+                    if after != r.ex.before.holds(atom) {
+                        changed |= 1 << k;
+                    }
+                }
+            }
+            (ok, changed)
+        });
+        ok & mask == mask
+            && (changed & mask).count_ones() as usize == r.ex.added.len() + r.ex.removed.len()
+    }
 }
 
 /// The rows' weights summed by mask (in row order), ordered by mask. Few distinct
