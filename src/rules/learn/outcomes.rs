@@ -95,13 +95,15 @@ pub fn lifted_change(ex: &Example, sub: &[ObjId]) -> Option<Vec<Lit>> {
 pub(crate) fn induce(ws: &Workspace<'_>, t: usize, cov: &Bits, memo: &mut MixtureMemo) -> Fit {
     let table = ws.table(t);
     let mut rows = Vec::new();
+    let mut examples = Vec::new();
     for i in cov.iter() {
         if ws.w[i] <= 0.0 {
             continue;
         }
         rows.push((ws.exs[i], table.sub(i), ws.w[i]));
+        examples.push(i);
     }
-    induce_rows(&rows, &ws.params, memo)
+    induce_with(&rows, &ws.params, memo, Some((ws, t, &examples)))
 }
 
 /// Outcome induction over covered examples `(example, substitution, weight)`.
@@ -109,6 +111,25 @@ pub(crate) fn induce_rows(
     covered: &[(&Example, &[ObjId], f64)],
     params: &ScoreParams,
     memo: &mut MixtureMemo,
+) -> Fit {
+    induce_with(covered, params, memo, None)
+}
+
+/// Which rows an outcome explains: from the workspace's per-literal bits when the rows
+/// are examples of one of its tables, else literal by literal per row.
+enum Explainer<'w, 'e> {
+    Rows(Option<Literals>),
+    /// The workspace, the table and each row's example.
+    Table(&'w Workspace<'e>, usize, &'w [usize]),
+}
+
+/// [`induce_rows`]; with `source`, the rows are the examples `source.2` of the
+/// workspace's table `source.1`.
+fn induce_with(
+    covered: &[(&Example, &[ObjId], f64)],
+    params: &ScoreParams,
+    memo: &mut MixtureMemo,
+    source: Option<(&Workspace<'_>, usize, &[usize])>,
 ) -> Fit {
     // Distinct lifted changes, heaviest first (ties by literal order), at most 64.
     let mut weights: BTreeMap<Vec<Lit>, f64> = BTreeMap::new();
@@ -140,7 +161,10 @@ pub(crate) fn induce_rows(
     drop(group_of);
 
     let groups = outcomes.clone();
-    let mut literals = Literals::new(&groups, rows.len());
+    let mut literals = match source {
+        Some((ws, t, examples)) => Explainer::Table(ws, t, examples),
+        None => Explainer::Rows(Literals::new(&groups, rows.len())),
+    };
     // Which rows each union tried by ADD explains: a function of the union alone.
     let mut unions: BTreeMap<Vec<Lit>, Vec<bool>> = BTreeMap::new();
     let mut masks: Vec<u64> = vec![0; rows.len()];
@@ -331,28 +355,57 @@ fn column(
     rows: &[Row<'_>],
     groups: &[Vec<Lit>],
     o: &[Lit],
-    lits: &mut Option<Literals>,
+    explainer: &mut Explainer<'_, '_>,
 ) -> Vec<bool> {
     let candidate: Vec<bool> = groups
         .iter()
         .map(|g| g.iter().all(|l| o.binary_search(l).is_ok()))
         .collect();
-    let mask = lits.as_ref().and_then(|l| l.mask(o));
-    let mut explains = |i: usize, r: &Row<'_>| match (lits.as_mut(), mask) {
-        (Some(l), Some(m)) => l.explains(m, i, r),
-        _ => outcome_explains(o, r.ex, r.sub),
-    };
-    rows.iter()
-        .enumerate()
-        .map(|(i, r)| match r.group {
-            Some(g) if groups.get(g).is_some_and(|x| x.as_slice() == o) => true,
-            Some(g) if candidate.get(g).copied().unwrap_or(false) => explains(i, r),
-            Some(_) => false,
-            None if !r.liftable => false,
+    let mut out = vec![false; rows.len()];
+    // The rows only the outcome test decides.
+    let mut ask: Vec<usize> = Vec::new();
+    for (k, r) in rows.iter().enumerate() {
+        match r.group {
+            Some(g) if groups.get(g).is_some_and(|x| x.as_slice() == o) => out[k] = true,
+            Some(g) if candidate.get(g).copied().unwrap_or(false) => ask.push(k),
+            Some(_) => {}
+            None if !r.liftable => {}
             // A change dropped by the 64-outcome cap.
-            None => explains(i, r),
-        })
-        .collect()
+            None => ask.push(k),
+        }
+    }
+    match explainer {
+        Explainer::Rows(lits) => {
+            let mask = lits.as_ref().and_then(|l| l.mask(o));
+            for k in ask {
+                let r = &rows[k];
+                out[k] = match (lits.as_mut(), mask) {
+                    (Some(l), Some(m)) => l.explains(m, k, r),
+                    _ => outcome_explains(o, r.ex, r.sub),
+                };
+            }
+        }
+        Explainer::Table(ws, t, examples) => {
+            // [`outcome_explains`] literal by literal: every literal holds afterwards as
+            // it says, and the literals whose atom changed are all the row's changes.
+            let asked: Vec<usize> = ask.iter().map(|&k| examples[k]).collect();
+            let mut ok = vec![true; ask.len()];
+            let mut changed = vec![0usize; ask.len()];
+            for &l in o {
+                ws.after_bits(*t, l, &asked, |bits| {
+                    for (j, &i) in asked.iter().enumerate() {
+                        ok[j] &= bits.ok.get(i);
+                        changed[j] += usize::from(bits.changed.get(i));
+                    }
+                });
+            }
+            for (j, &k) in ask.iter().enumerate() {
+                let ex = rows[k].ex;
+                out[k] = ok[j] && changed[j] == ex.added.len() + ex.removed.len();
+            }
+        }
+    }
+    out
 }
 
 /// [`outcome_explains`] literal by literal, for outcomes made of the literals of the

@@ -2,6 +2,7 @@
 //! per list of deictic references, literal truth as bit sets over the examples, and
 //! outcome fits cached by coverage. Scoring a candidate rule is then mostly bit-set ANDs.
 
+use std::cell::RefCell;
 use std::collections::HashMap;
 use std::hash::{BuildHasherDefault, Hasher};
 use std::rc::Rc;
@@ -63,6 +64,15 @@ impl Table {
     }
 }
 
+/// Per example of one binding table, where a literal holds after the action as it says
+/// (`ok`) and where its atom changed (`changed`), filled in for the examples asked
+/// (`known`).
+pub(crate) struct AfterBits {
+    known: Bits,
+    pub ok: Bits,
+    pub changed: Bits,
+}
+
 pub(crate) struct Workspace<'a> {
     pub exs: Vec<&'a Example>,
     pub w: Vec<f64>,
@@ -88,6 +98,8 @@ pub(crate) struct Workspace<'a> {
     fits: Vec<FxMap<Bits, Vec<Rc<Fit>>>>,
     memo: MixtureMemo,
     universes: FxMap<usize, Rc<Vec<Lit>>>,
+    /// By table and literal (outcome induction asks through a shared borrow).
+    after: RefCell<FxMap<(usize, Lit), AfterBits>>,
 }
 
 impl<'a> Workspace<'a> {
@@ -124,6 +136,7 @@ impl<'a> Workspace<'a> {
             fits: Vec::new(),
             memo: MixtureMemo::default(),
             universes: FxMap::default(),
+            after: RefCell::new(FxMap::default()),
         }
     }
 
@@ -376,6 +389,42 @@ impl<'a> Workspace<'a> {
             }
         }
         DefaultRule::fit_priced(void, changed, &self.params)
+    }
+
+    /// Calls `f` with the [`AfterBits`] of `lit` under table `t`, filled in for
+    /// `examples` (which the table binds).
+    pub fn after_bits<R>(
+        &self,
+        t: usize,
+        lit: Lit,
+        examples: &[usize],
+        f: impl FnOnce(&AfterBits) -> R,
+    ) -> R {
+        let mut after = self.after.borrow_mut();
+        let n = self.n();
+        let bits = after.entry((t, lit)).or_insert_with(|| AfterBits {
+            known: Bits::zeros(n),
+            ok: Bits::zeros(n),
+            changed: Bits::zeros(n),
+        });
+        let table = &self.tables[t];
+        for &i in examples {
+            if bits.known.get(i) {
+                continue;
+            }
+            bits.known.set(i);
+            if let Some(atom) = lit.ground(table.sub(i)) {
+                let ex = self.exs[i];
+                let holds = ex.after.holds(atom);
+                if holds == lit.positive() {
+                    bits.ok.set(i);
+                }
+                if holds != ex.before.holds(atom) {
+                    bits.changed.set(i);
+                }
+            }
+        }
+        f(bits)
     }
 
     /// Every positive atom over `nvars` distinct variables, in a fixed order.
