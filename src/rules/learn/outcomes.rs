@@ -182,8 +182,14 @@ fn induce_with(
         (1u64 << outcomes.len()) - 1
     };
     let alpha = params.alpha;
-    let (mut probs, mut noise, mut ll, mut lits) =
-        evaluate(&rows, &masks, active, &outcomes, params, memo);
+    let mut sums = Sums::new(&rows, &masks);
+    let (mut probs, mut noise, mut ll, mut lits) = evaluate_patterns(
+        sums.at(&rows, &masks, active),
+        active,
+        &outcomes,
+        params,
+        memo,
+    );
     // The alphas for which every decision below comes out the same, so that the fit
     // can be reused for them (cross-validation tries several alphas on one coverage).
     let mut range = (f64::NEG_INFINITY, f64::INFINITY);
@@ -198,8 +204,14 @@ fn induce_with(
                 .filter(|&j| active >> j & 1 == 1)
                 .collect();
             for &j in &act {
-                let (_, _, tl, tk) =
-                    evaluate(&rows, &masks, active & !(1 << j), &outcomes, params, memo);
+                let trial = active & !(1 << j);
+                let (_, _, tl, tk) = evaluate_patterns(
+                    sums.at(&rows, &masks, trial),
+                    trial,
+                    &outcomes,
+                    params,
+                    memo,
+                );
                 let s = tl - alpha * tk;
                 if s > score + EPS && best.as_ref().is_none_or(|b| s > b.0) {
                     best = Some((s, trials.len(), Move::Remove(j)));
@@ -228,14 +240,11 @@ fn induce_with(
                                 c
                             }
                         };
+                        let pats =
+                            sums.with_column(&rows, &masks, &union, &col, j, active | 1 << j);
                         outcomes.push(union);
-                        let trial: Vec<u64> = masks
-                            .iter()
-                            .zip(&col)
-                            .map(|(&m, &c)| if c { m | 1 << j } else { m })
-                            .collect();
                         let (_, _, tl, tk) =
-                            evaluate(&rows, &trial, active | 1 << j, &outcomes, params, memo);
+                            evaluate_patterns(pats, active | 1 << j, &outcomes, params, memo);
                         let s = tl - alpha * tk;
                         let union = outcomes.pop().unwrap_or_default();
                         if s > score + EPS && best.as_ref().is_none_or(|b| s > b.0) {
@@ -264,13 +273,20 @@ fn induce_with(
                         }
                     }
                     active |= 1 << j;
+                    sums = Sums::new(&rows, &masks);
                 }
             }
-            (probs, noise, ll, lits) = evaluate(&rows, &masks, active, &outcomes, params, memo);
+            (probs, noise, ll, lits) = evaluate_patterns(
+                sums.at(&rows, &masks, active),
+                active,
+                &outcomes,
+                params,
+                memo,
+            );
         }
     }
 
-    let patterns = patterns(&rows, &masks, active);
+    let patterns = sums.at(&rows, &masks, active);
     let ll = mixture_log_likelihood(&patterns, &probs, noise, params.p_min);
     let mut out: Vec<Outcome> = outcomes
         .into_iter()
@@ -482,17 +498,90 @@ fn patterns(rows: &[Row<'_>], masks: &[u64], active: u64) -> Vec<Pattern> {
     agg
 }
 
-/// The fitted probabilities and noise of the active outcomes, their log-likelihood
-/// and their number of literals.
-fn evaluate(
-    rows: &[Row<'_>],
-    masks: &[u64],
+/// The patterns of one induction's rows. With integer weights, whose sums are exact in
+/// any order, the rows are summed once per distinct mask (`classes`, and per ADD union
+/// tried while the masks stay) and every pattern is summed from those sums; otherwise
+/// row by row, in row order, as [`patterns`] does.
+struct Sums {
+    classes: Option<Vec<Pattern>>,
+    /// By union: the classes of the masks with the union's column added.
+    with: BTreeMap<Vec<Lit>, Vec<Pattern>>,
+}
+
+impl Sums {
+    fn new(rows: &[Row<'_>], masks: &[u64]) -> Self {
+        let integral = rows
+            .iter()
+            .all(|r| r.weight.fract() == 0.0 && r.weight.abs() < 1e15);
+        Sums {
+            classes: integral.then(|| patterns(rows, masks, !0)),
+            with: BTreeMap::new(),
+        }
+    }
+
+    /// The patterns of `masks` under `active`.
+    fn at(&self, rows: &[Row<'_>], masks: &[u64], active: u64) -> Vec<Pattern> {
+        match &self.classes {
+            Some(classes) => regroup(classes, active),
+            None => patterns(rows, masks, active),
+        }
+    }
+
+    /// The patterns under `active` of `masks` with outcome `j` (`union`, explaining the
+    /// rows `col`) added.
+    fn with_column(
+        &mut self,
+        rows: &[Row<'_>],
+        masks: &[u64],
+        union: &[Lit],
+        col: &[bool],
+        j: usize,
+        active: u64,
+    ) -> Vec<Pattern> {
+        let trial = || -> Vec<u64> {
+            masks
+                .iter()
+                .zip(col)
+                .map(|(&m, &c)| if c { m | 1 << j } else { m })
+                .collect()
+        };
+        if self.classes.is_none() {
+            return patterns(rows, &trial(), active);
+        }
+        let classes = self
+            .with
+            .entry(union.to_vec())
+            .or_insert_with(|| patterns(rows, &trial(), !0));
+        regroup(classes, active)
+    }
+}
+
+/// Classes summed by their masks under `active`, ordered by mask.
+fn regroup(classes: &[Pattern], active: u64) -> Vec<Pattern> {
+    let mut agg: Vec<Pattern> = Vec::new();
+    for c in classes {
+        let mask = c.mask & active;
+        match agg.iter_mut().find(|p| p.mask == mask) {
+            Some(p) => p.weight += c.weight,
+            None => agg.push(Pattern {
+                mask,
+                weight: c.weight,
+            }),
+        }
+    }
+    agg.sort_unstable_by_key(|p| p.mask);
+    agg
+}
+
+/// The fitted probabilities and noise of the active outcomes on patterns `pats`, their
+/// log-likelihood and their number of literals.
+fn evaluate_patterns(
+    pats: Vec<Pattern>,
     active: u64,
     outcomes: &[Vec<Lit>],
     params: &ScoreParams,
     memo: &mut MixtureMemo,
 ) -> (Vec<f64>, f64, f64, f64) {
-    let pats = patterns(rows, masks, active);
     let (probs, noise) = memo.fit(&pats, outcomes.len(), params);
     let ll = mixture_log_likelihood(&pats, &probs, noise, params.p_min);
     let lits: usize = outcomes
