@@ -103,7 +103,11 @@ pub(crate) fn induce(ws: &Workspace<'_>, t: usize, cov: &Bits, memo: &mut Mixtur
         rows.push((ws.exs[i], table.sub(i), ws.w[i]));
         examples.push(i);
     }
-    induce_with(&rows, &ws.params, memo, Some((ws, t, &examples)))
+    let mut set = Bits::zeros(ws.n());
+    for &i in &examples {
+        set.set(i);
+    }
+    induce_with(&rows, &ws.params, memo, Some((ws, t, &examples, &set)))
 }
 
 /// Outcome induction over covered examples `(example, substitution, weight)`.
@@ -119,50 +123,66 @@ pub(crate) fn induce_rows(
 /// are examples of one of its tables, else literal by literal per row.
 enum Explainer<'w, 'e> {
     Rows(Option<Literals>),
-    /// The workspace, the table and each row's example.
-    Table(&'w Workspace<'e>, usize, &'w [usize]),
+    /// The workspace, the table, each row's example and the set of them.
+    Table(&'w Workspace<'e>, usize, &'w [usize], &'w Bits),
 }
 
-/// [`induce_rows`]; with `source`, the rows are the examples `source.2` of the
-/// workspace's table `source.1`.
+/// [`induce_rows`]; with `source`, the rows are the examples `source.2` (the set
+/// `source.3`) of the workspace's table `source.1`.
 fn induce_with(
     covered: &[(&Example, &[ObjId], f64)],
     params: &ScoreParams,
     memo: &mut MixtureMemo,
-    source: Option<(&Workspace<'_>, usize, &[usize])>,
+    source: Option<(&Workspace<'_>, usize, &[usize], &Bits)>,
 ) -> Fit {
-    // Distinct lifted changes, heaviest first (ties by literal order), at most 64.
-    let mut weights: BTreeMap<Vec<Lit>, f64> = BTreeMap::new();
-    let mut lifted = Vec::with_capacity(covered.len());
-    for &(ex, sub, w) in covered {
-        let l = lifted_change(ex, sub);
-        if let Some(l) = &l {
-            *weights.entry(l.clone()).or_insert(0.0) += w;
-        }
-        lifted.push(l);
+    // Distinct lifted changes with their weights summed in row order, then the
+    // heaviest first (ties by literal order), at most 64.
+    let lifted: Vec<Option<Vec<Lit>>> = covered
+        .iter()
+        .map(|&(ex, sub, _)| lifted_change(ex, sub))
+        .collect();
+    let mut index: BTreeMap<&[Lit], usize> = BTreeMap::new();
+    let mut distinct: Vec<(&[Lit], f64)> = Vec::new();
+    let mut change_of: Vec<Option<usize>> = Vec::with_capacity(covered.len());
+    for (l, &(_, _, w)) in lifted.iter().zip(covered) {
+        change_of.push(l.as_deref().map(|l| {
+            let c = *index.entry(l).or_insert_with(|| {
+                distinct.push((l, 0.0));
+                distinct.len() - 1
+            });
+            distinct[c].1 += w;
+            c
+        }));
     }
-    let mut keys: Vec<(Vec<Lit>, f64)> = weights.into_iter().collect();
-    keys.sort_by(|a, b| b.1.total_cmp(&a.1).then_with(|| a.0.cmp(&b.0)));
-    keys.truncate(MAX_OUTCOMES);
-    let mut outcomes: Vec<Vec<Lit>> = keys.into_iter().map(|(k, _)| k).collect();
-    let group_of: BTreeMap<&Vec<Lit>, usize> =
-        outcomes.iter().enumerate().map(|(j, k)| (k, j)).collect();
+    let mut heaviest: Vec<usize> = (0..distinct.len()).collect();
+    heaviest.sort_by(|&a, &b| {
+        distinct[b]
+            .1
+            .total_cmp(&distinct[a].1)
+            .then_with(|| distinct[a].0.cmp(distinct[b].0))
+    });
+    heaviest.truncate(MAX_OUTCOMES);
+    let mut group_of: Vec<Option<usize>> = vec![None; distinct.len()];
+    for (j, &c) in heaviest.iter().enumerate() {
+        group_of[c] = Some(j);
+    }
+    let mut outcomes: Vec<Vec<Lit>> = heaviest.iter().map(|&c| distinct[c].0.to_vec()).collect();
     let rows: Vec<Row<'_>> = covered
         .iter()
         .zip(&lifted)
-        .map(|(&(ex, sub, weight), l)| Row {
+        .zip(&change_of)
+        .map(|((&(ex, sub, weight), l), c)| Row {
             ex,
             sub,
             weight,
-            group: l.as_ref().and_then(|l| group_of.get(l).copied()),
+            group: c.and_then(|c| group_of[c]),
             liftable: l.is_some(),
         })
         .collect();
-    drop(group_of);
 
     let groups = outcomes.clone();
     let mut literals = match source {
-        Some((ws, t, examples)) => Explainer::Table(ws, t, examples),
+        Some((ws, t, examples, set)) => Explainer::Table(ws, t, examples, set),
         None => Explainer::Rows(Literals::new(&groups, rows.len())),
     };
     // Which rows each union tried by ADD explains: a function of the union alone.
@@ -377,12 +397,13 @@ fn column(
         .iter()
         .map(|g| g.iter().all(|l| o.binary_search(l).is_ok()))
         .collect();
+    let same: Vec<bool> = groups.iter().map(|g| g.as_slice() == o).collect();
     let mut out = vec![false; rows.len()];
     // The rows only the outcome test decides.
     let mut ask: Vec<usize> = Vec::new();
     for (k, r) in rows.iter().enumerate() {
         match r.group {
-            Some(g) if groups.get(g).is_some_and(|x| x.as_slice() == o) => out[k] = true,
+            Some(g) if same.get(g).copied().unwrap_or(false) => out[k] = true,
             Some(g) if candidate.get(g).copied().unwrap_or(false) => ask.push(k),
             Some(_) => {}
             None if !r.liftable => {}
@@ -401,23 +422,38 @@ fn column(
                 };
             }
         }
-        Explainer::Table(ws, t, examples) => {
-            // [`outcome_explains`] literal by literal: every literal holds afterwards as
-            // it says, and the literals whose atom changed are all the row's changes.
-            let asked: Vec<usize> = ask.iter().map(|&k| examples[k]).collect();
-            let mut ok = vec![true; ask.len()];
-            let mut changed = vec![0usize; ask.len()];
+        Explainer::Table(ws, t, examples, set) => {
+            // [`outcome_explains`] literal by literal, as bit sets over the examples: a
+            // row whose own change `g` is part of `o` is explained when every literal
+            // of `o` holds afterwards as it says and none outside `g` changed (its own
+            // literals are its changes, one each).
+            let mut ok = (*set).clone();
+            let mut changed: Vec<(Lit, Bits)> = Vec::with_capacity(o.len());
             for &l in o {
-                ws.after_bits(*t, l, &asked, |bits| {
-                    for (j, &i) in asked.iter().enumerate() {
-                        ok[j] &= bits.ok.get(i);
-                        changed[j] += usize::from(bits.changed.get(i));
-                    }
+                ws.after_bits(*t, l, set, |bits| {
+                    ok.and_with(&bits.ok);
+                    changed.push((l, bits.changed.clone()));
                 });
             }
-            for (j, &k) in ask.iter().enumerate() {
-                let ex = rows[k].ex;
-                out[k] = ok[j] && changed[j] == ex.added.len() + ex.removed.len();
+            // Per candidate group: the rows explained.
+            let mut explained: Vec<Option<Bits>> = vec![None; groups.len()];
+            for k in ask {
+                let r = &rows[k];
+                out[k] = match r.group {
+                    Some(g) => {
+                        let bits = explained[g].get_or_insert_with(|| {
+                            let mut e = ok.clone();
+                            for (l, c) in &changed {
+                                if groups[g].binary_search(l).is_err() {
+                                    e.and_not_with(c);
+                                }
+                            }
+                            e
+                        });
+                        bits.get(examples[k])
+                    }
+                    None => outcome_explains(o, r.ex, r.sub),
+                };
             }
         }
     }

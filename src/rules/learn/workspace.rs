@@ -397,7 +397,7 @@ impl<'a> Workspace<'a> {
         &self,
         t: usize,
         lit: Lit,
-        examples: &[usize],
+        examples: &Bits,
         f: impl FnOnce(&AfterBits) -> R,
     ) -> R {
         let mut after = self.after.borrow_mut();
@@ -408,10 +408,9 @@ impl<'a> Workspace<'a> {
             changed: Bits::zeros(n),
         });
         let table = &self.tables[t];
-        for &i in examples {
-            if bits.known.get(i) {
-                continue;
-            }
+        let mut todo = examples.clone();
+        todo.and_not_with(&bits.known);
+        for i in todo.iter() {
             bits.known.set(i);
             if let Some(atom) = lit.ground(table.sub(i)) {
                 let ex = self.exs[i];
