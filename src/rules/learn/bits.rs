@@ -69,7 +69,6 @@ impl Bits {
         }
     }
 
-    #[cfg(test)]
     pub fn intersects(&self, other: &Bits) -> bool {
         self.words.iter().zip(&other.words).any(|(a, b)| a & b != 0)
     }

@@ -107,6 +107,8 @@ const NO_RULE: u32 = u32::MAX;
 pub(crate) struct Base {
     /// The rule covering each example, or [`NO_RULE`].
     owner: Vec<u32>,
+    /// Each rule's coverage (a large added coverage meets the rules faster this way).
+    covs: Vec<Bits>,
     rules: Vec<(f64, usize, f64, f64)>,
     sum_ll: f64,
     sum_lits: usize,
@@ -142,6 +144,7 @@ impl Base {
         }
         Base {
             owner,
+            covs: rules.iter().map(|r| r.cov.clone()).collect(),
             rules: summary,
             sum_ll,
             sum_lits,
@@ -176,10 +179,19 @@ impl Base {
             self.sum_changed,
         );
         for &(cov, fit, n) in add {
-            for i in cov.iter() {
-                let o = self.owner[i];
-                if o != NO_RULE {
-                    gone.set(o as usize);
+            let words = self.owner.len().div_ceil(64);
+            if self.covs.len() * words < cov.count() {
+                for (j, c) in self.covs.iter().enumerate() {
+                    if !gone.get(j) && cov.intersects(c) {
+                        gone.set(j);
+                    }
+                }
+            } else {
+                for i in cov.iter() {
+                    let o = self.owner[i];
+                    if o != NO_RULE {
+                        gone.set(o as usize);
+                    }
                 }
             }
             ll += fit.ll;
