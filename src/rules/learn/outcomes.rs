@@ -137,46 +137,62 @@ fn induce_with(
 ) -> Fit {
     // Distinct lifted changes with their weights summed in row order, then the
     // heaviest first (ties by literal order), at most 64.
-    let lifted: Vec<Option<Vec<Lit>>> = covered
-        .iter()
-        .map(|&(ex, sub, _)| lifted_change(ex, sub))
-        .collect();
-    let mut index: BTreeMap<&[Lit], usize> = BTreeMap::new();
-    let mut distinct: Vec<(&[Lit], f64)> = Vec::new();
+    let mut distinct: Vec<(Vec<Lit>, f64)> = Vec::new();
     let mut change_of: Vec<Option<usize>> = Vec::with_capacity(covered.len());
-    for (l, &(_, _, w)) in lifted.iter().zip(covered) {
-        change_of.push(l.as_deref().map(|l| {
-            let c = *index.entry(l).or_insert_with(|| {
-                distinct.push((l, 0.0));
-                distinct.len() - 1
-            });
-            distinct[c].1 += w;
-            c
-        }));
+    match source {
+        Some((ws, t, examples, _)) => {
+            let mut local: FxMap<u32, usize> = FxMap::default();
+            for (id, &(_, _, w)) in ws.lifted_ids(t, examples).into_iter().zip(covered) {
+                change_of.push(id.map(|id| {
+                    let c = *local.entry(id).or_insert_with(|| {
+                        distinct.push((ws.lifted_literals(id), 0.0));
+                        distinct.len() - 1
+                    });
+                    distinct[c].1 += w;
+                    c
+                }));
+            }
+        }
+        None => {
+            let lifted: Vec<Option<Vec<Lit>>> = covered
+                .iter()
+                .map(|&(ex, sub, _)| lifted_change(ex, sub))
+                .collect();
+            let mut index: BTreeMap<&[Lit], usize> = BTreeMap::new();
+            for (l, &(_, _, w)) in lifted.iter().zip(covered) {
+                change_of.push(l.as_deref().map(|l| {
+                    let c = *index.entry(l).or_insert_with(|| {
+                        distinct.push((l.to_vec(), 0.0));
+                        distinct.len() - 1
+                    });
+                    distinct[c].1 += w;
+                    c
+                }));
+            }
+        }
     }
     let mut heaviest: Vec<usize> = (0..distinct.len()).collect();
     heaviest.sort_by(|&a, &b| {
         distinct[b]
             .1
             .total_cmp(&distinct[a].1)
-            .then_with(|| distinct[a].0.cmp(distinct[b].0))
+            .then_with(|| distinct[a].0.cmp(&distinct[b].0))
     });
     heaviest.truncate(MAX_OUTCOMES);
     let mut group_of: Vec<Option<usize>> = vec![None; distinct.len()];
     for (j, &c) in heaviest.iter().enumerate() {
         group_of[c] = Some(j);
     }
-    let mut outcomes: Vec<Vec<Lit>> = heaviest.iter().map(|&c| distinct[c].0.to_vec()).collect();
+    let mut outcomes: Vec<Vec<Lit>> = heaviest.iter().map(|&c| distinct[c].0.clone()).collect();
     let rows: Vec<Row<'_>> = covered
         .iter()
-        .zip(&lifted)
         .zip(&change_of)
-        .map(|((&(ex, sub, weight), l), c)| Row {
+        .map(|(&(ex, sub, weight), c)| Row {
             ex,
             sub,
             weight,
             group: c.and_then(|c| group_of[c]),
-            liftable: l.is_some(),
+            liftable: c.is_some(),
         })
         .collect();
 
@@ -187,8 +203,16 @@ fn induce_with(
     };
     // Which rows each union tried by ADD explains: a function of the union alone.
     let mut unions: BTreeMap<Vec<Lit>, Vec<bool>> = BTreeMap::new();
-    let mut masks: Vec<u64> = vec![0; rows.len()];
+    // A row's own change explains it; another outcome can only where it contains the
+    // row's change (or the change fell to the 64-outcome cap), which `column` tests.
+    let mut masks: Vec<u64> = rows.iter().map(|r| r.group.map_or(0, |g| 1 << g)).collect();
+    let capped = rows.iter().any(|r| r.group.is_none() && r.liftable);
     for j in 0..outcomes.len() {
+        let contains_another = (0..groups.len())
+            .any(|g| g != j && groups[g].iter().all(|l| groups[j].binary_search(l).is_ok()));
+        if !capped && !contains_another {
+            continue;
+        }
         let col = column(&rows, &groups, &groups[j], &mut literals);
         for (m, c) in masks.iter_mut().zip(col) {
             if c {
@@ -252,23 +276,17 @@ fn induce_with(
                             continue;
                         }
                         let j = outcomes.len();
-                        let col = match unions.get(&union) {
-                            Some(c) => c.clone(),
-                            None => {
-                                let c = column(&rows, &groups, &union, &mut literals);
-                                unions.insert(union.clone(), c.clone());
-                                c
-                            }
-                        };
-                        let pats =
-                            sums.with_column(&rows, &masks, &union, &col, j, active | 1 << j);
+                        let col = unions
+                            .entry(union.clone())
+                            .or_insert_with(|| column(&rows, &groups, &union, &mut literals));
+                        let pats = sums.with_column(&rows, &masks, &union, col, j, active | 1 << j);
                         outcomes.push(union);
                         let (_, _, tl, tk) =
                             evaluate_patterns(pats, active | 1 << j, &outcomes, params, memo);
                         let s = tl - alpha * tk;
                         let union = outcomes.pop().unwrap_or_default();
                         if s > score + EPS && best.as_ref().is_none_or(|b| s > b.0) {
-                            best = Some((s, trials.len(), Move::Add(union, col)));
+                            best = Some((s, trials.len(), Move::Add(union, col.clone())));
                         }
                         trials.push((tl, tk));
                     }

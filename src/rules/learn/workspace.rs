@@ -73,6 +73,18 @@ pub(crate) struct AfterBits {
     pub changed: Bits,
 }
 
+/// Lifted changes, numbered, and per table each example's number ([`UNKNOWN`] until
+/// asked, [`UNLIFTABLE`] when its change touches an object the table does not bind).
+#[derive(Default)]
+struct Lifted {
+    index: FxMap<Vec<Lit>, u32>,
+    changes: Vec<Vec<Lit>>,
+    per_table: Vec<Vec<u32>>,
+}
+
+const UNKNOWN: u32 = u32::MAX;
+const UNLIFTABLE: u32 = u32::MAX - 1;
+
 pub(crate) struct Workspace<'a> {
     pub exs: Vec<&'a Example>,
     pub w: Vec<f64>,
@@ -100,6 +112,7 @@ pub(crate) struct Workspace<'a> {
     universes: FxMap<usize, Rc<Vec<Lit>>>,
     /// By table and literal (outcome induction asks through a shared borrow).
     after: RefCell<FxMap<(usize, Lit), AfterBits>>,
+    lifted: RefCell<Lifted>,
 }
 
 impl<'a> Workspace<'a> {
@@ -137,6 +150,7 @@ impl<'a> Workspace<'a> {
             memo: MixtureMemo::default(),
             universes: FxMap::default(),
             after: RefCell::new(FxMap::default()),
+            lifted: RefCell::new(Lifted::default()),
         }
     }
 
@@ -424,6 +438,49 @@ impl<'a> Workspace<'a> {
             }
         }
         f(bits)
+    }
+
+    /// The number of each of `examples`' changes lifted onto table `t`'s variables
+    /// ([`lifted_change`]), `None` where it does not lift.
+    pub fn lifted_ids(&self, t: usize, examples: &[usize]) -> Vec<Option<u32>> {
+        let mut lifted = self.lifted.borrow_mut();
+        let Lifted {
+            index,
+            changes,
+            per_table,
+        } = &mut *lifted;
+        if per_table.len() <= t {
+            per_table.resize_with(t + 1, Vec::new);
+        }
+        let ids = &mut per_table[t];
+        if ids.is_empty() {
+            *ids = vec![UNKNOWN; self.n()];
+        }
+        let table = &self.tables[t];
+        examples
+            .iter()
+            .map(|&i| {
+                if ids[i] == UNKNOWN {
+                    ids[i] = match lifted_change(self.exs[i], table.sub(i)) {
+                        None => UNLIFTABLE,
+                        Some(c) => {
+                            let next = changes.len() as u32;
+                            let id = *index.entry(c.clone()).or_insert(next);
+                            if id == next {
+                                changes.push(c);
+                            }
+                            id
+                        }
+                    };
+                }
+                (ids[i] != UNLIFTABLE).then_some(ids[i])
+            })
+            .collect()
+    }
+
+    /// The literals of lifted change number `id`.
+    pub fn lifted_literals(&self, id: u32) -> Vec<Lit> {
+        self.lifted.borrow().changes[id as usize].clone()
     }
 
     /// Every positive atom over `nvars` distinct variables, in a fixed order.
