@@ -96,15 +96,13 @@ pub(crate) fn induce(ws: &Workspace<'_>, t: usize, cov: &Bits, memo: &mut Mixtur
     let table = ws.table(t);
     let mut rows = Vec::new();
     let mut examples = Vec::new();
+    let mut set = Bits::zeros(ws.n());
     for i in cov.iter() {
         if ws.w[i] <= 0.0 {
             continue;
         }
         rows.push((ws.exs[i], table.sub(i), ws.w[i]));
         examples.push(i);
-    }
-    let mut set = Bits::zeros(ws.n());
-    for &i in &examples {
         set.set(i);
     }
     induce_with(&rows, &ws.params, memo, Some((ws, t, &examples, &set)))
@@ -120,9 +118,9 @@ pub(crate) fn induce_rows(
 }
 
 /// Which rows an outcome explains: from the workspace's per-literal bits when the rows
-/// are examples of one of its tables, else literal by literal per row.
+/// are examples of one of its tables, else by [`outcome_explains`] per row.
 enum Explainer<'w, 'e> {
-    Rows(Option<Literals>),
+    Rows,
     /// The workspace, the table, each row's example and the set of them.
     Table(&'w Workspace<'e>, usize, &'w [usize], &'w Bits),
 }
@@ -199,7 +197,7 @@ fn induce_with(
     let groups = outcomes.clone();
     let mut literals = match source {
         Some((ws, t, examples, set)) => Explainer::Table(ws, t, examples, set),
-        None => Explainer::Rows(Literals::new(&groups, rows.len())),
+        None => Explainer::Rows,
     };
     // Which rows each union tried by ADD explains: a function of the union alone.
     let mut unions: BTreeMap<Vec<Lit>, Vec<bool>> = BTreeMap::new();
@@ -311,7 +309,7 @@ fn induce_with(
                         }
                     }
                     active |= 1 << j;
-                    sums = Sums::new(&rows, &masks);
+                    sums.reclass(&rows, &masks);
                 }
             }
             (probs, noise, ll, lits) = evaluate_patterns(
@@ -430,14 +428,9 @@ fn column(
         }
     }
     match explainer {
-        Explainer::Rows(lits) => {
-            let mask = lits.as_ref().and_then(|l| l.mask(o));
+        Explainer::Rows => {
             for k in ask {
-                let r = &rows[k];
-                out[k] = match (lits.as_mut(), mask) {
-                    (Some(l), Some(m)) => l.explains(m, k, r),
-                    _ => outcome_explains(o, r.ex, r.sub),
-                };
+                out[k] = outcome_explains(o, rows[k].ex, rows[k].sub);
             }
         }
         Explainer::Table(ws, t, examples, set) => {
@@ -478,73 +471,23 @@ fn column(
     out
 }
 
-/// [`outcome_explains`] literal by literal, for outcomes made of the literals of the
-/// observed changes: per row (computed when first asked), bit `k` of `ok` when literal
-/// `k` holds afterwards as it says, and of `changed` when its atom changed. An outcome
-/// explains a row when all its literals are ok and they name all of the row's changes.
-struct Literals {
-    /// Sorted and distinct, at most 128.
-    lits: Vec<Lit>,
-    rows: Vec<Option<(u128, u128)>>,
-}
-
-impl Literals {
-    /// `None` when the changes have more than 128 distinct literals.
-    fn new(groups: &[Vec<Lit>], rows: usize) -> Option<Self> {
-        let mut lits: Vec<Lit> = groups.iter().flatten().copied().collect();
-        lits.sort_unstable();
-        lits.dedup();
-        (lits.len() <= 128).then(|| Literals {
-            lits,
-            rows: vec![None; rows],
-        })
-    }
-
-    /// The bits of `o`'s literals; `None` when one is not among them or repeats.
-    fn mask(&self, o: &[Lit]) -> Option<u128> {
-        let mut m = 0u128;
-        for l in o {
-            let bit = 1u128 << self.lits.binary_search(l).ok()?;
-            if m & bit != 0 {
-                return None;
-            }
-            m |= bit;
-        }
-        Some(m)
-    }
-
-    fn explains(&mut self, mask: u128, i: usize, r: &Row<'_>) -> bool {
-        let (ok, changed) = *self.rows[i].get_or_insert_with(|| {
-            let (mut ok, mut changed) = (0u128, 0u128);
-            for (k, l) in self.lits.iter().enumerate() {
-                if let Some(atom) = l.ground(r.sub) {
-                    let after = r.ex.after.holds(atom);
-                    if after == l.positive() {
-                        ok |= 1 << k;
-                    }
-                    if after != r.ex.before.holds(atom) {
-                        changed |= 1 << k;
-                    }
-                }
-            }
-            (ok, changed)
-        });
-        ok & mask == mask
-            && (changed & mask).count_ones() as usize == r.ex.added.len() + r.ex.removed.len()
-    }
-}
-
 /// The rows' weights summed by mask (in row order), ordered by mask. Few distinct
 /// masks: a linear scan beats a map.
 fn patterns(rows: &[Row<'_>], masks: &[u64], active: u64) -> Vec<Pattern> {
+    sum_by_mask(rows.iter().zip(masks).map(|(r, &m)| (m, r.weight)), active)
+}
+
+/// `(mask, weight)` pairs summed, in their order, by mask under `active`; ordered by
+/// mask.
+fn sum_by_mask(items: impl Iterator<Item = (u64, f64)>, active: u64) -> Vec<Pattern> {
     let mut agg: Vec<Pattern> = Vec::new();
-    for (r, &m) in rows.iter().zip(masks) {
+    for (m, w) in items {
         let mask = m & active;
         match agg.iter_mut().find(|p| p.mask == mask) {
-            Some(p) => p.weight += r.weight,
+            Some(p) => p.weight += w,
             None => agg.push(Pattern {
                 mask,
-                weight: 0.0 + r.weight,
+                weight: 0.0 + w,
             }),
         }
     }
@@ -571,6 +514,14 @@ impl Sums {
             classes: integral.then(|| patterns(rows, masks, !0)),
             with: BTreeMap::new(),
         }
+    }
+
+    /// After the masks changed: the classes again, and no union's.
+    fn reclass(&mut self, rows: &[Row<'_>], masks: &[u64]) {
+        if let Some(classes) = &mut self.classes {
+            *classes = patterns(rows, masks, !0);
+        }
+        self.with.clear();
     }
 
     /// The patterns of `masks` under `active`.
@@ -612,19 +563,7 @@ impl Sums {
 
 /// Classes summed by their masks under `active`, ordered by mask.
 fn regroup(classes: &[Pattern], active: u64) -> Vec<Pattern> {
-    let mut agg: Vec<Pattern> = Vec::new();
-    for c in classes {
-        let mask = c.mask & active;
-        match agg.iter_mut().find(|p| p.mask == mask) {
-            Some(p) => p.weight += c.weight,
-            None => agg.push(Pattern {
-                mask,
-                weight: c.weight,
-            }),
-        }
-    }
-    agg.sort_unstable_by_key(|p| p.mask);
-    agg
+    sum_by_mask(classes.iter().map(|c| (c.mask, c.weight)), active)
 }
 
 /// The fitted probabilities and noise of the active outcomes on patterns `pats`, their
