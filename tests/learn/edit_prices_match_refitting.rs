@@ -9,7 +9,7 @@
 
 use crate::support::learner as common;
 
-use capel::logic::{Example, GroundAtom, State, Symbols};
+use capel::logic::{Example, Symbols};
 use capel::rules::learn::edits::{Addition, CoverageKind, Indexed, Pool, coverage_groups};
 use capel::rules::learn::{LearnParams, explain_example, learn_rule_set};
 use capel::rules::{DefaultCost, RuleSet, ScoreParams};
@@ -51,32 +51,7 @@ fn world(seed: u64) -> World {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let n = rng.random_range(30..80);
     let mut examples = common::sampled_examples(&rs, &mut symbols, n, seed);
-    let unary: Vec<_> = symbols
-        .predicates()
-        .filter(|&(_, arity)| arity == 1)
-        .map(|(p, _)| p)
-        .collect();
-    for ex in &mut examples {
-        if !rng.random_bool(0.25) {
-            continue;
-        }
-        let p = unary[rng.random_range(0..unary.len())];
-        let objects = ex.before.objects();
-        let o = objects[rng.random_range(0..objects.len())];
-        let atom = GroundAtom::new(p, &[o]);
-        let mut after: Vec<_> = ex.after.atoms().to_vec();
-        if ex.after.holds(atom) {
-            after.retain(|a| *a != atom);
-        } else {
-            after.push(atom);
-        }
-        *ex = Example::new(
-            ex.action,
-            ex.args.clone(),
-            ex.before.clone(),
-            State::new(after),
-        );
-    }
+    common::flip_random_unary(&mut examples, &symbols, &mut rng);
     let mut order: Vec<usize> = (0..examples.len()).collect();
     order.shuffle(&mut rng);
     let mut members: Vec<usize> = order[..examples.len() * 2 / 3].to_vec();

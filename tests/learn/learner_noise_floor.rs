@@ -7,21 +7,11 @@
     reason = "test code: a failure should stop the run"
 )]
 
-use std::path::Path;
+use crate::support::learner as common;
 
-use capel::experience::read_examples;
-use capel::load::load_domain;
 use capel::logic::{Example, Symbols};
 use capel::rules::learn::{LearnParams, learn_rule_set};
 use capel::rules::{Coverage, DefaultCost, NOISE_FLOOR, RuleSet};
-
-fn push_world() -> (Symbols, Vec<Example>) {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/push");
-    let domain = load_domain(&dir.join("push.capel")).unwrap();
-    let mut symbols = Symbols::from_domain(&domain).unwrap();
-    let data = read_examples(&dir.join("train100.jsonl"), &mut symbols).unwrap();
-    (symbols, data.examples)
-}
 
 fn learn(symbols: &Symbols, examples: &[Example], params: &LearnParams) -> Vec<RuleSet> {
     let refs: Vec<&Example> = examples.iter().collect();
@@ -34,7 +24,7 @@ fn learn(symbols: &Symbols, examples: &[Example], params: &LearnParams) -> Vec<R
 
 #[test]
 fn no_learned_noise_is_below_the_floor() {
-    let (symbols, examples) = push_world();
+    let (symbols, examples) = common::push_train100();
     for default_cost in [DefaultCost::Fitted, DefaultCost::Prada] {
         let params = LearnParams {
             default_cost,
@@ -57,7 +47,7 @@ fn no_learned_noise_is_below_the_floor() {
 
 #[test]
 fn prada_pricing_leaves_the_default_rule_less() {
-    let (symbols, examples) = push_world();
+    let (symbols, examples) = common::push_train100();
     let share = |cost: DefaultCost| {
         let params = LearnParams {
             alpha: 0.5,

@@ -9,6 +9,7 @@ mod learn_rules_is_deterministic;
 mod learner_follows_part_relations;
 mod learner_noise_floor;
 mod learner_recovers_ground_truth;
+mod outcome_induction_paths_agree;
 mod score_agrees_with_nid_score;
 mod search_never_lowers_score;
 mod weights_change_fitted_probabilities;

@@ -11,7 +11,9 @@ use std::path::{Path, PathBuf};
 
 use capel::diff::{Tolerance, diff_models};
 use capel::experience::Experience;
-use capel::logic::{Example, State, Symbols};
+use capel::experience::read_examples;
+use capel::load::load_domain;
+use capel::logic::{Example, GroundAtom, State, Symbols};
 use capel::rules::RuleSet;
 use capel::syntax::ast::{Conjunction, Domain, LearnedAction, Model, ModelHeader, OutcomeEffect};
 use capel::syntax::{Real, Spanned, parse_domain, parse_model};
@@ -155,4 +157,45 @@ fn noise_as_no_change(la: &LearnedAction) -> LearnedAction {
         r.outcomes.retain(|o| o.probability.get() > 0.0);
     }
     la
+}
+
+/// The push world's first 100 training experiences (tests/fixtures/push), with its
+/// symbols.
+pub fn push_train100() -> (Symbols, Vec<Example>) {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/push");
+    let domain = load_domain(&dir.join("push.capel")).unwrap();
+    let mut symbols = Symbols::from_domain(&domain).unwrap();
+    let data = read_examples(&dir.join("train100.jsonl"), &mut symbols).unwrap();
+    (symbols, data.examples)
+}
+
+/// Flips a random unary atom of the after-state in a quarter of `examples`: changes no
+/// rule predicts, on objects a rule may not name.
+pub fn flip_random_unary(examples: &mut [Example], symbols: &Symbols, rng: &mut ChaCha8Rng) {
+    let unary: Vec<_> = symbols
+        .predicates()
+        .filter(|&(_, arity)| arity == 1)
+        .map(|(p, _)| p)
+        .collect();
+    for ex in examples {
+        if !rng.random_bool(0.25) {
+            continue;
+        }
+        let p = unary[rng.random_range(0..unary.len())];
+        let objects = ex.before.objects();
+        let o = objects[rng.random_range(0..objects.len())];
+        let atom = GroundAtom::new(p, &[o]);
+        let mut after: Vec<_> = ex.after.atoms().to_vec();
+        if ex.after.holds(atom) {
+            after.retain(|a| *a != atom);
+        } else {
+            after.push(atom);
+        }
+        *ex = Example::new(
+            ex.action,
+            ex.args.clone(),
+            ex.before.clone(),
+            State::new(after),
+        );
+    }
 }

@@ -81,6 +81,31 @@ impl Bits {
         self.words.iter().map(|w| w.count_ones() as usize).sum()
     }
 
+    /// Whether every member of `self` is one of `other`.
+    pub fn is_subset(&self, other: &Bits) -> bool {
+        self.words
+            .iter()
+            .zip(&other.words)
+            .all(|(a, b)| a & !b == 0)
+    }
+
+    /// The ranks in `superset` of `self`'s members (which must be members of
+    /// `superset`): for each, how many members of `superset` come before it.
+    pub fn ranks_in(&self, superset: &Bits) -> Vec<u32> {
+        let mut out = Vec::new();
+        let mut before = 0u32;
+        for (&w, &s) in self.words.iter().zip(&superset.words) {
+            let mut m = w;
+            while m != 0 {
+                let b = m.trailing_zeros();
+                out.push(before + (s & ((1u64 << b) - 1)).count_ones());
+                m &= m - 1;
+            }
+            before += s.count_ones();
+        }
+        out
+    }
+
     pub fn iter(&self) -> impl Iterator<Item = usize> + '_ {
         self.words.iter().enumerate().flat_map(|(wi, &w)| {
             let mut m = w;
@@ -113,5 +138,19 @@ mod tests {
         assert!(!a.intersects(&b));
         a.or_with(&b);
         assert_eq!(a, Bits::ones(70));
+        assert!(b.is_subset(&a) && !a.is_subset(&b));
+    }
+
+    #[test]
+    fn ranks_count_the_members_of_the_superset_before() {
+        let mut sup = Bits::zeros(200);
+        for i in [1, 5, 64, 70, 130, 199] {
+            sup.set(i);
+        }
+        let mut sub = Bits::zeros(200);
+        for i in [5, 70, 199] {
+            sub.set(i);
+        }
+        assert_eq!(sub.ranks_in(&sup), vec![1, 3, 5]);
     }
 }

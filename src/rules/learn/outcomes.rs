@@ -121,8 +121,19 @@ pub(crate) fn induce_rows(
 /// are examples of one of its tables, else by [`outcome_explains`] per row.
 enum Explainer<'w, 'e> {
     Rows,
-    /// The workspace, the table, each row's example and the set of them.
-    Table(&'w Workspace<'e>, usize, &'w [usize], &'w Bits),
+    Table(TableRows<'w, 'e>),
+}
+
+/// Rows that are the examples `examples` (the set `set`, ascending) of the workspace's
+/// table `t`, with the examples of each group and the rows whose change fell to the
+/// 64-outcome cap.
+struct TableRows<'w, 'e> {
+    ws: &'w Workspace<'e>,
+    t: usize,
+    examples: &'w [usize],
+    set: &'w Bits,
+    by_group: Vec<Bits>,
+    capped: Vec<u32>,
 }
 
 /// [`induce_rows`]; with `source`, the rows are the examples `source.2` (the set
@@ -195,12 +206,30 @@ fn induce_with(
         .collect();
 
     let groups = outcomes.clone();
-    let mut literals = match source {
-        Some((ws, t, examples, set)) => Explainer::Table(ws, t, examples, set),
+    let literals = match source {
+        Some((ws, t, examples, set)) => {
+            let mut by_group = vec![Bits::zeros(ws.n()); groups.len()];
+            let mut capped = Vec::new();
+            for (k, (r, &i)) in rows.iter().zip(examples).enumerate() {
+                match r.group {
+                    Some(g) => by_group[g].set(i),
+                    None if r.liftable => capped.push(k as u32),
+                    None => {}
+                }
+            }
+            Explainer::Table(TableRows {
+                ws,
+                t,
+                examples,
+                set,
+                by_group,
+                capped,
+            })
+        }
         None => Explainer::Rows,
     };
     // Which rows each union tried by ADD explains: a function of the union alone.
-    let mut unions: BTreeMap<Vec<Lit>, Vec<bool>> = BTreeMap::new();
+    let mut unions: BTreeMap<Vec<Lit>, Column> = BTreeMap::new();
     // A row's own change explains it; another outcome can only where it contains the
     // row's change (or the change fell to the 64-outcome cap), which `column` tests.
     let mut masks: Vec<u64> = rows.iter().map(|r| r.group.map_or(0, |g| 1 << g)).collect();
@@ -211,11 +240,8 @@ fn induce_with(
         if !capped && !contains_another {
             continue;
         }
-        let col = column(&rows, &groups, &groups[j], &mut literals);
-        for (m, c) in masks.iter_mut().zip(col) {
-            if c {
-                *m |= 1 << j;
-            }
+        for k in column(&rows, &groups, &groups[j], &literals) {
+            masks[k as usize] |= 1 << j;
         }
     }
     let mut active: u64 = if outcomes.len() >= 64 {
@@ -276,7 +302,7 @@ fn induce_with(
                         let j = outcomes.len();
                         let col = unions
                             .entry(union.clone())
-                            .or_insert_with(|| column(&rows, &groups, &union, &mut literals));
+                            .or_insert_with(|| column(&rows, &groups, &union, &literals));
                         let pats = sums.with_column(&rows, &masks, &union, col, j, active | 1 << j);
                         outcomes.push(union);
                         let (_, _, tl, tk) =
@@ -303,10 +329,8 @@ fn induce_with(
                 Some((_, _, Move::Add(union, col))) => {
                     let j = outcomes.len();
                     outcomes.push(union);
-                    for (m, c) in masks.iter_mut().zip(col) {
-                        if c {
-                            *m |= 1 << j;
-                        }
+                    for k in col {
+                        masks[k as usize] |= 1 << j;
                     }
                     active |= 1 << j;
                     sums.reclass(&rows, &masks);
@@ -397,8 +421,11 @@ fn narrow(
 
 enum Move {
     Remove(usize),
-    Add(Vec<Lit>, Vec<bool>),
+    Add(Vec<Lit>, Column),
 }
+
+/// The rows an outcome explains, by index, ascending.
+type Column = Vec<u32>;
 
 /// Which rows outcome `o` explains (`groups`: the distinct lifted changes, which rows'
 /// `group` numbers). Only rows whose own change is part of `o` can be explained by it,
@@ -407,68 +434,69 @@ fn column(
     rows: &[Row<'_>],
     groups: &[Vec<Lit>],
     o: &[Lit],
-    explainer: &mut Explainer<'_, '_>,
-) -> Vec<bool> {
-    let candidate: Vec<bool> = groups
-        .iter()
-        .map(|g| g.iter().all(|l| o.binary_search(l).is_ok()))
-        .collect();
-    let same: Vec<bool> = groups.iter().map(|g| g.as_slice() == o).collect();
-    let mut out = vec![false; rows.len()];
-    // The rows only the outcome test decides.
-    let mut ask: Vec<usize> = Vec::new();
-    for (k, r) in rows.iter().enumerate() {
-        match r.group {
-            Some(g) if same.get(g).copied().unwrap_or(false) => out[k] = true,
-            Some(g) if candidate.get(g).copied().unwrap_or(false) => ask.push(k),
-            Some(_) => {}
-            None if !r.liftable => {}
-            // A change dropped by the 64-outcome cap.
-            None => ask.push(k),
-        }
-    }
+    explainer: &Explainer<'_, '_>,
+) -> Column {
+    let part_of_o = |g: &[Lit]| g.iter().all(|l| o.binary_search(l).is_ok());
     match explainer {
         Explainer::Rows => {
-            for k in ask {
-                out[k] = outcome_explains(o, rows[k].ex, rows[k].sub);
+            let candidate: Vec<bool> = groups.iter().map(|g| part_of_o(g)).collect();
+            let mut out = Vec::new();
+            for (k, r) in rows.iter().enumerate() {
+                let explained = match r.group {
+                    Some(g) if groups[g].as_slice() == o => true,
+                    Some(g) => candidate[g] && outcome_explains(o, r.ex, r.sub),
+                    None => r.liftable && outcome_explains(o, r.ex, r.sub),
+                };
+                if explained {
+                    out.push(k as u32);
+                }
             }
+            out
         }
-        Explainer::Table(ws, t, examples, set) => {
+        Explainer::Table(source) => {
+            let TableRows {
+                ws,
+                t,
+                examples,
+                set,
+                by_group,
+                capped,
+            } = source;
             // [`outcome_explains`] literal by literal, as bit sets over the examples: a
             // row whose own change `g` is part of `o` is explained when every literal
             // of `o` holds afterwards as it says and none outside `g` changed (its own
             // literals are its changes, one each).
-            let mut ok = (*set).clone();
-            let mut changed: Vec<(Lit, Bits)> = Vec::with_capacity(o.len());
-            for &l in o {
-                ws.after_bits(*t, l, set, |bits| {
+            let mut out = Bits::zeros(ws.n());
+            let mut scratch = Bits::zeros(ws.n());
+            ws.after_bits(*t, o, set, |after| {
+                let mut ok = (*set).clone();
+                for bits in after {
                     ok.and_with(&bits.ok);
-                    changed.push((l, bits.changed.clone()));
-                });
-            }
-            // Per candidate group: the rows explained.
-            let mut explained: Vec<Option<Bits>> = vec![None; groups.len()];
-            for k in ask {
-                let r = &rows[k];
-                out[k] = match r.group {
-                    Some(g) => {
-                        let bits = explained[g].get_or_insert_with(|| {
-                            let mut e = ok.clone();
-                            for (l, c) in &changed {
-                                if groups[g].binary_search(l).is_err() {
-                                    e.and_not_with(c);
-                                }
+                }
+                for (g, members) in groups.iter().zip(by_group) {
+                    if g.as_slice() == o {
+                        out.or_with(members);
+                    } else if part_of_o(g) {
+                        scratch.assign_and(&ok, members);
+                        for (l, bits) in o.iter().zip(after) {
+                            if g.binary_search(l).is_err() {
+                                scratch.and_not_with(&bits.changed);
                             }
-                            e
-                        });
-                        bits.get(examples[k])
+                        }
+                        out.or_with(&scratch);
                     }
-                    None => outcome_explains(o, r.ex, r.sub),
-                };
+                }
+            });
+            // Changes dropped by the 64-outcome cap.
+            for &k in capped {
+                let r = &rows[k as usize];
+                if outcome_explains(o, r.ex, r.sub) {
+                    out.set(examples[k as usize]);
+                }
             }
+            out.ranks_in(set)
         }
     }
-    out
 }
 
 /// The rows' weights summed by mask (in row order), ordered by mask. Few distinct
@@ -495,10 +523,11 @@ fn sum_by_mask(items: impl Iterator<Item = (u64, f64)>, active: u64) -> Vec<Patt
     agg
 }
 
-/// The patterns of one induction's rows. With integer weights, whose sums are exact in
-/// any order, the rows are summed once per distinct mask (`classes`, and per ADD union
-/// tried while the masks stay) and every pattern is summed from those sums; otherwise
-/// row by row, in row order, as [`patterns`] does.
+/// The patterns of one induction's rows. With positive integer weights whose total is
+/// exact in a double, so that every sum is exact in any order, the rows are summed once
+/// per distinct mask (`classes`, and per ADD union tried while the masks stay, by moving
+/// the weight of the rows its column explains) and every pattern is summed from those
+/// sums; otherwise row by row, in row order, as [`patterns`] does.
 struct Sums {
     classes: Option<Vec<Pattern>>,
     /// By union: the classes of the masks with the union's column added.
@@ -507,9 +536,11 @@ struct Sums {
 
 impl Sums {
     fn new(rows: &[Row<'_>], masks: &[u64]) -> Self {
+        const EXACT: f64 = (1u64 << f64::MANTISSA_DIGITS) as f64;
         let integral = rows
             .iter()
-            .all(|r| r.weight.fract() == 0.0 && r.weight.abs() < 1e15);
+            .all(|r| r.weight > 0.0 && r.weight.fract() == 0.0)
+            && rows.iter().map(|r| r.weight).sum::<f64>() < EXACT;
         Sums {
             classes: integral.then(|| patterns(rows, masks, !0)),
             with: BTreeMap::new(),
@@ -539,25 +570,45 @@ impl Sums {
         rows: &[Row<'_>],
         masks: &[u64],
         union: &[Lit],
-        col: &[bool],
+        col: &[u32],
         j: usize,
         active: u64,
     ) -> Vec<Pattern> {
-        let trial = || -> Vec<u64> {
-            masks
-                .iter()
-                .zip(col)
-                .map(|(&m, &c)| if c { m | 1 << j } else { m })
-                .collect()
+        let Some(classes) = &self.classes else {
+            let mut trial = masks.to_vec();
+            for &k in col {
+                trial[k as usize] |= 1 << j;
+            }
+            return patterns(rows, &trial, active);
         };
-        if self.classes.is_none() {
-            return patterns(rows, &trial(), active);
-        }
-        let classes = self
-            .with
-            .entry(union.to_vec())
-            .or_insert_with(|| patterns(rows, &trial(), !0));
-        regroup(classes, active)
+        let with = self.with.entry(union.to_vec()).or_insert_with(|| {
+            // Outcome `j` is new, so the explained rows of each class form a class of
+            // their own, with bit `j` set.
+            let moved = sum_by_mask(
+                col.iter()
+                    .map(|&k| (masks[k as usize], rows[k as usize].weight)),
+                !0,
+            );
+            let mut out: Vec<Pattern> = classes
+                .iter()
+                .filter_map(|c| {
+                    let gone = moved
+                        .binary_search_by_key(&c.mask, |m| m.mask)
+                        .map_or(0.0, |m| moved[m].weight);
+                    (c.weight > gone).then_some(Pattern {
+                        mask: c.mask,
+                        weight: c.weight - gone,
+                    })
+                })
+                .collect();
+            out.extend(moved.iter().map(|m| Pattern {
+                mask: m.mask | 1 << j,
+                weight: m.weight,
+            }));
+            out.sort_unstable_by_key(|p| p.mask);
+            out
+        });
+        regroup(with, active)
     }
 }
 

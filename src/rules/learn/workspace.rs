@@ -405,39 +405,45 @@ impl<'a> Workspace<'a> {
         DefaultRule::fit_priced(void, changed, &self.params)
     }
 
-    /// Calls `f` with the [`AfterBits`] of `lit` under table `t`, filled in for
-    /// `examples` (which the table binds).
+    /// Calls `f` with the [`AfterBits`] of each of `lits` under table `t`, in order,
+    /// filled in for `examples` (which the table binds).
     pub fn after_bits<R>(
         &self,
         t: usize,
-        lit: Lit,
+        lits: &[Lit],
         examples: &Bits,
-        f: impl FnOnce(&AfterBits) -> R,
+        f: impl FnOnce(&[&AfterBits]) -> R,
     ) -> R {
         let mut after = self.after.borrow_mut();
         let n = self.n();
-        let bits = after.entry((t, lit)).or_insert_with(|| AfterBits {
-            known: Bits::zeros(n),
-            ok: Bits::zeros(n),
-            changed: Bits::zeros(n),
-        });
         let table = &self.tables[t];
-        let mut todo = examples.clone();
-        todo.and_not_with(&bits.known);
-        for i in todo.iter() {
-            bits.known.set(i);
-            if let Some(atom) = lit.ground(table.sub(i)) {
-                let ex = self.exs[i];
-                let holds = ex.after.holds(atom);
-                if holds == lit.positive() {
-                    bits.ok.set(i);
-                }
-                if holds != ex.before.holds(atom) {
-                    bits.changed.set(i);
+        for &lit in lits {
+            let bits = after.entry((t, lit)).or_insert_with(|| AfterBits {
+                known: Bits::zeros(n),
+                ok: Bits::zeros(n),
+                changed: Bits::zeros(n),
+            });
+            if examples.is_subset(&bits.known) {
+                continue;
+            }
+            let mut todo = examples.clone();
+            todo.and_not_with(&bits.known);
+            for i in todo.iter() {
+                bits.known.set(i);
+                if let Some(atom) = lit.ground(table.sub(i)) {
+                    let ex = self.exs[i];
+                    let holds = ex.after.holds(atom);
+                    if holds == lit.positive() {
+                        bits.ok.set(i);
+                    }
+                    if holds != ex.before.holds(atom) {
+                        bits.changed.set(i);
+                    }
                 }
             }
         }
-        f(bits)
+        let filled: Vec<&AfterBits> = lits.iter().filter_map(|&l| after.get(&(t, l))).collect();
+        f(&filled)
     }
 
     /// The number of each of `examples`' changes lifted onto table `t`'s variables
