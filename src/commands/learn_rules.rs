@@ -7,6 +7,7 @@
 
 use std::path::{Path, PathBuf};
 
+use crate::check::plural;
 use crate::rules::files::{LearnRulesOptions, learn_rules_model};
 use crate::rules::learn::{AlphaSearch, LearnParams};
 use crate::rules::{DEFAULT_P_MIN, DefaultCost, NOISE_FLOOR};
@@ -136,12 +137,28 @@ impl Args {
     }
 }
 
-/// Learns the model and writes it to `output` canonically.
+/// Learns the model, writes it to `output` canonically and says on stderr what it
+/// learned and how long that took (reading, learning and writing).
 fn learn_to_file(args: &LearnRulesOptions<'_>, output: &Path) -> miette::Result<()> {
+    let start = std::time::Instant::now();
     let model = learn_rules_model(args)?;
-    let text = print_checked(&File::Model(model), &output.display().to_string())
-        .map_err(Diagnostics::from)?;
+    let rules: usize = model.actions.iter().map(|a| a.rules.len()).sum();
+    let actions = model.actions.len();
+    let alpha = model.header.alpha.as_ref().map(|a| a.node.to_string());
+    let validation = match (&model.header.folds, &model.header.validation_ll) {
+        (Some(folds), Some(ll)) => format!(", {}-fold held-out ll {}", folds.node, ll.node),
+        _ => String::new(),
+    };
+    let path = output.display().to_string();
+    let text = print_checked(&File::Model(model), &path).map_err(Diagnostics::from)?;
     write_file(output, &text)?;
+    eprintln!(
+        "learned {rules} rule{} for {actions} action{} (alpha {}{validation}) in {:.2} s -> {path}",
+        plural(rules),
+        plural(actions),
+        alpha.as_deref().unwrap_or("?"),
+        start.elapsed().as_secs_f64(),
+    );
     Ok(())
 }
 
