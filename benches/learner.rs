@@ -11,6 +11,9 @@
 //!   objects, 12 unary and binary predicates, 2 actions) sampled from four hand-written
 //!   rules, two with deictic references; the learned and refitted ground-truth scores
 //!   are printed (and the learned rules when `$CAPEL_BENCH_RULES` is set).
+//! - `learn_latches`: 10,000 experiences of the latches scenario, collected in the
+//!   simulator as `capel collect domains/furniture/latches.scenario -n 10000 --seed 3`
+//!   collects them (so the same model as `capel learn-rules` on that file).
 
 #![allow(
     clippy::unwrap_used,
@@ -18,6 +21,9 @@
 )]
 
 use std::path::PathBuf;
+
+#[path = "../tests/support/sim.rs"]
+mod sim_support;
 
 use capel::experience::read_examples;
 use capel::load::load_domain;
@@ -242,5 +248,35 @@ fn bench_synthetic(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench_push_world, bench_synthetic);
+fn bench_latches(c: &mut Criterion) {
+    const N: u64 = 10_000;
+    let data = capel::sim::collect(&sim_support::latches(), N, 3).unwrap();
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let domain = load_domain(&root.join("domains/furniture/domain.capel")).unwrap();
+    let mut symbols = Symbols::from_domain(&domain).unwrap();
+    let examples: Vec<Example> = data
+        .experiences
+        .iter()
+        .map(|e| capel::experience::to_example(e, &mut symbols).unwrap())
+        .collect();
+    let actions: Vec<ActionId> = symbols.actions().map(|(a, _)| a).collect();
+    let params = LearnParams::learn_rules();
+    let start = std::time::Instant::now();
+    let r = learn_all(&symbols, &actions, &examples, &params);
+    eprintln!(
+        "latches n = {N}: {:.3} s, {} rules, alpha {}, cv held-out ll {:.1}",
+        start.elapsed().as_secs_f64(),
+        rules_of(&r),
+        r.alpha,
+        r.validation_ll.unwrap_or(f64::NAN)
+    );
+    let mut group = c.benchmark_group("learn_latches");
+    group.sample_size(10);
+    group.bench_with_input(BenchmarkId::from_parameter(N), &examples, |b, ex| {
+        b.iter(|| learn_all(&symbols, &actions, ex, &params))
+    });
+    group.finish();
+}
+
+criterion_group!(benches, bench_push_world, bench_synthetic, bench_latches);
 criterion_main!(benches);
