@@ -138,17 +138,27 @@ pub fn run(args: &Args) -> miette::Result<()> {
                 .as_ref()
                 .and_then(|d| d.actions.first())
                 .map_or("push".to_string(), |a| a.name.node.clone());
+            // Everything that can fail on the input comes before the first write.
+            let symbols_text = match (symbols, &d) {
+                (None, _) => None,
+                (Some(_), None) => {
+                    need_domain(None, "writing `symbols.dat` for experiences")?;
+                    None
+                }
+                (Some(_), Some(d)) => {
+                    let actions: Vec<(String, usize)> = d
+                        .actions
+                        .iter()
+                        .map(|a| (a.name.node.clone(), a.arity()))
+                        .collect();
+                    Some(domain_to_symbols(d, &actions))
+                }
+            };
             let (exps, _) = read_experiences(input)?;
             let exps: Vec<_> = exps.into_iter().map(|(e, _)| e).collect();
             write(out, &experiences_to_sas(&exps, &template)?)?;
-            if let Some(s) = symbols {
-                let d = need_domain(domain, "writing `symbols.dat` for experiences")?;
-                let actions: Vec<(String, usize)> = d
-                    .actions
-                    .iter()
-                    .map(|a| (a.name.node.clone(), a.arity()))
-                    .collect();
-                write(s, &domain_to_symbols(&d, &actions))?;
+            if let (Some(s), Some(text)) = (symbols, symbols_text) {
+                write(s, &text)?;
             }
         }
         FileKind::PradaExperiences => {

@@ -447,3 +447,33 @@ fn check_settle_reports_a_configuration_that_falls_and_collect_refuses_it() {
         Some(0)
     );
 }
+
+#[test]
+fn convert_checks_every_output_before_writing_one() {
+    let dir = tempfile::tempdir().unwrap();
+    let data = tiny_data(dir.path());
+    let out = dir.path().join("data.dat");
+    let symbols = dir.path().join("symbols.dat");
+    let args = [
+        "convert",
+        &data,
+        "-o",
+        &out.display().to_string(),
+        "--symbols",
+        &symbols.display().to_string(),
+    ];
+    let o = capel(&args);
+    assert_ne!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("capel::convert::domain"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!out.exists() && !symbols.exists(), "an output was written");
+    let mut with_domain = args.to_vec();
+    let domain = path(DOMAIN);
+    with_domain.extend(["--domain", &domain]);
+    let o = capel(&with_domain);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(out.exists() && symbols.exists());
+}
