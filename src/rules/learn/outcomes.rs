@@ -206,7 +206,7 @@ fn induce_with(
         .collect();
 
     let groups = outcomes.clone();
-    let literals = match source {
+    let explainer = match source {
         Some((ws, t, examples, set)) => {
             let mut by_group = vec![Bits::zeros(ws.n()); groups.len()];
             let mut capped = Vec::new();
@@ -240,7 +240,7 @@ fn induce_with(
         if !capped && !contains_another {
             continue;
         }
-        for k in column(&rows, &groups, &groups[j], &literals) {
+        for k in column(&rows, &groups, &groups[j], &explainer) {
             masks[k as usize] |= 1 << j;
         }
     }
@@ -302,7 +302,7 @@ fn induce_with(
                         let j = outcomes.len();
                         let col = unions
                             .entry(union.clone())
-                            .or_insert_with(|| column(&rows, &groups, &union, &literals));
+                            .or_insert_with(|| column(&rows, &groups, &union, &explainer));
                         let pats = sums.with_column(&rows, &masks, &union, col, j, active | 1 << j);
                         outcomes.push(union);
                         let (_, _, tl, tk) =
