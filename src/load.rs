@@ -29,7 +29,12 @@ pub use crate::io::read_text;
 /// did parse is checked too, so that one mistake does not hide the others: the errors
 /// then hold the problems of both.
 pub fn parse_path(path: &Path) -> Result<Loaded, Diagnostics> {
-    let text = read_text(path)?;
+    parse_text(path, read_text(path)?)
+}
+
+/// [`parse_path`] of `text`, already read from `path` (standard input can be read only
+/// once).
+pub fn parse_text(path: &Path, text: String) -> Result<Loaded, Diagnostics> {
     let name = path.display().to_string();
     let partial = parse_partial(&text, &name);
     let loaded = |file| Loaded {
@@ -251,13 +256,17 @@ pub fn wrong_kind(
 
 /// Loads a domain file and checks it.
 pub fn load_domain(path: &Path) -> Result<Domain, Diagnostics> {
-    let l = parse_path(path)?;
+    domain_of(parse_path(path)?)
+}
+
+/// The domain of a parsed file, checked ([`load_domain`] after parsing).
+pub fn domain_of(l: Loaded) -> Result<Domain, Diagnostics> {
     let (_, diags) = check_loaded(&l, None, &[]);
     match l.file {
         File::Domain(d) => diags.into_result(d),
         other => Err(wrong_kind(
             "capel::load::kind",
-            path,
+            &l.path,
             &other,
             "domain",
             "pass the domain file, the one that starts with `(domain ...`",
@@ -308,14 +317,19 @@ pub fn checked_domain(path: &Path) -> Result<CheckedDomain, Diagnostics> {
 /// Loads a model file with its domain (from `domain` if given) and checks both.
 pub fn load_model(path: &Path, domain: Option<&Path>) -> Result<(Model, Domain), Diagnostics> {
     let explicit = domain.map(load_domain).transpose()?;
-    let l = parse_path(path)?;
-    let (found, diags) = check_loaded(&l, explicit.as_ref(), &[]);
+    model_of(parse_path(path)?, explicit.as_ref())
+}
+
+/// The model of a parsed file with its domain (`explicit` if given), both checked
+/// ([`load_model`] after parsing).
+pub fn model_of(l: Loaded, explicit: Option<&Domain>) -> Result<(Model, Domain), Diagnostics> {
+    let (found, diags) = check_loaded(&l, explicit, &[]);
     let found = diags.into_result(found)?;
     match (l.file, found) {
         (File::Model(m), Some(d)) => Ok((m, d)),
         (other, _) => Err(wrong_kind(
             "capel::load::kind",
-            path,
+            &l.path,
             &other,
             "model",
             "pass a rule file, the kind that starts with `(model ...`",

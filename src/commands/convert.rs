@@ -14,12 +14,12 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::experience::{read_experiences, to_jsonl};
+use crate::experience::{parse_experiences, to_jsonl};
 use crate::libprada::{
     FileKind, detect, domain_to_symbols, experiences_to_sas, model_to_prada, prada_to_model,
     sas_to_experiences, symbols_to_domain,
 };
-use crate::load::{load_domain, load_model, read_text};
+use crate::load::{domain_of, load_domain, model_of, parse_text, read_text};
 use crate::syntax::ast::{Domain, File};
 use crate::syntax::{Diagnostics, Problem, Span, print_checked, source};
 
@@ -104,7 +104,8 @@ pub fn run(args: &Args) -> miette::Result<()> {
     })?;
     match kind {
         FileKind::CapelModel => {
-            let (m, d) = load_model(input, domain)?;
+            let explicit = domain.map(load_domain).transpose()?;
+            let (m, d) = model_of(parse_text(input, text)?, explicit.as_ref())?;
             let (prada, n) = model_to_prada(&m)?;
             notes(&n);
             write(out, &prada)?;
@@ -154,7 +155,7 @@ pub fn run(args: &Args) -> miette::Result<()> {
                     Some(domain_to_symbols(d, &actions))
                 }
             };
-            let (exps, _) = read_experiences(input)?;
+            let (exps, _) = parse_experiences(&text, &input.display().to_string())?;
             let exps: Vec<_> = exps.into_iter().map(|(e, _)| e).collect();
             write(out, &experiences_to_sas(&exps, &template)?)?;
             if let (Some(s), Some(text)) = (symbols, symbols_text) {
@@ -173,7 +174,7 @@ pub fn run(args: &Args) -> miette::Result<()> {
             write(out, &jsonl)?;
         }
         FileKind::CapelDomain => {
-            let d = load_domain(input)?;
+            let d = domain_of(parse_text(input, text)?)?;
             let actions: Vec<(String, usize)> = d
                 .actions
                 .iter()

@@ -477,3 +477,53 @@ fn convert_checks_every_output_before_writing_one() {
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(out.exists() && symbols.exists());
 }
+
+/// `capel convert - ...` with `input` on standard input.
+fn convert_stdin(input: &[u8], rest: &[&str]) -> Output {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_capel"))
+        .args(["convert", "-"])
+        .args(rest)
+        .current_dir(root())
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child.stdin.take().unwrap().write_all(input).unwrap();
+    child.wait_with_output().unwrap()
+}
+
+#[test]
+fn convert_reads_standard_input_once() {
+    // Standard input can be read once: the kind is detected from the same text the
+    // conversion reads (it used to read again and find nothing).
+    let dir = tempfile::tempdir().unwrap();
+    let data = tiny_data(dir.path());
+    let model = path("tests/fixtures/rules/box-handle-hand.rules");
+    for (input, extra) in [
+        (path(DOMAIN), vec![]),
+        (data, vec![]),
+        (model, vec!["--domain".to_string(), path(DOMAIN)]),
+    ] {
+        let extra: Vec<&str> = extra.iter().map(String::as_str).collect();
+        let from_file = dir.path().join("from-file");
+        let from_stdin = dir.path().join("from-stdin");
+        let mut args = vec!["convert", input.as_str(), "-o"];
+        let file_out = from_file.display().to_string();
+        args.push(&file_out);
+        args.extend(&extra);
+        let o = capel(&args);
+        assert_eq!(o.status.code(), Some(0), "{input}: {}", stderr(&o));
+        let stdin_out = from_stdin.display().to_string();
+        let mut rest = vec!["-o", stdin_out.as_str()];
+        rest.extend(&extra);
+        let o = convert_stdin(&std::fs::read(&input).unwrap(), &rest);
+        assert_eq!(o.status.code(), Some(0), "{input} on stdin: {}", stderr(&o));
+        let (a, b) = (
+            std::fs::read(&from_file).unwrap(),
+            std::fs::read(&from_stdin).unwrap(),
+        );
+        assert!(!a.is_empty(), "{input}: empty conversion");
+        assert_eq!(a, b, "{input}: standard input converts differently");
+    }
+}
