@@ -340,21 +340,10 @@ fn outputs_keep_the_mode_of_the_file_or_the_umask() {
 
 #[test]
 fn dash_reads_standard_input_and_json_reports_problems() {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_capel"))
-        .args(["check", "--format", "json", "-"])
-        .current_dir(root())
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(b"(domain d (:types plane plane) (:action push ?o))\n")
-        .unwrap();
-    let o = child.wait_with_output().unwrap();
+    let o = capel_stdin(
+        &["check", "--format", "json", "-"],
+        b"(domain d (:types plane plane) (:action push ?o))\n",
+    );
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(v["ok"], false);
@@ -478,11 +467,10 @@ fn convert_checks_every_output_before_writing_one() {
     assert!(out.exists() && symbols.exists());
 }
 
-/// `capel convert - ...` with `input` on standard input.
-fn convert_stdin(input: &[u8], rest: &[&str]) -> Output {
+/// `capel ARGS` with `input` on standard input.
+fn capel_stdin(args: &[&str], input: &[u8]) -> Output {
     let mut child = Command::new(env!("CARGO_BIN_EXE_capel"))
-        .args(["convert", "-"])
-        .args(rest)
+        .args(args)
         .current_dir(root())
         .stdin(Stdio::piped())
         .stdout(Stdio::piped())
@@ -515,9 +503,9 @@ fn convert_reads_standard_input_once() {
         let o = capel(&args);
         assert_eq!(o.status.code(), Some(0), "{input}: {}", stderr(&o));
         let stdin_out = from_stdin.display().to_string();
-        let mut rest = vec!["-o", stdin_out.as_str()];
-        rest.extend(&extra);
-        let o = convert_stdin(&std::fs::read(&input).unwrap(), &rest);
+        let mut args = vec!["convert", "-", "-o", stdin_out.as_str()];
+        args.extend(&extra);
+        let o = capel_stdin(&args, &std::fs::read(&input).unwrap());
         assert_eq!(o.status.code(), Some(0), "{input} on stdin: {}", stderr(&o));
         let (a, b) = (
             std::fs::read(&from_file).unwrap(),
