@@ -484,6 +484,25 @@ fn write_block(
     let _ = writeln!(s, "  {} <noise>\n", number(noise));
 }
 
+/// Ascending numbers as runs: `1, 2, 4-7, 9`.
+fn ranges(numbers: &[usize]) -> String {
+    let mut runs: Vec<(usize, usize)> = Vec::new();
+    for &n in numbers {
+        match runs.last_mut() {
+            Some((_, end)) if *end + 1 == n => *end = n,
+            _ => runs.push((n, n)),
+        }
+    }
+    runs.iter()
+        .map(|&(a, b)| match b - a {
+            0 => a.to_string(),
+            1 => format!("{a}, {b}"),
+            _ => format!("{a}-{b}"),
+        })
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 /// Writes a capel model as a libPRADA rule file: the default rule first (libPRADA has
 /// one for all actions: the first action's), then every rule with its deictic
 /// restrictions and context joined, and the model without its rules in `# capel:`
@@ -543,6 +562,8 @@ pub fn model_to_prada(model: &Model) -> Result<(String, Vec<String>), LibpradaEr
         noise,
     );
     let mut index = 1;
+    // Rules whose deictic variables libPRADA binds differently, noted once together.
+    let mut joint = Vec::new();
     for a in &model.actions {
         for r in &a.rules {
             let vars = r.bound_variables();
@@ -577,9 +598,7 @@ pub fn model_to_prada(model: &Model) -> Result<(String, Vec<String>), LibpradaEr
                     .any(|t| matches!(t, Term::Var(v) if deictic.contains(&v.node.as_str())))
             });
             if r.deictic.len() > 1 || (r.deictic.len() == 1 && context_mentions) {
-                notes.push(format!(
-                    "rule {index} (`{action}`): libPRADA binds its deictic variables jointly by the whole context, capel each by its own restriction: it can cover other examples under libPRADA"
-                ));
+                joint.push(index);
             }
             let mut outcomes = Vec::new();
             let mut noise = 0.0;
@@ -610,5 +629,28 @@ pub fn model_to_prada(model: &Model) -> Result<(String, Vec<String>), LibpradaEr
             index += 1;
         }
     }
+    if !joint.is_empty() {
+        let (what, they) = if joint.len() == 1 {
+            ("rule", "it")
+        } else {
+            ("rules", "they")
+        };
+        notes.push(format!(
+            "{what} {}: libPRADA binds deictic variables jointly by the whole context, capel each by its own restriction, so under libPRADA {they} can cover other examples",
+            ranges(&joint)
+        ));
+    }
     Ok((s, notes))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::ranges;
+
+    #[test]
+    fn numbers_print_as_runs() {
+        assert_eq!(ranges(&[1, 2, 4, 5, 6, 7, 9]), "1, 2, 4-7, 9");
+        assert_eq!(ranges(&[3]), "3");
+        assert_eq!(ranges(&[]), "");
+    }
 }
