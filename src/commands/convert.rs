@@ -71,6 +71,14 @@ fn notes(notes: &[String]) {
     }
 }
 
+/// The domain's action templates with their arities, as `symbols.dat` lists them.
+fn domain_actions(d: &Domain) -> Vec<(String, usize)> {
+    d.actions
+        .iter()
+        .map(|a| (a.name.node.clone(), a.arity()))
+        .collect()
+}
+
 fn need_domain(domain: Option<&Path>, what: &str) -> miette::Result<Domain> {
     match domain {
         Some(d) => Ok(load_domain(d)?),
@@ -134,31 +142,25 @@ pub fn run(args: &Args) -> miette::Result<()> {
             write(out, &printed)?;
         }
         FileKind::CapelExperiences => {
-            let d = domain.map(load_domain).transpose()?;
+            // Everything that can fail on the input comes before the first write.
+            let d = match symbols {
+                Some(_) => Some(need_domain(
+                    domain,
+                    "writing `symbols.dat` for experiences",
+                )?),
+                None => domain.map(load_domain).transpose()?,
+            };
             let template = d
                 .as_ref()
                 .and_then(|d| d.actions.first())
                 .map_or("push".to_string(), |a| a.name.node.clone());
-            // Everything that can fail on the input comes before the first write.
-            let symbols_text = match (symbols, &d) {
-                (None, _) => None,
-                (Some(_), None) => {
-                    need_domain(None, "writing `symbols.dat` for experiences")?;
-                    None
-                }
-                (Some(_), Some(d)) => {
-                    let actions: Vec<(String, usize)> = d
-                        .actions
-                        .iter()
-                        .map(|a| (a.name.node.clone(), a.arity()))
-                        .collect();
-                    Some(domain_to_symbols(d, &actions))
-                }
-            };
+            let symbols_out = symbols
+                .zip(d.as_ref())
+                .map(|(s, d)| (s, domain_to_symbols(d, &domain_actions(d))));
             let (exps, _) = parse_experiences(&text, &input.display().to_string())?;
             let exps: Vec<_> = exps.into_iter().map(|(e, _)| e).collect();
             write(out, &experiences_to_sas(&exps, &template)?)?;
-            if let (Some(s), Some(text)) = (symbols, symbols_text) {
+            if let Some((s, text)) = symbols_out {
                 write(s, &text)?;
             }
         }
@@ -175,12 +177,7 @@ pub fn run(args: &Args) -> miette::Result<()> {
         }
         FileKind::CapelDomain => {
             let d = domain_of(parse_text(input, text)?)?;
-            let actions: Vec<(String, usize)> = d
-                .actions
-                .iter()
-                .map(|a| (a.name.node.clone(), a.arity()))
-                .collect();
-            write(out, &domain_to_symbols(&d, &actions))?;
+            write(out, &domain_to_symbols(&d, &domain_actions(&d)))?;
         }
         FileKind::PradaSymbols => {
             let d = symbols_to_domain(&text, &stem(out))?;

@@ -235,8 +235,7 @@ fn induce_with(
     let mut masks: Vec<u64> = rows.iter().map(|r| r.group.map_or(0, |g| 1 << g)).collect();
     let capped = rows.iter().any(|r| r.group.is_none() && r.liftable);
     for j in 0..outcomes.len() {
-        let contains_another = (0..groups.len())
-            .any(|g| g != j && groups[g].iter().all(|l| groups[j].binary_search(l).is_ok()));
+        let contains_another = (0..groups.len()).any(|g| g != j && part_of(&groups[g], &groups[j]));
         if !capped && !contains_another {
             continue;
         }
@@ -424,6 +423,11 @@ enum Move {
     Add(Vec<Lit>, Column),
 }
 
+/// Whether every literal of change `g` is one of outcome `o` (both sorted).
+fn part_of(g: &[Lit], o: &[Lit]) -> bool {
+    g.iter().all(|l| o.binary_search(l).is_ok())
+}
+
 /// The rows an outcome explains, by index, ascending.
 type Column = Vec<u32>;
 
@@ -436,10 +440,9 @@ fn column(
     o: &[Lit],
     explainer: &Explainer<'_, '_>,
 ) -> Column {
-    let part_of_o = |g: &[Lit]| g.iter().all(|l| o.binary_search(l).is_ok());
     match explainer {
         Explainer::Rows => {
-            let candidate: Vec<bool> = groups.iter().map(|g| part_of_o(g)).collect();
+            let candidate: Vec<bool> = groups.iter().map(|g| part_of(g, o)).collect();
             let mut out = Vec::new();
             for (k, r) in rows.iter().enumerate() {
                 let explained = match r.group {
@@ -476,7 +479,7 @@ fn column(
                 for (g, members) in groups.iter().zip(by_group) {
                     if g.as_slice() == o {
                         out.or_with(members);
-                    } else if part_of_o(g) {
+                    } else if part_of(g, o) {
                         scratch.assign_and(&ok, members);
                         for (l, bits) in o.iter().zip(after) {
                             if g.binary_search(l).is_err() {
