@@ -13,9 +13,8 @@ use capel::logic::{Example, Symbols};
 use capel::rules::learn::edits::{Addition, CoverageKind, Indexed, Pool, coverage_groups};
 use capel::rules::learn::{LearnParams, explain_example, learn_rule_set};
 use capel::rules::{DefaultCost, RuleSet, ScoreParams};
+use rand::Rng;
 use rand::seq::SliceRandom;
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
 
 /// The score CAPEL's ΔL uses: log-likelihood of the refitted rule set on `members`
 /// (the default rule fitted, not priced as libPRADA does) minus `alpha` per context and
@@ -46,12 +45,7 @@ struct World {
 }
 
 fn world(seed: u64) -> World {
-    let truth = ["three-contexts.rules", "eq1.rules", "deictic-effect.rules"][seed as usize % 3];
-    let (mut symbols, rs, _) = common::truth(truth);
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let n = rng.random_range(30..80);
-    let mut examples = common::sampled_examples(&rs, &mut symbols, n, seed);
-    common::flip_random_unary(&mut examples, &symbols, &mut rng);
+    let (symbols, rs, examples, mut rng) = common::noisy_sampled_world(seed, 30..80);
     let mut order: Vec<usize> = (0..examples.len()).collect();
     order.shuffle(&mut rng);
     let mut members: Vec<usize> = order[..examples.len() * 2 / 3].to_vec();

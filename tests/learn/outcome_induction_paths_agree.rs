@@ -17,19 +17,6 @@ use capel::rules::learn::{LearnParams, induce_outcomes, learn_rule_set};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-/// Experiences sampled from a fixture's rules, with a random unary atom of the
-/// after-state flipped in a quarter of them: changes no outcome names, some on objects
-/// no rule binds.
-fn sampled_world(seed: u64) -> (Symbols, Vec<Example>) {
-    let truth = ["three-contexts.rules", "eq1.rules", "deictic-effect.rules"][seed as usize % 3];
-    let (mut symbols, rs, _) = common::truth(truth);
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let n = rng.random_range(50..150);
-    let mut examples = common::sampled_examples(&rs, &mut symbols, n, seed);
-    common::flip_random_unary(&mut examples, &symbols, &mut rng);
-    (symbols, examples)
-}
-
 /// Learns every action at `alpha` with `weights` and refits each rule through
 /// `induce_outcomes` on the experiences it covers; returns how many rules it compared.
 fn refit_every_rule(symbols: &Symbols, examples: &[Example], weights: &[f64], alpha: f64) -> usize {
@@ -70,7 +57,8 @@ fn refit_every_rule(symbols: &Symbols, examples: &[Example], weights: &[f64], al
 fn learned_rules_refit_to_themselves_through_the_public_path() {
     let mut compared = 0;
     for seed in 0..6 {
-        let (symbols, examples) = sampled_world(seed);
+        // Some flipped atoms are on objects no rule binds: changes no outcome names.
+        let (symbols, _, examples, _) = common::noisy_sampled_world(seed, 50..150);
         let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0xf17);
         let integer = vec![1.0; examples.len()];
         let fractional: Vec<f64> = (0..examples.len())

@@ -199,3 +199,20 @@ pub fn flip_random_unary(examples: &mut [Example], symbols: &Symbols, rng: &mut 
         );
     }
 }
+
+/// A random world for learner tests: experiences sampled from one of three fixtures'
+/// rules (by `seed`), as many as a draw from `sizes`, with [`flip_random_unary`]
+/// applied; returns the fixture's rule set and the random stream too, for further
+/// draws.
+pub fn noisy_sampled_world(
+    seed: u64,
+    sizes: std::ops::Range<usize>,
+) -> (Symbols, RuleSet, Vec<Example>, ChaCha8Rng) {
+    let name = ["three-contexts.rules", "eq1.rules", "deictic-effect.rules"][seed as usize % 3];
+    let (mut symbols, rs, _) = truth(name);
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let n = rng.random_range(sizes);
+    let mut examples = sampled_examples(&rs, &mut symbols, n, seed);
+    flip_random_unary(&mut examples, &symbols, &mut rng);
+    (symbols, rs, examples, rng)
+}
