@@ -19,7 +19,9 @@
 //! Every effect is a top-level `(and ...)` over the outcomes that change something, with
 //! decimal probabilities; the noise outcome and the rest of the probability mass are
 //! "no change". Rules and actions that change nothing are not written (a comment names
-//! them).
+//! them). A model of change semantics (`:coverage changes`) has one branch per pattern of
+//! options its context leaves open, with the options' probabilities renormalised there
+//! ([`effect_branches`]): the distribution capel's scorer and planners use.
 
 use std::collections::BTreeSet;
 use std::fmt::Write as _;
@@ -240,6 +242,111 @@ fn effects(
         max.0 -= sum - 1.0;
     }
     out
+}
+
+/// One branch of a rule's effect: the condition on which outcomes are options (empty
+/// under Pasula semantics, where every outcome always is) and the outcomes that change
+/// something, with their probabilities there.
+type Branch = (Vec<String>, Vec<(f64, String)>);
+
+/// Under change semantics at most this many outcomes of one rule may be undecided by
+/// its context (each doubles the branches).
+const MAX_UNDECIDED: usize = 10;
+
+/// The branches of rule `r`'s effect (see [`Branch`]). Under change semantics an
+/// outcome is an option where all its literals are false: where the rule's context
+/// decides that, nothing is written; for the `u` outcomes it leaves open there is one
+/// branch per subset of them, with the options' probabilities renormalised as capel's
+/// learner, scorer and planner do. `None` when `u` exceeds [`MAX_UNDECIDED`].
+fn effect_branches(
+    r: &crate::syntax::ast::RuleDecl,
+    view: &RuleView<'_>,
+    map: &[String],
+    names: &[(String, String)],
+    w: &Writer<'_>,
+    sem: crate::logic::Semantics,
+) -> Option<Vec<Branch>> {
+    if sem == crate::logic::Semantics::Pasula {
+        return Some(vec![(Vec::new(), effects(r, names, w.types))]);
+    }
+    let same = |a: &Literal, b: &Literal| a.positive == b.positive && a.atom == b.atom;
+    let mut noise = 0.0;
+    // Outcomes that are always options, and the undecided ones with the literals the
+    // context leaves open.
+    let mut always: Vec<&crate::syntax::ast::OutcomeDecl> = Vec::new();
+    let mut undecided: Vec<(&crate::syntax::ast::OutcomeDecl, Vec<&Literal>)> = Vec::new();
+    for o in &r.outcomes {
+        let p = o.probability.node.get();
+        let OutcomeEffect::Changes(c) = &o.effect else {
+            noise += p;
+            continue;
+        };
+        if p <= 0.0
+            || c.literals
+                .iter()
+                .any(|l| view.pre.iter().any(|q| same(q, l)))
+        {
+            continue; // never an option: the context says a literal already holds
+        }
+        let open: Vec<&Literal> = c
+            .literals
+            .iter()
+            .filter(|l| {
+                let flipped = Literal {
+                    positive: !l.positive,
+                    atom: l.atom.clone(),
+                };
+                !view.pre.iter().any(|q| same(q, &flipped))
+            })
+            .collect();
+        if open.is_empty() {
+            always.push(o);
+        } else {
+            undecided.push((o, open));
+        }
+    }
+    if undecided.len() > MAX_UNDECIDED {
+        return None;
+    }
+    let mut out = Vec::new();
+    for subset in 0u32..1 << undecided.len() {
+        let mut conds = Vec::new();
+        let mut options: Vec<&crate::syntax::ast::OutcomeDecl> = always.clone();
+        for (i, (o, open)) in undecided.iter().enumerate() {
+            if subset >> i & 1 == 1 {
+                options.push(o);
+                conds.extend(open.iter().map(|l| w.neg(l, view, map)));
+            } else {
+                let held: Vec<String> = open.iter().map(|l| w.lit(l, view, map)).collect();
+                conds.push(match held.as_slice() {
+                    [one] => one.clone(),
+                    _ => format!("(or {})", held.join(" ")),
+                });
+            }
+        }
+        let mass = noise
+            + options
+                .iter()
+                .map(|o| o.probability.node.get())
+                .sum::<f64>();
+        if mass <= 0.0 {
+            continue;
+        }
+        let mut sub = r.clone();
+        sub.outcomes = options
+            .iter()
+            .map(|o| {
+                let mut o = (*o).clone();
+                o.probability.node = crate::syntax::Real(o.probability.node.get() / mass);
+                o
+            })
+            .collect();
+        let effects = effects(&sub, names, w.types);
+        if !effects.is_empty() {
+            out.push((conds, effects));
+        }
+    }
+    Some(out)
 }
 
 /// A rule's literals and variables as the export needs them.
@@ -775,6 +882,7 @@ fn probabilistic(effects: &[(f64, String)]) -> String {
 /// [`PpddlForm::Actions`]: one action per learned action, its rules as conditional
 /// effects.
 fn learned_actions(model: &Model, w: &Writer<'_>, s: &mut String) {
+    let sem = model.header.semantics();
     for a in &model.actions {
         let name = ppddl_name(&a.name.node);
         let views: Vec<RuleView<'_>> = a.rules.iter().map(RuleView::new).collect();
@@ -792,7 +900,14 @@ fn learned_actions(model: &Model, w: &Writer<'_>, s: &mut String) {
         for (ri, r) in a.rules.iter().enumerate() {
             let view = &views[ri];
             let (map, names) = rule_names(view);
-            let effects = effects(r, &names, w.types);
+            let Some(effects) = effect_branches(r, view, &map, &names, w, sem) else {
+                let _ = writeln!(
+                    s,
+                    "  ; {name} rule {}: more than {MAX_UNDECIDED} outcomes its context leaves open, not exported",
+                    ri + 1
+                );
+                continue;
+            };
             if effects.is_empty() {
                 let _ = writeln!(
                     s,
@@ -827,13 +942,16 @@ fn learned_actions(model: &Model, w: &Writer<'_>, s: &mut String) {
                 );
                 continue;
             }
-            let body = format!("(when {} {})", and(&conds), probabilistic(&effects));
-            if view.vars.len() > arity {
-                let params: Vec<String> =
-                    map[arity..].iter().map(|m| w.typed_var(m, &None)).collect();
-                branches.push(forall(&params, body));
-            } else {
-                branches.push(body);
+            for (options, effects) in &effects {
+                let when: Vec<String> = conds.iter().chain(options).cloned().collect();
+                let body = format!("(when {} {})", and(&when), probabilistic(effects));
+                if view.vars.len() > arity {
+                    let params: Vec<String> =
+                        map[arity..].iter().map(|m| w.typed_var(m, &None)).collect();
+                    branches.push(forall(&params, body));
+                } else {
+                    branches.push(body);
+                }
             }
         }
         if branches.is_empty() {
@@ -861,14 +979,21 @@ fn learned_actions(model: &Model, w: &Writer<'_>, s: &mut String) {
 fn rule_actions(model: &Model, w: &Writer<'_>, s: &mut String) {
     let types = w.types;
     let typed = w.typed;
+    let sem = model.header.semantics();
     for a in &model.actions {
         let views: Vec<RuleView<'_>> = a.rules.iter().map(RuleView::new).collect();
         for (ri, r) in a.rules.iter().enumerate() {
             let view = &views[ri];
             let rule_name = format!("{}-r{}", ppddl_name(&a.name.node), ri + 1);
             let (map, names) = rule_names(view);
-            let effects = effects(r, &names, types);
-            if effects.is_empty() {
+            let Some(branches) = effect_branches(r, view, &map, &names, w, sem) else {
+                let _ = writeln!(
+                    s,
+                    "  ; {rule_name}: more than {MAX_UNDECIDED} outcomes its context leaves open, not exported"
+                );
+                continue;
+            };
+            if branches.is_empty() {
                 let _ = writeln!(s, "  ; {rule_name}: predicts no change, not exported");
                 continue;
             }
@@ -889,7 +1014,6 @@ fn rule_actions(model: &Model, w: &Writer<'_>, s: &mut String) {
                 continue;
             };
             let variants = product(&choices);
-            let effect = format!("(and {})", probabilistic(&effects));
             let mut written = 0;
             for variant in &variants {
                 let typed_vars: Vec<(String, Option<String>)> =
@@ -923,10 +1047,20 @@ fn rule_actions(model: &Model, w: &Writer<'_>, s: &mut String) {
                 };
                 let params: Vec<String> =
                     typed_vars.iter().map(|(n, t)| w.typed_var(n, t)).collect();
-                let _ = writeln!(s, "  (:action {name}");
-                let _ = writeln!(s, "    :parameters ({})", params.join(" "));
-                let _ = writeln!(s, "    :precondition {}", and(&conds));
-                let _ = writeln!(s, "    :effect {effect})");
+                // Change semantics: one action per pattern of options the context leaves
+                // open, its condition in the precondition.
+                for (bi, (options, effects)) in branches.iter().enumerate() {
+                    let name = if branches.len() == 1 {
+                        name.clone()
+                    } else {
+                        format!("{name}-o{}", bi + 1)
+                    };
+                    let pre: Vec<String> = conds.iter().chain(options).cloned().collect();
+                    let _ = writeln!(s, "  (:action {name}");
+                    let _ = writeln!(s, "    :parameters ({})", params.join(" "));
+                    let _ = writeln!(s, "    :precondition {}", and(&pre));
+                    let _ = writeln!(s, "    :effect (and {}))", probabilistic(effects));
+                }
             }
             if written == 0 {
                 let _ = writeln!(

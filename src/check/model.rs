@@ -59,6 +59,26 @@ impl Checker {
                 .help(format!("use one of {}", list(FINAL_MODELS))),
             );
         }
+        if let Some(c) = &m.header.coverage
+            && crate::logic::Semantics::from_name(&c.node).is_none()
+        {
+            let names: Vec<&str> = crate::logic::Semantics::ALL
+                .iter()
+                .map(|s| s.name())
+                .collect();
+            self.report(
+                Problem::error(
+                    "capel::check::coverage",
+                    format!("unknown coverage semantics `{}`", c.node),
+                    c.span,
+                )
+                .label("not a semantics")
+                .help(format!(
+                    "use one of {} (`pasula`: an outcome explains a state where its literals hold; `changes`: only where it made them true)",
+                    list(&names)
+                )),
+            );
+        }
         self.unique("action", m.actions.iter().map(|a| &a.name));
         self.libprada = m
             .header

@@ -2,6 +2,7 @@
 //! order (most experiences first, ties by centroid), each with its centroid, experience
 //! count and rule set.
 
+use crate::logic::Semantics;
 use crate::syntax::ast::{Comments, Ident, LearnedAction, Model, ModelHeader};
 use crate::syntax::{Loc, Real, Spanned};
 
@@ -59,6 +60,8 @@ pub fn to_model(
         name: Spanned::unspanned(name.to_string()),
         header: ModelHeader {
             domain: domain.clone(),
+            coverage: (params.learn.semantics != Semantics::Pasula)
+                .then(|| Spanned::unspanned(params.learn.semantics.name().to_string())),
             data: data.map(|d| Spanned::unspanned(d.to_string())),
             strategy: word(strategy.name()),
             k: int(params.k as u64),

@@ -59,6 +59,11 @@ pub struct Args {
     /// Keep the dataset and the model in this directory (`data.jsonl`, `model.rules`).
     #[arg(short = 'o', long)]
     pub output: Option<PathBuf>,
+    /// What an outcome explains: `pasula` (its literals hold afterwards, also where they
+    /// already held) or `changes` (it made them true; outcomes that cannot change
+    /// anything in a state are no option there). README "Coverage semantics".
+    #[arg(long, default_value = "pasula", value_parser = parse::coverage)]
+    pub coverage: crate::logic::Semantics,
 }
 
 fn io_error(path: &Path, e: std::io::Error) -> miette::Report {
@@ -117,6 +122,7 @@ pub fn run(args: &Args) -> miette::Result<()> {
         seed: args.seed,
         learn: crate::rules::learn::LearnParams {
             seed: args.seed,
+            semantics: args.coverage,
             ..Default::default()
         },
         ..Params::default()

@@ -69,6 +69,11 @@ pub struct Args {
     /// or `auto` (cross-validated).
     #[arg(long, value_parser = parse::alpha)]
     pub final_alpha: Option<Alpha>,
+    /// What an outcome explains: `pasula` (its literals hold afterwards, also where they
+    /// already held) or `changes` (it made them true; outcomes that cannot change
+    /// anything in a state are no option there). README "Coverage semantics".
+    #[arg(long, default_value = "pasula", value_parser = parse::coverage)]
+    pub coverage: crate::logic::Semantics,
     /// The scenarios' domain (otherwise found by name, see README).
     #[arg(long)]
     pub domain: Option<PathBuf>,
@@ -176,6 +181,7 @@ pub fn run(args: &Args) -> miette::Result<()> {
         jobs: args.jobs,
         planning_reps: args.planning_reps as usize,
         final_models: args.final_models,
+        semantics: args.coverage,
         final_alpha: args
             .final_alpha
             .map_or(Some(LearnParams::default().alpha), |f| f.0),

@@ -55,6 +55,11 @@ pub struct Args {
     /// see README "Final models" for why it is not the default).
     #[arg(long, value_parser = parse::alpha)]
     pub final_alpha: Option<Alpha>,
+    /// What an outcome explains: `pasula` (its literals hold afterwards, also where they
+    /// already held) or `changes` (it made them true; outcomes that cannot change
+    /// anything in a state are no option there). README "Coverage semantics".
+    #[arg(long, default_value = "pasula", value_parser = parse::coverage)]
+    pub coverage: crate::logic::Semantics,
     /// The rule file to write (`-`: standard output); its stem names the model.
     #[arg(short, long)]
     pub output: PathBuf,
@@ -79,6 +84,7 @@ impl Args {
             learn: LearnParams {
                 alpha: self.alpha,
                 seed: self.seed,
+                semantics: self.coverage,
                 ..Default::default()
             },
             ..Default::default()

@@ -40,6 +40,11 @@ pub struct Args {
     /// The least noise probability of any learned rule or default rule, in [0, 1).
     #[arg(long, default_value_t = NOISE_FLOOR)]
     pub noise_floor: f64,
+    /// What an outcome explains: `pasula` (its literals hold afterwards, also where they
+    /// already held) or `changes` (it made them true; outcomes that cannot change
+    /// anything in a state are no option there). README "Coverage semantics".
+    #[arg(long, default_value = "pasula", value_parser = parse::coverage)]
+    pub coverage: crate::logic::Semantics,
     /// How the search prices the default rule's experiences: `fitted`, `prada`, or
     /// `auto` (chosen with alpha by held-out likelihood; needs `--alpha auto`).
     #[arg(long, default_value = "auto", value_parser = default_cost)]
@@ -118,6 +123,7 @@ impl Args {
             max_refs: self.max_refs,
             explain_budget: self.explain_budget.0,
             seed: self.seed,
+            semantics: self.coverage,
             ..LearnParams::learn_rules()
         };
         let auto = self.alpha.0.is_none().then(|| {

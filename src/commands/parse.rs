@@ -44,6 +44,11 @@ pub(super) fn final_models(s: &str) -> Result<FinalModels, String> {
         .ok_or_else(|| format!("unknown final models `{s}`; use `nearest` or `members`"))
 }
 
+pub(super) fn coverage(s: &str) -> Result<crate::logic::Semantics, String> {
+    crate::logic::Semantics::from_name(s)
+        .ok_or_else(|| format!("unknown coverage semantics `{s}`; use `pasula` or `changes`"))
+}
+
 pub(super) fn eff(s: &str) -> Result<EffMode, String> {
     EffMode::parse(s).ok_or_else(|| format!("unknown penalty `{s}`; use `specialise` or `printed`"))
 }

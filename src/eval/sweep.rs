@@ -46,6 +46,8 @@ pub struct SweepArgs {
     pub final_models: FinalModels,
     /// Their alpha (`None`: chosen by cross-validation).
     pub final_alpha: Option<f64>,
+    /// The outcome semantics every model is learned with.
+    pub semantics: crate::logic::Semantics,
 }
 
 /// One finished run, as stored in `DIR/runs/*.json`.
@@ -197,6 +199,7 @@ fn run_one(args: &SweepArgs, p: &Prepared, job: &Job) -> miette::Result<RunRecor
         final_alpha: args.final_alpha,
         learn: LearnParams {
             seed: job.init,
+            semantics: args.semantics,
             ..Default::default()
         },
         ..Params::default()

@@ -209,8 +209,89 @@ fn joint_search(
     }
 }
 
+/// What an outcome's literals mean: when it explains an experience, and in which
+/// states it is an option at all. A model records its semantics (`:coverage`).
+///
+/// - **Pasula** (Pasula et al. 2007, libPRADA): an outcome explains `(s, s')` when every
+///   literal holds in `s'` and every atom that changed is one of its literals; a literal
+///   that already held in `s` is satisfied vacuously, so "the box stops blocking"
+///   explains a push of a box that blocked nothing. Every outcome is an option in every
+///   state, and `P(s' | s) = sum_{o explains} p_o + p_noise p_min`.
+/// - **Changes**: an outcome explains `(s, s')` only when every literal was false in `s`
+///   and is true in `s'`, and nothing else changed: its literals are exactly the change.
+///   The empty outcome explains exactly the experiences where nothing changed. An
+///   outcome is an option in `s` only when all its literals are false there (elsewhere
+///   it could change nothing), and the options renormalise:
+///   `P(s' | s) = (sum_{o explains} p_o + p_noise p_min) / (sum_{o option in s} p_o + p_noise)`.
+///   The learner's likelihood, the scorer, the sampler, the planners and the PPDDL
+///   export all use this one distribution.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Semantics {
+    #[default]
+    Pasula,
+    Changes,
+}
+
+impl Semantics {
+    /// Every semantics, in the order its names are listed in help texts.
+    pub const ALL: [Semantics; 2] = [Semantics::Pasula, Semantics::Changes];
+
+    /// The name a model file writes (`:coverage pasula`, `:coverage changes`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Semantics::Pasula => "pasula",
+            Semantics::Changes => "changes",
+        }
+    }
+
+    /// The semantics a model file's name stands for.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Semantics::ALL.into_iter().find(|s| s.name() == name)
+    }
+
+    /// Whether the outcome `changes` turns `ex.before` into `ex.after` under `sub`.
+    pub fn explains(self, changes: &[Lit], ex: &Example, sub: &[ObjId]) -> bool {
+        match self {
+            Semantics::Pasula => outcome_explains(changes, ex, sub),
+            Semantics::Changes => outcome_makes_change(changes, ex, sub),
+        }
+    }
+
+    /// Whether the outcome `changes` is an option in `before` under `sub`.
+    pub fn applicable(self, changes: &[Lit], before: &State, sub: &[ObjId]) -> bool {
+        match self {
+            Semantics::Pasula => true,
+            Semantics::Changes => changes.iter().all(|&l| {
+                l.ground(sub)
+                    .is_some_and(|a| before.holds(a) != l.positive())
+            }),
+        }
+    }
+}
+
+impl std::fmt::Display for Semantics {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// Change semantics' test: every literal of `changes` was false in `ex.before` and holds
+/// in `ex.after`, and no other atom changed.
+pub fn outcome_makes_change(changes: &[Lit], ex: &Example, sub: &[ObjId]) -> bool {
+    if changes.len() != ex.added.len() + ex.removed.len() {
+        return false;
+    }
+    changes.iter().all(|&l| {
+        l.ground(sub).is_some_and(|atom| {
+            let after = ex.after.holds(atom);
+            after == l.positive() && after != ex.before.holds(atom)
+        })
+    })
+}
+
 /// Whether the outcome whose changes are `changes` turns `ex.before` into `ex.after`
-/// under `sub`: every change holds afterwards and every atom that changed is one of them.
+/// under `sub` (Pasula semantics): every change holds afterwards and every atom that
+/// changed is one of them.
 pub fn outcome_explains(changes: &[Lit], ex: &Example, sub: &[ObjId]) -> bool {
     let mut explained = 0;
     for &l in changes {
@@ -236,6 +317,7 @@ mod tests {
 
     const PLANE: PredId = PredId(0);
     const BLOCKED: PredId = PredId(1);
+    const BLOCKING: PredId = PredId(9);
 
     fn ex(atoms: &[(PredId, u16)], after: &[(PredId, u16)]) -> Example {
         let s = |a: &[(PredId, u16)]| {
@@ -357,5 +439,42 @@ mod tests {
         assert!(outcome_explains(&unblock, &e2, &sub));
         assert!(outcome_explains(&[], &e2, &sub));
         assert!(!outcome_explains(&[Lit::vars(BLOCKED, &[0])], &e2, &sub));
+    }
+
+    #[test]
+    fn a_push_on_a_free_box_does_not_count_for_unblocking_under_change_semantics() {
+        // o0 is the box, o1 the door. "The box stops blocking the door":
+        let unblock = [
+            Lit::vars(BLOCKED, &[1]).negated(),
+            Lit::vars(BLOCKING, &[0]).negated(),
+        ];
+        let sub = [ObjId(0), ObjId(1)];
+        // A blocked push that freed the box counts under both semantics.
+        let freed = ex(&[(BLOCKING, 0), (BLOCKED, 1)], &[]);
+        for sem in Semantics::ALL {
+            assert!(sem.explains(&unblock, &freed, &sub), "{sem}");
+            assert!(sem.applicable(&unblock, &freed.before, &sub), "{sem}");
+            assert!(!sem.explains(&[], &freed, &sub), "{sem}");
+        }
+        // A push on a free box changes nothing: Pasula semantics counts it as a success
+        // of the unblocking outcome (both literals already hold), change semantics does
+        // not, and there the outcome is not even an option.
+        let free = ex(&[(PLANE, 1)], &[(PLANE, 1)]);
+        assert!(Semantics::Pasula.explains(&unblock, &free, &sub));
+        assert!(Semantics::Pasula.applicable(&unblock, &free.before, &sub));
+        assert!(!Semantics::Changes.explains(&unblock, &free, &sub));
+        assert!(!Semantics::Changes.applicable(&unblock, &free.before, &sub));
+        // The empty outcome explains exactly the experiences where nothing changed.
+        assert!(Semantics::Changes.explains(&[], &free, &sub));
+        assert!(Semantics::Changes.applicable(&[], &free.before, &sub));
+        // Half a change: the box stops blocking, the door stays marked blocked.
+        let half = ex(&[(BLOCKING, 0), (BLOCKED, 1)], &[(BLOCKED, 1)]);
+        for sem in Semantics::ALL {
+            assert!(!sem.explains(&unblock, &half, &sub), "{sem}");
+        }
+        assert!(Semantics::Changes.explains(&unblock[1..], &half, &sub));
+        assert_eq!(Semantics::from_name("changes"), Some(Semantics::Changes));
+        assert_eq!(Semantics::from_name("pasula"), Some(Semantics::Pasula));
+        assert_eq!(Semantics::from_name("strips"), None);
     }
 }

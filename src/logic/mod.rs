@@ -15,7 +15,10 @@ pub use atom::{GroundAtom, MAX_ARITY, parse_ground_atom};
 pub use error::LogicError;
 pub use example::Example;
 pub use literal::{Arg, Lit};
-pub use matching::{Binding, bind, bind_joint, holds_all, outcome_explains, resolve_reference};
+pub use matching::{
+    Binding, Semantics, bind, bind_joint, holds_all, outcome_explains, outcome_makes_change,
+    resolve_reference,
+};
 pub use state::State;
 pub use substitution::Substitution;
 pub use symbols::{ActionId, ObjId, PredId, Symbols};

@@ -4,9 +4,20 @@
 //! Literals are taken as independent. An instance applies with the probability that its
 //! context and restrictions hold and no other candidate satisfies a deictic restriction;
 //! a rule applies uniquely when no other rule of the action does (unique coverage); the
-//! default rule and the noise outcome leave the state as it is.
+//! default rule and the noise outcome leave the state as it is. Under change semantics
+//! an outcome is an option with the probability that all its changes are false (given
+//! the instance's context, literals independent), and the options renormalise by their
+//! expected mass (exact in a known state, where every marginal is 0 or 1).
 
 use super::ground::{GLit, GroundAction, Instance};
+
+/// The atom after an outcome with changes `ch`: what the outcome sets, else `given`.
+fn changed_to(ch: &[GLit], atom: usize, given: f64) -> f64 {
+    match ch.iter().find(|l| l.0 == atom) {
+        Some(&(_, positive)) => f64::from(u8::from(positive)),
+        None => given,
+    }
+}
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Belief(pub Vec<f64>);
@@ -70,6 +81,40 @@ impl Belief {
             .min(1.0)
     }
 
+    /// The marginal of `atom` given that `inst`'s context holds.
+    fn given(&self, inst: &Instance, atom: usize) -> f64 {
+        match inst.pre.iter().find(|l| l.0 == atom) {
+            Some(&(_, positive)) => f64::from(u8::from(positive)),
+            None => self.0.get(atom).copied().unwrap_or(0.0),
+        }
+    }
+
+    /// Under change semantics, each outcome's probability of happening given that the
+    /// instance applies (its probability times the chance that all its changes are
+    /// false, renormalised by the expected mass of the options and noise), and noise's;
+    /// with no mass at all, noise takes everything (the state stays).
+    pub fn options(&self, inst: &Instance) -> (Vec<f64>, f64) {
+        let mut q: Vec<f64> = inst
+            .outcomes
+            .iter()
+            .map(|(p, ch)| {
+                p * ch
+                    .iter()
+                    .map(|&(atom, positive)| {
+                        let g = self.given(inst, atom);
+                        if positive { 1.0 - g } else { g }
+                    })
+                    .product::<f64>()
+            })
+            .collect();
+        let mass = q.iter().sum::<f64>() + inst.noise;
+        if mass <= 0.0 {
+            return (vec![0.0; q.len()], 1.0);
+        }
+        q.iter_mut().for_each(|x| *x /= mass);
+        (q, inst.noise / mass)
+    }
+
     /// The belief after `action`.
     pub fn step(&self, action: &GroundAction) -> Belief {
         let u = self.unique_probabilities(action);
@@ -98,22 +143,27 @@ impl Belief {
                 if ui <= 0.0 {
                     continue;
                 }
-                // The atom given that the instance's context holds.
-                let given = match inst.pre.iter().find(|l| l.0 == atom) {
-                    Some(&(_, positive)) => f64::from(u8::from(positive)),
-                    None => prior,
+                let given = self.given(inst, atom);
+                let after = match inst.renormalise {
+                    false => {
+                        let mut after = inst.noise * given;
+                        for (po, ch) in &inst.outcomes {
+                            after += po * changed_to(ch, atom, given);
+                        }
+                        // Outcomes that do not sum to one (rounding) leave the rest unchanged.
+                        let mass: f64 =
+                            inst.noise + inst.outcomes.iter().map(|(p, _)| p).sum::<f64>();
+                        after + (1.0 - mass).max(0.0) * given
+                    }
+                    true => {
+                        let (options, noise) = self.options(inst);
+                        let mut after = noise * given;
+                        for (q, (_, ch)) in options.iter().zip(&inst.outcomes) {
+                            after += q * changed_to(ch, atom, given);
+                        }
+                        after
+                    }
                 };
-                let mut after = inst.noise * given;
-                for (po, ch) in &inst.outcomes {
-                    let v = match ch.iter().find(|l| l.0 == atom) {
-                        Some(&(_, positive)) => f64::from(u8::from(positive)),
-                        None => given,
-                    };
-                    after += po * v;
-                }
-                // Outcomes that do not sum to one (rounding) leave the rest unchanged.
-                let mass: f64 = inst.noise + inst.outcomes.iter().map(|(p, _)| p).sum::<f64>();
-                after += (1.0 - mass).max(0.0) * given;
                 p += ui * after;
             }
             if let Some(slot) = next.0.get_mut(atom) {

@@ -3,7 +3,8 @@
 //!
 //! `V_T(s) = max_a sum_{s'} P(s' | s, a) ([goal(s')] + discount * V_{T-1}(s'))`, with the
 //! rules' exact semantics (unique coverage, deictic references that pick out exactly one
-//! object); the noise outcome and the default rule leave the state unchanged.
+//! object, the model's outcome semantics); the noise outcome and the default rule leave
+//! the state unchanged.
 
 use std::collections::HashMap;
 
@@ -24,9 +25,10 @@ pub fn successors(rs: &RuleSet, object: ObjId, s: &State) -> Vec<(f64, State)> {
         Coverage::Default { .. } => vec![(1.0, s.clone())],
         Coverage::Rule { index, sub } => {
             let rule = &rs.rules[index];
+            let (probs, _) = rule.options(s, sub.objects(), rs.semantics);
             let mut out = Vec::new();
             let mut rest = 1.0;
-            for o in &rule.outcomes {
+            for (o, &p) in rule.outcomes.iter().zip(&probs) {
                 let mut add = Vec::new();
                 let mut del = Vec::new();
                 for l in &o.changes {
@@ -38,8 +40,8 @@ pub fn successors(rs: &RuleSet, object: ObjId, s: &State) -> Vec<(f64, State)> {
                         }
                     }
                 }
-                out.push((o.probability, s.apply(&add, &del)));
-                rest -= o.probability;
+                out.push((p, s.apply(&add, &del)));
+                rest -= p;
             }
             if rest > 1e-12 {
                 out.push((rest, s.clone()));

@@ -3,7 +3,7 @@
 
 use std::collections::HashMap;
 
-use crate::logic::{GroundAtom, Lit, ObjId};
+use crate::logic::{GroundAtom, Lit, ObjId, Semantics};
 use crate::rules::RuleSet;
 
 /// A ground literal: an atom (its index in [`Grounding::atoms`]) and its sign.
@@ -22,6 +22,9 @@ pub struct Instance {
     /// Outcomes: probability and ground changes.
     pub outcomes: Vec<(f64, Vec<GLit>)>,
     pub noise: f64,
+    /// Change semantics: an outcome is an option only where all its changes are false,
+    /// and the options renormalise ([`crate::logic::Semantics`]).
+    pub renormalise: bool,
 }
 
 /// `ck(o)`: a learned action applied to one object.
@@ -64,9 +67,17 @@ impl Grounding {
         for (ai, rs) in rule_sets.iter().enumerate() {
             for &o in graspable {
                 let mut instances = Vec::new();
+                let renormalise = rs.semantics == Semantics::Changes;
                 for (ri, rule) in rs.rules.iter().enumerate() {
                     let mut sub = vec![o];
-                    g.bind_refs(ri, rule, 0, &mut sub, objects, &mut instances);
+                    g.bind_refs(
+                        (ri, renormalise),
+                        rule,
+                        0,
+                        &mut sub,
+                        objects,
+                        &mut instances,
+                    );
                 }
                 g.actions.push(GroundAction {
                     action: ai,
@@ -90,7 +101,7 @@ impl Grounding {
 
     fn bind_refs(
         &mut self,
-        ri: usize,
+        (ri, renormalise): (usize, bool),
         rule: &crate::rules::Rule,
         depth: usize,
         sub: &mut Vec<ObjId>,
@@ -141,6 +152,7 @@ impl Grounding {
                 exclusive,
                 outcomes,
                 noise: rule.noise,
+                renormalise,
             });
             return;
         }
@@ -149,7 +161,7 @@ impl Grounding {
                 continue;
             }
             sub.push(o);
-            self.bind_refs(ri, rule, depth + 1, sub, objects, out);
+            self.bind_refs((ri, renormalise), rule, depth + 1, sub, objects, out);
             sub.pop();
         }
     }
@@ -211,6 +223,7 @@ impl Grounding {
                             exclusive: i.exclusive.iter().filter_map(|ex| keep(ex)).collect(),
                             outcomes: i.outcomes.clone(),
                             noise: i.noise,
+                            renormalise: i.renormalise,
                         })
                     })
                     .collect(),

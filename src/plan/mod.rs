@@ -65,13 +65,14 @@ impl Planner {
         let mut rule_sets = Vec::new();
         let mut names = Vec::new();
         for a in &model.actions {
-            let rs = RuleSet::from_ast(a, &mut symbols).map_err(|e| {
+            let mut rs = RuleSet::from_ast(a, &mut symbols).map_err(|e| {
                 diag(
                     "capel::plan::model",
                     format!("action `{}`: {e}", a.name.node),
                     "check the model with `capel check`",
                 )
             })?;
+            rs.semantics = model.header.semantics();
             rule_sets.push(rs);
             names.push(a.name.node.clone());
         }

@@ -4,7 +4,7 @@
 
 use std::collections::HashMap;
 
-use crate::logic::{Arg, Lit, MAX_ARITY, Symbols};
+use crate::logic::{Arg, Lit, MAX_ARITY, Semantics, Symbols};
 use crate::syntax::ast::{self, Atom, Comments, Conjunction, Literal, Term};
 use crate::syntax::{Loc, Spanned, round_distribution};
 
@@ -208,6 +208,8 @@ impl RuleSet {
             action: id,
             rules,
             default,
+            // The model's `:coverage`, which the caller sets.
+            semantics: Semantics::default(),
         })
     }
 }

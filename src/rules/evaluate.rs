@@ -165,13 +165,12 @@ pub fn experience_likelihood(
     match (covered, rs) {
         (Coverage::Rule { index, sub }, Some(r)) => {
             let rule = &r.rules[index];
-            let explained: f64 = rule
+            let explained = rule
                 .outcomes
                 .iter()
-                .filter(|o| o.explains(ex, sub.objects()))
-                .map(|o| o.probability)
-                .sum();
-            (explained + rule.noise * opts.p_min, explained > 0.0, false)
+                .any(|o| o.probability > 0.0 && o.explains(ex, sub.objects(), r.semantics));
+            let lik = rule.likelihood(ex, sub.objects(), opts.p_min, r.semantics);
+            (lik, explained, false)
         }
         _ => {
             let (no_change, noise) =

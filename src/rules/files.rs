@@ -10,7 +10,7 @@ use rand_chacha::ChaCha8Rng;
 
 use crate::experience::{Experience, read_examples};
 use crate::load::load_model;
-use crate::logic::{ActionId, Binding, Example, Symbols};
+use crate::logic::{ActionId, Binding, Example, Semantics, Symbols};
 use crate::syntax::ast::{Comments, Domain, Model, ModelHeader};
 use crate::syntax::{Diagnostics, Loc, Problem, Real, Span, Spanned};
 
@@ -104,6 +104,8 @@ pub fn learn_rules_model(args: &LearnRulesOptions<'_>) -> Result<Model, Diagnost
         name: Spanned::unspanned(name),
         header: ModelHeader {
             domain: domain.name.clone(),
+            coverage: (args.params.semantics != Semantics::Pasula)
+                .then(|| Spanned::unspanned(args.params.semantics.name().to_string())),
             data: Some(Spanned::unspanned(args.data.display().to_string())),
             strategy: Some(Spanned::unspanned("rules".to_string())),
             seed: Some(Spanned::unspanned(args.params.seed)),
@@ -145,13 +147,14 @@ fn model_rule_sets(
         .map_err(|e| problem(domain_code, e.to_string(), "fix the domain"))?;
     let mut sets = Vec::with_capacity(model.actions.len());
     for la in &model.actions {
-        let rs = RuleSet::from_ast(la, &mut symbols).map_err(|e| {
+        let mut rs = RuleSet::from_ast(la, &mut symbols).map_err(|e| {
             problem(
                 model_code,
                 format!("{}: action `{}`: {e}", path.display(), la.name.node),
                 "run `capel check` on the model",
             )
         })?;
+        rs.semantics = model.header.semantics();
         sets.push(rs);
     }
     Ok((model, symbols, sets))

@@ -9,11 +9,27 @@ const EM_MAX_ITERATIONS: usize = 300;
 const EM_TOLERANCE: f64 = 1e-10;
 
 /// The examples a rule covers, grouped by which of its outcomes explain them (bit `j`:
-/// outcome `j`); the noise outcome explains every example.
+/// outcome `j`) and which are options in their before-states (`applicable`); the noise
+/// outcome explains every example and is always an option. Under Pasula semantics every
+/// outcome is an option everywhere (`applicable = !0`); under change semantics an
+/// outcome is one only where all its literals are false, and the options renormalise:
+/// `P = (sum_{j in mask} p_j + p_noise p_min) / (sum_{j in applicable} p_j + p_noise)`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Pattern {
     pub mask: u64,
+    pub applicable: u64,
     pub weight: f64,
+}
+
+impl Pattern {
+    /// A pattern in which every outcome is an option (Pasula semantics).
+    pub fn new(mask: u64, weight: f64) -> Self {
+        Pattern {
+            mask,
+            applicable: !0,
+            weight,
+        }
+    }
 }
 
 /// The weighted log-likelihood of `patterns` under outcome probabilities `probs` and
@@ -206,7 +222,7 @@ mod tests {
     use super::*;
 
     fn pat(mask: u64, weight: f64) -> Pattern {
-        Pattern { mask, weight }
+        Pattern::new(mask, weight)
     }
 
     #[test]

@@ -1,6 +1,6 @@
 //! An outcome: the literals a rule's action makes true (or false), with its probability.
 
-use crate::logic::{Example, Lit, ObjId, outcome_explains};
+use crate::logic::{Example, Lit, ObjId, Semantics, State};
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Outcome {
@@ -20,8 +20,13 @@ impl Outcome {
     }
 
     /// Whether this outcome turns the example's before-state into its after-state.
-    pub fn explains(&self, ex: &Example, sub: &[ObjId]) -> bool {
-        outcome_explains(&self.changes, ex, sub)
+    pub fn explains(&self, ex: &Example, sub: &[ObjId], sem: Semantics) -> bool {
+        sem.explains(&self.changes, ex, sub)
+    }
+
+    /// Whether this outcome is an option in `before` (always, under Pasula semantics).
+    pub fn applicable(&self, before: &State, sub: &[ObjId], sem: Semantics) -> bool {
+        sem.applicable(&self.changes, before, sub)
     }
 
     /// No literal appears with both signs in the union of two outcomes.

@@ -2,7 +2,8 @@
 //! plus the noise outcome.
 
 use crate::logic::{
-    ActionId, Binding, Example, Lit, ObjId, Substitution, bind, bind_joint, holds_all,
+    ActionId, Binding, Example, Lit, ObjId, Semantics, State, Substitution, bind, bind_joint,
+    holds_all,
 };
 
 use super::fit::{MAX_OUTCOMES, Pattern, fit_mixture};
@@ -101,38 +102,100 @@ impl Rule {
     }
 
     /// `P(s' | s, a)` for a covered example: the probabilities of every outcome that
-    /// explains it, plus `noise * p_min`.
-    pub fn likelihood(&self, ex: &Example, sub: &[ObjId], p_min: f64) -> f64 {
-        let explained: f64 = self
-            .outcomes
-            .iter()
-            .filter(|o| o.explains(ex, sub))
-            .map(|o| o.probability)
-            .sum();
-        explained + self.noise * p_min
+    /// explains it, plus `noise * p_min`; under change semantics divided by the mass of
+    /// the outcomes that are options in `s` (and noise), see [`Semantics`].
+    pub fn likelihood(&self, ex: &Example, sub: &[ObjId], p_min: f64, sem: Semantics) -> f64 {
+        let mut explained = 0.0;
+        let mut options = self.noise;
+        for o in &self.outcomes {
+            if sem == Semantics::Changes {
+                if !o.applicable(&ex.before, sub, sem) {
+                    continue;
+                }
+                options += o.probability;
+            }
+            if o.explains(ex, sub, sem) {
+                explained += o.probability;
+            }
+        }
+        let p = explained + self.noise * p_min;
+        match sem {
+            Semantics::Pasula => p,
+            Semantics::Changes if options > 0.0 => p / options,
+            // No outcome can happen and noise has no mass: the state stays as it is.
+            Semantics::Changes => f64::from(u8::from(ex.is_void())),
+        }
+    }
+
+    /// Each outcome's probability in `before`, and the noise outcome's: under change
+    /// semantics the options renormalised (0 for an outcome that is no option); when
+    /// nothing is an option, all mass on noise, which leaves the state as it is.
+    pub fn options(&self, before: &State, sub: &[ObjId], sem: Semantics) -> (Vec<f64>, f64) {
+        let mut probs: Vec<f64> = self.outcomes.iter().map(|o| o.probability).collect();
+        if sem == Semantics::Pasula {
+            return (probs, self.noise);
+        }
+        for (p, o) in probs.iter_mut().zip(&self.outcomes) {
+            if !o.applicable(before, sub, sem) {
+                *p = 0.0;
+            }
+        }
+        let mass = probs.iter().sum::<f64>() + self.noise;
+        if mass <= 0.0 {
+            return (probs, 1.0);
+        }
+        probs.iter_mut().for_each(|p| *p /= mass);
+        (probs, self.noise / mass)
     }
 
     /// Which outcomes explain the example, as a bit mask.
-    pub fn outcome_mask(&self, ex: &Example, sub: &[ObjId]) -> u64 {
+    pub fn outcome_mask(&self, ex: &Example, sub: &[ObjId], sem: Semantics) -> u64 {
         self.outcomes
             .iter()
             .take(MAX_OUTCOMES)
             .enumerate()
-            .filter(|(_, o)| o.explains(ex, sub))
+            .filter(|(_, o)| o.explains(ex, sub, sem))
             .fold(0, |m, (j, _)| m | 1 << j)
+    }
+
+    /// Which outcomes are options in `before`, as a bit mask (all under Pasula).
+    pub fn applicable_mask(&self, before: &State, sub: &[ObjId], sem: Semantics) -> u64 {
+        if sem == Semantics::Pasula {
+            return !0;
+        }
+        self.outcomes
+            .iter()
+            .take(MAX_OUTCOMES)
+            .enumerate()
+            .filter(|(_, o)| o.applicable(before, sub, sem))
+            .fold(0, |m, (j, _)| m | 1 << j)
+    }
+
+    /// The examples' patterns (which outcomes explain, which are options).
+    pub fn patterns(&self, covered: &[(&Example, &[ObjId], f64)], sem: Semantics) -> Vec<Pattern> {
+        let mut patterns: Vec<Pattern> = Vec::new();
+        for &(ex, sub, w) in covered {
+            let mask = self.outcome_mask(ex, sub, sem);
+            let applicable = self.applicable_mask(&ex.before, sub, sem);
+            match patterns
+                .iter_mut()
+                .find(|p| p.mask == mask && p.applicable == applicable)
+            {
+                Some(p) => p.weight += w,
+                None => patterns.push(Pattern {
+                    mask,
+                    applicable,
+                    weight: w,
+                }),
+            }
+        }
+        patterns
     }
 
     /// Refits the outcome probabilities (outcomes unchanged) to the weighted examples,
     /// each with the substitution under which this rule covers it.
-    pub fn refit(&mut self, covered: &[(&Example, &[ObjId], f64)], p_min: f64) {
-        let mut patterns: Vec<Pattern> = Vec::new();
-        for &(ex, sub, w) in covered {
-            let mask = self.outcome_mask(ex, sub);
-            match patterns.iter_mut().find(|p| p.mask == mask) {
-                Some(p) => p.weight += w,
-                None => patterns.push(Pattern { mask, weight: w }),
-            }
-        }
+    pub fn refit(&mut self, covered: &[(&Example, &[ObjId], f64)], p_min: f64, sem: Semantics) {
+        let patterns = self.patterns(covered, sem);
         let (probs, noise) = fit_mixture(&patterns, self.outcomes.len(), p_min);
         for (o, p) in self.outcomes.iter_mut().zip(probs) {
             o.probability = p;

@@ -1,7 +1,7 @@
 //! A rule set for one action symbol: its rules and the default rule, which takes every
 //! example that no rule, or more than one, covers (unique coverage).
 
-use crate::logic::{ActionId, Binding, Example, Substitution};
+use crate::logic::{ActionId, Binding, Example, ObjId, Semantics, Substitution};
 
 use super::rule::Rule;
 use super::score::{DefaultCost, NOISE_FLOOR, Score, ScoreParams};
@@ -117,6 +117,8 @@ pub struct RuleSet {
     pub action: ActionId,
     pub rules: Vec<Rule>,
     pub default: DefaultRule,
+    /// What the outcomes mean: the model's `:coverage`.
+    pub semantics: Semantics,
 }
 
 impl RuleSet {
@@ -126,6 +128,7 @@ impl RuleSet {
             action,
             rules: Vec::new(),
             default: DefaultRule::default(),
+            semantics: Semantics::default(),
         }
     }
 
@@ -151,7 +154,9 @@ impl RuleSet {
     /// `P(s' | s, a)` under the covering rule (or the default rule).
     pub fn likelihood(&self, ex: &Example, p_min: f64) -> f64 {
         match self.coverage(ex) {
-            Coverage::Rule { index, sub } => self.rules[index].likelihood(ex, sub.objects(), p_min),
+            Coverage::Rule { index, sub } => {
+                self.rules[index].likelihood(ex, sub.objects(), p_min, self.semantics)
+            }
             Coverage::Default { .. } => self.default.likelihood(ex, p_min),
         }
     }
@@ -185,7 +190,7 @@ impl RuleSet {
             match self.coverage(ex) {
                 Coverage::Rule { index, sub } => {
                     ll += w * self.rules[index]
-                        .likelihood(ex, sub.objects(), params.p_min)
+                        .likelihood(ex, sub.objects(), params.p_min, self.semantics)
                         .ln();
                 }
                 Coverage::Default { .. } if ex.is_void() => void += w,
@@ -230,9 +235,9 @@ impl RuleSet {
             }
         }
         for (rule, cov) in self.rules.iter_mut().zip(&covered) {
-            let items: Vec<(&Example, &[crate::logic::ObjId], f64)> =
+            let items: Vec<(&Example, &[ObjId], f64)> =
                 cov.iter().map(|(e, s, w)| (*e, s.objects(), *w)).collect();
-            rule.refit(&items, p_min);
+            rule.refit(&items, p_min, self.semantics);
         }
         self.default = DefaultRule::fit(void, changed, p_min);
     }

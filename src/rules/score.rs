@@ -17,6 +17,8 @@
 //! otherwise give probability 0 to any change it has not seen, and one such held-out
 //! experience makes the likelihood of a whole data set 0.
 
+use crate::logic::Semantics;
+
 /// CAPEL's regularisation weight (paper Sec. VII-2).
 pub const DEFAULT_ALPHA: f64 = 1e-5;
 
@@ -64,6 +66,8 @@ pub struct ScoreParams {
     pub noise_floor: f64,
     /// How the default rule's examples are priced while learning.
     pub default_cost: DefaultCost,
+    /// What an outcome explains, and where it is an option.
+    pub semantics: Semantics,
 }
 
 impl Default for ScoreParams {
@@ -73,6 +77,7 @@ impl Default for ScoreParams {
             p_min: DEFAULT_P_MIN,
             noise_floor: NOISE_FLOOR,
             default_cost: DefaultCost::Fitted,
+            semantics: Semantics::Pasula,
         }
     }
 }

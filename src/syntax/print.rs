@@ -322,6 +322,9 @@ impl Printer {
         self.line(0, format!("(model {}", m.name.node));
         let h = &m.header;
         self.line(2, format!(":domain {}", h.domain.node));
+        if let Some(x) = &h.coverage {
+            self.line(2, format!(":coverage {}", x.node));
+        }
         if let Some(x) = &h.data {
             self.line(2, format!(":data \"{}\"", x.node));
         }

@@ -31,6 +31,7 @@ fn args(out: &Path) -> SweepArgs {
         planning_reps: 2,
         final_models: capel::cluster::FinalModels::Nearest,
         final_alpha: Some(1e-5),
+        semantics: capel::logic::Semantics::Pasula,
     }
 }
 

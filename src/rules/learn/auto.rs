@@ -76,7 +76,10 @@ pub fn learn_rule_set_auto(
 ) -> AutoReport {
     let mut shared = learn_rule_sets_auto(examples, weights, &[action], symbols, params, search);
     let report = shared.reports.pop().unwrap_or_else(|| LearnReport {
-        rule_set: crate::rules::RuleSet::new(action),
+        rule_set: crate::rules::RuleSet {
+            semantics: params.semantics,
+            ..crate::rules::RuleSet::new(action)
+        },
         score: crate::rules::Score::new(0.0, 0, params.alpha),
         trace: Vec::new(),
         initial_score: 0.0,
@@ -317,7 +320,7 @@ fn held_out_ll(
         let lik = match (count, hit) {
             (1, Some(j)) => {
                 let sub = ws.table(rules[j].t).sub(i);
-                built[j].likelihood(ex, sub, p_min)
+                built[j].likelihood(ex, sub, p_min, ws.params.semantics)
             }
             _ => default.likelihood(ex, p_min),
         };

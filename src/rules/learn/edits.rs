@@ -27,7 +27,7 @@
 
 use std::collections::{BTreeMap, HashMap};
 
-use crate::logic::{Example, Lit, ObjId, outcome_explains};
+use crate::logic::{Example, Lit, ObjId, Semantics};
 use crate::rules::fit::{MAX_OUTCOMES, Pattern, fit_mixture, mixture_log_likelihood};
 use crate::rules::outcome::Outcome;
 use crate::rules::rule::Rule;
@@ -62,19 +62,26 @@ pub fn coverage_groups(examples: &[Example]) -> Vec<usize> {
 enum Cover {
     /// The default rule: no rule covers it, or several do (`ambiguous`).
     Default { ambiguous: bool },
-    /// Exactly one rule, under `sub`, explained by the outcomes in `mask`.
+    /// Exactly one rule, under `sub`, explained by the outcomes in `mask`, with the
+    /// outcomes in `applicable` its options.
     One {
         rule: usize,
         sub: Vec<ObjId>,
-        mask: u64,
+        mask: Key,
     },
 }
+
+/// An example's pattern under a rule: which outcomes explain it, which are options.
+type Key = (u64, u64);
 
 fn cover_of(rs: &RuleSet, ex: &Example) -> Cover {
     match rs.coverage(ex) {
         Coverage::Rule { index, sub } => Cover::One {
             rule: index,
-            mask: rs.rules[index].outcome_mask(ex, sub.objects()),
+            mask: (
+                rs.rules[index].outcome_mask(ex, sub.objects(), rs.semantics),
+                rs.rules[index].applicable_mask(&ex.before, sub.objects(), rs.semantics),
+            ),
             sub: sub.0,
         },
         Coverage::Default { ambiguous } => Cover::Default { ambiguous },
@@ -87,25 +94,29 @@ struct Entry {
     /// A member of the entry (they share before-state, arguments and change).
     rep: usize,
     sub: Vec<ObjId>,
-    mask: u64,
+    mask: Key,
     weight: f64,
 }
 
 /// A rule's covered weight by outcome pattern, and its members by group and change.
 #[derive(Clone, Debug, Default)]
 struct RuleStats {
-    patterns: BTreeMap<u64, f64>,
+    patterns: BTreeMap<Key, f64>,
     entries: BTreeMap<(usize, Option<Vec<Lit>>), Entry>,
     outcomes: usize,
     ll: f64,
 }
 
 /// The weighted log-likelihood of patterns after refitting (`k` outcomes + noise).
-fn refit_ll(patterns: &BTreeMap<u64, f64>, k: usize, p_min: f64) -> f64 {
+fn refit_ll(patterns: &BTreeMap<Key, f64>, k: usize, p_min: f64) -> f64 {
     let pats: Vec<Pattern> = patterns
         .iter()
         .filter(|(_, w)| **w > 1e-12)
-        .map(|(&mask, &weight)| Pattern { mask, weight })
+        .map(|(&(mask, applicable), &weight)| Pattern {
+            mask,
+            applicable,
+            weight,
+        })
         .collect();
     if pats.is_empty() {
         return 0.0;
@@ -119,14 +130,30 @@ fn default_ll(void: f64, changed: f64, p_min: f64) -> f64 {
     DefaultRule::fit(void, changed, p_min).log_likelihood(void, changed, p_min)
 }
 
-/// Which of `outcomes` explain `ex` under `sub`, as a mask.
-fn mask_over(outcomes: &[Vec<Lit>], ex: &Example, sub: &[ObjId]) -> u64 {
-    outcomes
-        .iter()
-        .take(MAX_OUTCOMES)
-        .enumerate()
-        .filter(|(_, o)| outcome_explains(o, ex, sub))
-        .fold(0, |m, (j, _)| m | 1 << j)
+/// Which of `outcomes` explain `ex` under `sub`, and which are options.
+fn mask_over(outcomes: &[Vec<Lit>], ex: &Example, sub: &[ObjId], sem: Semantics) -> Key {
+    let bits = |f: &dyn Fn(&[Lit]) -> bool| {
+        outcomes
+            .iter()
+            .take(MAX_OUTCOMES)
+            .enumerate()
+            .filter(|(_, o)| f(o))
+            .fold(0, |m, (j, _)| m | 1 << j)
+    };
+    let applicable = match sem {
+        Semantics::Pasula => !0,
+        Semantics::Changes => bits(&|o| sem.applicable(o, &ex.before, sub)),
+    };
+    (bits(&|o| sem.explains(o, ex, sub)), applicable)
+}
+
+/// `key` with outcome `bit` added: explaining where `explains`, an option where
+/// `option` (every outcome is one under Pasula semantics).
+fn with_outcome(key: Key, bit: u64, explains: bool, option: bool) -> Key {
+    (
+        key.0 | if explains { bit } else { 0 },
+        key.1 | if option { bit } else { 0 },
+    )
 }
 
 /// A rule set indexed by its members' coverage, ready for pricing edits.
@@ -363,7 +390,7 @@ impl<'a> Indexed<'a> {
             ..Reach::default()
         };
         let mut joined: BTreeMap<(usize, Option<Vec<Lit>>), Entry> = BTreeMap::new();
-        let mut losing: BTreeMap<usize, BTreeMap<u64, f64>> = BTreeMap::new();
+        let mut losing: BTreeMap<usize, BTreeMap<Key, f64>> = BTreeMap::new();
         for (&group, positions) in &self.groups {
             let first = &pool.examples[self.members[positions[0]]];
             let Some(sub) = candidate.bind(first) else {
@@ -387,7 +414,7 @@ impl<'a> Indexed<'a> {
                             .or_insert_with(|| Entry {
                                 rep: e,
                                 sub: sub.0.clone(),
-                                mask: 0,
+                                mask: (0, 0),
                                 weight: 0.0,
                             })
                             .weight += w;
@@ -419,9 +446,9 @@ impl<'a> Indexed<'a> {
             .map(|mut entry| {
                 let ex = &pool.examples[entry.rep];
                 entry.mask = if replaces.is_none() {
-                    mask_over(&r.outcomes, ex, &entry.sub)
+                    mask_over(&r.outcomes, ex, &entry.sub, self.rule_set.semantics)
                 } else {
-                    candidate.outcome_mask(ex, &entry.sub)
+                    rule_key(candidate, ex, &entry.sub, self.rule_set.semantics)
                 };
                 entry
             })
@@ -451,19 +478,26 @@ impl<'a> Indexed<'a> {
                     addition: Addition::Refit { rule },
                     cost: -(refit_ll(&pats, st.outcomes, p_min) - st.ll),
                 });
-                if mask == 0
+                if mask.0 == 0
                     && st.outcomes < MAX_OUTCOMES
                     && let Some(change) = lifted_change(ex, &sub)
                 {
+                    let sem = self.rule_set.semantics;
                     let bit = 1u64 << st.outcomes;
-                    let mut pats: BTreeMap<u64, f64> = BTreeMap::new();
+                    let mut pats: BTreeMap<Key, f64> = BTreeMap::new();
                     for entry in st.entries.values() {
-                        let explained =
-                            outcome_explains(&change, &pool.examples[entry.rep], &entry.sub);
-                        let m = entry.mask | if explained { bit } else { 0 };
+                        let other = &pool.examples[entry.rep];
+                        let m = with_outcome(
+                            entry.mask,
+                            bit,
+                            sem.explains(&change, other, &entry.sub),
+                            sem.applicable(&change, &other.before, &entry.sub),
+                        );
                         *pats.entry(m).or_insert(0.0) += entry.weight;
                     }
-                    *pats.entry(bit).or_insert(0.0) += w;
+                    *pats
+                        .entry(with_outcome(mask, bit, true, true))
+                        .or_insert(0.0) += w;
                     let cost = -(refit_ll(&pats, st.outcomes + 1, p_min) - st.ll);
                     out.push(Priced {
                         addition: Addition::NewOutcome { rule, change },
@@ -505,7 +539,9 @@ impl<'a> Indexed<'a> {
                             for entry in &reach.joined {
                                 *pats.entry(entry.mask).or_insert(0.0) += entry.weight;
                             }
-                            *pats.entry(rule.outcome_mask(ex, &reach.sub)).or_insert(0.0) += w;
+                            *pats
+                                .entry(rule_key(rule, ex, &reach.sub, self.rule_set.semantics))
+                                .or_insert(0.0) += w;
                             (
                                 refit_ll(&pats, st.outcomes, p_min) - st.ll,
                                 -(*dropped as f64),
@@ -528,22 +564,23 @@ impl<'a> Indexed<'a> {
         let outcomes = new_rule_outcomes(reach, ex);
         let extra = outcomes.len() > reach.outcomes.len() && reach.outcomes.len() < MAX_OUTCOMES;
         let bit = 1u64 << reach.outcomes.len().min(MAX_OUTCOMES - 1);
-        let mut pats: BTreeMap<u64, f64> = BTreeMap::new();
+        let sem = self.rule_set.semantics;
+        let mut pats: BTreeMap<Key, f64> = BTreeMap::new();
         for entry in &reach.joined {
             let mut m = entry.mask;
-            if extra
-                && outcome_explains(
-                    &outcomes[reach.outcomes.len()],
-                    &pool.examples[entry.rep],
-                    &entry.sub,
-                )
-            {
-                m |= bit;
+            if extra {
+                let (new, other) = (&outcomes[reach.outcomes.len()], &pool.examples[entry.rep]);
+                m = with_outcome(
+                    m,
+                    bit,
+                    sem.explains(new, other, &entry.sub),
+                    sem.applicable(new, &other.before, &entry.sub),
+                );
             }
             *pats.entry(m).or_insert(0.0) += entry.weight;
         }
         *pats
-            .entry(mask_over(&outcomes, ex, &reach.sub))
+            .entry(mask_over(&outcomes, ex, &reach.sub, sem))
             .or_insert(0.0) += w;
         refit_ll(&pats, outcomes.len(), self.p_min)
     }
@@ -577,6 +614,14 @@ impl<'a> Indexed<'a> {
         }
         rs
     }
+}
+
+/// `rule`'s pattern for `ex` under `sub`.
+fn rule_key(rule: &Rule, ex: &Example, sub: &[ObjId], sem: Semantics) -> Key {
+    (
+        rule.outcome_mask(ex, sub, sem),
+        rule.applicable_mask(&ex.before, sub, sem),
+    )
 }
 
 /// A new rule's outcomes: the joined members' distinct changes, then `ex`'s when new.

@@ -37,7 +37,7 @@ mod outcomes;
 mod search;
 mod workspace;
 
-use crate::logic::{ActionId, Example, ObjId, Symbols};
+use crate::logic::{ActionId, Example, ObjId, Semantics, Symbols};
 
 use super::rule::Rule;
 use super::rule_set::RuleSet;
@@ -82,6 +82,8 @@ pub struct LearnParams {
     /// `usize::MAX`, because at its alpha of 1e-5 the many near-ties between rules fall
     /// otherwise in 25 of 425 sweep runs.
     pub explain_budget: usize,
+    /// What an outcome explains, and where it is an option ([`Semantics`]).
+    pub semantics: Semantics,
 }
 
 impl Default for LearnParams {
@@ -96,6 +98,7 @@ impl Default for LearnParams {
             max_steps: 200,
             retrim_unused_refs: false,
             explain_budget: usize::MAX,
+            semantics: Semantics::Pasula,
         }
     }
 }
@@ -117,6 +120,7 @@ impl LearnParams {
             p_min: self.p_min,
             noise_floor: self.noise_floor,
             default_cost: self.default_cost,
+            semantics: self.semantics,
         }
     }
 }
@@ -204,6 +208,7 @@ fn learn_in(
             action,
             rules,
             default,
+            semantics: ws.params.semantics,
         },
         score,
         trace: found.trace,

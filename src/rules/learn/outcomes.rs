@@ -4,7 +4,7 @@
 
 use std::collections::BTreeMap;
 
-use crate::logic::{Example, Lit, ObjId, outcome_explains};
+use crate::logic::{Example, Lit, ObjId, Semantics, outcome_explains};
 use crate::rules::fit::{MAX_OUTCOMES, Pattern, fit_mixture_floor, mixture_log_likelihood};
 use crate::rules::outcome::Outcome;
 use crate::rules::score::ScoreParams;
@@ -56,14 +56,17 @@ type Mixture = (Vec<f64>, f64);
 /// REMOVE or ADD that changes no example's mask, a coverage with the same groups).
 #[derive(Default)]
 pub(crate) struct MixtureMemo {
-    fits: FxMap<Vec<(u64, u64)>, Mixture>,
+    fits: FxMap<Vec<(u64, u64, u64)>, Mixture>,
 }
 
 impl MixtureMemo {
     /// [`fit_mixture_floor`] of `pats` with `k` outcomes, remembered. Outcomes in no
     /// pattern get probability 0 whatever `k` is, so the key leaves `k` out.
     fn fit(&mut self, pats: &[Pattern], k: usize, params: &ScoreParams) -> (Vec<f64>, f64) {
-        let key: Vec<(u64, u64)> = pats.iter().map(|p| (p.mask, p.weight.to_bits())).collect();
+        let key: Vec<(u64, u64, u64)> = pats
+            .iter()
+            .map(|p| (p.mask, p.applicable, p.weight.to_bits()))
+            .collect();
         let (probs, noise) = self.fits.entry(key).or_insert_with(|| {
             let width = pats
                 .iter()
@@ -205,6 +208,9 @@ fn induce_with(
         })
         .collect();
 
+    if params.semantics == Semantics::Changes {
+        return induce_changes(&rows, outcomes, params, memo);
+    }
     let groups = outcomes.clone();
     let explainer = match source {
         Some((ws, t, examples, set)) => {
@@ -375,6 +381,117 @@ fn induce_with(
     }
 }
 
+/// Outcome induction under change semantics: an outcome explains exactly the rows
+/// whose lifted change it is, so the candidates are the distinct changes (`outcomes`,
+/// the rows' groups) and a union of two explains nothing; ADD never helps and only
+/// REMOVE runs, greedily, while it raises the score by more than the margin. A row's
+/// outcome options are the changes whose literals are all false in its before-state.
+fn induce_changes(
+    rows: &[Row<'_>],
+    outcomes: Vec<Vec<Lit>>,
+    params: &ScoreParams,
+    memo: &mut MixtureMemo,
+) -> Fit {
+    let sem = params.semantics;
+    // Rows summed by (explaining outcome, options), in row order.
+    let mut classes: Vec<Pattern> = Vec::new();
+    for r in rows {
+        let mask = r.group.map_or(0, |g| 1u64 << g);
+        let applicable = outcomes
+            .iter()
+            .enumerate()
+            .filter(|(_, o)| sem.applicable(o, &r.ex.before, r.sub))
+            .fold(0u64, |m, (j, _)| m | 1 << j);
+        match classes
+            .iter_mut()
+            .find(|c| c.mask == mask && c.applicable == applicable)
+        {
+            Some(c) => c.weight += r.weight,
+            None => classes.push(Pattern {
+                mask,
+                applicable,
+                weight: 0.0 + r.weight,
+            }),
+        }
+    }
+    let under = |active: u64| {
+        let mut agg: Vec<Pattern> = Vec::new();
+        for c in &classes {
+            let (mask, applicable) = (c.mask & active, c.applicable & active);
+            match agg
+                .iter_mut()
+                .find(|p| p.mask == mask && p.applicable == applicable)
+            {
+                Some(p) => p.weight += c.weight,
+                None => agg.push(Pattern {
+                    mask,
+                    applicable,
+                    weight: 0.0 + c.weight,
+                }),
+            }
+        }
+        agg.sort_unstable_by_key(|p| (p.mask, p.applicable));
+        agg
+    };
+    let mut active: u64 = if outcomes.len() >= 64 {
+        !0
+    } else {
+        (1u64 << outcomes.len()) - 1
+    };
+    let alpha = params.alpha;
+    let (mut probs, mut noise, mut ll, mut lits) =
+        evaluate_patterns(under(active), active, &outcomes, params, memo);
+    let mut range = (f64::NEG_INFINITY, f64::INFINITY);
+    if outcomes.len() <= MAX_SEARCH_OUTCOMES && outcomes.len() >= 2 {
+        loop {
+            let score = ll - alpha * lits;
+            let mut trials: Vec<(f64, f64)> = Vec::new();
+            let mut best: Option<(f64, usize, usize)> = None;
+            for j in (0..outcomes.len()).filter(|&j| active >> j & 1 == 1) {
+                let trial = active & !(1 << j);
+                let (_, _, tl, tk) =
+                    evaluate_patterns(under(trial), trial, &outcomes, params, memo);
+                let s = tl - alpha * tk;
+                if s > score + EPS && best.is_none_or(|b| s > b.0) {
+                    best = Some((s, trials.len(), j));
+                }
+                trials.push((tl, tk));
+            }
+            narrow(&mut range, alpha, (ll, lits), &trials, best.map(|b| b.1));
+            let Some((_, _, j)) = best else { break };
+            active &= !(1 << j);
+            (probs, noise, ll, lits) =
+                evaluate_patterns(under(active), active, &outcomes, params, memo);
+        }
+    }
+    let mut out: Vec<Outcome> = outcomes
+        .into_iter()
+        .enumerate()
+        .filter(|&(j, _)| active >> j & 1 == 1 && probs[j] > 0.0)
+        .map(|(j, c)| Outcome {
+            changes: c,
+            probability: probs[j],
+        })
+        .collect();
+    out.sort_by(|a, b| a.changes.cmp(&b.changes));
+    let (mut void, mut changed) = (0.0, 0.0);
+    for r in rows {
+        if r.ex.is_void() {
+            void += r.weight;
+        } else {
+            changed += r.weight;
+        }
+    }
+    Fit {
+        outcomes: out,
+        noise,
+        ll,
+        void,
+        changed,
+        alpha_range: range,
+    }
+}
+
 /// Narrows `range` to the alphas under which one step of the outcome search decides as
 /// it did at `alpha`: the chosen trial (index `chosen`) beats every other trial and the
 /// current outcomes by the search's margin, or, with none chosen, no trial beats the
@@ -518,6 +635,7 @@ fn sum_by_mask(items: impl Iterator<Item = (u64, f64)>, active: u64) -> Vec<Patt
             Some(p) => p.weight += w,
             None => agg.push(Pattern {
                 mask,
+                applicable: !0,
                 weight: 0.0 + w,
             }),
         }
@@ -600,12 +718,14 @@ impl Sums {
                         .map_or(0.0, |m| moved[m].weight);
                     (c.weight > gone).then_some(Pattern {
                         mask: c.mask,
+                        applicable: !0,
                         weight: c.weight - gone,
                     })
                 })
                 .collect();
             out.extend(moved.iter().map(|m| Pattern {
                 mask: m.mask | 1 << j,
+                applicable: !0,
                 weight: m.weight,
             }));
             out.sort_unstable_by_key(|p| p.mask);

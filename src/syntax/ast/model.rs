@@ -33,6 +33,9 @@ pub struct Model {
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct ModelHeader {
     pub domain: Ident,
+    /// What the outcomes mean (`pasula` or `changes`, [`crate::logic::Semantics`]);
+    /// a model without it reads as `pasula`.
+    pub coverage: Option<Ident>,
     /// The experience file the model was learned from.
     pub data: Option<Spanned<String>>,
     /// `capel-simul`, `act-eff`, `eff-act`, `action-only`, `effect-only`, `random`, or
@@ -135,6 +138,17 @@ pub enum OutcomeEffect {
 pub struct DefaultRuleDecl {
     pub outcomes: Vec<OutcomeDecl>,
     pub loc: Loc,
+}
+
+impl ModelHeader {
+    /// The semantics `:coverage` names; Pasula's when it is absent (or unknown: the
+    /// checker reports that).
+    pub fn semantics(&self) -> crate::logic::Semantics {
+        self.coverage
+            .as_ref()
+            .and_then(|c| crate::logic::Semantics::from_name(&c.node))
+            .unwrap_or_default()
+    }
 }
 
 impl RuleDecl {

@@ -14,6 +14,7 @@ use crate::syntax::span::{Loc, Span, Spanned};
 
 const MODEL_KEYS: &[&str] = &[
     ":domain",
+    ":coverage",
     ":data",
     ":strategy",
     ":k",
@@ -60,6 +61,7 @@ impl Builder {
                 );
                 Ident::default()
             }),
+            coverage: self.p_name(&mut props, ":coverage"),
             data: self.p_string(&mut props, ":data"),
             strategy: self.p_name(&mut props, ":strategy"),
             k: self.p_int(&mut props, ":k"),
