@@ -134,6 +134,12 @@ fn header(d: &mut ModelDiff, a: &Model, b: &Model) {
     };
     let fields = [
         (":domain", ha.domain.node.clone(), hb.domain.node.clone()),
+        // By meaning: a model without `:coverage` is a Pasula model.
+        (
+            ":coverage",
+            ha.semantics().name().to_string(),
+            hb.semantics().name().to_string(),
+        ),
         (":strategy", name(&ha.strategy), name(&hb.strategy)),
         (":k", int(&ha.k), int(&hb.k)),
         (":seed", int(&ha.seed), int(&hb.seed)),

@@ -510,6 +510,12 @@ fn ranges(numbers: &[usize]) -> String {
 pub fn model_to_prada(model: &Model) -> Result<(String, Vec<String>), LibpradaError> {
     let model = canonical_model(model);
     let mut notes = Vec::new();
+    if model.header.semantics() == crate::logic::Semantics::Changes {
+        notes.push(
+            "the model has change semantics (`:coverage changes`); libPRADA scores and plans every rule file with Pasula semantics (an outcome also explains a state where its literals already held, and no outcome's probability is renormalised), so its probabilities mean something else there; capel reads the `# capel:` header back as change semantics"
+                .to_string(),
+        );
+    }
     let mut skeleton = model.clone();
     for a in &mut skeleton.actions {
         a.rules.clear();

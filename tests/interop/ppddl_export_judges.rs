@@ -494,8 +494,16 @@ fn learned_models(models: u64) {
             "-o",
             data.to_str().unwrap(),
         ]);
-        for seed in 1..=models {
-            let name = format!("{stem}-s{seed}");
+        // Pasula models for every seed, and one of change semantics, whose export has a
+        // branch per pattern of options its rules' contexts leave open.
+        let learned = (1..=models)
+            .map(|seed| (seed, "pasula"))
+            .chain([(1, "changes")]);
+        for (seed, coverage) in learned {
+            let name = match coverage {
+                "pasula" => format!("{stem}-s{seed}"),
+                _ => format!("{stem}-s{seed}-{coverage}"),
+            };
             let rules = dir.join(format!("{name}.rules"));
             capel(&[
                 "learn",
@@ -506,6 +514,8 @@ fn learned_models(models: u64) {
                 "9",
                 "--seed",
                 &seed.to_string(),
+                "--coverage",
+                coverage,
                 "-o",
                 rules.to_str().unwrap(),
             ]);
@@ -577,7 +587,10 @@ fn learned_models(models: u64) {
     );
     assert_eq!(s["rejected"], 0);
     assert_eq!(s["wrong_steps"], 0);
-    assert_eq!(s["exports"].as_u64(), Some(models * scenarios.len() as u64));
+    assert_eq!(
+        s["exports"].as_u64(),
+        Some((models + 1) * scenarios.len() as u64)
+    );
 }
 
 /// A model whose deictic references are over unary predicates only (no literal links
