@@ -267,7 +267,12 @@ fn effect_branches(
     sem: crate::logic::Semantics,
 ) -> Option<Vec<Branch>> {
     if sem == crate::logic::Semantics::Pasula {
-        return Some(vec![(Vec::new(), effects(r, names, w.types))]);
+        let effects = effects(r, names, w.types);
+        return Some(if effects.is_empty() {
+            Vec::new()
+        } else {
+            vec![(Vec::new(), effects)]
+        });
     }
     let same = |a: &Literal, b: &Literal| a.positive == b.positive && a.atom == b.atom;
     let mut noise = 0.0;

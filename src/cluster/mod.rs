@@ -369,6 +369,16 @@ fn gauss(rng: &mut ChaCha8Rng) -> f64 {
 
 /// Alg. 1 lines 2-3: each experience to the centroid of highest sim_action (ties: the
 /// lower index). Returns how many experiences changed cluster.
+/// Which action's printed rule set each experience was learned from: its nearest
+/// centroid's ([`FinalModels::Nearest`]) or its cluster's.
+pub(crate) fn final_assignment(c: &Clustering, input: &Input<'_>, params: &Params) -> Vec<usize> {
+    let mut part = c.partition.clone();
+    if params.final_models == FinalModels::Nearest {
+        assign_by_action(&mut part, input);
+    }
+    part.assign
+}
+
 fn assign_by_action(part: &mut Partition, input: &Input<'_>) -> usize {
     let mut moved = 0;
     for e in 0..input.examples.len() {

@@ -39,10 +39,26 @@ pub fn to_model(
     data: Option<&str>,
 ) -> Model {
     let members = c.partition.members();
+    let trained = super::final_assignment(c, input, params);
+    let examples: Vec<&crate::logic::Example> = input.examples.iter().collect();
     let mut actions = Vec::with_capacity(c.partition.k());
     for (i, &k) in canonical_order(c).iter().enumerate() {
         let action_name = format!("c{}", i + 1);
-        let mut la: LearnedAction = c.partition.rule_sets[k].to_ast(input.symbols);
+        let rs = &c.partition.rule_sets[k];
+        // The support counts the experiences the rule set was learned from (positive
+        // weight).
+        let weights: Vec<f64> = (0..examples.len())
+            .map(|e| {
+                if trained[e] == k {
+                    c.partition.weight(input, k, e)
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        let support = rs.support(&examples, &weights);
+        let name = input.symbols.action_name(rs.action);
+        let mut la: LearnedAction = rs.to_ast_supported(input.symbols, name, None, Some(&support));
         la.name = Spanned::unspanned(action_name.clone());
         for r in &mut la.rules {
             r.action.predicate = Spanned::unspanned(action_name.clone());

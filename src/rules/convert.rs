@@ -11,7 +11,7 @@ use crate::syntax::{Loc, Spanned, round_distribution};
 use super::error::RuleError;
 use super::outcome::Outcome;
 use super::rule::Rule;
-use super::rule_set::{DefaultRule, RuleSet};
+use super::rule_set::{DefaultRule, RuleSet, Support};
 
 /// The most variables one rule binds (action arguments and deictic references).
 const MAX_VARS: usize = 255;
@@ -46,20 +46,24 @@ fn conj(lits: &[Lit], symbols: &Symbols) -> Conjunction {
 }
 
 /// `[(p, Some(changes))..., (p_noise, None)]`, rounded to printed precision, without
-/// outcomes that round to zero (noise is always kept).
-fn outcomes_to_ast(outcomes: &[(f64, Option<Conjunction>)]) -> Vec<ast::OutcomeDecl> {
+/// outcomes that round to zero (noise is always kept), each with its support if given.
+fn outcomes_to_ast(
+    outcomes: &[(f64, Option<Conjunction>)],
+    support: Option<&[u64]>,
+) -> Vec<ast::OutcomeDecl> {
     let probs: Vec<f64> = outcomes.iter().map(|(p, _)| p.max(0.0)).collect();
     let rounded = round_distribution(&probs);
-    let mut out: Vec<(f64, ast::OutcomeEffect)> = outcomes
+    let mut out: Vec<(f64, ast::OutcomeEffect, Option<u64>)> = outcomes
         .iter()
         .zip(rounded)
-        .filter(|((_, c), p)| c.is_none() || *p > 0.0)
-        .map(|((_, c), p)| {
+        .enumerate()
+        .filter(|(_, ((_, c), p))| c.is_none() || *p > 0.0)
+        .map(|(j, ((_, c), p))| {
             let effect = match c {
                 Some(c) => ast::OutcomeEffect::Changes(c.clone()),
                 None => ast::OutcomeEffect::Noise,
             };
-            (p, effect)
+            (p, effect, support.and_then(|s| s.get(j).copied()))
         })
         .collect();
     // Probability descending, noise last (the printer's canonical order as well).
@@ -69,7 +73,10 @@ fn outcomes_to_ast(outcomes: &[(f64, Option<Conjunction>)]) -> Vec<ast::OutcomeD
         an.cmp(&bn).then(b.0.total_cmp(&a.0))
     });
     out.into_iter()
-        .map(|(p, e)| ast::OutcomeDecl::new(p, e))
+        .map(|(p, e, n)| ast::OutcomeDecl {
+            support: n.map(Spanned::unspanned),
+            ..ast::OutcomeDecl::new(p, e)
+        })
         .collect()
 }
 
@@ -80,6 +87,17 @@ impl Rule {
 
     /// The rule with its action written as `name` (a learned action `c3`, say).
     pub fn to_ast_as(&self, symbols: &Symbols, name: &str) -> ast::RuleDecl {
+        self.to_ast_supported(symbols, name, None)
+    }
+
+    /// [`Rule::to_ast_as`] with each outcome's support (the rule's outcomes in order,
+    /// then noise).
+    fn to_ast_supported(
+        &self,
+        symbols: &Symbols,
+        name: &str,
+        support: Option<&Vec<u64>>,
+    ) -> ast::RuleDecl {
         let action = Atom::new(
             name,
             (0..self.arity).map(|i| Term::var(&var_name(i))).collect(),
@@ -105,7 +123,7 @@ impl Rule {
             action,
             deictic,
             context: conj(&self.context, symbols),
-            outcomes: outcomes_to_ast(&outcomes),
+            outcomes: outcomes_to_ast(&outcomes, support.map(Vec::as_slice)),
             comments: Comments::default(),
             loc: Loc::default(),
         }
@@ -127,10 +145,24 @@ impl RuleSet {
         name: &str,
         template: Option<&str>,
     ) -> ast::LearnedAction {
-        let default = outcomes_to_ast(&[
-            (self.default.no_change, Some(Conjunction::default())),
-            (self.default.noise, None),
-        ]);
+        self.to_ast_supported(symbols, name, template, None)
+    }
+
+    /// [`RuleSet::to_ast_as`], every outcome with its `:support` when `support` is given.
+    pub fn to_ast_supported(
+        &self,
+        symbols: &Symbols,
+        name: &str,
+        template: Option<&str>,
+        support: Option<&Support>,
+    ) -> ast::LearnedAction {
+        let default = outcomes_to_ast(
+            &[
+                (self.default.no_change, Some(Conjunction::default())),
+                (self.default.noise, None),
+            ],
+            support.map(|s| s.default.as_slice()),
+        );
         ast::LearnedAction {
             name: Spanned::unspanned(name.to_string()),
             template: template.map(|t| Spanned::unspanned(t.to_string())),
@@ -139,7 +171,10 @@ impl RuleSet {
             rules: self
                 .rules
                 .iter()
-                .map(|r| r.to_ast_as(symbols, name))
+                .enumerate()
+                .map(|(i, r)| {
+                    r.to_ast_supported(symbols, name, support.and_then(|s| s.rules.get(i)))
+                })
                 .collect(),
             default: Some(ast::DefaultRuleDecl {
                 outcomes: default,

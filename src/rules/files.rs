@@ -94,7 +94,14 @@ pub fn learn_rules_model(args: &LearnRulesOptions<'_>) -> Result<Model, Diagnost
         let count = refs.iter().filter(|e| e.action == action).count();
         ll += report.score.log_likelihood;
         penalty += alpha * report.score.literals as f64;
-        let mut la = report.rule_set.to_ast(&symbols);
+        let rs = &report.rule_set;
+        let support = rs.support(&refs, &weights);
+        let mut la = rs.to_ast_supported(
+            &symbols,
+            symbols.action_name(rs.action),
+            None,
+            Some(&support),
+        );
         la.experiences = Some(Spanned::unspanned(count as u64));
         actions.push(la);
     }

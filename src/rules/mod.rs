@@ -22,5 +22,5 @@ pub use evaluate::{
 pub use fit::{MAX_OUTCOMES, Pattern, fit_mixture, fit_mixture_floor, mixture_log_likelihood};
 pub use outcome::Outcome;
 pub use rule::Rule;
-pub use rule_set::{Coverage, DefaultRule, RuleSet};
+pub use rule_set::{Coverage, DefaultRule, RuleSet, Support};
 pub use score::{DEFAULT_ALPHA, DEFAULT_P_MIN, DefaultCost, NOISE_FLOOR, Score, ScoreParams};

@@ -103,6 +103,16 @@ impl DefaultRule {
     }
 }
 
+/// How many of the experiences a rule set was learned from each outcome explains.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Support {
+    /// Per rule: per outcome (in the rule's order), then the noise outcome (the covered
+    /// experiences no outcome explains).
+    pub rules: Vec<Vec<u64>>,
+    /// The default rule: its unchanged experiences, then its changed ones.
+    pub default: [u64; 2],
+}
+
 /// Which rule predicts an example.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Coverage {
@@ -164,6 +174,42 @@ impl RuleSet {
     /// One example's (unweighted) contribution to the log-likelihood.
     pub fn log_likelihood(&self, ex: &Example, p_min: f64) -> f64 {
         self.likelihood(ex, p_min).ln()
+    }
+
+    /// The support of every outcome on `examples` with positive `weights` (examples of
+    /// other actions skipped): how many experiences each explains.
+    pub fn support(&self, examples: &[&Example], weights: &[f64]) -> Support {
+        let mut out = Support {
+            rules: self
+                .rules
+                .iter()
+                .map(|r| vec![0; r.outcomes.len() + 1])
+                .collect(),
+            default: [0; 2],
+        };
+        for (ex, &w) in examples.iter().zip(weights) {
+            if ex.action != self.action || w <= 0.0 {
+                continue;
+            }
+            match self.coverage(ex) {
+                Coverage::Rule { index, sub } => {
+                    let rule = &self.rules[index];
+                    let counts = &mut out.rules[index];
+                    let mut any = false;
+                    for (j, o) in rule.outcomes.iter().enumerate() {
+                        if o.explains(ex, sub.objects(), self.semantics) {
+                            counts[j] += 1;
+                            any = true;
+                        }
+                    }
+                    if !any {
+                        counts[rule.outcomes.len()] += 1;
+                    }
+                }
+                Coverage::Default { .. } => out.default[usize::from(!ex.is_void())] += 1,
+            }
+        }
+        out
     }
 
     /// The PEN term: literals in every context and deictic restriction.

@@ -217,9 +217,13 @@ pub fn conj(c: &Conjunction) -> String {
 }
 
 fn outcome_text(o: &OutcomeDecl) -> String {
+    let support = o
+        .support
+        .as_ref()
+        .map_or(String::new(), |n| format!(" :support {}", n.node));
     match &o.effect {
-        OutcomeEffect::Noise => format!("({} noise)", o.probability.node),
-        OutcomeEffect::Changes(c) => format!("({} {})", o.probability.node, conj(c)),
+        OutcomeEffect::Noise => format!("({} noise{support})", o.probability.node),
+        OutcomeEffect::Changes(c) => format!("({} {}{support})", o.probability.node, conj(c)),
     }
 }
 

@@ -129,7 +129,9 @@ fn a_changed_snapshot_fails_with_its_diff_until_accepted() {
     // Edit one probability of the committed snapshot: the run fails with the diff.
     let text = std::fs::read_to_string(&snap).unwrap();
     let start = text.find("(default :outcomes ((").unwrap() + "(default :outcomes ".len();
-    let end = start + text[start..].find("noise))").unwrap() + "noise))".len();
+    // Past the noise outcome (and its `:support`) and the list's closing parenthesis.
+    let noise = start + text[start..].find("noise").unwrap();
+    let end = noise + text[noise..].find(')').unwrap() + "))".len();
     let edited = format!(
         "{}((0.5 (and)) (0.5 noise)){}",
         &text[..start],

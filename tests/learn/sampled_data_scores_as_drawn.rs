@@ -4,6 +4,11 @@
 //! outcome whose literals already hold "explains" the unchanged state as well); and the
 //! learner recovers the drawing model's probabilities from its own samples.
 
+#![allow(
+    clippy::unwrap_used,
+    reason = "test code: a failure should stop the run"
+)]
+
 use capel::logic::{ActionId, Example, GroundAtom, Lit, ObjId, PredId, Semantics, State, Symbols};
 use capel::rules::learn::{LearnParams, learn_rule_set};
 use capel::rules::{EvalOptions, Outcome, Rule, RuleSet, score_model};

@@ -123,6 +123,9 @@ pub struct DeicticRef {
 pub struct OutcomeDecl {
     pub probability: Spanned<Real>,
     pub effect: OutcomeEffect,
+    /// `:support N`: how many of the experiences the model was learned from the outcome
+    /// explains (noise: how many no other outcome of its rule explains).
+    pub support: Option<Spanned<u64>>,
     pub loc: Loc,
 }
 
@@ -176,6 +179,7 @@ impl OutcomeDecl {
         OutcomeDecl {
             probability: Spanned::unspanned(Real(probability)),
             effect,
+            support: None,
             loc: Loc::default(),
         }
     }

@@ -40,6 +40,7 @@ fn token_name(r: G) -> String {
         G::deictic_clause => "`:deictic`",
         G::context_clause => "`:context`",
         G::outcomes_clause => "`:outcomes`",
+        G::outcome_support => "`:support N`",
         G::model_instance => "a model `(name \"file.urdf\" ...)`",
         G::object_decl => "an object `(name type ...)`",
         _ => "",

@@ -266,21 +266,41 @@ impl Builder {
             let loc = Loc(span_of(&o));
             let mut probability = Spanned::new(Real(0.0), Span::default());
             let mut effect = OutcomeEffect::Changes(Conjunction::default());
+            let mut support = None;
             for p in children(o) {
                 match p.as_rule() {
                     G::number => probability = Spanned::new(Real(self.real(&p)), span_of(&p)),
                     G::noise => effect = OutcomeEffect::Noise,
                     G::formula => effect = OutcomeEffect::Changes(self.formula(p)),
+                    G::outcome_support => support = self.support(p),
                     _ => {}
                 }
             }
             out.push(OutcomeDecl {
                 probability,
                 effect,
+                support,
                 loc,
             });
         }
         out
+    }
+
+    /// The count of `:support N`; a count beyond `u64` is reported.
+    fn support(&mut self, pair: Pair<'_, G>) -> Option<Spanned<u64>> {
+        let n = children(pair).find(|p| p.as_rule() == G::integer)?;
+        let span = span_of(&n);
+        match n.as_str().parse::<u64>() {
+            Ok(v) => Some(Spanned::new(v, span)),
+            Err(_) => {
+                self.problem(
+                    Problem::error("capel::syntax::number", "the support is too large", span)
+                        .label("not a count")
+                        .help("a support is a count of experiences, below 2^64"),
+                );
+                None
+            }
+        }
     }
 
     fn default_rule(&mut self, pair: Pair<'_, G>) -> DefaultRuleDecl {
