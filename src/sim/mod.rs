@@ -21,7 +21,7 @@ pub use abstraction::{effect, holds, relational_state};
 pub use collect::{Collection, collect, experience_rng, record, run_experience};
 pub use controller::{ActionSettings, Trace, execute, perturb};
 pub use error::SimError;
-pub use render::render;
+pub use render::{Arrow, render};
 pub use scene::{JointKind, ObjectId, SETTLE_SECONDS, Scene, SimObject, TIME_STEP};
 pub use settle::{Unsettled, check_settled, settle_diagnostics, settled_scene, unsettled_joints};
 pub use world::World;

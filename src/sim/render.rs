@@ -1,5 +1,6 @@
 //! A picture of a scene's colliders: front view (from +x, the robot's side) and top view,
-//! each collider drawn as the outline of its projection, coloured per object.
+//! each collider drawn as the outline of its projection, coloured per object, and
+//! optionally labelled arrows (a model's learned directions at the graspable objects).
 
 use std::path::Path;
 
@@ -11,6 +12,44 @@ use super::error::SimError;
 use super::world::World;
 
 const SIZE: (u32, u32) = (1200, 640);
+
+/// How long an arrow is drawn, in metres.
+const ARROW_LENGTH: f64 = 0.12;
+
+/// A labelled arrow in world coordinates: from `from` along the unit vector `direction`.
+#[derive(Clone, Debug)]
+pub struct Arrow {
+    pub from: [f64; 3],
+    pub direction: [f64; 3],
+    pub label: String,
+}
+
+impl Arrow {
+    /// The arrow's shaft in a view's plane (`view` 0: front, 1: top) and its head's two
+    /// barbs.
+    fn projected(&self, view: usize) -> [(f64, f64); 4] {
+        let project = |p: [f64; 3]| {
+            if view == 0 {
+                (-p[1], p[2])
+            } else {
+                (-p[1], p[0])
+            }
+        };
+        let tip = [0, 1, 2].map(|i| self.from[i] + ARROW_LENGTH * self.direction[i]);
+        let (a, b) = (project(self.from), project(tip));
+        let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+        let len = (dx * dx + dy * dy).sqrt().max(1e-9);
+        let (ux, uy) = (dx / len, dy / len);
+        let head = 0.25 * ARROW_LENGTH;
+        let barb = |s: f64| {
+            (
+                b.0 - head * (ux * 0.87 - s * uy * 0.5),
+                b.1 - head * (uy * 0.87 + s * ux * 0.5),
+            )
+        };
+        [a, b, barb(1.0), barb(-1.0)]
+    }
+}
 
 /// One projected collider: its owner's label and the convex outline.
 struct Outline {
@@ -139,6 +178,7 @@ fn draw<DB: DrawingBackend>(
     root: DrawingArea<DB, Shift>,
     title: &str,
     shapes: &[Outline],
+    arrows: &[Arrow],
 ) -> Result<(), String> {
     root.fill(&WHITE).map_err(|e| e.to_string())?;
     let root = root
@@ -153,7 +193,12 @@ fn draw<DB: DrawingBackend>(
                 o.top.clone()
             }
         };
-        let ((x0, x1), (y0, y1)) = bounds(shapes.iter().flat_map(pick));
+        let ((x0, x1), (y0, y1)) = bounds(
+            shapes
+                .iter()
+                .flat_map(pick)
+                .chain(arrows.iter().flat_map(|a| a.projected(k)[..2].to_vec())),
+        );
         let (caption, ylabel) = if k == 0 {
             ("front (from +x)", "z [m]")
         } else {
@@ -185,6 +230,23 @@ fn draw<DB: DrawingBackend>(
                 .draw_series(std::iter::once(PathElement::new(
                     poly,
                     o.colour.stroke_width(2),
+                )))
+                .map_err(|e| e.to_string())?;
+        }
+        for a in arrows {
+            let [from, tip, left, right] = a.projected(k);
+            let style = BLACK.stroke_width(2);
+            chart
+                .draw_series([
+                    PathElement::new(vec![from, tip], style),
+                    PathElement::new(vec![left, tip, right], style),
+                ])
+                .map_err(|e| e.to_string())?;
+            chart
+                .draw_series(std::iter::once(Text::new(
+                    a.label.clone(),
+                    tip,
+                    ("sans-serif", 13),
                 )))
                 .map_err(|e| e.to_string())?;
         }
@@ -221,8 +283,14 @@ fn draw<DB: DrawingBackend>(
     root.present().map_err(|e| e.to_string())
 }
 
-/// Draws `world`'s colliders to `path` (`.svg` or `.png`), written atomically.
-pub fn render(world: &World<'_>, title: &str, path: &Path) -> Result<(), SimError> {
+/// Draws `world`'s colliders and `arrows` to `path` (`.svg` or `.png`), written
+/// atomically.
+pub fn render(
+    world: &World<'_>,
+    title: &str,
+    arrows: &[Arrow],
+    path: &Path,
+) -> Result<(), SimError> {
     let shapes = outlines(world);
     let fail = |message: String| SimError::Render {
         path: path.to_path_buf(),
@@ -240,6 +308,7 @@ pub fn render(world: &World<'_>, title: &str, path: &Path) -> Result<(), SimErro
                 SVGBackend::with_string(&mut text, SIZE).into_drawing_area(),
                 title,
                 &shapes,
+                arrows,
             )
             .map_err(fail)?;
             crate::io::write_atomic(path, text.as_bytes()).map_err(|source| SimError::Io {
@@ -263,6 +332,7 @@ pub fn render(world: &World<'_>, title: &str, path: &Path) -> Result<(), SimErro
                 BitMapBackend::new(tmp.path(), SIZE).into_drawing_area(),
                 title,
                 &shapes,
+                arrows,
             )
             .map_err(fail)?;
             tmp.persist(path).map_err(|e| SimError::Io {

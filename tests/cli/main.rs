@@ -9,3 +9,4 @@ mod capel_test_reports;
 mod cli_arguments;
 mod demo_runs_the_main_job;
 mod learn_rules_reports;
+mod render_draws_learned_directions;
