@@ -59,7 +59,7 @@ pub use planning::{
     Episode, PradaSettings, Replay, ReplayError, Replayed, StepRecord, TaskRecord, noise_stream,
     prada_seed, read_run, replay,
 };
-pub use plots::{Fig6Point, azimuth_centre, plot_fig5, plot_fig6, plot_reliability};
+pub use plots::{Fig6Point, azimuth_centre, plot_fig4, plot_fig5, plot_fig6, plot_reliability};
 pub use report::{
     BestInit, Pooled, Summary, best_inits, pooled_calibration, read_runs, summarise, write_reports,
 };
@@ -93,10 +93,21 @@ impl Default for EvalParams {
     }
 }
 
+/// One case of the centroid test and whether some centroid caused it (paper Fig. 4).
+#[derive(Clone, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct CaseResult {
+    /// `CONFIG: +(atom)` for an atom that becomes true, `CONFIG: -(atom)` for one that
+    /// becomes false (`locked-blocked: -(blocked o2)`).
+    pub case: String,
+    pub success: bool,
+}
+
 /// Success rates of one model (all in [0, 1]), its calibration and planning episodes.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Scores {
     pub centroid: f64,
+    /// The centroid test case by case.
+    pub centroid_cases: Vec<CaseResult>,
     /// `None` when no clusters were given (a hand-written model).
     pub distribution: Option<f64>,
     /// The mean over the repetitions.
@@ -149,9 +160,9 @@ fn one_action_test(
     stream: u64,
     mut calibrate: Option<(&mut Planner, &mut Calibration)>,
     mut pick: impl FnMut(usize, &mut rand_chacha::ChaCha12Rng) -> Option<[f64; 3]>,
-) -> miette::Result<f64> {
+) -> miette::Result<Vec<bool>> {
     if cases.is_empty() {
-        return Ok(0.0);
+        return Ok(Vec::new());
     }
     let graspable = scene.graspable();
     let g_n = graspable.len() as u64;
@@ -203,7 +214,22 @@ fn one_action_test(
             }
         }
     }
-    Ok(done.iter().filter(|&&d| d).count() as f64 / cases.len() as f64)
+    Ok(done)
+}
+
+/// The fraction of cases done (0 without cases).
+fn success(done: &[bool]) -> f64 {
+    if done.is_empty() {
+        return 0.0;
+    }
+    done.iter().filter(|&&d| d).count() as f64 / done.len() as f64
+}
+
+/// A case as [`CaseResult::case`] names it.
+pub fn case_name(scene: &Scene, case: &Case) -> String {
+    let config = scene.configs.get(case.config).map_or("?", String::as_str);
+    let sign = if case.becomes { '+' } else { '-' };
+    format!("{config}: {sign}{}", case.atom)
 }
 
 /// The joint a goal opens (`Some(("jointOpen", "o2"))`-style) or closes.
@@ -259,7 +285,7 @@ pub fn evaluate(
     let planner = planner_for(model, domain, scene)?;
     let mut calibration = Calibration::default();
     let mut predictor = planner.clone();
-    let centroid = one_action_test(
+    let centroid_done = one_action_test(
         scene,
         &cases,
         k,
@@ -273,19 +299,23 @@ pub fn evaluate(
                 .map(|d| d.node.map(|r| r.get()))
         },
     )?;
+    let centroid = success(&centroid_done);
+    let centroid_cases = cases
+        .iter()
+        .zip(&centroid_done)
+        .map(|(c, &success)| CaseResult {
+            case: case_name(scene, c),
+            success,
+        })
+        .collect();
     let distribution = match clusters {
-        Some(cl) => Some(one_action_test(
-            scene,
-            &cases,
-            k,
-            seed,
-            1 << 62,
-            None,
-            |a, rng| {
+        Some(cl) => Some(
+            one_action_test(scene, &cases, k, seed, 1 << 62, None, |a, rng| {
                 let members = cl.get(a)?;
                 (!members.is_empty()).then(|| members[rng.random_range(0..members.len())])
-            },
-        )?),
+            })
+            .map(|done| success(&done))?,
+        ),
         None => None,
     };
     let dirs = directions(model);
@@ -300,6 +330,7 @@ pub fn evaluate(
         planning::planning_test(&setting, seed, params.planning_reps)?;
     Ok(Scores {
         centroid,
+        centroid_cases,
         distribution,
         planning,
         cases: cases.len(),

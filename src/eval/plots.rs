@@ -1,6 +1,7 @@
-//! The report's figures, each as `<stem>.svg` and `<stem>.png`: Fig. 5 (loss and success
-//! rates against K, one series per strategy), Fig. 6 (one clustering in spherical
-//! coordinates) and the reliability diagrams of the models' predictions.
+//! The report's figures, each as `<stem>.svg` and `<stem>.png`: Fig. 4 (centroid success
+//! case by case at K = 9), Fig. 5 (loss and success rates against K, one series per
+//! strategy), Fig. 6 (one clustering in spherical coordinates) and the reliability
+//! diagrams of the models' predictions.
 //!
 //! Series are told apart by colour (a colour-blind-safe palette), marker and dash, and
 //! strategies sit side by side around each integer K, so that equal series (all zeros,
@@ -14,7 +15,7 @@ use plotters::prelude::*;
 
 use crate::io::write_atomic;
 
-use super::report::{Pooled, Stat, Summary, strategy_rank};
+use super::report::{CaseTable, FIG4_K, Pooled, Stat, Summary, strategy_rank};
 
 type DrawResult<T, DB> = Result<T, DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
 
@@ -637,4 +638,61 @@ mod tests {
             - xs.iter().cloned().fold(f64::INFINITY, f64::min);
         assert!(span <= 20.0 + 1e-9, "{xs:?}");
     }
+}
+
+/// Fig. 4 as a table of cells: one row per case, one column per strategy, each cell
+/// shaded by its success rate and labelled with it.
+fn draw_fig4<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    t: &CaseTable,
+) -> DrawResult<(), DB> {
+    root.fill(&WHITE)?;
+    let title = format!(
+        "{}: centroid success per case, K = {FIG4_K} (runs per strategy in parentheses)",
+        t.scenario
+    );
+    let root = root.titled(&title, ("sans-serif", 20))?;
+    let (w, h) = root.dim_in_pixel();
+    let label_w = 330i32;
+    let header_h = 40i32;
+    let cols = t.strategies.len().max(1) as i32;
+    let rows = t.cases.len().max(1) as i32;
+    let cell_w = ((w as i32 - label_w - 10) / cols).max(20);
+    let cell_h = ((h as i32 - header_h - 10) / rows).clamp(12, 40);
+    let font = ("sans-serif", 14);
+    for (j, (st, n)) in t.strategies.iter().zip(&t.runs).enumerate() {
+        let x = label_w + j as i32 * cell_w;
+        root.draw(&Text::new(format!("{st} ({n})"), (x + 4, 10), font))?;
+    }
+    for (i, (case, row)) in t.cases.iter().zip(&t.means).enumerate() {
+        let y = header_h + i as i32 * cell_h;
+        root.draw(&Text::new(case.clone(), (6, y + cell_h / 2 - 7), font))?;
+        for (j, &m) in row.iter().enumerate() {
+            let x = label_w + j as i32 * cell_w;
+            let shade = RGBColor(0, 114, 178).mix(0.1 + 0.85 * m.clamp(0.0, 1.0));
+            root.draw(&Rectangle::new(
+                [(x, y), (x + cell_w - 2, y + cell_h - 2)],
+                shade.filled(),
+            ))?;
+            let ink = if m > 0.55 { WHITE } else { BLACK };
+            root.draw(&Text::new(
+                format!("{m:.2}"),
+                (x + cell_w / 2 - 14, y + cell_h / 2 - 7),
+                font.into_font().color(&ink),
+            ))?;
+        }
+    }
+    root.present()
+}
+
+/// Writes Fig. 4 of one scenario to `<stem>.svg` and `<stem>.png`.
+pub fn plot_fig4(t: &CaseTable, stem: &Path) -> miette::Result<()> {
+    let height = (80 + 34 * t.cases.len() as u32).clamp(200, 1400);
+    let size = (1200, height);
+    save(
+        stem,
+        size,
+        |a| draw_fig4(a, t).map_err(|e| e.to_string()),
+        |a| draw_fig4(a, t).map_err(|e| e.to_string()),
+    )
 }

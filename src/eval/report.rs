@@ -9,7 +9,7 @@ use std::path::Path;
 use crate::cluster::Strategy;
 use crate::io::write_atomic;
 
-use super::{Calibration, RunRecord, plot_fig5, plot_reliability};
+use super::{Calibration, RunRecord, plot_fig4, plot_fig5, plot_reliability};
 
 fn io_err(path: &Path, e: impl std::fmt::Display) -> miette::Report {
     miette::miette!(
@@ -145,6 +145,111 @@ fn group_summaries(runs: &[RunRecord], k_of: fn(&RunRecord) -> usize) -> Vec<Sum
             }
         })
         .collect()
+}
+
+/// The K of the paper's Fig. 4 (centroids in the latch scenario at K = 9).
+pub const FIG4_K: usize = 9;
+
+/// Fig. 4 for one scenario: every case of the centroid test (rows) against every
+/// strategy (columns), the fraction of the runs at K = [`FIG4_K`] whose centroids
+/// caused it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CaseTable {
+    pub scenario: String,
+    pub strategies: Vec<String>,
+    /// Runs per strategy.
+    pub runs: Vec<usize>,
+    pub cases: Vec<String>,
+    /// `means[case][strategy]`.
+    pub means: Vec<Vec<f64>>,
+}
+
+/// One [`CaseTable`] per scenario with runs at K = [`FIG4_K`] that record their cases.
+pub fn case_tables(runs: &[RunRecord]) -> Vec<CaseTable> {
+    let at_k: Vec<&RunRecord> = runs
+        .iter()
+        .filter(|r| r.k == FIG4_K && !r.centroid_cases.is_empty())
+        .collect();
+    let mut scenarios: Vec<&str> = at_k.iter().map(|r| r.scenario.as_str()).collect();
+    scenarios.sort_unstable();
+    scenarios.dedup();
+    scenarios
+        .into_iter()
+        .map(|scenario| {
+            let mine: Vec<&RunRecord> = at_k
+                .iter()
+                .copied()
+                .filter(|r| r.scenario == scenario)
+                .collect();
+            let mut strategies: Vec<String> = mine.iter().map(|r| r.strategy.clone()).collect();
+            strategies.sort_by_key(|s| strategy_rank(s));
+            strategies.dedup();
+            // Cases in the order the runs list them (the scenario's configurations).
+            let mut cases: Vec<String> = Vec::new();
+            for r in &mine {
+                for c in &r.centroid_cases {
+                    if !cases.contains(&c.case) {
+                        cases.push(c.case.clone());
+                    }
+                }
+            }
+            let of = |s: &String| -> Vec<&RunRecord> {
+                mine.iter().copied().filter(|r| &r.strategy == s).collect()
+            };
+            let runs = strategies.iter().map(|s| of(s).len()).collect();
+            let means = cases
+                .iter()
+                .map(|case| {
+                    strategies
+                        .iter()
+                        .map(|s| {
+                            let hits: Vec<f64> = of(s)
+                                .iter()
+                                .filter_map(|r| r.centroid_cases.iter().find(|c| &c.case == case))
+                                .map(|c| f64::from(u8::from(c.success)))
+                                .collect();
+                            stat(&hits).mean
+                        })
+                        .collect()
+                })
+                .collect();
+            CaseTable {
+                scenario: scenario.to_string(),
+                strategies,
+                runs,
+                cases,
+                means,
+            }
+        })
+        .collect()
+}
+
+/// The case tables as markdown (`fig4.md`).
+fn fig4_md(tables: &[CaseTable]) -> String {
+    let mut s = format!(
+        "# Centroid success per case at K = {FIG4_K} (paper Fig. 4)\n\nThe fraction of runs \
+         at K = {FIG4_K} in which some learned centroid, executed once with noise on the \
+         graspable objects, caused the case's change (`+` an atom becomes true, `-` false), \
+         from the case's configuration. Figures: `fig4-<scenario>.svg`.\n"
+    );
+    for t in tables {
+        s.push_str(&format!(
+            "\n## {}\n\n| case | {} |\n|---|{}\n",
+            t.scenario,
+            t.strategies
+                .iter()
+                .zip(&t.runs)
+                .map(|(st, n)| format!("{st} ({n})"))
+                .collect::<Vec<_>>()
+                .join(" | "),
+            "---|".repeat(t.strategies.len())
+        ));
+        for (case, row) in t.cases.iter().zip(&t.means) {
+            let cells: Vec<String> = row.iter().map(|m| format!("{m:.2}")).collect();
+            s.push_str(&format!("| `{case}` | {} |\n", cells.join(" | ")));
+        }
+    }
+    s
 }
 
 fn runs_csv(runs: &[RunRecord]) -> String {
@@ -413,6 +518,13 @@ pub fn write_reports(dir: &Path) -> miette::Result<()> {
     )?;
     if let Some(text) = effects_md(dir)? {
         write("effects.md", text)?;
+    }
+    let tables = case_tables(&runs);
+    if !tables.is_empty() {
+        write("fig4.md", fig4_md(&tables))?;
+    }
+    for t in &tables {
+        plot_fig4(t, &dir.join(format!("fig4-{}", t.scenario)))?;
     }
     for (s, rows) in &pooled {
         plot_fig5(&summaries, s, &dir.join(format!("fig5-{s}")))?;

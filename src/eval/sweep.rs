@@ -65,6 +65,10 @@ pub struct RunRecord {
     pub loss_eff: f64,
     pub iterations: usize,
     pub centroid: f64,
+    /// The centroid test case by case (paper Fig. 4); empty in run files written before
+    /// it was recorded.
+    #[serde(default)]
+    pub centroid_cases: Vec<super::CaseResult>,
     pub distribution: f64,
     /// The mean over `planning_reps` repetitions.
     pub planning: f64,
@@ -252,6 +256,7 @@ fn run_one(args: &SweepArgs, p: &Prepared, job: &Job) -> miette::Result<RunRecor
         loss_eff: c.loss.eff,
         iterations: c.iterations,
         centroid: s.centroid,
+        centroid_cases: s.centroid_cases.clone(),
         distribution: s.distribution.unwrap_or(0.0),
         planning: s.planning,
         planning_reps: s.planning_reps,

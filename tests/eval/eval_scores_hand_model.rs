@@ -84,5 +84,18 @@ fn hand_model_plans_perfectly_and_a_one_direction_model_does_not() {
     }
     assert!(bad.planning < good.planning, "{bad:?} vs {good:?}");
     assert!(bad.centroid < good.centroid, "{bad:?} vs {good:?}");
+    // Case by case (Fig. 4): one result per case, the mean is the centroid score, and
+    // pushing every part straight up does not pull the unlocked door open.
+    for s in [&good, &bad] {
+        assert_eq!(s.centroid_cases.len(), s.cases);
+        let hits = s.centroid_cases.iter().filter(|c| c.success).count();
+        assert!((hits as f64 / s.cases as f64 - s.centroid).abs() < 1e-12);
+    }
+    let opened = |s: &capel::eval::Scores| {
+        s.centroid_cases
+            .iter()
+            .any(|c| c.case == "unlocked: +(jointOpen o2)" && c.success)
+    };
+    assert!(opened(&good) && !opened(&bad), "{:?}", bad.centroid_cases);
     assert!(bad.distribution < good.distribution, "{bad:?} vs {good:?}");
 }
