@@ -610,36 +610,6 @@ pub fn plot_reliability(rows: &[Pooled], scenario: &str, stem: &Path) -> miette:
     )
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_cluster_across_the_back_is_not_split_at_the_plot_edges() {
-        // Cluster 0 straddles ±180 degrees, cluster 1 sits at 0.
-        let mut points = Vec::new();
-        for a in [170.0, 175.0, 179.0, -179.0, -175.0, -170.0] {
-            points.push((a, 0));
-        }
-        for a in [-10.0, -5.0, 0.0, 5.0, 10.0] {
-            points.push((a, 1));
-        }
-        let centre = f64::from(azimuth_centre(&points, &[180.0, 0.0]));
-        let edge = centre + 180.0;
-        for (a, _) in &points {
-            assert!(turn(edge, *a).abs() >= 60.0, "{a} near edge {edge}");
-        }
-        // Drawn around the centre, the cluster at the back is one run of points.
-        let xs: Vec<f64> = points[..6]
-            .iter()
-            .map(|(a, _)| unwrap_azimuth(*a, centre))
-            .collect();
-        let span = xs.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
-            - xs.iter().cloned().fold(f64::INFINITY, f64::min);
-        assert!(span <= 20.0 + 1e-9, "{xs:?}");
-    }
-}
-
 /// Fig. 4 as a table of cells: one row per case, one column per strategy, each cell
 /// shaded by its success rate and labelled with it.
 fn draw_fig4<DB: DrawingBackend>(
@@ -695,4 +665,34 @@ pub fn plot_fig4(t: &CaseTable, stem: &Path) -> miette::Result<()> {
         |a| draw_fig4(a, t).map_err(|e| e.to_string()),
         |a| draw_fig4(a, t).map_err(|e| e.to_string()),
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_cluster_across_the_back_is_not_split_at_the_plot_edges() {
+        // Cluster 0 straddles ±180 degrees, cluster 1 sits at 0.
+        let mut points = Vec::new();
+        for a in [170.0, 175.0, 179.0, -179.0, -175.0, -170.0] {
+            points.push((a, 0));
+        }
+        for a in [-10.0, -5.0, 0.0, 5.0, 10.0] {
+            points.push((a, 1));
+        }
+        let centre = f64::from(azimuth_centre(&points, &[180.0, 0.0]));
+        let edge = centre + 180.0;
+        for (a, _) in &points {
+            assert!(turn(edge, *a).abs() >= 60.0, "{a} near edge {edge}");
+        }
+        // Drawn around the centre, the cluster at the back is one run of points.
+        let xs: Vec<f64> = points[..6]
+            .iter()
+            .map(|(a, _)| unwrap_azimuth(*a, centre))
+            .collect();
+        let span = xs.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
+            - xs.iter().cloned().fold(f64::INFINITY, f64::min);
+        assert!(span <= 20.0 + 1e-9, "{xs:?}");
+    }
 }
