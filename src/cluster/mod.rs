@@ -131,6 +131,10 @@ pub struct Params {
     /// gave rules whose contexts name no state, and planning success fell from 0.68 to
     /// 0.03.
     pub final_alpha: Option<f64>,
+    /// A symmetric Dirichlet prior on the printed rules' outcome distributions: this
+    /// pseudo-count for every outcome and noise, and for both of the default rule's
+    /// (0: maximum likelihood). See [`crate::rules::RuleSet::refit_with_prior`].
+    pub prior: f64,
 }
 
 impl Default for Params {
@@ -145,6 +149,7 @@ impl Default for Params {
             learn: LearnParams::default(),
             final_models: FinalModels::Nearest,
             final_alpha: Some(LearnParams::default().alpha),
+            prior: 0.0,
         }
     }
 }

@@ -57,6 +57,15 @@ pub fn to_model(
             })
             .collect();
         let support = rs.support(&examples, &weights);
+        let smoothed;
+        let rs = if params.prior > 0.0 {
+            let mut s = rs.clone();
+            s.refit_with_prior(&examples, &weights, params.learn.p_min, params.prior);
+            smoothed = s;
+            &smoothed
+        } else {
+            rs
+        };
         let name = input.symbols.action_name(rs.action);
         let mut la: LearnedAction = rs.to_ast_supported(input.symbols, name, None, Some(&support));
         la.name = Spanned::unspanned(action_name.clone());
@@ -93,6 +102,7 @@ pub fn to_model(
             loss_penalty: real(c.loss.penalty),
             loss_eff: real(c.loss.eff),
             final_models: word(params.final_models.name()),
+            prior: (params.prior > 0.0).then(|| Spanned::unspanned(Real(params.prior))),
             final_loss: real(c.final_loss.total()),
             final_loss_likelihood: real(c.final_loss.likelihood),
             final_alpha: (c.final_alpha != params.learn.alpha)

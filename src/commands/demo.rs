@@ -59,6 +59,10 @@ pub struct Args {
     /// Keep the dataset and the model in this directory (`data.jsonl`, `model.rules`).
     #[arg(short = 'o', long)]
     pub output: Option<PathBuf>,
+    /// Pseudo-count of a symmetric Dirichlet prior on every printed outcome
+    /// distribution (0: maximum likelihood); README "Support".
+    #[arg(long, default_value_t = 0.0)]
+    pub prior: f64,
     /// What an outcome explains: `pasula` (its literals hold afterwards, also where they
     /// already held) or `changes` (it made them true; outcomes that cannot change
     /// anything in a state are no option there). README "Coverage semantics".
@@ -117,9 +121,11 @@ pub fn run(args: &Args) -> miette::Result<()> {
         examples.push(to_example(e, &mut symbols)?);
     }
     let dirs: Vec<[f64; 3]> = data.experiences.iter().map(|e| e.direction).collect();
+    parse::weight("--prior", args.prior)?;
     let params = Params {
         k: args.k,
         seed: args.seed,
+        prior: args.prior,
         learn: crate::rules::learn::LearnParams {
             seed: args.seed,
             semantics: args.coverage,

@@ -69,6 +69,10 @@ pub struct Args {
     /// or `auto` (cross-validated).
     #[arg(long, value_parser = parse::alpha)]
     pub final_alpha: Option<Alpha>,
+    /// Pseudo-count of a symmetric Dirichlet prior on every printed outcome
+    /// distribution (0: maximum likelihood); README "Support".
+    #[arg(long, default_value_t = 0.0)]
+    pub prior: f64,
     /// What an outcome explains: `pasula` (its literals hold afterwards, also where they
     /// already held) or `changes` (it made them true; outcomes that cannot change
     /// anything in a state are no option there). README "Coverage semantics".
@@ -152,6 +156,7 @@ pub fn run(args: &Args) -> miette::Result<()> {
     }
     parse::positive("--datasets", args.datasets)?;
     parse::positive("--inits", args.inits)?;
+    parse::weight("--prior", args.prior)?;
     if let Some(n) = args.experiences {
         parse::positive("--experiences", n)?;
         let k = args.k.iter().copied().max().unwrap_or(0);
@@ -182,6 +187,7 @@ pub fn run(args: &Args) -> miette::Result<()> {
         planning_reps: args.planning_reps as usize,
         final_models: args.final_models,
         semantics: args.coverage,
+        prior: args.prior,
         final_alpha: args
             .final_alpha
             .map_or(Some(LearnParams::default().alpha), |f| f.0),

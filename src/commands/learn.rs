@@ -55,6 +55,10 @@ pub struct Args {
     /// see README "Final models" for why it is not the default).
     #[arg(long, value_parser = parse::alpha)]
     pub final_alpha: Option<Alpha>,
+    /// Pseudo-count of a symmetric Dirichlet prior on every printed outcome
+    /// distribution (0: maximum likelihood); README "Support".
+    #[arg(long, default_value_t = 0.0)]
+    pub prior: f64,
     /// What an outcome explains: `pasula` (its literals hold afterwards, also where they
     /// already held) or `changes` (it made them true; outcomes that cannot change
     /// anything in a state are no option there). README "Coverage semantics".
@@ -70,6 +74,7 @@ impl Args {
     fn params(&self) -> Result<Params, Diagnostics> {
         parse::weight("--alpha", self.alpha)?;
         parse::weight("--beta", self.beta)?;
+        parse::weight("--prior", self.prior)?;
         parse::positive("--k", self.k as u64)?;
         if let Some(a) = self.final_alpha {
             parse::alpha_value("--final-alpha", a)?;
@@ -81,6 +86,7 @@ impl Args {
             eff: self.eff,
             final_models: self.final_models,
             final_alpha: self.final_alpha.map_or(Some(self.alpha), |f| f.0),
+            prior: self.prior,
             learn: LearnParams {
                 alpha: self.alpha,
                 seed: self.seed,

@@ -48,6 +48,8 @@ pub struct SweepArgs {
     pub final_alpha: Option<f64>,
     /// The outcome semantics every model is learned with.
     pub semantics: crate::logic::Semantics,
+    /// The Dirichlet pseudo-count of the printed models' outcome distributions.
+    pub prior: f64,
 }
 
 /// One finished run, as stored in `DIR/runs/*.json`.
@@ -201,6 +203,7 @@ fn run_one(args: &SweepArgs, p: &Prepared, job: &Job) -> miette::Result<RunRecor
         seed: job.init,
         final_models: args.final_models,
         final_alpha: args.final_alpha,
+        prior: args.prior,
         learn: LearnParams {
             seed: job.init,
             semantics: args.semantics,

@@ -195,7 +195,30 @@ impl Rule {
     /// Refits the outcome probabilities (outcomes unchanged) to the weighted examples,
     /// each with the substitution under which this rule covers it.
     pub fn refit(&mut self, covered: &[(&Example, &[ObjId], f64)], p_min: f64, sem: Semantics) {
-        let patterns = self.patterns(covered, sem);
+        self.refit_with_prior(covered, p_min, sem, 0.0);
+    }
+
+    /// [`Rule::refit`] with `prior` pseudo-experiences for every outcome and for noise,
+    /// each explained by its outcome alone with every outcome an option: the maximum a
+    /// posteriori fit under a symmetric Dirichlet(1 + prior) prior, which for disjoint
+    /// outcomes is the posterior mean `(n_j + prior) / (n + (k + 1) prior)` under
+    /// Dirichlet(prior). An outcome that rests on few experiences then gives way.
+    pub fn refit_with_prior(
+        &mut self,
+        covered: &[(&Example, &[ObjId], f64)],
+        p_min: f64,
+        sem: Semantics,
+        prior: f64,
+    ) {
+        let mut patterns = self.patterns(covered, sem);
+        if prior > 0.0 {
+            let k = self.outcomes.len().min(MAX_OUTCOMES);
+            patterns.extend((0..=k).map(|j| Pattern {
+                mask: if j < k { 1 << j } else { 0 },
+                applicable: !0,
+                weight: prior,
+            }));
+        }
         let (probs, noise) = fit_mixture(&patterns, self.outcomes.len(), p_min);
         for (o, p) in self.outcomes.iter_mut().zip(probs) {
             o.probability = p;

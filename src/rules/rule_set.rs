@@ -267,6 +267,19 @@ impl RuleSet {
     /// Refits every probability (rules and default) to weighted examples under unique
     /// coverage, keeping the outcomes.
     pub fn refit(&mut self, examples: &[&Example], weights: &[f64], p_min: f64) {
+        self.refit_with_prior(examples, weights, p_min, 0.0);
+    }
+
+    /// [`RuleSet::refit`] with `prior` pseudo-experiences for every outcome, every
+    /// rule's noise and both of the default rule's outcomes
+    /// ([`Rule::refit_with_prior`]).
+    pub fn refit_with_prior(
+        &mut self,
+        examples: &[&Example],
+        weights: &[f64],
+        p_min: f64,
+        prior: f64,
+    ) {
         let mut covered: Vec<Vec<(&Example, Substitution, f64)>> =
             vec![Vec::new(); self.rules.len()];
         let (mut void, mut changed) = (0.0, 0.0);
@@ -283,9 +296,9 @@ impl RuleSet {
         for (rule, cov) in self.rules.iter_mut().zip(&covered) {
             let items: Vec<(&Example, &[ObjId], f64)> =
                 cov.iter().map(|(e, s, w)| (*e, s.objects(), *w)).collect();
-            rule.refit(&items, p_min, self.semantics);
+            rule.refit_with_prior(&items, p_min, self.semantics, prior);
         }
-        self.default = DefaultRule::fit(void, changed, p_min);
+        self.default = DefaultRule::fit(void + prior, changed + prior, p_min);
     }
 }
 

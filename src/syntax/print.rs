@@ -389,6 +389,9 @@ impl Printer {
         if let Some(x) = &h.default_cost {
             self.line(2, format!(":default-cost {}", x.node));
         }
+        if let Some(x) = &h.prior {
+            self.line(2, format!(":prior {}", x.node));
+        }
         for a in &m.actions {
             self.action(a);
         }

@@ -32,6 +32,7 @@ fn args(out: &Path) -> SweepArgs {
         final_models: capel::cluster::FinalModels::Nearest,
         final_alpha: Some(1e-5),
         semantics: capel::logic::Semantics::Pasula,
+        prior: 0.0,
     }
 }
 

@@ -71,6 +71,9 @@ pub struct ModelHeader {
     pub validation_ll: Option<Spanned<Real>>,
     /// How the learner priced the default rule's examples (`fitted` or `prada`).
     pub default_cost: Option<Ident>,
+    /// The pseudo-count of the Dirichlet prior the printed probabilities were refitted
+    /// with (absent: maximum likelihood).
+    pub prior: Option<Spanned<Real>>,
 }
 
 /// `(action c3 :direction (x y z) :experiences 57 RULE... DEFAULT)`.

@@ -15,6 +15,7 @@ use crate::syntax::span::{Loc, Span, Spanned};
 const MODEL_KEYS: &[&str] = &[
     ":domain",
     ":coverage",
+    ":prior",
     ":data",
     ":strategy",
     ":k",
@@ -83,6 +84,7 @@ impl Builder {
             folds: self.p_int(&mut props, ":folds"),
             validation_ll: self.p_real(&mut props, ":validation-ll"),
             default_cost: self.p_name(&mut props, ":default-cost"),
+            prior: self.p_real(&mut props, ":prior"),
         };
         props.finish(self);
         Model {
