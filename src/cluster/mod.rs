@@ -137,6 +137,25 @@ pub struct Params {
     pub prior: f64,
 }
 
+/// The outcome semantics of CAPEL's models (README "Coverage semantics": on the
+/// reduced sweep, change semantics planned better on box-handle for every strategy).
+pub const DEFAULT_SEMANTICS: crate::logic::Semantics = crate::logic::Semantics::Changes;
+
+/// The Dirichlet pseudo-count of CAPEL's printed models (README "Support": Laplace's,
+/// which planned better than maximum likelihood for capel-simul on both scenarios).
+pub const DEFAULT_PRIOR: f64 = 1.0;
+
+impl Params {
+    /// The rule learner's settings CAPEL uses by default: [`DEFAULT_SEMANTICS`], `seed`.
+    pub fn learn_params(seed: u64) -> LearnParams {
+        LearnParams {
+            seed,
+            semantics: DEFAULT_SEMANTICS,
+            ..LearnParams::default()
+        }
+    }
+}
+
 impl Default for Params {
     fn default() -> Self {
         Params {
@@ -146,10 +165,10 @@ impl Default for Params {
             eff: EffMode::Specialise,
             threshold: 0.05,
             max_iterations: 30,
-            learn: LearnParams::default(),
+            learn: Params::learn_params(0),
             final_models: FinalModels::Nearest,
             final_alpha: Some(LearnParams::default().alpha),
-            prior: 0.0,
+            prior: DEFAULT_PRIOR,
         }
     }
 }

@@ -60,13 +60,13 @@ pub struct Args {
     #[arg(short = 'o', long)]
     pub output: Option<PathBuf>,
     /// Pseudo-count of a symmetric Dirichlet prior on every printed outcome
-    /// distribution (0: maximum likelihood); README "Support".
-    #[arg(long, default_value_t = 0.0)]
+    /// distribution (0: maximum likelihood); README "Support that shows".
+    #[arg(long, default_value_t = crate::cluster::DEFAULT_PRIOR)]
     pub prior: f64,
     /// What an outcome explains: `pasula` (its literals hold afterwards, also where they
     /// already held) or `changes` (it made them true; outcomes that cannot change
     /// anything in a state are no option there). README "Coverage semantics".
-    #[arg(long, default_value = "pasula", value_parser = parse::coverage)]
+    #[arg(long, default_value = "changes", value_parser = parse::coverage)]
     pub coverage: crate::logic::Semantics,
 }
 

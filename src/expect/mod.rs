@@ -24,7 +24,6 @@ use crate::io::write_atomic;
 use crate::load::load_model;
 use crate::logic::Symbols;
 use crate::plan::PradaParams;
-use crate::rules::learn::LearnParams;
 use crate::sim::{
     ObjectId, Scene, SimError, collect, effect, execute, experience_rng, unsettled_joints,
 };
@@ -466,10 +465,7 @@ impl Context<'_> {
         let params = Params {
             k,
             seed,
-            learn: LearnParams {
-                seed,
-                ..LearnParams::default()
-            },
+            learn: Params::learn_params(seed),
             ..Params::default()
         };
         let path = self.base.join(file);

@@ -19,7 +19,10 @@ pub use error::RuleError;
 pub use evaluate::{
     ActionScore, DefaultPricing, EvalOptions, ModelScore, experience_likelihood, score_model,
 };
-pub use fit::{MAX_OUTCOMES, Pattern, fit_mixture, fit_mixture_floor, mixture_log_likelihood};
+pub use fit::{
+    MAX_OUTCOMES, Pattern, fit_mixture, fit_mixture_floor, fit_mixture_reference,
+    mixture_log_likelihood,
+};
 pub use outcome::Outcome;
 pub use rule::Rule;
 pub use rule_set::{Coverage, DefaultRule, RuleSet, Support};

@@ -133,7 +133,7 @@ fn a_changed_snapshot_fails_with_its_diff_until_accepted() {
     let noise = start + text[start..].find("noise").unwrap();
     let end = noise + text[noise..].find(')').unwrap() + "))".len();
     let edited = format!(
-        "{}((0.5 (and)) (0.5 noise)){}",
+        "{}((0.2 (and)) (0.8 noise)){}",
         &text[..start],
         &text[end..]
     );

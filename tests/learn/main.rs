@@ -5,6 +5,7 @@ mod support;
 
 mod edit_prices_match_refitting;
 mod explain_budget_keeps_the_model;
+mod fits_reach_their_optimum;
 mod learn_rules_is_deterministic;
 mod learner_follows_part_relations;
 mod learner_noise_floor;
