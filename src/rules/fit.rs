@@ -148,7 +148,6 @@ pub fn fit_mixture_floor(
 /// both maximise their surrogate exactly over the cone `p_noise >= floor / (1 - floor)
 /// sum_j p_j` (see [`mm_update`]). Slow, especially at optima on the boundary: not for
 /// production.
-
 pub fn fit_mixture_reference(
     patterns: &[Pattern],
     k: usize,
