@@ -9,19 +9,15 @@
     reason = "test code: a failure should stop the run"
 )]
 
-use std::path::Path;
-
 use crate::support::learner as common;
+use crate::support::sim;
 
-use capel::cluster::{self, Input, Params, Strategy};
-use capel::experience::to_example;
-use capel::load::load_scenario;
+use capel::cluster::{self, Params, Strategy};
 use capel::logic::{Example, ObjId, Semantics, Symbols};
 use capel::rules::learn::{LearnParams, learn_rule_set};
 use capel::rules::{
     NOISE_FLOOR, RuleSet, fit_mixture_floor, fit_mixture_reference, mixture_log_likelihood,
 };
-use capel::sim::{Scene, collect};
 
 /// Compares the two solvers on every rule of `rs` over the examples it covers; returns
 /// how many fits were compared.
@@ -100,28 +96,12 @@ fn learned_fixture_rules_have_exact_probabilities() {
 
 #[test]
 fn a_learned_latch_model_has_exact_probabilities() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let path = root.join("domains/furniture/latches.scenario");
-    let (scenario, domain, _) = load_scenario(&path, None).unwrap();
-    let scene = Scene::load(&scenario, &path).unwrap();
-    let data = collect(&scene, 2_000, 2).unwrap().experiences;
-    let mut symbols = Symbols::from_domain(&domain).unwrap();
-    let examples: Vec<Example> = data
-        .iter()
-        .map(|e| to_example(e, &mut symbols).unwrap())
-        .collect();
+    let data = sim::collected("latches", 2_000, 2);
     // CAPEL's alpha: many small rules with overlapping outcomes.
-    let mut compared = learn_and_compare(&symbols, &examples, 1e-5, "latches");
+    let mut compared = learn_and_compare(&data.symbols, &data.examples, 1e-5, "latches");
     // And CAPEL's own models: K = 9, every action's final rule set.
-    let directions: Vec<_> = data.iter().map(|e| e.direction).collect();
-    let types: Vec<_> = domain
-        .types
-        .iter()
-        .map(|t| symbols.predicate(&t.node).unwrap())
-        .collect();
-    let action = symbols.action("push").unwrap();
-    let input = Input::new(&examples, &directions, &symbols, action, &types);
-    let refs: Vec<&Example> = examples.iter().collect();
+    let input = data.input();
+    let refs: Vec<&Example> = data.examples.iter().collect();
     for semantics in Semantics::ALL {
         let mut params = Params {
             k: 9,

@@ -42,6 +42,56 @@ pub fn latches() -> Scene {
     scene("latches")
 }
 
+/// Experiences collected in a shipped scene, interned against its domain, with what
+/// CAPEL learns from them.
+pub struct Collected {
+    pub domain: capel::syntax::ast::Domain,
+    pub symbols: capel::logic::Symbols,
+    pub examples: Vec<capel::logic::Example>,
+    pub directions: Vec<[f64; 3]>,
+    pub types: Vec<capel::logic::PredId>,
+    pub action: capel::logic::ActionId,
+}
+
+/// `n` experiences of scene `name` collected with `seed`, as a user's `capel collect`.
+pub fn collected(name: &str, n: u64, seed: u64) -> Collected {
+    let (scenario, domain, _) = capel::load::load_scenario(&scenario_path(name), None).unwrap();
+    let scene = Scene::load(&scenario, &scenario_path(name)).unwrap();
+    let data = capel::sim::collect(&scene, n, seed).unwrap().experiences;
+    let mut symbols = capel::logic::Symbols::from_domain(&domain).unwrap();
+    let examples = data
+        .iter()
+        .map(|e| capel::experience::to_example(e, &mut symbols).unwrap())
+        .collect();
+    let types = domain
+        .types
+        .iter()
+        .map(|t| symbols.predicate(&t.node).unwrap())
+        .collect();
+    let action = symbols.action("push").unwrap();
+    Collected {
+        domain,
+        symbols,
+        examples,
+        directions: data.iter().map(|e| e.direction).collect(),
+        types,
+        action,
+    }
+}
+
+impl Collected {
+    /// CAPEL's input over these experiences.
+    pub fn input(&self) -> capel::cluster::Input<'_> {
+        capel::cluster::Input::new(
+            &self.examples,
+            &self.directions,
+            &self.symbols,
+            self.action,
+            &self.types,
+        )
+    }
+}
+
 /// Runs one action without direction noise from configuration `config`.
 pub fn act(scene: &Scene, config: &str, object: &str, dir: [f64; 3]) -> Trace {
     let mut settings = scene.settings.clone();

@@ -353,6 +353,18 @@ fn induce_with(
 
     let patterns = sums.at(&rows, &masks, active);
     let ll = mixture_log_likelihood(&patterns, &probs, noise, params.p_min);
+    fit_of(&rows, outcomes, active, (probs, noise, ll), range)
+}
+
+/// The fit of the `active` outcomes with their probabilities, noise and log-likelihood
+/// (outcomes of probability 0 left out, sorted), over `rows`.
+fn fit_of(
+    rows: &[Row<'_>],
+    outcomes: Vec<Vec<Lit>>,
+    active: u64,
+    (probs, noise, ll): (Vec<f64>, f64, f64),
+    alpha_range: (f64, f64),
+) -> Fit {
     let mut out: Vec<Outcome> = outcomes
         .into_iter()
         .enumerate()
@@ -364,7 +376,7 @@ fn induce_with(
         .collect();
     out.sort_by(|a, b| a.changes.cmp(&b.changes));
     let (mut void, mut changed) = (0.0, 0.0);
-    for r in &rows {
+    for r in rows {
         if r.ex.is_void() {
             void += r.weight;
         } else {
@@ -377,7 +389,7 @@ fn induce_with(
         ll,
         void,
         changed,
-        alpha_range: range,
+        alpha_range,
     }
 }
 
@@ -464,32 +476,7 @@ fn induce_changes(
                 evaluate_patterns(under(active), active, &outcomes, params, memo);
         }
     }
-    let mut out: Vec<Outcome> = outcomes
-        .into_iter()
-        .enumerate()
-        .filter(|&(j, _)| active >> j & 1 == 1 && probs[j] > 0.0)
-        .map(|(j, c)| Outcome {
-            changes: c,
-            probability: probs[j],
-        })
-        .collect();
-    out.sort_by(|a, b| a.changes.cmp(&b.changes));
-    let (mut void, mut changed) = (0.0, 0.0);
-    for r in rows {
-        if r.ex.is_void() {
-            void += r.weight;
-        } else {
-            changed += r.weight;
-        }
-    }
-    Fit {
-        outcomes: out,
-        noise,
-        ll,
-        void,
-        changed,
-        alpha_range: range,
-    }
+    fit_of(rows, outcomes, active, (probs, noise, ll), range)
 }
 
 /// Narrows `range` to the alphas under which one step of the outcome search decides as
