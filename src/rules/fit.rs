@@ -82,6 +82,21 @@ pub struct Pattern {
 }
 
 impl Pattern {
+    /// Adds `weight` to the pattern `(mask, applicable)` of `patterns`, or appends it.
+    pub fn accumulate(patterns: &mut Vec<Pattern>, mask: u64, applicable: u64, weight: f64) {
+        match patterns
+            .iter_mut()
+            .find(|p| p.mask == mask && p.applicable == applicable)
+        {
+            Some(p) => p.weight += weight,
+            None => patterns.push(Pattern {
+                mask,
+                applicable,
+                weight: 0.0 + weight,
+            }),
+        }
+    }
+
     /// A pattern in which every outcome is an option (Pasula semantics).
     pub fn new(mask: u64, weight: f64) -> Self {
         Pattern {

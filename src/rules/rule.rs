@@ -177,17 +177,7 @@ impl Rule {
         for &(ex, sub, w) in covered {
             let mask = self.outcome_mask(ex, sub, sem);
             let applicable = self.applicable_mask(&ex.before, sub, sem);
-            match patterns
-                .iter_mut()
-                .find(|p| p.mask == mask && p.applicable == applicable)
-            {
-                Some(p) => p.weight += w,
-                None => patterns.push(Pattern {
-                    mask,
-                    applicable,
-                    weight: w,
-                }),
-            }
+            Pattern::accumulate(&mut patterns, mask, applicable, w);
         }
         patterns
     }

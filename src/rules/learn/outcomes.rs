@@ -414,33 +414,12 @@ fn induce_changes(
             .enumerate()
             .filter(|(_, o)| sem.applicable(o, &r.ex.before, r.sub))
             .fold(0u64, |m, (j, _)| m | 1 << j);
-        match classes
-            .iter_mut()
-            .find(|c| c.mask == mask && c.applicable == applicable)
-        {
-            Some(c) => c.weight += r.weight,
-            None => classes.push(Pattern {
-                mask,
-                applicable,
-                weight: 0.0 + r.weight,
-            }),
-        }
+        Pattern::accumulate(&mut classes, mask, applicable, r.weight);
     }
     let under = |active: u64| {
         let mut agg: Vec<Pattern> = Vec::new();
         for c in &classes {
-            let (mask, applicable) = (c.mask & active, c.applicable & active);
-            match agg
-                .iter_mut()
-                .find(|p| p.mask == mask && p.applicable == applicable)
-            {
-                Some(p) => p.weight += c.weight,
-                None => agg.push(Pattern {
-                    mask,
-                    applicable,
-                    weight: 0.0 + c.weight,
-                }),
-            }
+            Pattern::accumulate(&mut agg, c.mask & active, c.applicable & active, c.weight);
         }
         agg.sort_unstable_by_key(|p| (p.mask, p.applicable));
         agg
