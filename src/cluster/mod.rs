@@ -4,11 +4,13 @@
 //! Strategies: `capel-simul` optimises L = L_action + L_effect jointly; `act-eff` and
 //! `eff-act` optimise one term to convergence, then the other; the baselines are
 //! `action-only` (k-means on directions), `effect-only` and `random` (K uniformly random
-//! directions). Every strategy ends the same way: centroids from the non-void members,
-//! one rule set per cluster learned with `w_e = sim_action(centroid, a_e)`, and the loss
-//! of Eq. 2, so all can be compared. The printed forward model of each action is then
-//! learned from every experience whose nearest centroid it is ([`FinalModels::Nearest`]),
-//! so that it predicts what executing the direction does, failures included.
+//! directions). Every strategy ends the same way: the centroids of its update step (the
+//! mean of the non-void members; capel-simul's are fitted to its whole loss, see
+//! [`Partition::fit_centroids`]), one rule set per cluster learned with
+//! `w_e = sim_action(centroid, a_e)`, and the loss of Eq. 2, so all can be compared. The
+//! printed forward model of each action is then learned from every experience whose
+//! nearest centroid it is ([`FinalModels::Nearest`]), so that it predicts what executing
+//! the direction does, failures included.
 
 mod effect;
 mod learn;
@@ -249,6 +251,7 @@ pub fn run(input: &Input<'_>, params: &Params, strategy: Strategy) -> Clustering
         rule_sets: Vec::new(),
         weighting: Weighting::Action,
         learned_from: Vec::new(),
+        reference: Partition::reference_costs(input, &params.learn),
     };
     assign_by_action(&mut part, input);
     let mut iterations = 0;
@@ -271,10 +274,12 @@ pub fn run(input: &Input<'_>, params: &Params, strategy: Strategy) -> Clustering
             iterations += kmeans(&mut part, input, params);
         }
     }
-    // Every strategy ends alike: centroids (the random baseline keeps its random
-    // directions), rule sets weighted by sim_action, the loss of Eq. 2.
+    // Every strategy ends alike: the centroids of its own update step (the mean of the
+    // non-void members; capel-simul's already minimise its loss given its rule sets, and
+    // the random baseline keeps its random directions), rule sets weighted by
+    // sim_action, the loss of Eq. 2.
     part.weighting = Weighting::Action;
-    if strategy != Strategy::Random {
+    if strategy != Strategy::Random && strategy != Strategy::CapelSimul {
         part.update_centroids(input);
     }
     part.update_rule_sets(input, params);
@@ -504,7 +509,16 @@ fn coupled(
     it
 }
 
+/// The update step: centroids and rule sets that lower the loss for the assignment.
+/// The mean of the non-void members minimises `L_action`; when the weights are
+/// `w̄ = sim_action` the likelihood depends on the centroids too, so they are then fitted
+/// to the whole loss with the rule sets learned at the mean, and the rule sets learned
+/// again for the fitted centroids.
 fn update(part: &mut Partition, input: &Input<'_>, params: &Params) {
     part.update_centroids(input);
     part.update_rule_sets(input, params);
+    if part.weighting == Weighting::Action {
+        part.fit_centroids(input, params);
+        part.update_rule_sets(input, params);
+    }
 }

@@ -3,9 +3,11 @@
 //! `sim_effect(k, e) = -(ΔL_effect of adding e to cluster k + ΔL_effect of removing e from
 //! its cluster l)`. Each ΔL is the best of a few edits of the cluster's rule set, never a
 //! relearning, priced by the rule learner's edit engine ([`crate::rules::learn::edits`]:
-//! a refit, a new outcome, the default rule, a new rule or a generalised one), plus
-//! `beta` times the change of EFF, which is exact (see [`super::effect`]). The
-//! coverage-changing edits are prepared once per (coverage group, cluster).
+//! a refit, a new outcome, the default rule, a new rule or a generalised one), plus the
+//! share of a non-void `e` the cluster's weight leaves to the action-blind model
+//! ([`Partition::reference`]), plus `beta` times the change of EFF, which is exact (see
+//! [`super::effect`]). The coverage-changing edits are prepared once per (coverage
+//! group, cluster).
 
 use std::collections::{BTreeMap, HashMap};
 
@@ -43,8 +45,17 @@ impl<'a> View<'a> {
         View { indexed, eff }
     }
 
-    /// ΔL_effect of removing member `e`: refit what covered it, and EFF without it.
-    pub(super) fn remove_cost(&self, e: usize, input: &Input<'_>, params: &Params) -> f64 {
+    /// ΔL_effect of removing member `e`, whose weight here is `w` and whose
+    /// [`Partition::reference`] is `reference`: refit what covered it, the share `1 - w`
+    /// the action-blind model explained, and EFF without it.
+    pub(super) fn remove_cost(
+        &self,
+        e: usize,
+        w: f64,
+        reference: f64,
+        input: &Input<'_>,
+        params: &Params,
+    ) -> f64 {
         let Some(dll) = self.indexed.removal(e, input.pool()) else {
             return 0.0;
         };
@@ -52,14 +63,21 @@ impl<'a> View<'a> {
             .eff
             .value_without(input.classes[e].as_ref(), params.eff)
             - self.eff.value(params.eff);
-        -dll + params.beta * deff
+        -dll - (1.0 - w) * reference + params.beta * deff
     }
 
-    /// ΔL_effect of adding experience `e` (not a member) with weight `w`: the best edit.
+    /// ΔL_effect of adding experience `e` (not a member) with weight `w`: the best edit,
+    /// and the share `1 - w` the action-blind model explains at `reference`
+    /// ([`Partition::reference`]).
+    #[allow(
+        clippy::too_many_arguments,
+        reason = "one price, of one experience in one cluster"
+    )]
     fn add_cost(
         &self,
         e: usize,
         w: f64,
+        reference: f64,
         cache: &EditCache,
         k: usize,
         input: &Input<'_>,
@@ -75,7 +93,7 @@ impl<'a> View<'a> {
             .iter()
             .map(|p| p.cost)
             .fold(f64::INFINITY, f64::min);
-        best + deff
+        best + (1.0 - w) * reference + deff
     }
 }
 
@@ -153,7 +171,9 @@ pub(super) fn assignment_step(
         .into_par_iter()
         .map(|e| {
             let l = part.assign[e];
-            let remove = views[l].remove_cost(e, input, params);
+            let reference = part.reference[e];
+            let remove =
+                views[l].remove_cost(e, part.weight(input, l, e), reference, input, params);
             let sim_a = |c: usize| {
                 if with_action {
                     super::sim_action(part.centroids[c], input.directions[e])
@@ -168,7 +188,7 @@ pub(super) fn assignment_step(
                     continue;
                 }
                 let w = part.weight(input, k, e);
-                let add = view.add_cost(e, w, &cache, k, input, params);
+                let add = view.add_cost(e, w, reference, &cache, k, input, params);
                 let sim = sim_a(k) - (add + remove);
                 if sim > best.1 {
                     best = (k, sim);

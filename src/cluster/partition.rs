@@ -1,6 +1,8 @@
 //! A clustering of experiences: assignment, centroids, one rule set per cluster, and the
 //! loss of Eq. 2 with its terms. The update step lives here.
 
+use std::sync::Arc;
+
 use rayon::prelude::*;
 
 use crate::logic::Example;
@@ -24,7 +26,10 @@ pub enum Weighting {
 pub struct Loss {
     /// `L_action = -sum_e w_e sim_action(a_c, a_e)`, `w_e = 1{Δe != ∅}` (Eq. 4).
     pub action: f64,
-    /// `-sum_e w̄_e log p(T_c |= e)` (Eq. 5, first term).
+    /// `-sum_e [w̄_e log p(T_c |= e) + 1{Δe != ∅} (1 - w̄_e) log p(T_0 |= e)]`: Eq. 5's
+    /// first term, with the share of each non-void experience that its cluster's weight
+    /// leaves unexplained priced by the action-blind model `T_0`
+    /// ([`Partition::reference`]); equal to Eq. 5's term when every weight is 1.
     pub likelihood: f64,
     /// `alpha * PEN(T_c)`.
     pub penalty: f64,
@@ -60,6 +65,20 @@ pub struct Partition {
     /// the clusters whose members, weights or settings changed (the learner is a
     /// deterministic function of them); `None` for a set from elsewhere.
     pub learned_from: Vec<Option<LearnedFrom>>,
+    /// `1{Δe != ∅} (-log p(T_0 |= e))` per experience: a non-void experience's cost under
+    /// the action-blind model `T_0`, the rule set learned from every experience with
+    /// weight 1 (CAPEL with K = 1: what is known of `push(o)` without its direction); 0
+    /// for a void one. A non-void experience with weight `w̄_e` in its cluster is
+    /// explained by the cluster's rule set for that share and by `T_0` for the rest, so
+    /// in a cluster that points away from it (`w̄_e = 0`) it still costs what `T_0` says.
+    /// Without this, such a member costs nothing but its `sim_action` (at most 1), and
+    /// the assignment step parks there every effect a rule set predicts poorly: a latch
+    /// opened by 4 of 111 pushes ends up in the cluster that closes the latch, at weight
+    /// 0, and no centroid is drawn to it. A void experience may be an illegal variation
+    /// of its action (the reason Eq. 4 gives it `w_e = 0`), so its action's model may
+    /// disown it at no cost, as Eq. 5 has it; that is how the failures at a latch's
+    /// cone leave the latch's action.
+    pub reference: Arc<[f64]>,
 }
 
 /// The input of one cluster's rule learning: its members, their weights (as bits) and
@@ -83,6 +102,25 @@ impl Partition {
             m[c].push(e);
         }
         m
+    }
+
+    /// [`Partition::reference`] for every experience: the action-blind rule set is
+    /// learned with `learn` from all of them with weight 1.
+    pub fn reference_costs(input: &Input<'_>, learn: &LearnParams) -> Arc<[f64]> {
+        let exs: Vec<&Example> = input.examples.iter().collect();
+        let ws = vec![1.0; exs.len()];
+        let t0 = learn_rule_set(&exs, &ws, input.action, input.symbols, learn).rule_set;
+        input
+            .examples
+            .iter()
+            .map(|ex| {
+                if ex.is_void() {
+                    0.0
+                } else {
+                    -t0.log_likelihood(ex, learn.p_min)
+                }
+            })
+            .collect()
     }
 
     /// The forward-model weight of experience `e` in cluster `c`.
@@ -153,6 +191,67 @@ impl Partition {
         self.learned_from = inputs.into_iter().map(Some).collect();
     }
 
+    /// The update step for the centroids when the weights are `w̄_e = sim_action`: each
+    /// centroid moves, its members and rule set fixed, to lower the cluster's loss of
+    /// Eq. 2, which depends on it through `L_action` and, by the weights, through the
+    /// likelihood term. Both are sums of `sim_action(a_c, a_e) = max(0, a_c . a_e)` times
+    /// a per-member factor: the cluster's loss is `const + sum_e g_e max(0, a_c . a_e)`
+    /// with `g_e = -(1{Δe ≠ ∅} + log p(T_c |= e) + r_e)`, `r_e` the member's
+    /// [`Partition::reference`] (`-log p(T_0 |= e)`, 0 when void). On the members in
+    /// front of `a_c` that is linear in `a_c`, minimised on the sphere by `-sum g_e a_e`,
+    /// normalised; that step is repeated while it lowers the loss. Starting from the mean
+    /// of the non-void members (the minimiser of `L_action` alone), the centroid moves
+    /// towards the effects its rule set explains better than `T_0` and away from those
+    /// it explains worse and from the failures it predicts poorly. With uniform weights
+    /// the likelihood does not depend on the centroid and the mean is the minimiser: this
+    /// step is not taken.
+    pub fn fit_centroids(&mut self, input: &Input<'_>, params: &Params) {
+        if self.weighting != Weighting::Action || self.rule_sets.len() != self.k() {
+            return;
+        }
+        let members = self.members();
+        let fitted: Vec<V3> = (0..self.k())
+            .into_par_iter()
+            .map(|c| {
+                let factors: Vec<(V3, f64)> = members[c]
+                    .iter()
+                    .map(|&e| {
+                        let ex = &input.examples[e];
+                        let gain = self.rule_sets[c].log_likelihood(ex, params.learn.p_min)
+                            + self.reference[e];
+                        let action = if ex.is_void() { 0.0 } else { 1.0 };
+                        (input.directions[e], -(action + gain))
+                    })
+                    .collect();
+                let cost =
+                    |a: V3| -> f64 { factors.iter().map(|&(d, g)| g * sim_action(a, d)).sum() };
+                let mut centroid = self.centroids[c];
+                let mut value = cost(centroid);
+                // Each accepted step strictly lowers the cost; the cap only bounds the
+                // work should it creep down by rounding.
+                for _ in 0..100 {
+                    let mut sum = [0.0; 3];
+                    for &(d, g) in &factors {
+                        if dot(centroid, d) > 0.0 {
+                            for (s, x) in sum.iter_mut().zip(d) {
+                                *s -= g * x;
+                            }
+                        }
+                    }
+                    let Some(next) = normalise(sum) else { break };
+                    let next_value = cost(next);
+                    if next_value >= value - 1e-12 * value.abs().max(1.0) {
+                        break;
+                    }
+                    centroid = next;
+                    value = next_value;
+                }
+                centroid
+            })
+            .collect();
+        self.centroids = fitted;
+    }
+
     /// The loss of Eq. 2 per cluster.
     pub fn cluster_losses(&self, input: &Input<'_>, params: &Params) -> Vec<Loss> {
         let members = self.members();
@@ -169,6 +268,9 @@ impl Partition {
                     if w > 0.0 {
                         l.likelihood -=
                             w * self.rule_sets[c].log_likelihood(ex, params.learn.p_min);
+                    }
+                    if w < 1.0 {
+                        l.likelihood += (1.0 - w) * self.reference[e];
                     }
                     if let Some(class) = &input.classes[e] {
                         eff.add(class);
