@@ -37,6 +37,11 @@ const FILES: &[(&str, &str)] = &[
         "tests/fixtures/rules/box-handle-hand.rules",
         include_str!("../../tests/fixtures/rules/box-handle-hand.rules"),
     ),
+    // So do the expectations that plan with the demo's own model.
+    (
+        "domains/furniture/snapshots/box-handle-demo.rules",
+        include_str!("../../domains/furniture/snapshots/box-handle-demo.rules"),
+    ),
 ];
 
 /// The main job on the embedded box-handle scenario.

@@ -4,6 +4,7 @@
 mod support;
 
 mod best_initialisation;
+mod demo_rule_matches_the_simulator;
 mod eval_calibration;
 mod eval_replay;
 mod eval_scores_hand_model;
