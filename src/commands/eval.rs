@@ -78,6 +78,10 @@ pub struct Args {
     /// anything in a state are no option there). README "Coverage semantics".
     #[arg(long, default_value = "changes", value_parser = parse::coverage)]
     pub coverage: crate::logic::Semantics,
+    /// How the planning test searches each decision: `prada`, `relevant` or `expectimax`
+    /// (see `capel plan --planner`).
+    #[arg(long, default_value = crate::plan::PlannerKind::default().name(), value_parser = parse::planner)]
+    pub planner: crate::plan::PlannerKind,
     /// The scenarios' domain (otherwise found by name, see README).
     #[arg(long)]
     pub domain: Option<PathBuf>,
@@ -188,6 +192,7 @@ pub fn run(args: &Args) -> miette::Result<()> {
         final_models: args.final_models,
         semantics: args.coverage,
         prior: args.prior,
+        planner: args.planner,
         final_alpha: args
             .final_alpha
             .map_or(Some(LearnParams::default().alpha), |f| f.0),

@@ -49,6 +49,11 @@ pub(super) fn coverage(s: &str) -> Result<crate::logic::Semantics, String> {
         .ok_or_else(|| format!("unknown coverage semantics `{s}`; use `pasula` or `changes`"))
 }
 
+pub(super) fn planner(s: &str) -> Result<crate::plan::PlannerKind, String> {
+    crate::plan::PlannerKind::from_name(s)
+        .ok_or_else(|| format!("unknown planner `{s}`; use `prada`, `relevant` or `expectimax`"))
+}
+
 pub(super) fn eff(s: &str) -> Result<EffMode, String> {
     EffMode::parse(s).ok_or_else(|| format!("unknown penalty `{s}`; use `specialise` or `printed`"))
 }

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use crate::eval::{Episode, StepRecord, TaskRecord, read_run, replay};
 use crate::execute::{directions, plan_and_execute, planner_for};
 use crate::load::load_model;
-use crate::plan::{PradaParams, plan, task_of};
+use crate::plan::{PlannerKind, PradaParams, plan, task_of};
 use crate::sim::{experience_rng, relational_state};
 use crate::syntax::print_conjunction;
 
@@ -60,6 +60,12 @@ pub struct Args {
     /// A-PRADA: drop actions that do not add to the plan's value.
     #[arg(long)]
     pub shorten: bool,
+    /// How each decision is searched for: `prada` (PRADA over every ground action),
+    /// `relevant` (PRADA over the actions that can matter to the goal, then over all) or
+    /// `expectimax` (depth-bounded expectimax over the relevant actions). README
+    /// "Planning at scale"
+    #[arg(long, default_value = PlannerKind::default().name(), value_parser = parse::planner)]
+    pub planner: PlannerKind,
     /// The direction noise's stream: noise is drawn from `experience_rng(seed, stream)`.
     #[arg(long, default_value_t = 0)]
     pub stream: u64,
@@ -95,6 +101,7 @@ impl Args {
             samples: self.samples,
             seed: self.seed,
             shorten: self.shorten,
+            planner: self.planner,
         })
     }
 }

@@ -17,7 +17,7 @@ use thiserror::Error;
 
 use crate::execute::{directions, plan_and_execute, planner_for};
 use crate::load::{CheckedScenario, checked_scenario};
-use crate::plan::{Planner, PradaParams};
+use crate::plan::{Planner, PlannerKind, PradaParams};
 use crate::sim::{Scene, experience_rng};
 use crate::syntax::ast::Scenario;
 use crate::syntax::parse_model;
@@ -31,6 +31,13 @@ pub struct PradaSettings {
     pub horizon: usize,
     pub samples: usize,
     pub shorten: bool,
+    /// A run file without it was planned with PRADA over every action.
+    #[serde(default = "prada")]
+    pub planner: PlannerKind,
+}
+
+fn prada() -> PlannerKind {
+    PlannerKind::Prada
 }
 
 impl Default for PradaSettings {
@@ -41,6 +48,7 @@ impl Default for PradaSettings {
             horizon: p.horizon,
             samples: p.samples,
             shorten: p.shorten,
+            planner: p.planner,
         }
     }
 }
@@ -53,6 +61,7 @@ impl PradaSettings {
             samples: self.samples,
             seed,
             shorten: self.shorten,
+            planner: self.planner,
         }
     }
 }

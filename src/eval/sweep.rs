@@ -50,6 +50,8 @@ pub struct SweepArgs {
     pub semantics: crate::logic::Semantics,
     /// The Dirichlet pseudo-count of the printed models' outcome distributions.
     pub prior: f64,
+    /// How the planning test searches each decision (`--planner`).
+    pub planner: crate::plan::PlannerKind,
 }
 
 /// One finished run, as stored in `DIR/runs/*.json`.
@@ -233,7 +235,10 @@ fn run_one(args: &SweepArgs, p: &Prepared, job: &Job) -> miette::Result<RunRecor
         .map(|&k| members[k].iter().map(|&e| data.directions[e]).collect())
         .collect();
     let t = Instant::now();
-    let prada = PradaSettings::default();
+    let prada = PradaSettings {
+        planner: args.planner,
+        ..PradaSettings::default()
+    };
     let s = evaluate(
         &p.scene,
         &p.scenario,

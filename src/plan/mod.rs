@@ -1,17 +1,21 @@
 //! Planning with learned rules: ground a model over a scenario's objects ([`Grounding`]),
-//! propagate beliefs through the ground rules ([`Belief`]), plan with PRADA ([`plan`]);
-//! [`expectimax`] is an exact planner for small problems, used to test PRADA.
+//! propagate beliefs through the ground rules ([`Belief`]), plan with PRADA ([`plan`]),
+//! over every ground action or over those that can matter to the goal ([`relevant`]),
+//! or with a depth-bounded expectimax over the relevant ones ([`bounded`]); [`expectimax`]
+//! is an exact planner over true states for small problems, used to test PRADA.
 
 mod belief;
 mod exact;
 mod ground;
 mod prada;
+mod relevance;
 mod task;
 
 pub use belief::Belief;
 pub use exact::{Goal, expectimax, first_action_value, successors};
 pub use ground::{GLit, GroundAction, Grounding, Instance};
-pub use prada::{Plan, PradaParams, Step, evaluate, goal_probability, plan};
+pub use prada::{Plan, PlannerKind, PradaParams, Step, evaluate, goal_probability, plan};
+pub use relevance::{Budget, bounded, relevant};
 pub use task::task_of;
 
 use crate::logic::{GroundAtom, ObjId, State, Symbols, parse_ground_atom};

@@ -10,6 +10,45 @@ use rand_chacha::ChaCha8Rng;
 
 use super::belief::Belief;
 use super::ground::{GLit, Grounding};
+use super::relevance::{Budget, bounded, relevant};
+
+/// How a decision is searched for (`--planner`).
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize,
+)]
+#[serde(rename_all = "lowercase")]
+pub enum PlannerKind {
+    /// PRADA over every ground action.
+    #[default]
+    Prada,
+    /// PRADA over the ground actions that can matter to the goal
+    /// ([`super::relevance::relevant`]), then over all of them if those reach nothing.
+    Relevant,
+    /// Depth-bounded expectimax over the relevant ground actions in the known state
+    /// ([`super::relevance::bounded`]); PRADA over the relevant actions when the state
+    /// is not known or the search exceeds its budget, then over all actions.
+    Expectimax,
+}
+
+impl PlannerKind {
+    pub const ALL: [PlannerKind; 3] = [
+        PlannerKind::Prada,
+        PlannerKind::Relevant,
+        PlannerKind::Expectimax,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            PlannerKind::Prada => "prada",
+            PlannerKind::Relevant => "relevant",
+            PlannerKind::Expectimax => "expectimax",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|k| k.name() == name)
+    }
+}
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PradaParams {
@@ -19,6 +58,7 @@ pub struct PradaParams {
     pub seed: u64,
     /// A-PRADA: shorten the best sequence by dropping actions that do not add value.
     pub shorten: bool,
+    pub planner: PlannerKind,
 }
 
 impl Default for PradaParams {
@@ -29,6 +69,7 @@ impl Default for PradaParams {
             samples: 500,
             seed: 0,
             shorten: false,
+            planner: PlannerKind::default(),
         }
     }
 }
@@ -89,25 +130,79 @@ pub fn evaluate(
     Plan { steps, value }
 }
 
-/// Plans from `start` towards `goal`. Deterministic for a seed.
+/// Plans from `start` towards `goal` with `params.planner`. Deterministic for a seed.
 pub fn plan(g: &Grounding, start: &Belief, goal: &[GLit], params: &PradaParams) -> Plan {
+    let empty = Plan {
+        steps: Vec::new(),
+        value: 0.0,
+    };
+    if g.actions.is_empty() || params.horizon == 0 {
+        return empty;
+    }
+    // Only what can matter from `start` (bit-identical probabilities, fewer instances).
+    let live = g.live(&start.0);
+    let g = &live;
+    let all: Vec<usize> = (0..g.actions.len()).collect();
+    let relevant_actions = || -> Vec<usize> {
+        let mask = relevant(g, start, goal);
+        all.iter().copied().filter(|&a| mask[a]).collect()
+    };
+    let over = |actions: &[usize]| -> Plan {
+        if actions.is_empty() {
+            return empty.clone();
+        }
+        sample(g, start, goal, params, actions)
+    };
+    let or_all = |p: Plan| -> Plan { if p.steps.is_empty() { over(&all) } else { p } };
+    match params.planner {
+        PlannerKind::Prada => over(&all),
+        PlannerKind::Relevant => or_all(over(&relevant_actions())),
+        PlannerKind::Expectimax => {
+            let actions = relevant_actions();
+            let exact = bounded(
+                g,
+                start,
+                goal,
+                &actions,
+                params.horizon,
+                params.discount,
+                Budget::default(),
+            );
+            match exact {
+                Some(p) if !p.steps.is_empty() => p,
+                Some(_) => or_all(empty.clone()),
+                None => or_all(over(&actions)),
+            }
+        }
+    }
+}
+
+/// PRADA's sampling over the ground actions `actions` (ascending indices of `g`).
+fn sample(
+    g: &Grounding,
+    start: &Belief,
+    goal: &[GLit],
+    params: &PradaParams,
+    actions: &[usize],
+) -> Plan {
     let n = g.actions.len();
     let mut best = Plan {
         steps: Vec::new(),
         value: 0.0,
     };
-    if n == 0 || params.horizon == 0 {
-        return best;
-    }
-    // Only what can matter from `start` (bit-identical probabilities, fewer instances).
-    let live = g.live(&start.0);
-    let g = &live;
+    let mut allowed = vec![false; n];
+    actions.iter().for_each(|&a| allowed[a] = true);
     let mut rng = ChaCha8Rng::seed_from_u64(params.seed);
     // The first step's weights are the same for every sample; after a step only the
     // actions that read an atom whose marginal changed are weighed again, and the
     // belief and weights after a short prefix (shared by many samples) are kept.
-    let first: Vec<f64> = g.actions.iter().map(|a| start.applies(a)).collect();
-    let readers = readers(g, start.0.len());
+    let first: Vec<f64> = g
+        .actions
+        .iter()
+        .zip(&allowed)
+        .map(|(a, &ok)| if ok { start.applies(a) } else { 0.0 })
+        .collect();
+    let readers = readers(g, start.0.len(), &allowed);
     let mut dirty = vec![false; n];
     let mut memo: HashMap<Vec<usize>, (Belief, Vec<f64>)> = HashMap::new();
     for _ in 0..params.samples.max(1) {
@@ -118,7 +213,7 @@ pub fn plan(g: &Grounding, start: &Belief, goal: &[GLit], params: &PradaParams) 
         let mut steps: Vec<Step> = Vec::with_capacity(params.horizon);
         let mut prefix: Vec<usize> = Vec::with_capacity(params.horizon);
         for t in 0..params.horizon {
-            let a = sample(&weights, &mut rng);
+            let a = draw(&weights, actions, &mut rng);
             let applies = weights[a];
             prefix.push(a);
             let last = t + 1 == params.horizon;
@@ -202,11 +297,14 @@ fn reweigh(
     }
 }
 
-/// For every atom (below `atoms`), the ground actions whose probability of applying
-/// reads it: in a rule instance's context, restrictions or exclusivity tests.
-fn readers(g: &Grounding, atoms: usize) -> Vec<Vec<usize>> {
+/// For every atom (below `atoms`), the `allowed` ground actions whose probability of
+/// applying reads it: in a rule instance's context, restrictions or exclusivity tests.
+fn readers(g: &Grounding, atoms: usize, allowed: &[bool]) -> Vec<Vec<usize>> {
     let mut out: Vec<Vec<usize>> = vec![Vec::new(); atoms];
     for (i, action) in g.actions.iter().enumerate() {
+        if !allowed[i] {
+            continue;
+        }
         for inst in &action.instances {
             let lits = inst.pre.iter().chain(inst.exclusive.iter().flatten());
             for &(atom, _) in lits {
@@ -251,11 +349,15 @@ fn shorten(
     }
 }
 
-/// An index drawn in proportion to `weights`; uniform when all are zero.
-fn sample(weights: &[f64], rng: &mut ChaCha8Rng) -> usize {
+/// An index drawn in proportion to `weights`; uniform over `actions` (where every other
+/// weight is 0) when all are zero.
+fn draw(weights: &[f64], actions: &[usize], rng: &mut ChaCha8Rng) -> usize {
     let total: f64 = weights.iter().sum();
     if total <= 0.0 {
-        return rng.random_range(0..weights.len());
+        if actions.len() == weights.len() {
+            return rng.random_range(0..weights.len());
+        }
+        return actions[rng.random_range(0..actions.len())];
     }
     let mut x = rng.random::<f64>() * total;
     for (i, &w) in weights.iter().enumerate() {

@@ -23,9 +23,9 @@ use std::process::Command;
 use crate::support::sim as common;
 
 use capel::eval::predicted_change;
+use capel::execute::{directions, planner_for};
 use capel::logic::Example;
 use capel::rules::Coverage;
-use capel::execute::{directions, planner_for};
 use capel::sim::{effect, execute, experience_rng, relational_state};
 
 const EXECUTIONS: u64 = 20;
@@ -41,7 +41,11 @@ fn the_demo_models_unblocking_rule_predicts_what_the_simulator_does() {
         .arg(dir.path())
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let printed = std::fs::read_to_string(dir.path().join("model.rules")).unwrap();
     assert_eq!(
         printed,
@@ -72,7 +76,8 @@ fn the_demo_models_unblocking_rule_predicts_what_the_simulator_does() {
     assert!(p > 0.0, "no action frees the box: {predicted:?}");
 
     let d = directions(&model)[best].unwrap();
-    let box_index = capel::sim::ObjectId(scene.objects.iter().position(|o| o.name == "o4").unwrap());
+    let box_index =
+        capel::sim::ObjectId(scene.objects.iter().position(|o| o.name == "o4").unwrap());
     let freed = (0..EXECUTIONS)
         .filter(|&seed| {
             let mut world = scene.world(config).unwrap();
@@ -95,8 +100,7 @@ fn the_demo_models_unblocking_rule_predicts_what_the_simulator_does() {
         .iter()
         .map(|o| o.support.as_ref().expect("the demo prints support").node)
         .sum();
-    let tolerance =
-        2.0 * (p * (1.0 - p) / n as f64 + q * (1.0 - q) / EXECUTIONS as f64).sqrt();
+    let tolerance = 2.0 * (p * (1.0 - p) / n as f64 + q * (1.0 - q) / EXECUTIONS as f64).sqrt();
     println!(
         "c{}(o4): the model predicts {p:.3} from {n} experiences, {freed} of {EXECUTIONS} \
          executions free the box; tolerance {tolerance:.3}",

@@ -111,6 +111,7 @@ fn a_sweep_run_file_replays_through_the_command_line() {
         final_alpha: Some(1e-5),
         semantics: capel::logic::Semantics::Pasula,
         prior: 0.0,
+        planner: capel::plan::PlannerKind::default(),
     };
     assert_eq!(run_sweep(&args).unwrap(), 1);
     let file = out.join("runs/box-handle-d1-action-only-k6-i1.json");

@@ -33,6 +33,7 @@ fn args(out: &Path) -> SweepArgs {
         final_alpha: Some(1e-5),
         semantics: capel::logic::Semantics::Pasula,
         prior: 0.0,
+        planner: capel::plan::PlannerKind::default(),
     }
 }
 

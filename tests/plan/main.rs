@@ -7,3 +7,4 @@ mod latches_plan_through_part_relations;
 mod live_grounding_is_bit_identical;
 mod plans_execute_in_simulation;
 mod prada_plans_box_handle;
+mod relevance_and_bounded_search;
