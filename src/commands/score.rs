@@ -11,7 +11,10 @@ use crate::rules::{DefaultPricing, ModelScore};
 
 use super::{Format, parse};
 
-/// A model's log-likelihood on experiences, per action (Pasula semantics).
+/// A model's log-likelihood on experiences, per action, under the model's `:coverage`.
+///
+/// The actions of a model `capel learn` wrote (`c1`.., each with a template and a
+/// direction) score the template's experiences nearest their directions.
 #[derive(clap::Args)]
 #[command(after_help = "Example: capel score push.rules push.jsonl --format json")]
 pub struct Args {

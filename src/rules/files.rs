@@ -143,15 +143,19 @@ pub struct SampleOptions<'a> {
 }
 
 /// A model file's rule sets, with its domain's symbols; `codes` name the problems of a
-/// domain and of a model that do not convert.
-fn model_rule_sets(
+/// domain and of a model that do not convert. `before` runs on the domain's symbols
+/// before the model's actions are interned (experiences read there may leave out their
+/// action when the domain declares one).
+fn model_rule_sets<T>(
     path: &Path,
     domain: Option<&Path>,
     [domain_code, model_code]: [&'static str; 2],
-) -> Result<(Model, Symbols, Vec<RuleSet>), Diagnostics> {
+    before: impl FnOnce(&mut Symbols) -> Result<T, Diagnostics>,
+) -> Result<(Model, Symbols, Vec<RuleSet>, T), Diagnostics> {
     let (model, domain) = load_model(path, domain)?;
     let mut symbols = Symbols::from_domain(&domain)
         .map_err(|e| problem(domain_code, e.to_string(), "fix the domain"))?;
+    let first = before(&mut symbols)?;
     let mut sets = Vec::with_capacity(model.actions.len());
     for la in &model.actions {
         let mut rs = RuleSet::from_ast(la, &mut symbols).map_err(|e| {
@@ -164,18 +168,18 @@ fn model_rule_sets(
         rs.semantics = model.header.semantics();
         sets.push(rs);
     }
-    Ok((model, symbols, sets))
+    Ok((model, symbols, sets, first))
 }
 
 /// The resampled experiences, in input order.
 pub fn sample_experiences(args: &SampleOptions<'_>) -> Result<Vec<Experience>, Diagnostics> {
-    let (_, mut symbols, sets) = model_rule_sets(
+    let (_, symbols, sets, data) = model_rule_sets(
         args.model,
         args.domain,
         ["capel::sample::domain", "capel::sample::model"],
+        |symbols| read_examples(args.from, symbols),
     )?;
     let sets: HashMap<ActionId, RuleSet> = sets.into_iter().map(|rs| (rs.action, rs)).collect();
-    let data = read_examples(args.from, &mut symbols)?;
     let mut rng = ChaCha8Rng::seed_from_u64(args.seed);
     let mut out = Vec::with_capacity(data.examples.len());
     for ((ex, exp), line) in data.examples.iter().zip(&data.experiences).zip(&data.lines) {
@@ -203,6 +207,32 @@ pub fn sample_experiences(args: &SampleOptions<'_>) -> Result<Vec<Experience>, D
     Ok(out)
 }
 
+/// Every action's direction, when every action has a template and a direction (a model
+/// `capel learn` wrote).
+fn learned_directions(model: &Model) -> Option<Vec<[f64; 3]>> {
+    model
+        .actions
+        .iter()
+        .map(|a| {
+            a.template.as_ref()?;
+            a.direction.as_ref().map(|d| d.node.map(|r| r.get()))
+        })
+        .collect::<Option<Vec<_>>>()
+        .filter(|d| !d.is_empty())
+}
+
+/// The index of the direction of largest dot product with `d` (the first on a tie).
+fn nearest_direction(directions: &[[f64; 3]], d: [f64; 3]) -> usize {
+    let dot = |a: [f64; 3]| a[0] * d[0] + a[1] * d[1] + a[2] * d[2];
+    let mut best = 0;
+    for (k, &a) in directions.iter().enumerate() {
+        if dot(a) > dot(directions[best]) {
+            best = k;
+        }
+    }
+    best
+}
+
 /// What to score and how.
 #[derive(Clone, Debug)]
 pub struct ScoreOptions<'a> {
@@ -219,18 +249,34 @@ pub struct ScoreOptions<'a> {
 
 /// Scores the model on the experiences.
 pub fn score_files(args: &ScoreOptions<'_>) -> Result<ModelScore, Diagnostics> {
-    let (model, mut symbols, sets) = model_rule_sets(
+    let (model, symbols, sets, mut data) = model_rule_sets(
         args.model,
         args.domain,
         ["capel::score::domain", "capel::score::model"],
+        |symbols| read_examples(args.data, symbols),
     )?;
-    let data = read_examples(args.data, &mut symbols)?;
-    let refs: Vec<&Example> = data.examples.iter().collect();
-    if !refs.is_empty()
-        && !refs
+    let matches = |data: &crate::experience::Dataset| {
+        data.examples
             .iter()
             .any(|e| sets.iter().any(|s| s.action == e.action))
+    };
+    // A CAPEL model's actions (`c1`.. with a template and a direction) predict the
+    // template's experiences: each is scored by the action whose direction is nearest its
+    // commanded one, as the printed models were learned (`--final nearest`).
+    if !matches(&data)
+        && let Some(directions) = learned_directions(&model)
     {
+        for (ex, e) in data.examples.iter_mut().zip(&data.experiences) {
+            let nearest = nearest_direction(&directions, e.direction);
+            if model.actions[nearest].template.as_ref().map(|t| t.node.as_str())
+                == Some(symbols.action_name(ex.action))
+            {
+                ex.action = sets[nearest].action;
+            }
+        }
+    }
+    let refs: Vec<&Example> = data.examples.iter().collect();
+    if !refs.is_empty() && !matches(&data) {
         let names: Vec<String> = model
             .actions
             .iter()

@@ -10,3 +10,4 @@ mod cli_arguments;
 mod demo_runs_the_main_job;
 mod learn_rules_reports;
 mod render_draws_learned_directions;
+mod score_capel_models;
