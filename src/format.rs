@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::load::parse_path;
+use crate::load::parse_text;
 use crate::syntax::{Diagnostics, Problem, Span, print_checked};
 
 /// A file and its canonical form.
@@ -18,7 +18,12 @@ pub struct Formatted {
 /// Reads, parses and prints one file. Problems: syntax errors, a printer that does not
 /// reparse to the same file, comments that would be dropped.
 pub fn format_path(path: &Path) -> Result<Formatted, Diagnostics> {
-    let loaded = parse_path(path)?;
+    format_text(path, crate::load::read_text(path)?)
+}
+
+/// [`format_path`] of `text`, the contents of `path` (an editor's unsaved buffer).
+pub fn format_text(path: &Path, text: String) -> Result<Formatted, Diagnostics> {
+    let loaded = parse_text(path, text)?;
     let name = path.display().to_string();
     let text = print_checked(&loaded.file, &name)?;
     let before = comment_spans(&loaded.text);

@@ -20,6 +20,7 @@ pub mod io;
 pub mod libprada;
 pub mod load;
 pub mod logic;
+pub mod lsp;
 pub mod plan;
 pub mod rules;
 pub mod sim;

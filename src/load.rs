@@ -35,6 +35,16 @@ pub fn parse_path(path: &Path) -> Result<Loaded, Diagnostics> {
 /// [`parse_path`] of `text`, already read from `path` (standard input can be read only
 /// once).
 pub fn parse_text(path: &Path, text: String) -> Result<Loaded, Diagnostics> {
+    parse_text_given(path, text, &[])
+}
+
+/// [`parse_text`], a file with syntax errors checked against the domains among `given`
+/// first (as [`check_loaded`] looks them up): an editor's open, unsaved files.
+pub fn parse_text_given(
+    path: &Path,
+    text: String,
+    given: &[&Loaded],
+) -> Result<Loaded, Diagnostics> {
     let name = path.display().to_string();
     let partial = parse_partial(&text, &name);
     let loaded = |file| Loaded {
@@ -46,7 +56,7 @@ pub fn parse_text(path: &Path, text: String) -> Result<Loaded, Diagnostics> {
     match partial.file.clone() {
         Some(file) if !partial.problems.has_errors() => Ok(loaded(file)),
         Some(file) => {
-            let (_, checked) = check_loaded(&loaded(file), None, &[]);
+            let (_, checked) = check_loaded(&loaded(file), None, given);
             let mut diags = partial.independent(checked);
             diags.problems.splice(0..0, partial.problems.problems);
             Err(diags)

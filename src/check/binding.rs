@@ -249,7 +249,8 @@ pub(super) fn bind_object(
             .help(match closest(&o.link.node, &links) {
                 Some(l) => format!("did you mean `{l}`? The links are {}", list(&links)),
                 None => format!("the links are {}", list(&links)),
-            }),
+            })
+            .replace_with(closest(&o.link.node, &links)),
         );
     }
     let mut joint = None;
@@ -267,7 +268,8 @@ pub(super) fn bind_object(
                     .help(match closest(&j.node, &joints) {
                         Some(n) => format!("did you mean `{n}`? The joints are {}", list(&joints)),
                         None => format!("the joints are {}", list(&joints)),
-                    }),
+                    })
+                    .replace_with(closest(&j.node, &joints)),
                 );
             }
             Some(k) => {

@@ -163,7 +163,8 @@ impl Checker {
                 name.span,
             )
             .label(format!("unknown {what}"))
-            .help(help),
+            .help(help)
+            .replace_with(closest(&name.node, known)),
         );
     }
 

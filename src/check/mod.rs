@@ -128,7 +128,8 @@ impl Checker {
                         name.span,
                     )
                     .label("not in the domain")
-                    .help(help),
+                    .help(help)
+                    .replace_with(closest(&name.node, &known)),
                 );
                 false
             }
@@ -201,7 +202,8 @@ impl Checker {
                 o.span,
             )
             .label("unknown object")
-            .help(help),
+            .help(help)
+            .replace_with(closest(&o.node, objects)),
         );
     }
 }
@@ -221,27 +223,4 @@ pub(crate) fn list(names: &[&str]) -> String {
         .join(", ")
 }
 
-/// The known name nearest to `name` (edit distance at most 2), for "did you mean".
-pub(crate) fn closest<'a>(name: &str, known: &[&'a str]) -> Option<&'a str> {
-    known
-        .iter()
-        .map(|k| (edit_distance(name, k), *k))
-        .filter(|(d, _)| *d <= 2)
-        .min()
-        .map(|(_, k)| k)
-}
-
-fn edit_distance(a: &str, b: &str) -> usize {
-    let a: Vec<char> = a.to_lowercase().chars().collect();
-    let b: Vec<char> = b.to_lowercase().chars().collect();
-    let mut prev: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.iter().enumerate() {
-        let mut cur = vec![i + 1; b.len() + 1];
-        for (j, cb) in b.iter().enumerate() {
-            let sub = prev[j] + usize::from(ca != cb);
-            cur[j + 1] = sub.min(prev[j + 1] + 1).min(cur[j] + 1);
-        }
-        prev = cur;
-    }
-    prev[b.len()]
-}
+pub(crate) use crate::syntax::closest;

@@ -44,7 +44,8 @@ impl Checker {
                         o.ty.span,
                     )
                     .label("not a type of the domain")
-                    .help(help),
+                    .help(help)
+                    .replace_with(closest(&o.ty.node, &types)),
                 );
             }
             let model = s
@@ -149,7 +150,8 @@ impl Checker {
                         t.from.span,
                     )
                     .label("unknown config")
-                    .help(help),
+                    .help(help)
+                    .replace_with(closest(&t.from.node, &config_names)),
                 );
             }
             if t.max_actions.node == 0 {

@@ -36,6 +36,7 @@ pub mod export;
 pub mod fmt;
 pub mod learn;
 pub mod learn_rules;
+pub mod lsp;
 pub mod man;
 mod out;
 mod parse;
@@ -71,6 +72,7 @@ pub struct Cli {
 pub enum Command {
     Check(check::Args),
     Fmt(fmt::Args),
+    Lsp(lsp::Args),
     Test(test::Args),
     LearnRules(learn_rules::Args),
     Sample(sample::Args),
@@ -96,6 +98,7 @@ impl Command {
         match self {
             Command::Check(a) => check::run(&a).into(),
             Command::Fmt(a) => fmt::run(&a).into(),
+            Command::Lsp(a) => lsp::run(&a).into(),
             Command::Test(a) => test::run(&a).into(),
             Command::LearnRules(a) => learn_rules::run(&a).into(),
             Command::Sample(a) => sample::run(&a).into(),

@@ -151,6 +151,16 @@ pub struct Problem {
     pub help: Option<String>,
     pub severity: Severity,
     pub src: Option<Source>,
+    /// A machine-applicable fix, when one is certain enough to offer (an editor's quick
+    /// fix): the nearest known name for a misspelled one, the missing `)`.
+    pub fix: Option<Fix>,
+}
+
+/// Replace the text of `span` with `text` (an empty span inserts).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Fix {
+    pub span: Span,
+    pub text: String,
 }
 
 impl Problem {
@@ -163,7 +173,23 @@ impl Problem {
             help: None,
             severity: Severity::Error,
             src: None,
+            fix: None,
         }
+    }
+
+    /// Offers `name` in place of the problem's span (the nearest known name).
+    pub fn replace_with(mut self, name: Option<&str>) -> Self {
+        self.fix = name.map(|n| Fix {
+            span: self.span,
+            text: n.to_string(),
+        });
+        self
+    }
+
+    /// Offers `fix`.
+    pub fn fix(mut self, fix: Fix) -> Self {
+        self.fix = Some(fix);
+        self
     }
 
     pub fn label(mut self, label: impl Into<String>) -> Self {

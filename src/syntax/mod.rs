@@ -6,14 +6,16 @@
 
 pub mod ast;
 mod diagnostics;
+mod nearest;
 mod parse;
 mod real;
 mod span;
 
-pub use diagnostics::{Diagnostics, Problem, Source, source};
+pub use diagnostics::{Diagnostics, Fix, Problem, Source, source};
+pub use nearest::{closest, edit_distance};
 pub use parse::{
-    DEFAULT_MAX_ACTIONS, Partial, parse_domain, parse_file, parse_formula, parse_model,
-    parse_partial, parse_scenario,
+    DEFAULT_MAX_ACTIONS, EXPECTATION_KINDS, Partial, parse_domain, parse_file, parse_formula,
+    parse_model, parse_partial, parse_scenario, property_keys,
 };
 pub use real::{DECIMALS, Real, round_distribution};
 pub use span::{Loc, Span, Spanned};

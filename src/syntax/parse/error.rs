@@ -2,7 +2,7 @@
 
 use super::grammar::{CapelParser, Rule as G};
 use super::nesting::unclosed_at;
-use crate::syntax::diagnostics::{Problem, Source};
+use crate::syntax::diagnostics::{Fix, Problem, Source};
 use crate::syntax::span::Span;
 use pest::Parser as _;
 
@@ -173,6 +173,17 @@ pub(super) fn syntax_error(e: pest::error::Error<G>, text: &str, src: &Source) -
                     format!("expected {list}")
                 })
                 .in_source(src);
+            // A misspelled keyword: the expected word nearest to the one found.
+            let words: Vec<&str> = expected
+                .iter()
+                .filter_map(|t| t.strip_prefix('`')?.strip_suffix('`'))
+                .filter(|t| {
+                    t.trim_start_matches(':')
+                        .chars()
+                        .all(|c| c.is_ascii_alphabetic() || c == '-')
+                })
+                .collect();
+            p = p.replace_with(crate::syntax::closest(&text[span.start..span.end], &words));
             p = p.help(if !unexpected.is_empty() {
                 format!("{} cannot appear here", unexpected.join(", "))
             } else if found == "end of file" {
@@ -207,7 +218,27 @@ fn unclosed(text: &str, open: usize, found: &str, at: usize, src: &Source) -> Pr
     .help(format!(
         "close it with `)` where the form ends; the parser found {found} on line {line} instead"
     ))
+    .fix(Fix {
+        span: Span::new(close_at(text, open, at), close_at(text, open, at)),
+        text: ")".to_string(),
+    })
     .in_source(src)
+}
+
+/// Where the missing `)` of the form opened at `open` goes: after the last token written
+/// before `at`, where the parser noticed (comments and blank lines skipped).
+fn close_at(text: &str, open: usize, at: usize) -> usize {
+    let at = at.min(text.len());
+    let mut end = open;
+    let mut line_start = open;
+    for line in text[open..at].split_inclusive('\n') {
+        let code = line.split(';').next().unwrap_or_default();
+        if !code.trim().is_empty() {
+            end = line_start + code.trim_end().len();
+        }
+        line_start += line.len();
+    }
+    end
 }
 
 fn syntax_help(found: &str) -> String {

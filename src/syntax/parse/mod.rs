@@ -25,7 +25,7 @@ use super::span::{Loc, Span, Spanned};
 use error::{detailed_error, syntax_error};
 
 pub use recover::Partial;
-pub use scenario::DEFAULT_MAX_ACTIONS;
+pub use scenario::{DEFAULT_MAX_ACTIONS, EXPECTATION_KINDS};
 
 use recover::MAX_SYNTAX_ERRORS;
 
@@ -38,6 +38,45 @@ mod grammar {
 }
 
 use grammar::{CapelParser, Rule as G};
+
+/// The `:keys` a form takes, by the word that opens it (`model`, `action`, `rule`,
+/// `default`, `scenario`, `object`, `instance`, `lock`, `block`, `config`, `collect`,
+/// `task`, an expectation kind) or, for a section, its keyword (`domain`'s
+/// `:types`...): what an editor completes after `:`.
+pub fn property_keys(form: &str) -> &'static [&'static str] {
+    match form {
+        "domain" => &[":types", ":predicates", ":action"],
+        "model" => model::MODEL_KEYS,
+        "action" => model::ACTION_KEYS,
+        "rule" => &[":action", ":deictic", ":context", ":outcomes"],
+        "default" => &[":outcomes"],
+        "outcome" => &[":support"],
+        "scenario" => &[
+            ":domain",
+            ":models",
+            ":objects",
+            ":relations",
+            ":locks",
+            ":blocks",
+            ":configs",
+            ":collect",
+            ":tasks",
+            ":expect",
+        ],
+        "instance" => scenario::INSTANCE_KEYS,
+        "object" => scenario::OBJECT_KEYS,
+        "lock" => scenario::LOCK_KEYS,
+        "block" => scenario::BLOCK_KEYS,
+        "config" => scenario::CONFIG_KEYS,
+        "collect" => scenario::COLLECT_KEYS,
+        "task" => scenario::TASK_KEYS,
+        "effect" => scenario::EFFECT_KEYS,
+        "never" => scenario::NEVER_KEYS,
+        "plan" => scenario::PLAN_KEYS,
+        "snapshot" => scenario::SNAPSHOT_KEYS,
+        _ => &[],
+    }
+}
 
 /// Parses one file of any kind. `path` names the file in diagnostics.
 pub fn parse_file(text: &str, path: &str) -> Result<File, Diagnostics> {

@@ -12,7 +12,7 @@ use crate::syntax::diagnostics::Problem;
 use crate::syntax::real::Real;
 use crate::syntax::span::{Loc, Span, Spanned};
 
-const MODEL_KEYS: &[&str] = &[
+pub(super) const MODEL_KEYS: &[&str] = &[
     ":domain",
     ":coverage",
     ":prior",
@@ -38,7 +38,7 @@ const MODEL_KEYS: &[&str] = &[
     ":validation-ll",
     ":default-cost",
 ];
-const ACTION_KEYS: &[&str] = &[":template", ":direction", ":experiences"];
+pub(super) const ACTION_KEYS: &[&str] = &[":template", ":direction", ":experiences"];
 
 impl Builder {
     pub(super) fn model(&mut self, pair: Pair<'_, G>, comments: Comments) -> Model {

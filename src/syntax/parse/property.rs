@@ -251,7 +251,8 @@ impl Props {
                     key.span,
                 )
                 .label("not a property of this")
-                .help(format!("{} takes {}", self.owner, self.known.join(", "))),
+                .help(format!("{} takes {}", self.owner, self.known.join(", ")))
+                .replace_with(crate::syntax::closest(&key.node, self.known)),
             );
         }
     }

@@ -14,9 +14,9 @@ use crate::syntax::diagnostics::Problem;
 use crate::syntax::real::Real;
 use crate::syntax::span::{Loc, Spanned};
 
-const SCENARIO_KEYS: &[&str] = &[":domain"];
-const INSTANCE_KEYS: &[&str] = &[":at", ":yaw-deg", ":free"];
-const OBJECT_KEYS: &[&str] = &[
+pub(super) const SCENARIO_KEYS: &[&str] = &[":domain"];
+pub(super) const INSTANCE_KEYS: &[&str] = &[":at", ":yaw-deg", ":free"];
+pub(super) const OBJECT_KEYS: &[&str] = &[
     ":model",
     ":link",
     ":joint",
@@ -27,10 +27,10 @@ const OBJECT_KEYS: &[&str] = &[
     ":graspable",
     ":binding",
 ];
-const LOCK_KEYS: &[&str] = &[":while"];
-const BLOCK_KEYS: &[&str] = &[":blocks", ":region"];
-const CONFIG_KEYS: &[&str] = &[":joints", ":poses", ":unsettled", ":settle-tolerance"];
-const EFFECT_KEYS: &[&str] = &[
+pub(super) const LOCK_KEYS: &[&str] = &[":while"];
+pub(super) const BLOCK_KEYS: &[&str] = &[":blocks", ":region"];
+pub(super) const CONFIG_KEYS: &[&str] = &[":joints", ":poses", ":unsettled", ":settle-tolerance"];
+pub(super) const EFFECT_KEYS: &[&str] = &[
     ":from",
     ":object",
     ":direction",
@@ -39,9 +39,9 @@ const EFFECT_KEYS: &[&str] = &[
     ":at-least",
     ":seed",
 ];
-const NEVER_KEYS: &[&str] = &[":from", ":object", ":effect", ":directions", ":seed"];
-const PLAN_KEYS: &[&str] = &[":task", ":model", ":trials", ":at-least", ":seed"];
-const SNAPSHOT_KEYS: &[&str] = &[
+pub(super) const NEVER_KEYS: &[&str] = &[":from", ":object", ":effect", ":directions", ":seed"];
+pub(super) const PLAN_KEYS: &[&str] = &[":task", ":model", ":trials", ":at-least", ":seed"];
+pub(super) const SNAPSHOT_KEYS: &[&str] = &[
     ":model",
     ":strategy",
     ":k",
@@ -54,7 +54,7 @@ const SNAPSHOT_KEYS: &[&str] = &[
 pub const EXPECTATION_KINDS: &[&str] = &["effect", "never", "plan", "snapshot"];
 /// Trials of an expectation that gives none.
 pub const DEFAULT_TRIALS: u64 = 10;
-const COLLECT_KEYS: &[&str] = &[
+pub(super) const COLLECT_KEYS: &[&str] = &[
     ":experiences",
     ":seed",
     ":noise-deg",
@@ -64,7 +64,7 @@ const COLLECT_KEYS: &[&str] = &[
     ":min-speed",
     ":chain",
 ];
-const TASK_KEYS: &[&str] = &[":from", ":goal", ":max-actions"];
+pub(super) const TASK_KEYS: &[&str] = &[":from", ":goal", ":max-actions"];
 
 /// The action limit of a task that gives none (the paper's evaluation uses 5).
 pub const DEFAULT_MAX_ACTIONS: u64 = 5;
