@@ -218,9 +218,13 @@ fn unclosed(text: &str, open: usize, found: &str, at: usize, src: &Source) -> Pr
     .help(format!(
         "close it with `)` where the form ends; the parser found {found} on line {line} instead"
     ))
-    .fix(Fix {
-        span: Span::new(close_at(text, open, at), close_at(text, open, at)),
-        text: ")".to_string(),
+    .fix({
+        // The file as written: recovery may have blanked the items after `open`.
+        let end = close_at(src.inner(), open, at);
+        Fix {
+            span: Span::new(end, end),
+            text: ")".to_string(),
+        }
     })
     .in_source(src)
 }
