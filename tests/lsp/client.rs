@@ -34,6 +34,21 @@ fn frame(body: &str) -> Vec<u8> {
 impl Client {
     /// Starts the server in `dir` and initializes it.
     pub fn start_in(dir: &Path) -> Self {
+        let mut c = Self::spawn(dir);
+        let init = c.request(
+            "initialize",
+            json!({ "processId": null, "capabilities": {}, "rootUri": null }),
+        );
+        assert!(
+            init["result"]["capabilities"]["hoverProvider"].as_bool() == Some(true),
+            "{init}"
+        );
+        c.notify("initialized", json!({}));
+        c
+    }
+
+    /// Starts the server in `dir`, not initialized.
+    pub fn spawn(dir: &Path) -> Self {
         let mut child = Command::new(env!("CARGO_BIN_EXE_capel"))
             .arg("lsp")
             .current_dir(dir)
@@ -77,24 +92,14 @@ impl Client {
             let _ = stderr.read_to_string(&mut s);
             s
         });
-        let mut c = Client {
+        Client {
             stdin: child.stdin.take(),
             child,
             incoming: rx,
             pending: Vec::new(),
             next_id: 0,
             stderr: Some(stderr),
-        };
-        let init = c.request(
-            "initialize",
-            json!({ "processId": null, "capabilities": {}, "rootUri": null }),
-        );
-        assert!(
-            init["result"]["capabilities"]["hoverProvider"].as_bool() == Some(true),
-            "{init}"
-        );
-        c.notify("initialized", json!({}));
-        c
+        }
     }
 
     /// Starts the server in the repository root.
@@ -208,6 +213,16 @@ impl Client {
             "textDocument/didClose",
             json!({ "textDocument": { "uri": uri } }),
         );
+    }
+
+    pub fn pid(&self) -> u32 {
+        self.child.id()
+    }
+
+    /// Closes the server's input and waits for it: whether it exited with status 0.
+    pub fn wait_success(&mut self) -> bool {
+        drop(self.stdin.take());
+        self.child.wait().is_ok_and(|s| s.success())
     }
 
     /// Ends the session; returns the server's standard error.
