@@ -138,7 +138,11 @@ impl<W: Write> Server<W> {
     }
 
     fn respond(&mut self, r: Response) -> io::Result<()> {
-        self.send(json!(Message::Response(r)))
+        let mut v = json!(r);
+        if let Some(o) = v.as_object_mut() {
+            o.insert("jsonrpc".to_string(), json!("2.0"));
+        }
+        self.send(v)
     }
 
     fn error(&mut self, id: RequestId, code: i32, message: String) -> io::Result<()> {

@@ -82,6 +82,8 @@ impl Client {
                     return;
                 }
                 let v: Value = serde_json::from_slice(&body).unwrap_or(Value::Null);
+                // Every message is JSON-RPC 2.0, as strict clients (pygls) require.
+                assert_eq!(v["jsonrpc"], "2.0", "{v}");
                 if tx.send(v).is_err() {
                     return;
                 }

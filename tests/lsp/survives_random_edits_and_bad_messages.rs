@@ -2,7 +2,7 @@
 //! (insertions of half-typed tokens and unbalanced parentheses, deletions of spans),
 //! requests at random and out-of-range positions, malformed JSON-RPC and unknown
 //! methods. Every request is answered, the server's text stays the editor's, it never
-//! panics and its memory stays bounded. `cargo test` runs 300 sequences; the ignored
+//! panics and its memory stays bounded. `cargo test` runs 1,000 sequences; the ignored
 //! test runs 10,000.
 
 use std::path::{Path, PathBuf};
@@ -282,8 +282,8 @@ fn run(sequences: u64) {
 }
 
 #[test]
-fn three_hundred_random_edit_sequences_and_bad_messages() {
-    run(300);
+fn a_thousand_random_edit_sequences_and_bad_messages() {
+    run(1_000);
 }
 
 #[test]
