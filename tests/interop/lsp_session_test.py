@@ -40,14 +40,17 @@ async def settled(client: LanguageClient, uri: str):
     await client.text_document_document_symbol_async(
         types.DocumentSymbolParams(text_document=types.TextDocumentIdentifier(uri=uri))
     )
-    return client.diagnostics.get(uri, [])
+    return list(client.diagnostics.get(uri, []))
 
 
 @pytest.mark.asyncio
 async def test_an_editing_session(client: LanguageClient, tmp_path: pathlib.Path):
     shutil.copy(ROOT / "domains/furniture/domain.capel", tmp_path / "domain.capel")
     scenario = (ROOT / "domains/furniture/box-handle.scenario").read_text()
-    scenario = scenario.replace("../../urdf/", f"{ROOT}/urdf/")
+    # The copy names the shipped URDF and model files by absolute paths.
+    scenario = scenario.replace("../../", f"{ROOT}/").replace(
+        '"snapshots/', f'"{ROOT}/domains/furniture/snapshots/'
+    )
     path = tmp_path / "box-handle.scenario"
     path.write_text(scenario)
     uri = path.as_uri()
