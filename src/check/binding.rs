@@ -177,6 +177,10 @@ impl ScenarioBinding {
 
 /// Reads the URDF file of every model, in scenario order; a model whose file is missing
 /// or does not parse is a problem.
+#[expect(
+    clippy::result_large_err,
+    reason = "one result per model of a scenario; the problems are reported as they are"
+)]
 pub(super) fn read_models(s: &Scenario, base: &Path) -> Vec<Result<UrdfModel, Problem>> {
     s.models
         .iter()

@@ -708,7 +708,7 @@ fn open_forms(text: &str, at: usize) -> Vec<(String, Option<String>)> {
                 }
             }
             '"' => {
-                while let Some((_, c)) = chars.next() {
+                for (_, c) in chars.by_ref() {
                     if c == '"' || c == '\n' {
                         break;
                     }
@@ -907,7 +907,7 @@ fn completion(ws: &Workspace, p: CompletionParams) -> Vec<CompletionItem> {
                     }
                 }
             }
-            _ if object_form && head(0) != "" && key.is_empty() => state_symbols(&mut items),
+            _ if object_form && !head(0).is_empty() && key.is_empty() => state_symbols(&mut items),
             _ => {
                 // Inside an atom: its arguments are objects (or the rule's variables).
                 let in_atom = !head(0).is_empty()

@@ -6,7 +6,7 @@
 //! Built on `lsp-types` (the protocol's types) and `lsp-server`'s message types, the
 //! pair rust-analyzer uses: synchronous, no async runtime, so one loop handles one
 //! message at a time and a test sees the same answers in the same order every run. The
-//! framing is the server's own ([`transport`]), so that a malformed message is answered
+//! framing is the server's own (`transport`), so that a malformed message is answered
 //! with a JSON-RPC error and the session goes on.
 
 mod document;

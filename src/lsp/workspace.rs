@@ -32,13 +32,16 @@ pub struct DomainSource {
     pub domain: Domain,
 }
 
+/// A value computed for one version of a file.
+type Versioned<T> = (i32, T);
+
 #[derive(Default)]
 pub struct Workspace {
     /// By URI, in URI order (so that every walk over them is deterministic).
     pub docs: BTreeMap<String, Document>,
     parsed: RefCell<HashMap<String, (i32, Rc<Analysis>)>>,
     /// Open domains that parse cleanly, as `capel check` takes the files it is given.
-    loaded: RefCell<HashMap<String, (i32, Option<Rc<Loaded>>)>>,
+    loaded: RefCell<HashMap<String, Versioned<Option<Rc<Loaded>>>>>,
 }
 
 impl Workspace {

@@ -153,7 +153,7 @@ pub struct Problem {
     pub src: Option<Source>,
     /// A machine-applicable fix, when one is certain enough to offer (an editor's quick
     /// fix): the nearest known name for a misspelled one, the missing `)`.
-    pub fix: Option<Fix>,
+    pub fix: Option<Box<Fix>>,
 }
 
 /// Replace the text of `span` with `text` (an empty span inserts).
@@ -179,16 +179,18 @@ impl Problem {
 
     /// Offers `name` in place of the problem's span (the nearest known name).
     pub fn replace_with(mut self, name: Option<&str>) -> Self {
-        self.fix = name.map(|n| Fix {
-            span: self.span,
-            text: n.to_string(),
+        self.fix = name.map(|n| {
+            Box::new(Fix {
+                span: self.span,
+                text: n.to_string(),
+            })
         });
         self
     }
 
     /// Offers `fix`.
     pub fn fix(mut self, fix: Fix) -> Self {
-        self.fix = Some(fix);
+        self.fix = Some(Box::new(fix));
         self
     }
 

@@ -33,6 +33,10 @@ pub fn print_model(model: &Model) -> String {
 
 /// Prints `file` and checks the printer against the parser: the output must parse back
 /// to the canonical form of `file`. A mismatch is an internal error, reported as such.
+#[expect(
+    clippy::result_large_err,
+    reason = "one result per file printed; the problem is reported as it is"
+)]
 pub fn print_checked(file: &File, path: &str) -> Result<String, Problem> {
     let text = print_file(file);
     let expected = canonical(file);
