@@ -31,12 +31,14 @@ pub const INVALID_REQUEST: i32 = -32600;
 /// Reads the next frame; `Ok(None)` at the end of the stream.
 pub fn read<R: BufRead>(input: &mut R) -> io::Result<Option<Incoming>> {
     let mut length: Option<Result<usize, String>> = None;
-    let mut line = String::new();
+    let mut bytes = Vec::new();
     let mut any_header = false;
     loop {
-        line.clear();
-        // Header lines are short; a longer one is garbage, read in bounded pieces.
-        let n = <&mut R as Read>::take(&mut *input, 4096).read_line(&mut line)?;
+        bytes.clear();
+        // Header lines are short; a longer one is garbage, read in bounded pieces (and
+        // bytes that are no UTF-8 are garbage too, not an end of the session).
+        let n = <&mut R as Read>::take(&mut *input, 4096).read_until(b'\n', &mut bytes)?;
+        let line = String::from_utf8_lossy(&bytes);
         if n == 0 {
             return Ok(if any_header {
                 Some(malformed(
@@ -154,6 +156,7 @@ mod tests {
         let mut out = Vec::new();
         while let Some(f) = read(&mut input).unwrap_or_else(|e| panic!("{e}")) {
             out.push(match f {
+                Incoming::Message(Message::Notification(n)) => format!("notification {}", n.method),
                 Incoming::Message(m) => format!("message {}", serde_json::json!(m)),
                 Incoming::Malformed { code, id, .. } => format!("malformed {code} {id:?}"),
             });
@@ -179,8 +182,19 @@ mod tests {
                 "malformed -32700 None".to_string(),
                 "malformed -32600 Some(Number(7))".to_string(),
                 "malformed -32700 None".to_string(),
-                format!("message {good}"),
+                "notification exit".to_string(),
             ]
+        );
+    }
+
+    #[test]
+    fn a_header_that_is_no_utf8_is_a_parse_error() {
+        let good = r#"{"jsonrpc":"2.0","method":"exit"}"#;
+        let mut text = b"Content-Length: \xff\xfe\r\n\r\n".to_vec();
+        text.extend(format!("Content-Length: {}\r\n\r\n{good}", good.len()).bytes());
+        assert_eq!(
+            frames(&text),
+            ["malformed -32700 None", "notification exit"]
         );
     }
 

@@ -155,7 +155,7 @@ fn random_request(c: &mut Client, rng: &mut ChaCha8Rng, uri: &str, text: &str) {
 }
 
 fn bad_message(c: &mut Client, rng: &mut ChaCha8Rng) {
-    match rng.random_range(0..6) {
+    match rng.random_range(0..7) {
         0 => {
             c.send_raw(b"Content-Length: 9\r\n\r\n{not json");
             let r = c.response(&Value::Null);
@@ -178,6 +178,12 @@ fn bad_message(c: &mut Client, rng: &mut ChaCha8Rng) {
             // Unknown notifications and edits to files never opened are ignored.
             c.notify("$/unknownNotification", json!([1, 2, 3]));
             c.notify("textDocument/didChange", json!({ "textDocument": { "uri": "file:///nowhere.rules", "version": 3 }, "contentChanges": [{ "text": "(" }] }));
+        }
+        5 => {
+            // A header that is no UTF-8.
+            c.send_raw(b"Content-Length: \xff\xfe\r\n\r\n");
+            let r = c.response(&Value::Null);
+            assert_eq!(r["error"]["code"], -32700, "{r}");
         }
         _ => {
             c.send_raw(b"Content-Length: nine\r\n\r\n");
