@@ -3,6 +3,7 @@
 //! resolved to its index. `check` reports what does not resolve; `sim` builds its world
 //! from the [`ScenarioBinding`] and validates nothing again.
 
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use nalgebra::Vector3;
@@ -175,13 +176,15 @@ impl ScenarioBinding {
     }
 }
 
-/// Reads the URDF file of every model, in scenario order; a model whose file is missing
-/// or does not parse is a problem.
+/// Reads the URDF file of every model, in scenario order, each file once (models that
+/// share a file share its parse); a model whose file is missing or does not parse is a
+/// problem.
 #[expect(
     clippy::result_large_err,
     reason = "one result per model of a scenario; the problems are reported as they are"
 )]
 pub(super) fn read_models(s: &Scenario, base: &Path) -> Vec<Result<UrdfModel, Problem>> {
+    let mut parsed: HashMap<PathBuf, Result<urdf_rs::Robot, String>> = HashMap::new();
     s.models
         .iter()
         .map(|m| {
@@ -195,7 +198,11 @@ pub(super) fn read_models(s: &Scenario, base: &Path) -> Vec<Result<UrdfModel, Pr
                 .label(format!("looked for {}", file.display()))
                 .help("URDF paths are relative to the scenario file's directory"));
             }
-            match urdf_rs::read_file(&file) {
+            let robot = parsed
+                .entry(file.clone())
+                .or_insert_with(|| urdf_rs::read_file(&file).map_err(|e| e.to_string()))
+                .clone();
+            match robot {
                 Ok(robot) => Ok(UrdfModel {
                     name: m.name.node.clone(),
                     path: normalize(&file),
