@@ -617,3 +617,83 @@ fn formatting_prints_the_canonical_form_and_refuses_a_syntax_error() {
     );
     c.finish();
 }
+
+#[test]
+fn every_quick_fix_offered_on_the_error_fixtures_removes_its_problem() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/errors");
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap_or_else(|e| fail(e))
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| p.is_file())
+        .collect();
+    files.sort();
+    let mut c = Client::start();
+    let mut fixed = Vec::new();
+    for path in &files {
+        let t = std::fs::read_to_string(path).unwrap_or_else(|e| fail(e));
+        let u = c.open(path, Some(&t));
+        let before = c.diagnostics(&u, 1);
+        let r = c.call(
+            "textDocument/codeAction",
+            json!({
+                "textDocument": { "uri": u },
+                "range": { "start": position(&t, 0), "end": position(&t, t.len()) },
+                "context": { "diagnostics": [] },
+            }),
+        );
+        let actions = r.as_array().cloned().unwrap_or_default();
+        // One fix per problem that carries one, no more.
+        let with_fix = before
+            .iter()
+            .filter(|d| !d["data"]["fix"].is_null())
+            .count();
+        assert_eq!(actions.len(), with_fix, "{}: {actions:?}", path.display());
+        for (i, a) in actions.iter().enumerate() {
+            let target = &a["diagnostics"][0];
+            let edits = a["edit"]["documentChanges"][0]["edits"]
+                .as_array()
+                .cloned()
+                .unwrap_or_default();
+            let after_text = apply(&t, &edits);
+            let version = 2 + i as i64;
+            c.notify(
+                "textDocument/didChange",
+                json!({
+                    "textDocument": { "uri": u, "version": version },
+                    "contentChanges": [{ "text": after_text }],
+                }),
+            );
+            let after = c.diagnostics(&u, version);
+            assert!(
+                !after
+                    .iter()
+                    .any(|d| d["code"] == target["code"] && d["message"] == target["message"]),
+                "{}: `{}` did not remove {target}: {after:?}",
+                path.display(),
+                a["title"]
+            );
+            fixed.push(format!(
+                "{}: {}",
+                path.file_name()
+                    .and_then(|n| n.to_str())
+                    .unwrap_or_default(),
+                a["title"]
+            ));
+        }
+        c.close(&u);
+        c.sync();
+    }
+    c.finish();
+    // The fixtures' misspellings and missing parentheses all have their fix.
+    for want in [
+        "undeclared-predicate.rules: \"Replace `jointOpn` with `jointOpen`\"",
+        "syntax-unclosed.rules: \"Insert the missing `)`\"",
+        "expectation-out-of-range.scenario: \"Replace `shutt` with `shut`\"",
+    ] {
+        assert!(
+            fixed.iter().any(|f| f == want),
+            "{want} not among {fixed:#?}"
+        );
+    }
+}
