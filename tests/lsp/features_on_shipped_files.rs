@@ -22,6 +22,50 @@ fn open(c: &mut Client, path: &str) -> (String, String) {
     (u, t)
 }
 
+/// The numbers of the first learned action of a model text, and of its first outcome
+/// that records a support, as the file writes them: (direction, experiences), and
+/// (probability, support, the outcome's line).
+fn first_action_numbers(t: &str) -> ((String, String), (String, String, String)) {
+    let line = t
+        .lines()
+        .find(|l| l.trim_start().starts_with("(action "))
+        .unwrap_or_else(|| fail("no action"));
+    let between = |s: &str, from: &str, to: &str| -> String {
+        let i = s
+            .find(from)
+            .unwrap_or_else(|| fail(format!("no `{from}` in {s}")))
+            + from.len();
+        s[i..]
+            .split(to)
+            .next()
+            .unwrap_or_default()
+            .trim()
+            .to_string()
+    };
+    let direction = between(line, ":direction (", ")");
+    let experiences = between(line, ":experiences ", " ");
+    let outcome = t
+        .lines()
+        .find(|l| l.contains(":support "))
+        .unwrap_or_else(|| fail("no support"));
+    let probability = outcome
+        .trim_start()
+        .trim_start_matches(":outcomes")
+        .trim_start()
+        .trim_start_matches('(')
+        .to_string();
+    let probability = probability
+        .split_whitespace()
+        .next()
+        .unwrap_or_default()
+        .to_string();
+    let support = between(outcome, ":support ", ")");
+    (
+        (direction, experiences),
+        (probability, support, outcome.to_string()),
+    )
+}
+
 fn hover_text(c: &mut Client, u: &str, pos: Value) -> String {
     let r = c.call("textDocument/hover", at(u, pos));
     r["contents"]["value"]
@@ -61,19 +105,28 @@ fn hover_shows_declarations_urdf_limits_and_learned_numbers() {
         h.contains("limits [0, 1.6]") && h.contains("cabinet_handle.urdf"),
         "{h}"
     );
-    // A learned action: its direction and experience count.
+    // A learned action: its direction and experience count, as the file writes them.
+    let ((direction, experiences), (probability, support, outcome_line)) =
+        first_action_numbers(&mt);
     let h = hover_text(&mut c, &m, find(&mt, "(action c1", 0, 8));
     assert!(
-        h.contains("direction (0.1247 -0.4491 -0.8847)") && h.contains("61 experiences"),
+        h.contains(&format!("direction ({direction})"))
+            && h.contains(&format!("{experiences} experiences")),
         "{h}"
     );
     // An outcome: its probability and support.
-    let h = hover_text(&mut c, &m, find(&mt, "0.6587", 0, 1));
+    let outcome_at =
+        mt.find(&outcome_line).unwrap_or(0) + outcome_line.find(&probability).unwrap_or(0) + 1;
+    let h = hover_text(&mut c, &m, position(&mt, outcome_at));
+    let plural = if support == "1" { "" } else { "s" };
+    assert!(h.contains(&format!("probability {probability}")), "{h}");
     assert!(
-        h.contains("probability 0.6587") && h.contains("support: 1 experience of the action's 61"),
+        h.contains(&format!(
+            "support: {support} experience{plural} of the action's {experiences}"
+        )),
         "{h}"
     );
-    assert!(h.contains("outcome `(and (jointOpen ?x))`"), "{h}");
+    assert!(h.starts_with("outcome `"), "{h}");
     // Nothing under the cursor: no hover.
     let r = c.call(
         "textDocument/hover",
@@ -224,7 +277,11 @@ fn the_outline_of_a_domain_a_scenario_and_a_model() {
     assert_eq!(r[0]["name"], "box-handle-k6");
     let actions = names(&r[0]["children"]);
     assert_eq!(actions.len(), 6, "{actions:?}");
-    assert_eq!(r[0]["children"][0]["detail"], "61 experiences");
+    let ((_, experiences), _) = first_action_numbers(&text(MODEL));
+    assert_eq!(
+        r[0]["children"][0]["detail"],
+        format!("{experiences} experiences")
+    );
     let rules = names(&r[0]["children"][0]["children"]);
     assert_eq!(
         rules.last().map(String::as_str),
@@ -552,8 +609,16 @@ fn quick_fixes_correct_misspelled_names_and_keywords_and_close_parentheses() {
     }
     // A missing `)`: the fix closes the form where its last token ends.
     let model = text(MODEL);
-    let whole = "(and (handle ?x) (not (jointClosed ?x)) (not (jointOpen ?x)))\n";
-    let t = model.replacen(whole, &whole.replacen(")))\n", "))\n", 1), 1);
+    // A rule's context that ends its line, without its last `)`.
+    let line = model
+        .lines()
+        .find(|l| l.trim_start().starts_with(":context (and (") && l.ends_with("))"))
+        .unwrap_or_else(|| fail("no context line"));
+    let t = model.replacen(
+        &format!("{line}\n"),
+        &format!("{}\n", &line[..line.len() - 1]),
+        1,
+    );
     assert_ne!(t, model);
     let u = c.open(&absolute(Path::new(MODEL)), Some(&t));
     let diags = c.diagnostics(&u, 1);
@@ -562,7 +627,7 @@ fn quick_fixes_correct_misspelled_names_and_keywords_and_close_parentheses() {
         &mut c,
         &u,
         &t,
-        "(and (handle ?x) (not (jointClosed ?x)) (not (jointOpen ?x))\n",
+        &line.trim_start()[":context ".len()..line.trim_start().len() - 1],
     );
     let titles: Vec<&str> = actions.iter().filter_map(|a| a["title"].as_str()).collect();
     assert_eq!(titles, ["Insert the missing `)`"], "{actions:?}");
