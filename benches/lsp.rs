@@ -155,8 +155,20 @@ impl Drop for Server {
     }
 }
 
+/// The CPU time (user + system) a process has used, from `/proc/PID/stat` (Linux).
+fn cpu_time(pid: u32) -> Option<Duration> {
+    let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).ok()?;
+    // The fields after the command name, which is in parentheses.
+    let rest = stat.rsplit_once(')')?.1;
+    let fields: Vec<&str> = rest.split_whitespace().collect();
+    let ticks: u64 = fields.get(11)?.parse::<u64>().ok()? + fields.get(12)?.parse::<u64>().ok()?;
+    // Linux reports in USER_HZ, 100 a second on every architecture it runs on.
+    Some(Duration::from_millis(ticks * 10))
+}
+
 /// Times edit -> diagnostics on `file`: each iteration inserts a space in the middle of
-/// the file or takes it out again.
+/// the file or takes it out again. Then prints the server's own CPU time per edit over
+/// 200 more edits, which the machine's load sways less than the wall time.
 fn edit_to_diagnostics(c: &mut Criterion, name: &str, dir: &Path, file: &Path, text: &str) {
     let mut server = Server::start(dir);
     let uri = format!("file://{}", file.display());
@@ -191,6 +203,29 @@ fn edit_to_diagnostics(c: &mut Criterion, name: &str, dir: &Path, file: &Path, t
             total
         })
     });
+    let pid = server.child.id();
+    if let Some(before) = cpu_time(pid) {
+        let n = 200;
+        for _ in 0..n {
+            version += 1;
+            let change = if version % 2 == 0 {
+                json!({ "range": { "start": { "line": line, "character": 0 }, "end": { "line": line, "character": 0 } }, "text": " " })
+            } else {
+                json!({ "range": { "start": { "line": line, "character": 0 }, "end": { "line": line, "character": 1 } }, "text": "" })
+            };
+            server.send(
+                &json!({ "jsonrpc": "2.0", "method": "textDocument/didChange", "params": {
+                "textDocument": { "uri": uri, "version": version }, "contentChanges": [change] } }),
+            );
+            server.diagnostics(version);
+        }
+        if let Some(after) = cpu_time(pid) {
+            eprintln!(
+                "{name}: the server's CPU time per edit: {:.1} ms",
+                (after - before).as_secs_f64() * 1e3 / f64::from(n)
+            );
+        }
+    }
 }
 
 fn bench(c: &mut Criterion) {
