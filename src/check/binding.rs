@@ -3,6 +3,7 @@
 //! resolved to its index. `check` reports what does not resolve; `sim` builds its world
 //! from the [`ScenarioBinding`] and validates nothing again.
 
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use nalgebra::Vector3;
@@ -175,9 +176,15 @@ impl ScenarioBinding {
     }
 }
 
-/// Reads the URDF file of every model, in scenario order; a model whose file is missing
-/// or does not parse is a problem.
+/// Reads the URDF file of every model, in scenario order, each file once (models that
+/// share a file share its parse); a model whose file is missing or does not parse is a
+/// problem.
+#[expect(
+    clippy::result_large_err,
+    reason = "one result per model of a scenario; the problems are reported as they are"
+)]
 pub(super) fn read_models(s: &Scenario, base: &Path) -> Vec<Result<UrdfModel, Problem>> {
+    let mut parsed: HashMap<PathBuf, Result<urdf_rs::Robot, String>> = HashMap::new();
     s.models
         .iter()
         .map(|m| {
@@ -191,7 +198,11 @@ pub(super) fn read_models(s: &Scenario, base: &Path) -> Vec<Result<UrdfModel, Pr
                 .label(format!("looked for {}", file.display()))
                 .help("URDF paths are relative to the scenario file's directory"));
             }
-            match urdf_rs::read_file(&file) {
+            let robot = parsed
+                .entry(file.clone())
+                .or_insert_with(|| urdf_rs::read_file(&file).map_err(|e| e.to_string()))
+                .clone();
+            match robot {
                 Ok(robot) => Ok(UrdfModel {
                     name: m.name.node.clone(),
                     path: normalize(&file),
@@ -249,7 +260,8 @@ pub(super) fn bind_object(
             .help(match closest(&o.link.node, &links) {
                 Some(l) => format!("did you mean `{l}`? The links are {}", list(&links)),
                 None => format!("the links are {}", list(&links)),
-            }),
+            })
+            .replace_with(closest(&o.link.node, &links)),
         );
     }
     let mut joint = None;
@@ -267,7 +279,8 @@ pub(super) fn bind_object(
                     .help(match closest(&j.node, &joints) {
                         Some(n) => format!("did you mean `{n}`? The joints are {}", list(&joints)),
                         None => format!("the joints are {}", list(&joints)),
-                    }),
+                    })
+                    .replace_with(closest(&j.node, &joints)),
                 );
             }
             Some(k) => {
