@@ -1,6 +1,8 @@
-//! PRADA decisions, horizon 5, 500 samples: the hand-written box-handle model doubled to 12
-//! actions over 6 objects, and a learned latches model (capel-simul, K = 9) over the
-//! two-cabinet scene, from its settled `both-locked` configuration.
+//! Planning decisions, horizon 5, 500 samples, with each planner (`--planner`: PRADA over
+//! every action, PRADA over the relevant ones, depth-bounded expectimax over those): the
+//! hand-written box-handle model doubled to 12 actions over 6 objects, and a learned
+//! latches model (capel-simul, K = 9) over the two-cabinet scene, from its settled
+//! `both-locked` configuration.
 
 #![allow(
     clippy::unwrap_used,
@@ -11,7 +13,7 @@
 use std::path::Path;
 
 use capel::logic::State;
-use capel::plan::{Planner, PradaParams, plan};
+use capel::plan::{Planner, PlannerKind, PradaParams, plan};
 use capel::syntax::{parse_domain, parse_formula, parse_model};
 use criterion::{Criterion, criterion_group, criterion_main};
 
@@ -66,14 +68,15 @@ fn bench(c: &mut Criterion) {
     let start = p.state(&atoms).unwrap();
     bench_decision(
         c,
-        "prada_decision_12_actions_6_objects_h5_500",
+        "decision_12_actions_6_objects_h5_500",
         &mut p,
         &start,
         "(and (jointOpen o2) (jointOpen o5))",
     );
 }
 
-/// One PRADA decision (horizon 5, 500 samples, seed 1) from `start` towards `goal`.
+/// One decision (horizon 5, 500 samples, seed 1) from `start` towards `goal`, by each
+/// planner.
 fn bench_decision(c: &mut Criterion, name: &str, p: &mut Planner, start: &State, goal: &str) {
     let (goal, _) = p.goal(&parse_formula(goal, "goal").unwrap()).unwrap();
     let belief = p.belief(start);
@@ -82,15 +85,29 @@ fn bench_decision(c: &mut Criterion, name: &str, p: &mut Planner, start: &State,
         "{name}: {} ground actions, {instances} ground rule instances",
         p.grounding.actions.len()
     );
-    let params = PradaParams {
-        horizon: 5,
-        samples: 500,
-        seed: 1,
-        ..PradaParams::default()
-    };
-    c.bench_function(name, |b| {
-        b.iter(|| plan(&p.grounding, &belief, &goal, &params))
-    });
+    for planner in PlannerKind::ALL {
+        let params = PradaParams {
+            horizon: 5,
+            samples: 500,
+            seed: 1,
+            planner,
+            ..PradaParams::default()
+        };
+        let relevant = capel::plan::relevant(&p.grounding, &belief, &goal)
+            .iter()
+            .filter(|&&r| r)
+            .count();
+        let first = plan(&p.grounding, &belief, &goal, &params);
+        eprintln!(
+            "{name} {}: {relevant} relevant; first step {:?}, value {:.4}",
+            planner.name(),
+            first.steps.first().map(|s| p.describe(s.action)),
+            first.value
+        );
+        c.bench_function(&format!("{name}_{}", planner.name()), |b| {
+            b.iter(|| plan(&p.grounding, &belief, &goal, &params))
+        });
+    }
 }
 
 fn bench_learned_latches(c: &mut Criterion) {
@@ -109,7 +126,7 @@ fn bench_learned_latches(c: &mut Criterion) {
     let start = p.state(&capel::sim::relational_state(&world)).unwrap();
     bench_decision(
         c,
-        "prada_decision_learned_latches_k9_h5_500",
+        "decision_learned_latches_k9_h5_500",
         &mut p,
         &start,
         "(and (jointOpen o2))",
