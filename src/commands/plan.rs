@@ -154,7 +154,20 @@ pub fn run(args: &Args) -> miette::Result<bool> {
     report.set("reachable", true.into());
     if !args.execute {
         let horizon = params.horizon;
-        let p = plan(&planner.grounding, &planner.belief(&state), &goal, &params);
+        let belief = planner.belief(&state);
+        let live = planner.grounding.live(&belief.0);
+        let relevant = crate::plan::relevant(&live, &belief, &goal)
+            .iter()
+            .filter(|&&r| r)
+            .count();
+        report.line(format!(
+            "{relevant} of {} ground actions can matter to the goal; planner {}",
+            live.actions.len(),
+            params.planner.name()
+        ));
+        report.set("relevant_actions", relevant.into());
+        report.set("ground_actions", live.actions.len().into());
+        let p = plan(&planner.grounding, &belief, &goal, &params);
         if p.steps.is_empty() {
             report.line(format!(
                 "no plan reaches the goal with positive probability within {horizon} actions: value 0"

@@ -268,7 +268,10 @@ pub fn score_files(args: &ScoreOptions<'_>) -> Result<ModelScore, Diagnostics> {
     {
         for (ex, e) in data.examples.iter_mut().zip(&data.experiences) {
             let nearest = nearest_direction(&directions, e.direction);
-            if model.actions[nearest].template.as_ref().map(|t| t.node.as_str())
+            if model.actions[nearest]
+                .template
+                .as_ref()
+                .map(|t| t.node.as_str())
                 == Some(symbols.action_name(ex.action))
             {
                 ex.action = sets[nearest].action;
