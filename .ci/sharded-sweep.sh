@@ -3,6 +3,8 @@
 # whole, then in N slices (`--shard I/N`) under GNU parallel, then as a Slurm job array
 # (scripts/slurm/submit-eval.sh) on a single-node Slurm started here; `capel eval merge`
 # of the slices must give runs.csv and summary.md byte-identical to the whole sweep's.
+# The Slurm merge job also completes its directory (datasets, effects.md, Fig. 6): every
+# file but the timings must then be the whole sweep's.
 #
 #   .ci/sharded-sweep.sh CAPEL
 #
@@ -68,6 +70,18 @@ same_report() {
     cmp "$tmp/whole/$f" "$1/$f" || fail "$1/$f differs from the unsharded sweep's"
   done
   echo "ok: $1: runs.csv and summary.md byte-identical to the unsharded sweep's"
+}
+
+# DIR: every file of the whole sweep but its run files and timings.csv (which hold
+# timings), the datasets and plots too, is there with the same bytes.
+same_sweep() {
+  local f count=0
+  while IFS= read -r f; do
+    cmp "$tmp/whole/$f" "$1/$f" || fail "$1/$f differs from the unsharded sweep's"
+    count=$((count + 1))
+  done < <(cd "$tmp/whole" && find . -type f ! -path './runs/*' ! -name timings.csv | sort)
+  [ "$count" -gt 10 ] || fail "the unsharded sweep wrote only $count files"
+  echo "ok: $1: all $count files of the unsharded sweep (datasets, report, plots) byte-identical"
 }
 
 # DIR...: the slices ran disjoint sets of runs, each non-empty, together the whole sweep.
@@ -202,4 +216,5 @@ slurm_slices=()
 for ((i = 0; i < n; i++)); do slurm_slices+=("$sweep/slices/$i"); done
 partition "${slurm_slices[@]}"
 same_report "$sweep"
+same_sweep "$sweep"
 lap "Slurm: array of $n slices and the merge job completed"

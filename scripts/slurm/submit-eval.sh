@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Submits a `capel eval` sweep in N slices: a job array of scripts/slurm/eval-array.sh
 # and the job that merges the slices into OUT once every task succeeded (cancelled if
-# one fails). Prints the two job ids. The jobs' logs go to OUT/logs/.
+# one fails); OUT then holds what one `capel eval SCENARIO... EVAL-OPTION... -o OUT`
+# would write. Prints the two job ids. The jobs' logs go to OUT/logs/.
 #
 #   scripts/slurm/submit-eval.sh N OUT SCENARIO... [-- EVAL-OPTION...]
 #   scripts/slurm/submit-eval.sh 8 results domains/furniture/*.scenario
@@ -20,5 +21,5 @@ array=$(sbatch --parsable --array="0-$((n - 1))" --output="$out/logs/slice-%a.ou
 array=${array%%;*}
 merge=$(sbatch --parsable --dependency="afterok:$array" --kill-on-invalid-dep=yes \
   --job-name=capel-eval-merge --output="$out/logs/merge.out" \
-  "$here/eval-array.sh" --merge "$n" "$out")
+  "$here/eval-array.sh" --merge "$n" "$out" "$@")
 echo "${array} ${merge%%;*}"
