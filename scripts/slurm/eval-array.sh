@@ -22,16 +22,18 @@
 #   -- EVAL-OPTION   options of `capel eval` (`--datasets 1 --k 5,9 ...`), the same for
 #                    every task and the merge; not -o, --shard or --jobs, which this
 #                    script sets
-# The array must be `--array=0-(N-1)` (a `%M` throttle is fine, a step is not): N is
-# the array's size. Paths are relative to the directory sbatch ran in, which must be
-# on a file system every node shares.
+# The array is `--array=0-(N-1)` (a `%M` throttle is fine, a step is not): N is the
+# array's size. To rerun some slices only, set N: `CAPEL_SLICES=8 sbatch --array=3,5
+# ...` (run files a slice already wrote are kept), then submit the merge again. Paths
+# are relative to the directory sbatch ran in, which must be on a file system every
+# node shares.
 #
 # Environment
 #   CAPEL            the capel binary (default: `capel` on PATH, else
 #                    target/release/capel in the submission directory)
-# Each job runs on the CPUs of its task (`sbatch -c C`, default 1: `--jobs C`). A
-# rerun task resumes its slice: run files already written are kept. Every slice
-# collects the datasets itself (the same seeds, the same bytes).
+#   CAPEL_SLICES     N, when the array is not 0-(N-1)
+# Each job runs on the CPUs of its task (`sbatch -c C`, default 1: `--jobs C`). Every
+# slice collects the datasets itself (the same seeds, the same bytes).
 #
 #SBATCH --job-name=capel-eval
 #SBATCH --cpus-per-task=1
@@ -77,10 +79,16 @@ fi
 
 [ -n "${SLURM_ARRAY_TASK_ID:-}" ] || die "not an array task: submit with sbatch --array=0-(N-1)"
 i=$SLURM_ARRAY_TASK_ID
-n=${SLURM_ARRAY_TASK_COUNT:?}
-if [ "${SLURM_ARRAY_TASK_MIN:-0}" != 0 ] || [ "${SLURM_ARRAY_TASK_MAX:-}" != $((n - 1)) ] \
-  || [ "${SLURM_ARRAY_TASK_STEP:-1}" != 1 ]; then
-  die "the array must be 0-$((n - 1)) without a step (it is ${SLURM_ARRAY_TASK_MIN:-?}-${SLURM_ARRAY_TASK_MAX:-?}:${SLURM_ARRAY_TASK_STEP:-?})"
+if [ -n "${CAPEL_SLICES:-}" ]; then
+  n=$CAPEL_SLICES
+  [[ $n =~ ^[1-9][0-9]*$ ]] || die "CAPEL_SLICES must be a positive integer, not \`$n\`"
+  [ "$i" -lt "$n" ] || die "array task $i is not a slice of $n (CAPEL_SLICES)"
+else
+  n=${SLURM_ARRAY_TASK_COUNT:?}
+  if [ "${SLURM_ARRAY_TASK_MIN:-0}" != 0 ] || [ "${SLURM_ARRAY_TASK_MAX:-}" != $((n - 1)) ] \
+    || [ "${SLURM_ARRAY_TASK_STEP:-1}" != 1 ]; then
+    die "the array must be 0-$((n - 1)) without a step (it is ${SLURM_ARRAY_TASK_MIN:-?}-${SLURM_ARRAY_TASK_MAX:-?}:${SLURM_ARRAY_TASK_STEP:-?}); or set CAPEL_SLICES=N"
+  fi
 fi
 echo "capel eval slice $i/$n on $(hostname) with $cpus CPUs"
 exec "$CAPEL" eval "${scenarios[@]}" "$@" --shard "$i/$n" --jobs "$cpus" -o "$out/slices/$i"
