@@ -32,8 +32,26 @@ fn a_capel_model_scores_held_out_pushes_by_their_nearest_action() {
     let path = |name: &str| dir.path().join(name).to_str().unwrap().to_string();
     let scenario = sim::scenario_path("box-handle");
     let scenario = scenario.to_str().unwrap();
-    capel(&["collect", scenario, "-n", "200", "--seed", "1", "-o", &path("train.jsonl")]);
-    capel(&["collect", scenario, "-n", "100", "--seed", "2", "-o", &path("test.jsonl")]);
+    capel(&[
+        "collect",
+        scenario,
+        "-n",
+        "200",
+        "--seed",
+        "1",
+        "-o",
+        &path("train.jsonl"),
+    ]);
+    capel(&[
+        "collect",
+        scenario,
+        "-n",
+        "100",
+        "--seed",
+        "2",
+        "-o",
+        &path("test.jsonl"),
+    ]);
     let domain = sim::scenario_path("domain");
     let domain = domain.with_extension("capel");
     capel(&[
@@ -86,7 +104,13 @@ fn a_capel_model_scores_held_out_pushes_by_their_nearest_action() {
             .map(|x| x.as_f64().unwrap())
             .collect();
         let dot = |a: &[f64; 3]| a[0] * d[0] + a[1] * d[1] + a[2] * d[2];
-        let k = (0..4).fold(0, |b, k| if dot(&directions[k]) > dot(&directions[b]) { k } else { b });
+        let k = (0..4).fold(0, |b, k| {
+            if dot(&directions[k]) > dot(&directions[b]) {
+                k
+            } else {
+                b
+            }
+        });
         expected[k] += 1;
     }
     let actions = score["actions"].as_array().unwrap();
@@ -101,6 +125,12 @@ fn a_capel_model_scores_held_out_pushes_by_their_nearest_action() {
     assert_eq!(got, expected, "{json}");
     assert_eq!(score["total"]["experiences"], 100);
     let total = score["total"]["total_ll"].as_f64().unwrap();
-    let sum: f64 = actions.iter().map(|a| a["total_ll"].as_f64().unwrap()).sum();
-    assert!(total < 0.0 && (total - sum).abs() < 1e-9 * total.abs(), "{total} {sum}");
+    let sum: f64 = actions
+        .iter()
+        .map(|a| a["total_ll"].as_f64().unwrap())
+        .sum();
+    assert!(
+        total < 0.0 && (total - sum).abs() < 1e-9 * total.abs(),
+        "{total} {sum}"
+    );
 }
