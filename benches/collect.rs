@@ -1,5 +1,6 @@
-//! Data collection speed: experiences per second and physics steps per second, for both
-//! scenarios, on rayon's default pool (all cores).
+//! Data collection speed: experiences per second and physics steps per second, for the
+//! shipped scenarios (the kitchen has three cabinets and a box, 12 objects), on rayon's
+//! default pool (all cores).
 
 #![allow(clippy::unwrap_used, reason = "a bench fails loudly")]
 
@@ -17,6 +18,7 @@ fn bench(c: &mut Criterion) {
     for (name, scene) in [
         ("latches", common::latches()),
         ("box-handle", common::box_handle()),
+        ("kitchen", common::kitchen()),
     ] {
         // Steps per experience, to turn experiences/s into steps/s.
         let start = Instant::now();

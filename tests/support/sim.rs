@@ -42,6 +42,10 @@ pub fn latches() -> Scene {
     scene("latches")
 }
 
+pub fn kitchen() -> Scene {
+    scene("kitchen")
+}
+
 /// Experiences collected in a shipped scene, interned against its domain, with what
 /// CAPEL learns from them.
 pub struct Collected {
