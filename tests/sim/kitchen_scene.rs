@@ -27,7 +27,9 @@ fn the_kitchen_has_three_cabinets_of_three_kinds_and_twelve_objects() {
             .collect();
         assert!(
             objects.iter().any(|o| o.ty.node == "frame")
-                && objects.iter().any(|o| o.ty.node == "plane" && o.joint.is_some())
+                && objects
+                    .iter()
+                    .any(|o| o.ty.node == "plane" && o.joint.is_some())
                 && objects.iter().any(|o| o.graspable),
             "cabinet `{}`: {:?}",
             m.name.node,
@@ -46,7 +48,11 @@ fn every_kitchen_configuration_settles() {
     assert!(scene.configs.len() >= 6, "{:?}", scene.configs);
     for c in 0..scene.configs.len() {
         let (moved, set) = unsettled_joints(&scene, &scenario, c);
-        assert_eq!(set, 6, "`{}` sets every door, handle and latch", scene.configs[c]);
+        assert_eq!(
+            set, 6,
+            "`{}` sets every door, handle and latch",
+            scene.configs[c]
+        );
         assert!(moved.is_empty(), "`{}`: {moved:?}", scene.configs[c]);
     }
 }
@@ -54,10 +60,18 @@ fn every_kitchen_configuration_settles() {
 #[test]
 fn the_box_blocks_only_the_handle_cabinet() {
     let scene = kitchen();
-    let world = scene.world(scene.config_index("all-locked").unwrap()).unwrap();
+    let world = scene
+        .world(scene.config_index("all-locked").unwrap())
+        .unwrap();
     let state = relational_state(&world);
-    assert!(has(&state, "(blocked o2)") && has(&state, "(blocking o4)"), "{state:?}");
-    assert!(!has(&state, "(blocked o6)") && !has(&state, "(blocked o10)"), "{state:?}");
+    assert!(
+        has(&state, "(blocked o2)") && has(&state, "(blocking o4)"),
+        "{state:?}"
+    );
+    assert!(
+        !has(&state, "(blocked o6)") && !has(&state, "(blocked o10)"),
+        "{state:?}"
+    );
     // Unlocked, the handle cabinet's door still cannot open through the box.
     let t = act(&scene, "handle-unlocked", "o3", [1.0, 0.0, 0.0]);
     assert!(!has(&t.after, "(jointOpen o2)"), "{t:#?}");
@@ -70,9 +84,15 @@ fn each_cabinet_opens_once_unlocked_and_not_before() {
     // (door or drawer, the part pulled) of each cabinet
     for (door, part) in [("o2", "o3"), ("o6", "o7"), ("o10", "o11")] {
         let held = act(&scene, "all-locked", part, [1.0, 0.0, 0.0]);
-        assert!(!has(&held.after, &format!("(jointOpen {door})")), "{held:#?}");
+        assert!(
+            !has(&held.after, &format!("(jointOpen {door})")),
+            "{held:#?}"
+        );
         let free = act(&scene, "all-unlocked", part, [1.0, 0.0, 0.0]);
-        assert!(has(&free.after, &format!("(jointOpen {door})")), "{free:#?}");
+        assert!(
+            has(&free.after, &format!("(jointOpen {door})")),
+            "{free:#?}"
+        );
         // Pulling one cabinet moves no other cabinet's door.
         for other in ["o2", "o6", "o10"].into_iter().filter(|d| *d != door) {
             let moved = (free.joints_after[other] - free.joints_before[other]).abs();
