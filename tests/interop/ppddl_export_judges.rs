@@ -449,11 +449,15 @@ fn valid_under_capel(
         .any(|s| goal.iter().all(|&(atom, pos)| s.holds(atom) == pos))
 }
 
-/// Two learned models per scenario (seeds 1 and 2): about 3.5 minutes on one core, most
-/// of it plado and Fast Downward.
+/// The scenarios too large for the suite's run: the kitchen's 12 objects take Fast
+/// Downward's translator about 14 s per task and export; the measurement run covers it.
+const LARGE: [&str; 1] = ["kitchen"];
+
+/// Two learned models per scenario but the large ones (seeds 1 and 2): about 3.5 minutes
+/// on one core, most of it plado and Fast Downward.
 #[test]
 fn exports_of_two_learned_models_per_scenario_parse_step_and_plan_like_capel() {
-    learned_models(2);
+    learned_models(2, false);
 }
 
 /// The measurement over every scenario and 10 learned models each (see README for its
@@ -461,12 +465,13 @@ fn exports_of_two_learned_models_per_scenario_parse_step_and_plan_like_capel() {
 #[test]
 #[ignore = "minutes: the measurement run over 10 learned models per scenario"]
 fn exports_of_learned_models_parse_step_and_plan_like_capel() {
-    learned_models(MODELS_PER_SCENARIO);
+    learned_models(MODELS_PER_SCENARIO, true);
 }
 
 /// Learns `models` models (seeds `1..=models`) for every scenario of
-/// `domains/furniture/`, exports each (one action per learned action) and judges them.
-fn learned_models(models: u64) {
+/// `domains/furniture/` (the [`LARGE`] ones with `large`), exports each (one action per
+/// learned action) and judges them.
+fn learned_models(models: u64, large: bool) {
     if !judges_available() {
         return;
     }
@@ -480,6 +485,7 @@ fn learned_models(models: u64) {
         .unwrap()
         .map(|e| e.unwrap().path())
         .filter(|p| p.extension().is_some_and(|e| e == "scenario"))
+        .filter(|p| large || !LARGE.iter().any(|l| p.file_stem().is_some_and(|s| s == *l)))
         .collect();
     scenarios.sort();
     let mut exports = Vec::new();
