@@ -2,7 +2,9 @@
 //! every action, PRADA over the relevant ones, depth-bounded expectimax over those): the
 //! hand-written box-handle model doubled to 12 actions over 6 objects, and a learned
 //! latches model (capel-simul, K = 9) over the two-cabinet scene, from its settled
-//! `both-locked` configuration.
+//! `both-locked` configuration; the kitchen's hand-written model and a model CAPEL learned
+//! from 10,000 kitchen experiences (capel-simul, K = 12, collection and clustering seed
+//! 1), from `all-locked` towards the handle cabinet's open door.
 
 #![allow(
     clippy::unwrap_used,
@@ -133,5 +135,32 @@ fn bench_learned_latches(c: &mut Criterion) {
     );
 }
 
-criterion_group!(benches, bench, bench_learned_latches);
+fn bench_kitchen(c: &mut Criterion) {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let checked =
+        capel::load::checked_scenario(&root.join("domains/furniture/kitchen.scenario"), None)
+            .unwrap();
+    let scene = capel::sim::Scene::new(&checked).unwrap();
+    let world = scene
+        .world(scene.config_index("all-locked").unwrap())
+        .unwrap();
+    for (name, file) in [
+        (
+            "decision_kitchen_hand_h5_500",
+            "tests/fixtures/rules/kitchen-hand.rules",
+        ),
+        (
+            "decision_kitchen_learned_k12_h5_500",
+            "benches/fixtures/kitchen-learned-k12.rules",
+        ),
+    ] {
+        let text = std::fs::read_to_string(root.join(file)).unwrap();
+        let model = parse_model(&text, "m").unwrap();
+        let mut p = capel::execute::planner_for(&model, &checked.domain, &scene).unwrap();
+        let start = p.state(&capel::sim::relational_state(&world)).unwrap();
+        bench_decision(c, name, &mut p, &start, "(and (jointOpen o2))");
+    }
+}
+
+criterion_group!(benches, bench, bench_learned_latches, bench_kitchen);
 criterion_main!(benches);
