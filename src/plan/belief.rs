@@ -19,6 +19,12 @@ fn changed_to(ch: &[GLit], atom: usize, given: f64) -> f64 {
     }
 }
 
+thread_local! {
+    /// [`Belief::applies`]' buffers: the instances' probabilities and the rules' sums.
+    static SCRATCH: std::cell::RefCell<(Vec<f64>, Vec<f64>)> =
+        const { std::cell::RefCell::new((Vec::new(), Vec::new())) };
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct Belief(pub Vec<f64>);
 
@@ -73,12 +79,41 @@ impl Belief {
 
     /// The probability that some rule of the action applies (PRADA's sampling weight).
     /// Sums from +0.0 (`Iterator::sum` starts at -0.0), so an action with no instance
-    /// that can apply weighs +0.0 like one whose instances all apply with 0.
+    /// that can apply weighs +0.0 like one whose instances all apply with 0. The same
+    /// arithmetic, in the same order, as summing [`Belief::unique_probabilities`], in
+    /// buffers kept per thread: PRADA weighs actions after every sampled step.
     pub fn applies(&self, action: &GroundAction) -> f64 {
-        self.unique_probabilities(action)
-            .iter()
-            .fold(0.0, |a, b| a + b)
-            .min(1.0)
+        SCRATCH.with(|scratch| {
+            let mut scratch = scratch.borrow_mut();
+            let (q, per_rule) = &mut *scratch;
+            q.clear();
+            q.extend(
+                action
+                    .instances
+                    .iter()
+                    .map(|i| self.instance_probability(i)),
+            );
+            per_rule.clear();
+            per_rule.resize(action.rules, 0.0);
+            for (inst, &qi) in action.instances.iter().zip(q.iter()) {
+                per_rule[inst.rule] = (per_rule[inst.rule] + qi).min(1.0);
+            }
+            action
+                .instances
+                .iter()
+                .zip(q.iter())
+                .map(|(inst, &qi)| {
+                    let others: f64 = per_rule
+                        .iter()
+                        .enumerate()
+                        .filter(|(r, _)| *r != inst.rule)
+                        .map(|(_, p)| 1.0 - p)
+                        .product();
+                    qi * others
+                })
+                .fold(0.0, |a, b| a + b)
+                .min(1.0)
+        })
     }
 
     /// The marginal of `atom` given that `inst`'s context holds.
