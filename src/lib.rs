@@ -10,6 +10,7 @@ pub mod check;
 pub mod cluster;
 pub mod commands;
 pub mod diff;
+pub mod direction;
 pub mod eval;
 pub mod execute;
 pub mod expect;

@@ -29,22 +29,7 @@ pub use partition::{Loss, Partition, Weighting};
 use crate::logic::{ActionId, Example, PredId, Symbols};
 use crate::rules::learn::{AlphaSearch, LearnParams, learn_weighted_sets_auto};
 
-/// A 3D direction.
-pub type V3 = [f64; 3];
-
-pub fn dot(a: V3, b: V3) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-pub fn normalise(a: V3) -> Option<V3> {
-    let n = dot(a, a).sqrt();
-    (n > 1e-12).then(|| [a[0] / n, a[1] / n, a[2] / n])
-}
-
-/// `sim_action(a, b) = max(0, a . b)` (paper Sec. VI).
-pub fn sim_action(a: V3, b: V3) -> f64 {
-    dot(a, b).max(0.0)
-}
+pub use crate::direction::{V3, dot, nearest, normalise, sim_action};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Strategy {
@@ -411,16 +396,10 @@ pub(crate) fn final_assignment(c: &Clustering, input: &Input<'_>, params: &Param
 fn assign_by_action(part: &mut Partition, input: &Input<'_>) -> usize {
     let mut moved = 0;
     for e in 0..input.examples.len() {
-        let mut best = (0, f64::NEG_INFINITY);
-        for (c, &centroid) in part.centroids.iter().enumerate() {
-            let s = sim_action(centroid, input.directions[e]);
-            if s > best.1 {
-                best = (c, s);
-            }
-        }
-        if part.assign[e] != best.0 {
+        let best = nearest(&part.centroids, input.directions[e]);
+        if part.assign[e] != best {
             moved += 1;
-            part.assign[e] = best.0;
+            part.assign[e] = best;
         }
     }
     moved

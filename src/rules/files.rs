@@ -221,18 +221,6 @@ fn learned_directions(model: &Model) -> Option<Vec<[f64; 3]>> {
         .filter(|d| !d.is_empty())
 }
 
-/// The index of the direction of largest dot product with `d` (the first on a tie).
-fn nearest_direction(directions: &[[f64; 3]], d: [f64; 3]) -> usize {
-    let dot = |a: [f64; 3]| a[0] * d[0] + a[1] * d[1] + a[2] * d[2];
-    let mut best = 0;
-    for (k, &a) in directions.iter().enumerate() {
-        if dot(a) > dot(directions[best]) {
-            best = k;
-        }
-    }
-    best
-}
-
 /// What to score and how.
 #[derive(Clone, Debug)]
 pub struct ScoreOptions<'a> {
@@ -267,7 +255,7 @@ pub fn score_files(args: &ScoreOptions<'_>) -> Result<ModelScore, Diagnostics> {
         && let Some(directions) = learned_directions(&model)
     {
         for (ex, e) in data.examples.iter_mut().zip(&data.experiences) {
-            let nearest = nearest_direction(&directions, e.direction);
+            let nearest = crate::direction::nearest(&directions, e.direction);
             if model.actions[nearest]
                 .template
                 .as_ref()

@@ -103,7 +103,8 @@ fn a_capel_model_scores_held_out_pushes_by_their_nearest_action() {
             .iter()
             .map(|x| x.as_f64().unwrap())
             .collect();
-        let dot = |a: &[f64; 3]| a[0] * d[0] + a[1] * d[1] + a[2] * d[2];
+        // sim_action = max(0, a . d), the first centroid on a tie.
+        let dot = |a: &[f64; 3]| (a[0] * d[0] + a[1] * d[1] + a[2] * d[2]).max(0.0);
         let k = (0..4).fold(0, |b, k| {
             if dot(&directions[k]) > dot(&directions[b]) {
                 k
