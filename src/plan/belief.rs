@@ -52,67 +52,48 @@ impl Belief {
 
     /// Each instance's probability of being the rule that uniquely applies.
     pub fn unique_probabilities(&self, action: &GroundAction) -> Vec<f64> {
-        let q: Vec<f64> = action
-            .instances
-            .iter()
-            .map(|i| self.instance_probability(i))
-            .collect();
-        let mut per_rule = vec![0.0; action.rules];
-        for (inst, &qi) in action.instances.iter().zip(&q) {
+        let mut q = Vec::new();
+        self.unique_into(action, &mut q, &mut Vec::new());
+        q
+    }
+
+    /// [`Belief::unique_probabilities`] into `q`, with `per_rule` as a buffer for the
+    /// rules' sums.
+    fn unique_into(&self, action: &GroundAction, q: &mut Vec<f64>, per_rule: &mut Vec<f64>) {
+        q.clear();
+        q.extend(
+            action
+                .instances
+                .iter()
+                .map(|i| self.instance_probability(i)),
+        );
+        per_rule.clear();
+        per_rule.resize(action.rules, 0.0);
+        for (inst, &qi) in action.instances.iter().zip(q.iter()) {
             per_rule[inst.rule] = (per_rule[inst.rule] + qi).min(1.0);
         }
-        action
-            .instances
-            .iter()
-            .zip(&q)
-            .map(|(inst, &qi)| {
-                let others: f64 = per_rule
-                    .iter()
-                    .enumerate()
-                    .filter(|(r, _)| *r != inst.rule)
-                    .map(|(_, p)| 1.0 - p)
-                    .product();
-                qi * others
-            })
-            .collect()
+        for (inst, qi) in action.instances.iter().zip(q.iter_mut()) {
+            let others: f64 = per_rule
+                .iter()
+                .enumerate()
+                .filter(|(r, _)| *r != inst.rule)
+                .map(|(_, p)| 1.0 - p)
+                .product();
+            *qi *= others;
+        }
     }
 
     /// The probability that some rule of the action applies (PRADA's sampling weight).
     /// Sums from +0.0 (`Iterator::sum` starts at -0.0), so an action with no instance
-    /// that can apply weighs +0.0 like one whose instances all apply with 0. The same
-    /// arithmetic, in the same order, as summing [`Belief::unique_probabilities`], in
-    /// buffers kept per thread: PRADA weighs actions after every sampled step.
+    /// that can apply weighs +0.0 like one whose instances all apply with 0. The unique
+    /// probabilities go into buffers kept per thread: PRADA weighs actions after every
+    /// sampled step.
     pub fn applies(&self, action: &GroundAction) -> f64 {
         SCRATCH.with(|scratch| {
             let mut scratch = scratch.borrow_mut();
             let (q, per_rule) = &mut *scratch;
-            q.clear();
-            q.extend(
-                action
-                    .instances
-                    .iter()
-                    .map(|i| self.instance_probability(i)),
-            );
-            per_rule.clear();
-            per_rule.resize(action.rules, 0.0);
-            for (inst, &qi) in action.instances.iter().zip(q.iter()) {
-                per_rule[inst.rule] = (per_rule[inst.rule] + qi).min(1.0);
-            }
-            action
-                .instances
-                .iter()
-                .zip(q.iter())
-                .map(|(inst, &qi)| {
-                    let others: f64 = per_rule
-                        .iter()
-                        .enumerate()
-                        .filter(|(r, _)| *r != inst.rule)
-                        .map(|(_, p)| 1.0 - p)
-                        .product();
-                    qi * others
-                })
-                .fold(0.0, |a, b| a + b)
-                .min(1.0)
+            self.unique_into(action, q, per_rule);
+            q.iter().fold(0.0, |a, b| a + b).min(1.0)
         })
     }
 
