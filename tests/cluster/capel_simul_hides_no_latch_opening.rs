@@ -14,32 +14,14 @@
 
 use crate::support::sim;
 
-use capel::cluster::{self, Input, Params, Strategy, sim_action};
-use capel::experience::to_example;
-use capel::load::load_scenario;
-use capel::logic::Symbols;
-use capel::sim::{Scene, collect};
+use capel::cluster::{self, Params, Strategy, sim_action};
 
 #[test]
 fn every_latch_opening_stays_in_a_cluster_in_front_of_it() {
-    let path = sim::scenario_path("latches");
-    let (scenario, domain, _) = load_scenario(&path, None).unwrap();
-    let scene = Scene::load(&scenario, &path).unwrap();
     // The scenario's own collection seed.
-    let data = collect(&scene, 1000, 1).unwrap().experiences;
-    let mut symbols = Symbols::from_domain(&domain).unwrap();
-    let examples: Vec<_> = data
-        .iter()
-        .map(|e| to_example(e, &mut symbols).unwrap())
-        .collect();
-    let directions: Vec<_> = data.iter().map(|e| e.direction).collect();
-    let types: Vec<_> = domain
-        .types
-        .iter()
-        .map(|t| symbols.predicate(&t.node).unwrap())
-        .collect();
-    let action = symbols.action("push").unwrap();
-    let input = Input::new(&examples, &directions, &symbols, action, &types);
+    let collected = sim::collected("latches", 1000, 1);
+    let (data, directions) = (&collected.experiences, &collected.directions);
+    let input = collected.input();
     let openings: Vec<usize> = (0..data.len())
         .filter(|&e| {
             ["o4", "o8"].iter().any(|latch| {

@@ -16,11 +16,9 @@ use rayon::prelude::*;
 
 use crate::support::sim;
 
-use capel::cluster::{self, Input, Params, Strategy};
-use capel::experience::{Experience, to_example};
-use capel::load::load_scenario;
-use capel::logic::Symbols;
-use capel::sim::{Scene, collect};
+use capel::cluster::{self, Params, Strategy};
+use capel::direction::{dot, normalise};
+use capel::experience::Experience;
 
 /// Half-angle of a latch's cone, the scenario's latch tolerance.
 const CONE_DEG: f64 = 24.0;
@@ -28,8 +26,7 @@ const CONE_DEG: f64 = 24.0;
 const LATCHES: [&str; 2] = ["o4", "o8"];
 
 fn angle(a: [f64; 3], b: [f64; 3]) -> f64 {
-    let n = |v: [f64; 3]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
-    let d = a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>() / (n(a) * n(b));
+    let d = dot(normalise(a).unwrap(), normalise(b).unwrap());
     d.clamp(-1.0, 1.0).acos().to_degrees()
 }
 
@@ -56,31 +53,14 @@ fn axis(data: &[Experience], latch: &str) -> Option<[f64; 3]> {
 #[test]
 #[ignore = "minutes: 120 CAPEL runs; CI runs it: `cargo test --test cluster -- --ignored cones`"]
 fn capel_simul_finds_the_latch_cones_at_least_as_often_as_act_eff() {
-    let path = sim::scenario_path("latches");
-    let (scenario, domain, _) = load_scenario(&path, None).unwrap();
-    let scene = Scene::load(&scenario, &path).unwrap();
-    let types: Vec<_> = {
-        let symbols = Symbols::from_domain(&domain).unwrap();
-        domain
-            .types
-            .iter()
-            .map(|t| symbols.predicate(&t.node).unwrap())
-            .collect()
-    };
     // 20 datasets (collection seeds 1-20) x 3 initialisations x 2 latches.
     let cases: Vec<(usize, usize)> = (1..=20u64)
         .into_par_iter()
         .map(|seed| {
-            let data = collect(&scene, 1000, seed).unwrap().experiences;
-            let mut symbols = Symbols::from_domain(&domain).unwrap();
-            let examples: Vec<_> = data
-                .iter()
-                .map(|e| to_example(e, &mut symbols).unwrap())
-                .collect();
-            let directions: Vec<_> = data.iter().map(|e| e.direction).collect();
-            let action = symbols.action("push").unwrap();
-            let input = Input::new(&examples, &directions, &symbols, action, &types);
-            let axes: Vec<_> = LATCHES.iter().filter_map(|l| axis(&data, l)).collect();
+            let collected = sim::collected("latches", 1000, seed);
+            let data = &collected.experiences;
+            let input = collected.input();
+            let axes: Vec<_> = LATCHES.iter().filter_map(|l| axis(data, l)).collect();
             let found = |strategy: Strategy| -> usize {
                 (1..=3)
                     .map(|init| {

@@ -10,32 +10,20 @@
 
 use std::path::Path;
 
-use capel::cluster::{self, Input, Params, Strategy};
+use capel::cluster::{self, Params, Strategy};
 use capel::experience::{Experience, to_example};
 use capel::load::load_scenario;
-use capel::logic::Symbols;
-use capel::sim::{Scene, collect, relational_state};
+use capel::sim::{Scene, relational_state};
 
 #[test]
 fn the_learned_knob_action_opens_the_knobs_own_door() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let path = root.join("domains/furniture/latches.scenario");
-    let (scenario, domain, _) = load_scenario(&path, None).unwrap();
+    let (scenario, _, _) = load_scenario(&path, None).unwrap();
     let scene = Scene::load(&scenario, &path).unwrap();
-    let data = collect(&scene, 1000, 1).unwrap().experiences;
-    let mut symbols = Symbols::from_domain(&domain).unwrap();
-    let examples: Vec<_> = data
-        .iter()
-        .map(|e| to_example(e, &mut symbols).unwrap())
-        .collect();
-    let directions: Vec<_> = data.iter().map(|e| e.direction).collect();
-    let types: Vec<_> = domain
-        .types
-        .iter()
-        .map(|t| symbols.predicate(&t.node).unwrap())
-        .collect();
-    let action = symbols.action("push").unwrap();
-    let input = Input::new(&examples, &directions, &symbols, action, &types);
+    let collected = crate::support::sim::collected("latches", 1000, 1);
+    let symbols = &collected.symbols;
+    let input = collected.input();
     let c = cluster::run(
         &input,
         &Params {

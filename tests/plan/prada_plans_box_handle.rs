@@ -15,7 +15,8 @@ use capel::syntax::{parse_domain, parse_formula, parse_model};
 
 const OBJECTS: [&str; 4] = ["o1", "o2", "o3", "o4"];
 
-fn planner() -> Planner {
+/// The hand-written box-handle model over the scene's four objects.
+pub(crate) fn planner() -> Planner {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let domain = parse_domain(
         &std::fs::read_to_string(root.join("domains/furniture/domain.capel")).unwrap(),
@@ -30,7 +31,8 @@ fn planner() -> Planner {
     Planner::new(&model, &domain, &OBJECTS, &["o3", "o4"]).unwrap()
 }
 
-fn atoms(extra: &[&str]) -> Vec<String> {
+/// The scene's static atoms, and `extra`.
+pub(crate) fn atoms(extra: &[&str]) -> Vec<String> {
     let mut v: Vec<String> = [
         "(frame o1)",
         "(plane o2)",

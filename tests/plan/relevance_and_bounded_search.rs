@@ -9,37 +9,10 @@
     reason = "test code: a failure should stop the run"
 )]
 
-use std::path::Path;
+use capel::plan::{Budget, PlannerKind, PradaParams, bounded, expectimax, plan, relevant};
+use capel::syntax::parse_formula;
 
-use capel::plan::{Budget, Planner, PlannerKind, PradaParams, bounded, expectimax, plan, relevant};
-use capel::syntax::{parse_domain, parse_formula, parse_model};
-
-fn planner() -> Planner {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let domain = parse_domain(
-        &std::fs::read_to_string(root.join("domains/furniture/domain.capel")).unwrap(),
-        "d",
-    )
-    .unwrap();
-    let model = parse_model(
-        &std::fs::read_to_string(root.join("tests/fixtures/rules/box-handle-hand.rules")).unwrap(),
-        "m",
-    )
-    .unwrap();
-    Planner::new(&model, &domain, &["o1", "o2", "o3", "o4"], &["o3", "o4"]).unwrap()
-}
-
-fn atoms(extra: &[&str]) -> Vec<String> {
-    let types = [
-        "(frame o1)",
-        "(plane o2)",
-        "(handle o3)",
-        "(box o4)",
-        "(joint o2)",
-        "(joint o3)",
-    ];
-    types.iter().chain(extra).map(|s| s.to_string()).collect()
-}
+use super::prada_plans_box_handle::{atoms, planner};
 
 const LOCKED_BLOCKED: [&str; 4] = [
     "(jointClosed o2)",

@@ -50,6 +50,8 @@ pub fn kitchen() -> Scene {
 /// CAPEL learns from them.
 pub struct Collected {
     pub domain: capel::syntax::ast::Domain,
+    /// The records as collected, in order.
+    pub experiences: Vec<capel::experience::Experience>,
     pub symbols: capel::logic::Symbols,
     pub examples: Vec<capel::logic::Example>,
     pub directions: Vec<[f64; 3]>,
@@ -75,9 +77,10 @@ pub fn collected(name: &str, n: u64, seed: u64) -> Collected {
     let action = symbols.action("push").unwrap();
     Collected {
         domain,
+        directions: data.iter().map(|e| e.direction).collect(),
+        experiences: data,
         symbols,
         examples,
-        directions: data.iter().map(|e| e.direction).collect(),
         types,
         action,
     }
