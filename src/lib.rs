@@ -8,7 +8,6 @@
 
 pub mod check;
 pub mod cluster;
-pub mod commands;
 pub mod diff;
 pub mod direction;
 pub mod eval;

@@ -1,9 +1,11 @@
 //! The `capel` command line: parses arguments, installs the miette report hook and runs
-//! the verb (each verb's arguments and work live in `capel::commands`).
+//! the verb (each verb's arguments and work live in [`commands`], private to the binary).
 
 use clap::Parser;
 
-use capel::commands::{Cli, Exit};
+mod commands;
+
+use commands::{Cli, Exit};
 
 fn main() -> Exit {
     miette::set_hook(Box::new(|_| {

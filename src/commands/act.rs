@@ -5,10 +5,11 @@ use std::path::PathBuf;
 
 use nalgebra::Vector3;
 
-use crate::sim::{effect, execute, experience_rng};
+use capel::sim::{effect, execute, experience_rng};
 
 use super::scene::load_scene;
-use super::{Format, parse, problem};
+use super::shared::{DomainArg, ReportArg};
+use super::{parse, problem};
 
 /// Run one push/pull action in the simulator and print its effect.
 #[derive(clap::Args)]
@@ -30,12 +31,10 @@ pub struct Args {
     /// Seed of the direction noise.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
-    /// The scenario's domain (otherwise found by name, see README).
-    #[arg(long)]
-    pub domain: Option<PathBuf>,
-    /// The report: `text` or `json`.
-    #[arg(long, value_enum, default_value_t)]
-    pub format: Format,
+    #[command(flatten)]
+    pub domain: DomainArg,
+    #[command(flatten)]
+    pub report: ReportArg,
 }
 
 /// Runs the action from `--config` on `--object`.
@@ -58,7 +57,7 @@ pub fn run(args: &Args) -> miette::Result<()> {
         norm.is_finite() && norm > 1e-9,
         "three finite numbers, not all zero",
     )?;
-    let (_, scene) = load_scene(&args.scenario, args.domain.as_deref())?;
+    let (_, scene) = load_scene(&args.scenario, args.domain.path())?;
     let c = scene.config_index(&args.config)?;
     let o = scene.object_index(&args.object)?;
     if !scene.objects[o].graspable {
@@ -87,7 +86,7 @@ pub fn run(args: &Args) -> miette::Result<()> {
         &mut rng,
     )?;
     let (added, removed) = effect(&trace.before, &trace.after);
-    if args.format == Format::Json {
+    if args.report.json() {
         let joints: serde_json::Map<String, serde_json::Value> = trace
             .joints_before
             .iter()

@@ -2,10 +2,10 @@
 
 use std::path::PathBuf;
 
-use crate::check::check_paths;
-use crate::syntax::{Diagnostics, Problem};
+use capel::check::check_paths;
+use capel::syntax::{Diagnostics, Problem};
 
-use super::Format;
+use super::shared::{DomainArg, ReportArg};
 
 /// Parse and check domain, rule and scenario files; report every problem at once.
 #[derive(clap::Args)]
@@ -18,13 +18,10 @@ pub struct Args {
     /// Files to check (`*.capel`, `*.rules`, `*.scenario`; `-` reads standard input).
     #[arg(required = true)]
     pub files: Vec<PathBuf>,
-    /// The domain for models and scenarios (otherwise found by name, see README).
-    #[arg(long)]
-    pub domain: Option<PathBuf>,
-    /// The report: `text` (miette diagnostics on standard error) or `json` (on standard
-    /// output).
-    #[arg(long, value_enum, default_value_t)]
-    pub format: Format,
+    #[command(flatten)]
+    pub domain: DomainArg,
+    #[command(flatten)]
+    pub report: ReportArg,
     /// Also settle every configuration of the scenarios in the simulator and report the
     /// joints that move more than their `:settle-tolerance` (the value set, the value
     /// reached, and the joint's friction against its part's gravity load).
@@ -34,17 +31,17 @@ pub struct Args {
 
 /// Runs `capel check`: `Ok(true)` when no file has an error.
 pub fn run(args: &Args) -> miette::Result<bool> {
-    let mut diags = check_paths(&args.files, args.domain.as_deref());
+    let mut diags = check_paths(&args.files, args.domain.path());
     if args.settle && !diags.has_errors() {
         for f in args
             .files
             .iter()
             .filter(|f| f.extension().is_some_and(|e| e == "scenario"))
         {
-            diags.extend(crate::sim::check_settled(f, args.domain.as_deref())?);
+            diags.extend(capel::sim::check_settled(f, args.domain.path())?);
         }
     }
-    if args.format == Format::Json {
+    if args.report.json() {
         outln!("{}", json(&args.files, &diags));
         return Ok(!diags.has_errors());
     }

@@ -3,10 +3,11 @@
 
 use std::path::PathBuf;
 
-use crate::experience::effect_counts;
-use crate::sim::collect;
+use capel::experience::effect_counts;
+use capel::sim::collect;
 
 use super::scene::load_settled_scene;
+use super::shared::DomainArg;
 use super::{distinct_output, parse, write_file};
 
 /// Collect random experience in the simulator (JSON Lines, written atomically).
@@ -26,9 +27,8 @@ pub struct Args {
     /// The experience file to write (`-`: standard output).
     #[arg(short = 'o', long)]
     pub output: PathBuf,
-    /// The scenario's domain (otherwise found by name, see README).
-    #[arg(long)]
-    pub domain: Option<PathBuf>,
+    #[command(flatten)]
+    pub domain: DomainArg,
 }
 
 /// Collects the experiences into `--output`.
@@ -37,7 +37,7 @@ pub fn run(args: &Args) -> miette::Result<()> {
         parse::positive("-n", n)?;
     }
     distinct_output(&args.output, &[&args.scenario])?;
-    let scene = load_settled_scene(&args.scenario, args.domain.as_deref())?;
+    let scene = load_settled_scene(&args.scenario, args.domain.path())?;
     let n = args.experiences.unwrap_or(scene.experiences);
     let seed = args.seed.unwrap_or(scene.seed);
     let data = collect(&scene, n, seed)?;

@@ -1,5 +1,5 @@
 //! `capel convert IN -o OUT [--domain D] [--symbols S]`: between capel's files and
-//! libPRADA's formats, the direction from IN's content (see [`crate::libprada`]):
+//! libPRADA's formats, the direction from IN's content (see [`capel::libprada`]):
 //!
 //! | IN | OUT |
 //! |---|---|
@@ -14,15 +14,16 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::experience::{parse_experiences, to_jsonl};
-use crate::libprada::{
+use capel::experience::{parse_experiences, to_jsonl};
+use capel::libprada::{
     FileKind, detect, domain_to_symbols, experiences_to_sas, model_to_prada, prada_to_model,
     sas_to_experiences, symbols_to_domain,
 };
-use crate::load::{domain_of, load_domain, model_of, parse_text, read_text};
-use crate::syntax::ast::{Domain, File};
-use crate::syntax::{Diagnostics, Problem, Span, print_checked, source};
+use capel::load::{domain_of, load_domain, model_of, parse_text, read_text};
+use capel::syntax::ast::{Domain, File};
+use capel::syntax::{Diagnostics, Problem, Span, print_checked, source};
 
+use super::shared::DomainArg;
 use super::{model_name, write_file};
 
 fn problem(code: &'static str, message: String, help: &str) -> miette::Report {
@@ -45,9 +46,8 @@ pub struct Args {
     /// The converted file (`-`: standard output).
     #[arg(short = 'o', long)]
     pub output: PathBuf,
-    /// The capel domain (needed to read libPRADA rules).
-    #[arg(long)]
-    pub domain: Option<PathBuf>,
+    #[command(flatten)]
+    pub domain: DomainArg,
     /// Also write libPRADA's `symbols.dat` here (capel model or experiences in).
     #[arg(long)]
     pub symbols: Option<PathBuf>,
@@ -55,7 +55,7 @@ pub struct Args {
 
 fn write(path: &Path, text: &str) -> miette::Result<()> {
     write_file(path, text)?;
-    if !crate::io::is_std(path) {
+    if !capel::io::is_std(path) {
         eprintln!("wrote {}", path.display());
     }
     Ok(())
@@ -95,7 +95,7 @@ pub fn run(args: &Args) -> miette::Result<()> {
     let (input, out, domain, symbols) = (
         args.input.as_path(),
         args.output.as_path(),
-        args.domain.as_deref(),
+        args.domain.path(),
         args.symbols.as_deref(),
     );
     super::distinct_output(out, &[input])?;
@@ -137,7 +137,7 @@ pub fn run(args: &Args) -> miette::Result<()> {
             let path = out.display().to_string();
             let file = File::Model(m);
             let printed = print_checked(&file, &path).map_err(Diagnostics::from)?;
-            let diags = crate::check::check_file(&file, Some(&d), out, &source(&path, &printed));
+            let diags = capel::check::check_file(&file, Some(&d), out, &source(&path, &printed));
             diags.into_result(())?;
             write(out, &printed)?;
         }

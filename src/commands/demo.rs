@@ -5,16 +5,17 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use crate::cluster::{self, LearnData, ModelName, Params, Strategy};
-use crate::execute::{directions, plan_and_execute, planner_for};
-use crate::experience::to_example;
-use crate::load::load_domain;
-use crate::logic::Symbols;
-use crate::plan::{PradaParams, task_of};
-use crate::sim::{collect, experience_rng};
-use crate::syntax::ast::File;
-use crate::syntax::{Diagnostics, print_checked, print_conjunction};
+use capel::cluster::{self, LearnData, ModelName, Params, Strategy};
+use capel::execute::{Execution, directions, plan_and_execute, planner_for};
+use capel::experience::to_example;
+use capel::load::load_domain;
+use capel::logic::Symbols;
+use capel::plan::{PradaParams, task_of};
+use capel::sim::{Collection, Scene, collect, experience_rng};
+use capel::syntax::ast::{Domain, File, Model, Scenario};
+use capel::syntax::{Diagnostics, print_checked, print_conjunction};
 
+use super::shared::ModelArgs;
 use super::{parse, write_file};
 
 /// The files of the embedded scenario, by their path in the repository.
@@ -64,15 +65,8 @@ pub struct Args {
     /// Keep the dataset and the model in this directory (`data.jsonl`, `model.rules`).
     #[arg(short = 'o', long)]
     pub output: Option<PathBuf>,
-    /// Pseudo-count of a symmetric Dirichlet prior on every printed outcome
-    /// distribution (0: maximum likelihood); README "Support that shows".
-    #[arg(long, default_value_t = crate::cluster::DEFAULT_PRIOR)]
-    pub prior: f64,
-    /// What an outcome explains: `pasula` (its literals hold afterwards, also where they
-    /// already held) or `changes` (it made them true; outcomes that cannot change
-    /// anything in a state are no option there). README "Coverage semantics".
-    #[arg(long, default_value = "changes", value_parser = parse::coverage)]
-    pub coverage: crate::logic::Semantics,
+    #[command(flatten)]
+    pub model: ModelArgs,
 }
 
 fn io_error(path: &Path, e: std::io::Error) -> miette::Report {
@@ -103,7 +97,6 @@ pub fn run(args: &Args) -> miette::Result<()> {
     let scenario_path = dir.path().join(FILES[1].0);
     let domain = load_domain(&domain_path)?;
     let (checked, scene) = super::scene::load_scene(&scenario_path, Some(&domain_path))?;
-    let scenario = checked.scenario;
 
     // 1. Experience.
     let n = args.experiences.unwrap_or(scene.experiences);
@@ -117,29 +110,39 @@ pub fn run(args: &Args) -> miette::Result<()> {
         "collected {n} experiences in the simulated box-handle scene in {:.2} s ({changed} changed the relational state)",
         data.elapsed.as_secs_f64()
     );
-
     // 2. CAPEL.
+    let model = learn(args, &domain, &data)?;
+    // 3. Plan and act.
+    let (reached, tasks) = plan_and_act(args, &model, &domain, &checked.scenario, &scene)?;
+    outln!(
+        "demo finished in {:.1} s: {reached} of {tasks} goals reached",
+        start.elapsed().as_secs_f64(),
+    );
+    Ok(())
+}
+
+/// Learns the demo's model with CAPEL (simul.), prints it and keeps it (with the data)
+/// under `--output`.
+fn learn(args: &Args, domain: &Domain, data: &Collection) -> miette::Result<Model> {
     let t = Instant::now();
-    let mut symbols = Symbols::from_domain(&domain)?;
+    let mut symbols = Symbols::from_domain(domain)?;
     let mut examples = Vec::with_capacity(data.experiences.len());
     for e in &data.experiences {
         examples.push(to_example(e, &mut symbols)?);
     }
     let dirs: Vec<[f64; 3]> = data.experiences.iter().map(|e| e.direction).collect();
-    parse::weight("--prior", args.prior)?;
-    let params = Params {
+    let mut params = Params {
         k: args.k,
         seed: args.seed,
-        prior: args.prior,
-        learn: crate::rules::learn::LearnParams {
+        learn: capel::rules::learn::LearnParams {
             seed: args.seed,
-            semantics: args.coverage,
             ..Default::default()
         },
         ..Params::default()
     };
+    args.model.apply(&mut params)?;
     let input = LearnData {
-        domain: &domain,
+        domain,
         symbols: &symbols,
         examples: &examples,
         directions: &dirs,
@@ -175,13 +178,22 @@ pub fn run(args: &Args) -> miette::Result<()> {
             model_path.display()
         );
     }
+    Ok(model)
+}
 
-    // 3. Plan and act: open the door, then close and lock it, in one simulated world.
-    // The second task goes on from where the first left the door; when the first did
-    // not reach its goal, the world is set to the second task's own start instead, so
-    // that its goal is not reached by doing nothing.
-    let mut planner = planner_for(&model, &domain, &scene)?;
-    let (config, _, _) = task_of(&scenario, Some("open-door"), None, None)?;
+/// Plans and acts: opens the door, then closes and locks it, in one simulated world.
+/// The second task goes on from where the first left the door; when the first did not
+/// reach its goal, the world is set to the second task's own start instead, so that its
+/// goal is not reached by doing nothing. Returns the goals reached and the tasks run.
+fn plan_and_act(
+    args: &Args,
+    model: &Model,
+    domain: &Domain,
+    scenario: &Scenario,
+    scene: &Scene,
+) -> miette::Result<(usize, usize)> {
+    let mut planner = planner_for(model, domain, scene)?;
+    let (config, _, _) = task_of(scenario, Some("open-door"), None, None)?;
     let mut world = scene.world(scene.config_index(&config)?)?;
     let mut rng = experience_rng(args.seed, u64::MAX);
     let prada = PradaParams {
@@ -192,7 +204,7 @@ pub fn run(args: &Args) -> miette::Result<()> {
     let tasks = ["open-door", "close-and-lock"];
     let mut previous_reached = true;
     for task in tasks {
-        let (from, goal_conj, max) = task_of(&scenario, Some(task), None, None)?;
+        let (from, goal_conj, max) = task_of(scenario, Some(task), None, None)?;
         let (goal, _) = planner.goal(&goal_conj)?;
         outln!(
             "task {task}: goal {} (at most {max} actions)",
@@ -206,43 +218,43 @@ pub fn run(args: &Args) -> miette::Result<()> {
             &mut planner,
             &mut world,
             &goal,
-            &directions(&model),
+            &directions(model),
             max,
             &prada,
             &mut rng,
         )?;
-        for (i, s) in e.steps.iter().enumerate() {
-            let mut effect: Vec<String> = s.added.clone();
-            effect.extend(s.removed.iter().map(|a| format!("(not {a})")));
-            let effect = if effect.is_empty() {
-                "nothing changed".to_string()
-            } else {
-                effect.join(" ")
-            };
-            outln!(
-                "  {}. {:<8} planned P(goal) {:.2}   observed: {effect}",
-                i + 1,
-                s.action,
-                s.predicted_goal
-            );
-        }
-        outln!(
-            "  {}\n",
-            if e.reached {
-                format!("reached after {} actions", e.steps.len())
-            } else if e.gave_up {
-                "not reached: no plan reaches the goal in the actions left".to_string()
-            } else {
-                "not reached".to_string()
-            }
-        );
+        print_steps(&e);
         previous_reached = e.reached;
         reached += usize::from(e.reached);
     }
+    Ok((reached, tasks.len()))
+}
+
+/// One task's executed steps and whether it reached its goal.
+fn print_steps(e: &Execution) {
+    for (i, s) in e.steps.iter().enumerate() {
+        let mut effect: Vec<String> = s.added.clone();
+        effect.extend(s.removed.iter().map(|a| format!("(not {a})")));
+        let effect = if effect.is_empty() {
+            "nothing changed".to_string()
+        } else {
+            effect.join(" ")
+        };
+        outln!(
+            "  {}. {:<8} planned P(goal) {:.2}   observed: {effect}",
+            i + 1,
+            s.action,
+            s.predicted_goal
+        );
+    }
     outln!(
-        "demo finished in {:.1} s: {reached} of {} goals reached",
-        start.elapsed().as_secs_f64(),
-        tasks.len()
+        "  {}\n",
+        if e.reached {
+            format!("reached after {} actions", e.steps.len())
+        } else if e.gave_up {
+            "not reached: no plan reaches the goal in the actions left".to_string()
+        } else {
+            "not reached".to_string()
+        }
     );
-    Ok(())
 }

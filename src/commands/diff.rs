@@ -5,9 +5,10 @@
 
 use std::path::PathBuf;
 
-use crate::diff::{Change, Tolerance, diff_paths};
+use capel::diff::{Change, Tolerance, diff_paths};
 
-use super::{Format, parse};
+use super::parse;
+use super::shared::ReportArg;
 
 /// Semantic diff of two models: exit 0 when equal, 1 when different, 2 on error.
 #[derive(clap::Args)]
@@ -26,9 +27,8 @@ pub struct Args {
     /// Direction changes up to this many degrees are not differences (0 to 180).
     #[arg(long, default_value_t = 0.5)]
     pub angle_tolerance: f64,
-    /// The report: `text` (a unified-diff-like listing) or `json`.
-    #[arg(long, value_enum, default_value_t)]
-    pub format: Format,
+    #[command(flatten)]
+    pub report: ReportArg,
 }
 
 /// Runs `capel diff`; `Ok(true)` when the models are equal.
@@ -50,7 +50,7 @@ pub fn run(args: &Args) -> miette::Result<bool> {
         angle_deg: args.angle_tolerance,
     };
     let d = diff_paths(&args.a, &args.b, tol)?;
-    if args.format == Format::Json {
+    if args.report.json() {
         let entries: Vec<serde_json::Value> = d
             .entries
             .iter()

@@ -1,15 +1,16 @@
 //! `capel eval SCENARIO... -o DIR`: the paper's evaluation sweep (collect, learn every
-//! strategy x K x init x dataset, evaluate) and its report; see [`crate::eval`].
+//! strategy x K x init x dataset, evaluate) and its report; see [`capel::eval`].
 
 use std::path::PathBuf;
 
 use clap::Subcommand;
 
-use crate::cluster::{FinalModels, Strategy};
-use crate::eval::{SweepArgs, merge, run_sweep};
-use crate::rules::learn::LearnParams;
+use capel::cluster::Params;
+use capel::cluster::Strategy;
+use capel::eval::{SweepArgs, merge, run_sweep};
 
-use super::parse::{self, Alpha};
+use super::parse::{self};
+use super::shared::{DomainArg, ModelArgs, PlannerArg};
 
 /// The paper's evaluation sweep and its report.
 ///
@@ -61,30 +62,12 @@ pub struct Args {
     /// Repetitions of the planning test per run, each with its own noise stream.
     #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u64).range(1..))]
     pub planning_reps: u64,
-    /// Which experiences each printed rule set is learned from: `nearest` (default) or
-    /// the cluster's `members` (Alg. 1 as written), see `capel learn --final`.
-    #[arg(long = "final", default_value = "nearest", value_parser = parse::final_models)]
-    pub final_models: FinalModels,
-    /// The alpha of the `nearest` rule sets: a number (default: the clustering's, 1e-5)
-    /// or `auto` (cross-validated).
-    #[arg(long, value_parser = parse::alpha)]
-    pub final_alpha: Option<Alpha>,
-    /// Pseudo-count of a symmetric Dirichlet prior on every printed outcome
-    /// distribution (0: maximum likelihood); README "Support that shows".
-    #[arg(long, default_value_t = crate::cluster::DEFAULT_PRIOR)]
-    pub prior: f64,
-    /// What an outcome explains: `pasula` (its literals hold afterwards, also where they
-    /// already held) or `changes` (it made them true; outcomes that cannot change
-    /// anything in a state are no option there). README "Coverage semantics".
-    #[arg(long, default_value = "changes", value_parser = parse::coverage)]
-    pub coverage: crate::logic::Semantics,
-    /// How the planning test searches each decision: `prada`, `relevant` or `expectimax`
-    /// (see `capel plan --planner`).
-    #[arg(long, default_value = crate::plan::PlannerKind::default().name(), value_parser = parse::planner)]
-    pub planner: crate::plan::PlannerKind,
-    /// The scenarios' domain (otherwise found by name, see README).
-    #[arg(long)]
-    pub domain: Option<PathBuf>,
+    #[command(flatten)]
+    pub model: ModelArgs,
+    #[command(flatten)]
+    pub planner: PlannerArg,
+    #[command(flatten)]
+    pub domain: DomainArg,
 }
 
 #[derive(Subcommand)]
@@ -160,7 +143,6 @@ pub fn run(args: &Args) -> miette::Result<()> {
     }
     parse::positive("--datasets", args.datasets)?;
     parse::positive("--inits", args.inits)?;
-    parse::weight("--prior", args.prior)?;
     if let Some(n) = args.experiences {
         parse::positive("--experiences", n)?;
         let k = args.k.iter().copied().max().unwrap_or(0);
@@ -171,15 +153,15 @@ pub fn run(args: &Args) -> miette::Result<()> {
             &format!("at most the experiences per dataset ({n})"),
         )?;
     }
-    if let Some(a) = args.final_alpha {
-        parse::alpha_value("--final-alpha", a)?;
-    }
+    // The clustering runs with the default parameters; these are the printed models'.
+    let mut model = Params::default();
+    args.model.apply(&mut model)?;
     if let Some(j) = args.jobs {
         parse::positive("--jobs", j as u64)?;
     }
     let sweep = SweepArgs {
         scenarios: args.scenarios.clone(),
-        domain: args.domain.clone(),
+        domain: args.domain.path.clone(),
         out: args.output.clone().unwrap_or_default(),
         shard: args.shard,
         datasets: args.datasets,
@@ -189,13 +171,11 @@ pub fn run(args: &Args) -> miette::Result<()> {
         experiences: args.experiences,
         jobs: args.jobs,
         planning_reps: args.planning_reps as usize,
-        final_models: args.final_models,
-        semantics: args.coverage,
-        prior: args.prior,
-        planner: args.planner,
-        final_alpha: args
-            .final_alpha
-            .map_or(Some(LearnParams::default().alpha), |f| f.0),
+        final_models: model.final_models,
+        semantics: model.learn.semantics,
+        prior: model.prior,
+        planner: args.planner.planner,
+        final_alpha: model.final_alpha,
     };
     let start = std::time::Instant::now();
     let ran = run_sweep(&sweep)?;

@@ -4,10 +4,11 @@
 
 use std::path::PathBuf;
 
-use crate::export::{PpddlForm, PpddlTask, ppddl_domain, ppddl_domain_name, ppddl_problem};
-use crate::load::load_model;
-use crate::plan::task_of;
+use capel::export::{PpddlForm, PpddlTask, ppddl_domain, ppddl_domain_name, ppddl_problem};
+use capel::load::load_model;
+use capel::plan::task_of;
 
+use super::shared::DomainArg;
 use super::write_file;
 
 /// The formats `capel export` writes.
@@ -63,16 +64,15 @@ pub struct Args {
     /// The directory to write `domain.pddl` and the problems to.
     #[arg(short = 'o', long)]
     pub output: PathBuf,
-    /// The model's domain (otherwise found by name, see README).
-    #[arg(long)]
-    pub domain: Option<PathBuf>,
+    #[command(flatten)]
+    pub domain: DomainArg,
 }
 
 /// Writes the domain and the problems.
 pub fn run(args: &Args) -> miette::Result<()> {
     let (model, domain, scenario, task, out) = (
         &args.model,
-        args.domain.as_deref(),
+        args.domain.path(),
         args.scenario.as_deref(),
         args.task.as_deref(),
         &args.output,

@@ -3,12 +3,12 @@
 //! Without a flag the formatted text goes to standard output. `--check` lists the files
 //! whose text would change and fails if there are any; `--write` rewrites them
 //! atomically, keeping their mode. A file whose comments the printer could not keep is
-//! not rewritten (see [`crate::format`]).
+//! not rewritten (see [`capel::format`]).
 
 use std::path::PathBuf;
 
-use crate::format::format_path;
-use crate::syntax::Diagnostics;
+use capel::format::format_path;
+use capel::syntax::Diagnostics;
 
 use super::write_file;
 

@@ -7,14 +7,14 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::check::plural;
-use crate::rules::files::{LearnRulesOptions, learn_rules_model};
-use crate::rules::learn::{AlphaSearch, LearnParams};
-use crate::rules::{DEFAULT_P_MIN, DefaultCost, NOISE_FLOOR};
-use crate::syntax::ast::File;
-use crate::syntax::{Diagnostics, print_checked};
+use capel::rules::files::{LearnRulesOptions, learn_rules_model};
+use capel::rules::learn::{AlphaSearch, LearnParams};
+use capel::rules::{DEFAULT_P_MIN, DefaultCost, NOISE_FLOOR};
+use capel::syntax::ast::File;
+use capel::syntax::{Diagnostics, print_checked};
 
 use super::parse::{self, Alpha};
+use super::shared::DomainArg;
 use super::{distinct_output, model_name, write_file};
 
 /// Learn one NID rule set per action symbol from experiences (no clustering).
@@ -23,10 +23,8 @@ use super::{distinct_output, model_name, write_file};
 pub struct Args {
     /// Experiences, one JSON object a line (`-`: standard input).
     pub data: PathBuf,
-    /// The domain file declaring the predicates and actions (otherwise the only domain
-    /// found near the data, see README).
-    #[arg(long)]
-    pub domain: Option<PathBuf>,
+    #[command(flatten)]
+    pub domain: DomainArg,
     /// Penalty per literal against the summed log-likelihood (0 to 1e6), or `auto`:
     /// chosen by k-fold cross-validated held-out likelihood.
     #[arg(long, default_value = "auto", value_parser = parse::alpha)]
@@ -44,7 +42,7 @@ pub struct Args {
     /// already held) or `changes` (it made them true; outcomes that cannot change
     /// anything in a state are no option there). README "Coverage semantics".
     #[arg(long, default_value = "pasula", value_parser = parse::coverage)]
-    pub coverage: crate::logic::Semantics,
+    pub coverage: capel::logic::Semantics,
     /// How the search prices the default rule's experiences: `fitted`, `prada`, or
     /// `auto` (chosen with alpha by held-out likelihood; needs `--alpha auto`).
     #[arg(long, default_value = "auto", value_parser = default_cost)]
@@ -116,7 +114,7 @@ impl Args {
         )?;
         parse::require("--folds", self.folds, self.folds >= 2, "at least 2")?;
         let params = LearnParams {
-            alpha: self.alpha.0.unwrap_or(crate::rules::DEFAULT_ALPHA),
+            alpha: self.alpha.0.unwrap_or(capel::rules::DEFAULT_ALPHA),
             p_min: self.p_min,
             noise_floor: self.noise_floor,
             default_cost: self.default_cost.0.unwrap_or_default(),
@@ -158,6 +156,7 @@ fn learn_to_file(args: &LearnRulesOptions<'_>, output: &Path) -> miette::Result<
     let path = output.display().to_string();
     let text = print_checked(&File::Model(model), &path).map_err(Diagnostics::from)?;
     write_file(output, &text)?;
+    let plural = |n: usize| if n == 1 { "" } else { "s" };
     eprintln!(
         "learned {rules} rule{} for {actions} action{} (alpha {}{validation}) in {:.2} s -> {path}",
         plural(rules),
@@ -172,7 +171,7 @@ fn learn_to_file(args: &LearnRulesOptions<'_>, output: &Path) -> miette::Result<
 pub fn run(args: &Args) -> miette::Result<()> {
     let (params, auto) = args.settings()?;
     distinct_output(&args.output, &[&args.data])?;
-    let domain = super::data_domain(args.domain.as_deref(), &args.data)?;
+    let domain = super::data_domain(args.domain.path(), &args.data)?;
     let options = LearnRulesOptions {
         data: &args.data,
         domain: &domain,

@@ -1,4 +1,4 @@
-//! `capel lsp`: the language server, on standard input and output (see [`crate::lsp`]).
+//! `capel lsp`: the language server, on standard input and output (see [`capel::lsp`]).
 
 /// Serve editors over the Language Server Protocol on standard input and output.
 #[derive(clap::Args)]
@@ -19,5 +19,5 @@ pub struct Args {
 
 /// Runs the server until the client ends the session.
 pub fn run(_args: &Args) -> miette::Result<()> {
-    crate::lsp::serve_stdio().map_err(|e| miette::miette!("capel lsp: {e}"))
+    capel::lsp::serve_stdio().map_err(|e| miette::miette!("capel lsp: {e}"))
 }

@@ -45,13 +45,14 @@ pub mod render;
 pub mod sample;
 mod scene;
 pub mod score;
+mod shared;
 pub mod test;
 pub mod urdf_inertia;
 
 pub use exit::Exit;
-pub use parse::{Alpha, Format};
+pub use parse::Format;
 
-use crate::syntax::{Diagnostics, Problem, Span};
+use capel::syntax::{Diagnostics, Problem, Span};
 
 /// `capel`: parses the command line; [`Command::run`] runs the verb.
 #[derive(Parser)]
@@ -129,7 +130,7 @@ pub(crate) fn problem(code: &'static str, message: String, help: &str) -> Diagno
 
 /// Writes an output file atomically (`-`: standard output), as a diagnostic on failure.
 pub(crate) fn write_file(path: &Path, text: &str) -> Result<(), Diagnostics> {
-    crate::io::write_output(path, text.as_bytes()).map_err(|e| {
+    capel::io::write_output(path, text.as_bytes()).map_err(|e| {
         problem(
             "capel::io::write",
             format!("cannot write `{}`: {e}", path.display()),
@@ -140,7 +141,7 @@ pub(crate) fn write_file(path: &Path, text: &str) -> Result<(), Diagnostics> {
 
 /// Refuses an output path that names one of the inputs (the output would replace it).
 pub(crate) fn distinct_output(output: &Path, inputs: &[&Path]) -> Result<(), Diagnostics> {
-    if crate::io::is_std(output) {
+    if capel::io::is_std(output) {
         return Ok(());
     }
     let same = |a: &Path, b: &Path| match (a.canonicalize(), b.canonicalize()) {
@@ -149,7 +150,7 @@ pub(crate) fn distinct_output(output: &Path, inputs: &[&Path]) -> Result<(), Dia
     };
     match inputs
         .iter()
-        .find(|i| !crate::io::is_std(i) && same(output, i))
+        .find(|i| !capel::io::is_std(i) && same(output, i))
     {
         Some(i) => Err(problem(
             "capel::args::output-is-input",
@@ -185,13 +186,13 @@ fn valid_name(s: &str) -> bool {
 }
 
 /// The domain of experiences: `--domain` when given, else the only one found near the
-/// data (see [`crate::load::find_only_domain`]).
+/// data (see [`capel::load::find_only_domain`]).
 pub(crate) fn data_domain(
     domain: Option<&Path>,
     data: &Path,
-) -> Result<crate::syntax::ast::Domain, Diagnostics> {
+) -> Result<capel::syntax::ast::Domain, Diagnostics> {
     match domain {
-        Some(d) => crate::load::load_domain(d),
-        None => crate::load::find_only_domain(data),
+        Some(d) => capel::load::load_domain(d),
+        None => capel::load::find_only_domain(data),
     }
 }

@@ -4,8 +4,8 @@
 
 use std::fmt::Display;
 
-use crate::cluster::{EffMode, FinalModels, Strategy};
-use crate::syntax::Diagnostics;
+use capel::cluster::{EffMode, FinalModels, Strategy};
+use capel::syntax::Diagnostics;
 
 use super::problem;
 
@@ -44,13 +44,13 @@ pub(super) fn final_models(s: &str) -> Result<FinalModels, String> {
         .ok_or_else(|| format!("unknown final models `{s}`; use `nearest` or `members`"))
 }
 
-pub(super) fn coverage(s: &str) -> Result<crate::logic::Semantics, String> {
-    crate::logic::Semantics::from_name(s)
+pub(super) fn coverage(s: &str) -> Result<capel::logic::Semantics, String> {
+    capel::logic::Semantics::from_name(s)
         .ok_or_else(|| format!("unknown coverage semantics `{s}`; use `pasula` or `changes`"))
 }
 
-pub(super) fn planner(s: &str) -> Result<crate::plan::PlannerKind, String> {
-    crate::plan::PlannerKind::from_name(s)
+pub(super) fn planner(s: &str) -> Result<capel::plan::PlannerKind, String> {
+    capel::plan::PlannerKind::from_name(s)
         .ok_or_else(|| format!("unknown planner `{s}`; use `prada`, `relevant` or `expectimax`"))
 }
 

@@ -5,14 +5,15 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::eval::{Episode, StepRecord, TaskRecord, read_run, replay};
-use crate::execute::{directions, plan_and_execute, planner_for};
-use crate::load::load_model;
-use crate::plan::{PlannerKind, PradaParams, plan, task_of};
-use crate::sim::{experience_rng, relational_state};
-use crate::syntax::print_conjunction;
+use capel::eval::{Episode, StepRecord, TaskRecord, read_run, replay};
+use capel::execute::{Execution, directions, plan_and_execute, planner_for};
+use capel::load::load_model;
+use capel::plan::{Belief, GLit, Planner, PradaParams, plan, task_of};
+use capel::sim::{experience_rng, relational_state};
+use capel::syntax::print_conjunction;
 
-use super::{Format, parse, problem};
+use super::shared::{DomainArg, PlannerArg, ReportArg};
+use super::{parse, problem};
 
 /// Plan with a model from a scenario configuration (PRADA).
 ///
@@ -60,12 +61,8 @@ pub struct Args {
     /// A-PRADA: drop actions that do not add to the plan's value.
     #[arg(long)]
     pub shorten: bool,
-    /// How each decision is searched for: `prada` (PRADA over every ground action),
-    /// `relevant` (PRADA over the actions that can matter to the goal, then over all) or
-    /// `expectimax` (depth-bounded expectimax over the relevant actions). README
-    /// "Planning at scale"
-    #[arg(long, default_value = PlannerKind::default().name(), value_parser = parse::planner)]
-    pub planner: PlannerKind,
+    #[command(flatten)]
+    pub planner: PlannerArg,
     /// The direction noise's stream: noise is drawn from `experience_rng(seed, stream)`.
     #[arg(long, default_value_t = 0)]
     pub stream: u64,
@@ -76,17 +73,15 @@ pub struct Args {
     /// With `--replay`: only this repetition (0-based).
     #[arg(long, requires = "replay")]
     pub rep: Option<usize>,
-    /// The domain of the model and scenario (otherwise found by name, see README).
-    #[arg(long)]
-    pub domain: Option<PathBuf>,
-    /// The report: `text` or `json`.
-    #[arg(long, value_enum, default_value_t)]
-    pub format: Format,
+    #[command(flatten)]
+    pub domain: DomainArg,
+    #[command(flatten)]
+    pub report: ReportArg,
 }
 
 impl Args {
     /// PRADA's settings, each number checked.
-    fn prada(&self) -> Result<PradaParams, crate::syntax::Diagnostics> {
+    fn prada(&self) -> Result<PradaParams, capel::syntax::Diagnostics> {
         parse::require(
             "--discount",
             self.discount,
@@ -101,7 +96,7 @@ impl Args {
             samples: self.samples,
             seed: self.seed,
             shorten: self.shorten,
-            planner: self.planner,
+            planner: self.planner.planner,
         })
     }
 }
@@ -120,8 +115,8 @@ pub fn run(args: &Args) -> miette::Result<bool> {
         .into());
     };
     let params = args.prada()?;
-    let (model_ast, domain) = load_model(model, args.domain.as_deref())?;
-    let (checked, scene) = super::scene::load_scene(scenario, args.domain.as_deref())?;
+    let (model_ast, domain) = load_model(model, args.domain.path())?;
+    let (checked, scene) = super::scene::load_scene(scenario, args.domain.path())?;
     let scenario_ast = checked.scenario;
     let (config, goal_conj, max_actions) = task_of(
         &scenario_ast,
@@ -134,7 +129,7 @@ pub fn run(args: &Args) -> miette::Result<bool> {
     let mut world = scene.world(scene.config_index(&config)?)?;
     let state = planner.state(&relational_state(&world))?;
     let mut report = Report {
-        json: args.format == Format::Json,
+        json: args.report.json(),
         value: serde_json::json!({
             "goal": print_conjunction(&goal_conj),
             "from": config,
@@ -153,47 +148,8 @@ pub fn run(args: &Args) -> miette::Result<bool> {
     }
     report.set("reachable", true.into());
     if !args.execute {
-        let horizon = params.horizon;
         let belief = planner.belief(&state);
-        let live = planner.grounding.live(&belief.0);
-        let relevant = crate::plan::relevant(&live, &belief, &goal)
-            .iter()
-            .filter(|&&r| r)
-            .count();
-        report.line(format!(
-            "{relevant} of {} ground actions can matter to the goal; planner {}",
-            live.actions.len(),
-            params.planner.name()
-        ));
-        report.set("relevant_actions", relevant.into());
-        report.set("ground_actions", live.actions.len().into());
-        let p = plan(&planner.grounding, &belief, &goal, &params);
-        if p.steps.is_empty() {
-            report.line(format!(
-                "no plan reaches the goal with positive probability within {horizon} actions: value 0"
-            ));
-            report.set("steps", serde_json::json!([]));
-            report.set("value", 0.0.into());
-            return Ok(report.finish(false));
-        }
-        let mut steps = Vec::new();
-        for (i, s) in p.steps.iter().enumerate() {
-            let action = planner.describe(s.action);
-            report.line(format!(
-                "{:>2}. {:<10} rule applies {:.3}  P(goal) {:.3}",
-                i + 1,
-                action,
-                s.applies,
-                s.goal
-            ));
-            steps.push(
-                serde_json::json!({ "action": action, "applies": s.applies, "goal": s.goal }),
-            );
-        }
-        report.line(format!("value {:.4}", p.value));
-        report.set("steps", steps.into());
-        report.set("value", p.value.into());
-        return Ok(report.finish(true));
+        return Ok(plan_only(&planner, &belief, &goal, &params, report));
     }
     let dirs = directions(&model_ast);
     let mut rng = experience_rng(params.seed, args.stream);
@@ -206,6 +162,60 @@ pub fn run(args: &Args) -> miette::Result<bool> {
         &params,
         &mut rng,
     )?;
+    Ok(report_execution(&exec, max_actions, report))
+}
+
+/// `capel plan` without `--execute`: the first plan from `belief`, and how many ground
+/// actions can matter to the goal.
+fn plan_only(
+    planner: &Planner,
+    belief: &Belief,
+    goal: &[GLit],
+    params: &PradaParams,
+    mut report: Report,
+) -> bool {
+    let horizon = params.horizon;
+    let live = planner.grounding.live(&belief.0);
+    let relevant = capel::plan::relevant(&live, belief, goal)
+        .iter()
+        .filter(|&&r| r)
+        .count();
+    report.line(format!(
+        "{relevant} of {} ground actions can matter to the goal; planner {}",
+        live.actions.len(),
+        params.planner.name()
+    ));
+    report.set("relevant_actions", relevant.into());
+    report.set("ground_actions", live.actions.len().into());
+    let p = plan(&planner.grounding, belief, goal, params);
+    if p.steps.is_empty() {
+        report.line(format!(
+            "no plan reaches the goal with positive probability within {horizon} actions: value 0"
+        ));
+        report.set("steps", serde_json::json!([]));
+        report.set("value", 0.0.into());
+        return report.finish(false);
+    }
+    let mut steps = Vec::new();
+    for (i, s) in p.steps.iter().enumerate() {
+        let action = planner.describe(s.action);
+        report.line(format!(
+            "{:>2}. {:<10} rule applies {:.3}  P(goal) {:.3}",
+            i + 1,
+            action,
+            s.applies,
+            s.goal
+        ));
+        steps.push(serde_json::json!({ "action": action, "applies": s.applies, "goal": s.goal }));
+    }
+    report.line(format!("value {:.4}", p.value));
+    report.set("steps", steps.into());
+    report.set("value", p.value.into());
+    report.finish(true)
+}
+
+/// `capel plan --execute`: the executed steps and whether the goal was reached.
+fn report_execution(exec: &Execution, max_actions: usize, mut report: Report) -> bool {
     let mut steps = Vec::new();
     for (i, s) in exec.steps.iter().enumerate() {
         report.line(format!(
@@ -236,7 +246,7 @@ pub fn run(args: &Args) -> miette::Result<bool> {
     report.set("steps", steps.into());
     report.set("reached", exec.reached.into());
     report.set("gave_up", exec.gave_up.into());
-    Ok(report.finish(exec.reached))
+    report.finish(exec.reached)
 }
 
 /// `capel plan`'s report: lines as they come (text) or one JSON object at the end.

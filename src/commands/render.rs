@@ -4,10 +4,11 @@
 
 use std::path::PathBuf;
 
-use crate::load::load_model;
-use crate::sim::{Arrow, render};
+use capel::load::load_model;
+use capel::sim::{Arrow, render};
 
 use super::scene::load_scene;
+use super::shared::DomainArg;
 
 /// Draw the scene's colliders (front and top views) to a `.png` or `.svg`.
 #[derive(clap::Args)]
@@ -27,14 +28,13 @@ pub struct Args {
     /// The image to write; its extension (`.png` or `.svg`) chooses the format.
     #[arg(short = 'o', long)]
     pub output: PathBuf,
-    /// The scenario's domain (otherwise found by name, see README).
-    #[arg(long)]
-    pub domain: Option<PathBuf>,
+    #[command(flatten)]
+    pub domain: DomainArg,
 }
 
 /// Draws the configuration to `--output`.
 pub fn run(args: &Args) -> miette::Result<()> {
-    let (_, scene) = load_scene(&args.scenario, args.domain.as_deref())?;
+    let (_, scene) = load_scene(&args.scenario, args.domain.path())?;
     let c = match &args.config {
         Some(name) => scene.config_index(name)?,
         None => 0,
@@ -42,7 +42,7 @@ pub fn run(args: &Args) -> miette::Result<()> {
     let world = scene.world(c)?;
     let mut arrows = Vec::new();
     if let Some(path) = &args.model {
-        let (model, _) = load_model(path, args.domain.as_deref())?;
+        let (model, _) = load_model(path, args.domain.path())?;
         for obj in scene.graspable() {
             let from = world.grasp_point(obj);
             let rotation = world.object_rotation(obj);

@@ -4,9 +4,10 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::experience::to_jsonl;
-use crate::rules::files::{SampleOptions, sample_experiences};
+use capel::experience::to_jsonl;
+use capel::rules::files::{SampleOptions, sample_experiences};
 
+use super::shared::DomainArg;
 use super::{distinct_output, write_file};
 
 /// Draw new after-states for experiences from a model (ground-truth generator).
@@ -20,9 +21,8 @@ pub struct Args {
     /// Experiences whose before-states and actions are kept (`-`: standard input).
     #[arg(long)]
     pub from: PathBuf,
-    /// The model's domain file (otherwise found by name, see README).
-    #[arg(long)]
-    pub domain: Option<PathBuf>,
+    #[command(flatten)]
+    pub domain: DomainArg,
     /// Seed of the outcome draws.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
@@ -46,7 +46,7 @@ pub fn run(args: &Args) -> miette::Result<()> {
         &SampleOptions {
             model: &args.model,
             from: &args.from,
-            domain: args.domain.as_deref(),
+            domain: args.domain.path(),
             seed: args.seed,
         },
         &args.output,

@@ -2,8 +2,8 @@
 
 use std::path::Path;
 
-use crate::load::{CheckedScenario, checked_scenario};
-use crate::sim::Scene;
+use capel::load::{CheckedScenario, checked_scenario};
+use capel::sim::Scene;
 
 /// Parses, checks and binds `path` (its domain found as for `capel check`), then builds
 /// and settles its scene from the binding (each URDF read once).
@@ -14,7 +14,7 @@ pub fn load_scene(path: &Path, domain: Option<&Path>) -> miette::Result<(Checked
 }
 
 /// The settled scene of `path`, refused when a configuration does not hold through
-/// settling (see `capel check --settle` and [`crate::sim::settled_scene`]).
+/// settling (see `capel check --settle` and [`capel::sim::settled_scene`]).
 pub fn load_settled_scene(path: &Path, domain: Option<&Path>) -> miette::Result<Scene> {
-    crate::sim::settled_scene(&checked_scenario(path, domain)?)
+    capel::sim::settled_scene(&checked_scenario(path, domain)?)
 }

@@ -1,14 +1,15 @@
 //! `capel score MODEL.rules DATA.jsonl`: a model's log-likelihood on experiences, per
 //! action: total and mean, the penalty, experiences given a probability below `p_min`,
-//! the share the default rule takes (see [`crate::rules::score_model`]); text or JSON.
+//! the share the default rule takes (see [`capel::rules::score_model`]); text or JSON.
 
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
-use crate::logic::Binding;
-use crate::rules::files::{ScoreOptions, score_files};
-use crate::rules::{DefaultPricing, ModelScore};
+use capel::logic::Binding;
+use capel::rules::files::{ScoreOptions, score_files};
+use capel::rules::{DefaultPricing, ModelScore};
 
+use super::shared::{DomainArg, ReportArg};
 use super::{Format, parse};
 
 /// A model's log-likelihood on experiences, per action, under the model's `:coverage`.
@@ -22,9 +23,8 @@ pub struct Args {
     pub model: PathBuf,
     /// Experiences, one JSON object a line (`-`: standard input).
     pub data: PathBuf,
-    /// The model's domain file (otherwise found by name, see README).
-    #[arg(long)]
-    pub domain: Option<PathBuf>,
+    #[command(flatten)]
+    pub domain: DomainArg,
     /// Penalty per context, restriction and outcome literal, 0 to 1e6 (default: the
     /// model's `:alpha`, else 0.5).
     #[arg(long)]
@@ -38,9 +38,8 @@ pub struct Args {
     /// The default rule's experiences: `model` (its outcomes) or `prada` (libPRADA's learner).
     #[arg(long, default_value = "model", value_parser = default_pricing)]
     pub default: DefaultPricing,
-    /// `text` or `json`.
-    #[arg(long, value_enum, default_value_t)]
-    pub format: Format,
+    #[command(flatten)]
+    pub report: ReportArg,
 }
 
 fn binding(s: &str) -> Result<Binding, String> {
@@ -106,13 +105,13 @@ pub fn run(args: &Args) -> miette::Result<()> {
     let s = score_files(&ScoreOptions {
         model: &args.model,
         data: &args.data,
-        domain: args.domain.as_deref(),
+        domain: args.domain.path(),
         alpha: args.alpha,
         p_min: args.p_min,
         binding: args.binding,
         default: args.default,
     })?;
-    match args.format {
+    match args.report.format {
         Format::Text => out!("{}", to_text(&s)),
         Format::Json => {
             let t = serde_json::to_string_pretty(&s)

@@ -4,9 +4,10 @@
 
 use std::path::PathBuf;
 
-use crate::expect::{self, Snapshots, Verdict, report};
-use crate::load::load_scenario;
+use capel::expect::{self, Snapshots, Verdict, report};
+use capel::load::load_scenario;
 
+use super::shared::{DomainArg, ReportArg};
 use super::{Format, write_file};
 
 /// Run the expectations of scenario files in the simulator and report what passed.
@@ -17,16 +18,14 @@ pub struct Args {
     /// Scenario files, or directories searched for `*.scenario` files.
     #[arg(required = true)]
     pub paths: Vec<PathBuf>,
-    /// The domain of the scenarios (otherwise found by name, see README).
-    #[arg(long)]
-    pub domain: Option<PathBuf>,
+    #[command(flatten)]
+    pub domain: DomainArg,
     /// Run only the expectations whose name contains this (settle checks are named
     /// `settle-CONFIG`).
     #[arg(long)]
     pub filter: Option<String>,
-    /// The report on standard output: `text` or `json`.
-    #[arg(long, value_enum, default_value_t)]
-    pub format: Format,
+    #[command(flatten)]
+    pub report: ReportArg,
     /// Also write the report as JUnit XML to this file (`-`: standard output).
     #[arg(long)]
     pub junit: Option<PathBuf>,
@@ -53,14 +52,14 @@ pub fn run(args: &Args) -> miette::Result<bool> {
     };
     let mut outcomes: Vec<Verdict> = Vec::new();
     for f in &files {
-        let (scenario, domain, _) = load_scenario(f, args.domain.as_deref())?;
+        let (scenario, domain, _) = load_scenario(f, args.domain.path())?;
         let mut got = expect::run(&scenario, &domain, f, args.filter.as_deref(), snapshots)?;
         if args.review {
             got.retain(|o| o.kind == "snapshot");
         }
         outcomes.extend(got);
     }
-    match args.format {
+    match args.report.format {
         Format::Text => out!("{}", report::text(&outcomes)),
         Format::Json => out!("{}", report::json(&outcomes)),
     }

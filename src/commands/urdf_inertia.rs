@@ -1,11 +1,11 @@
 //! `capel urdf-inertia FILE.urdf... [--write]`: compare every link's `<inertial>` with the
-//! inertia of its collision geometry (see [`crate::urdf_inertia`]); exit 1 on a mismatch.
+//! inertia of its collision geometry (see [`capel::urdf_inertia`]); exit 1 on a mismatch.
 //! `--write` rewrites the files with the computed values instead.
 
 use std::path::PathBuf;
 
-use crate::io::read_text;
-use crate::urdf_inertia::{check, rewrite};
+use capel::io::read_text;
+use capel::urdf_inertia::{check, rewrite};
 
 use super::write_file;
 

@@ -515,3 +515,73 @@ fn convert_reads_standard_input_once() {
         assert_eq!(a, b, "{input}: standard input converts differently");
     }
 }
+
+/// The help of flag `flag` in `capel VERB --help`: its line and the lines indented under
+/// it, or `None` when the verb has no such flag.
+fn flag_help(verb: &str, flag: &str) -> Option<String> {
+    let o = capel(&[verb, "--help"]);
+    assert!(o.status.success(), "capel {verb} --help: {}", stderr(&o));
+    let text = String::from_utf8_lossy(&o.stdout).into_owned();
+    let mut lines = text.lines().skip_while(|l| {
+        let t = l.trim_start();
+        !(t.starts_with(flag) && (t.len() == flag.len() || t[flag.len()..].starts_with(' ')))
+    });
+    let first = lines.next()?;
+    let indent = first.len() - first.trim_start().len();
+    let rest = lines.take_while(|l| l.trim().is_empty() || l.len() - l.trim_start().len() > indent);
+    Some(
+        std::iter::once(first)
+            .chain(rest)
+            .flat_map(str::split_whitespace)
+            .collect::<Vec<_>>()
+            .join(" "),
+    )
+}
+
+#[test]
+fn shared_flags_read_the_same_in_every_verb() {
+    let verbs = [
+        "check",
+        "test",
+        "learn-rules",
+        "sample",
+        "score",
+        "learn",
+        "collect",
+        "act",
+        "render",
+        "plan",
+        "export",
+        "eval",
+        "demo",
+        "convert",
+        "diff",
+    ];
+    for (flag, at_least) in [
+        ("--domain <DOMAIN>", 13),
+        ("--format <FORMAT>", 6),
+        ("--prior <PRIOR>", 3),
+        ("--final <FINAL_MODELS>", 2),
+        ("--final-alpha <FINAL_ALPHA>", 2),
+        ("--planner <PLANNER>", 2),
+    ] {
+        let helps: Vec<(&str, String)> = verbs
+            .iter()
+            .filter_map(|v| flag_help(v, flag).map(|h| (*v, h)))
+            .collect();
+        assert!(
+            helps.len() >= at_least,
+            "{flag}: only {} verbs have it: {helps:?}",
+            helps.len()
+        );
+        // `capel export --format` chooses the export format: another flag of that name.
+        let reports: Vec<&(&str, String)> = helps.iter().filter(|(v, _)| *v != "export").collect();
+        for (verb, help) in &reports {
+            assert_eq!(
+                help, &reports[0].1,
+                "{flag} reads differently in `capel {verb}` and `capel {}`",
+                reports[0].0
+            );
+        }
+    }
+}
