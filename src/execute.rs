@@ -46,12 +46,16 @@ pub struct Executed {
     pub value: f64,
     /// Atoms that became true and false.
     pub added: Vec<String>,
+    /// Atoms that became false.
     pub removed: Vec<String>,
 }
 
+/// A task planned and executed step by step.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Execution {
+    /// The executed steps.
     pub steps: Vec<Executed>,
+    /// Whether the goal held at the end.
     pub reached: bool,
     /// Whether planning stopped because no plan had any value.
     pub gave_up: bool,

@@ -51,6 +51,7 @@ pub enum EffMode {
 }
 
 impl EffMode {
+    /// The penalty's name on the command line and in run files.
     pub fn name(self) -> &'static str {
         match self {
             EffMode::Specialise => "specialise",
@@ -58,6 +59,7 @@ impl EffMode {
         }
     }
 
+    /// The penalty named `s` (`specialise`, also spelled `specialize`, or `printed`).
     pub fn parse(s: &str) -> Option<Self> {
         match s {
             "specialise" | "specialize" => Some(EffMode::Specialise),
@@ -76,6 +78,7 @@ pub struct EffCounts {
 }
 
 impl EffCounts {
+    /// Counts one more non-void experience of `class`.
     pub fn add(&mut self, class: &EffectClass) {
         let c = self.counts.entry(class.clone()).or_insert(0);
         self.sum_sq += (2 * *c + 1) as f64;
@@ -83,6 +86,7 @@ impl EffCounts {
         self.total += 1;
     }
 
+    /// EFF of the counted experiences under `mode`.
     pub fn value(&self, mode: EffMode) -> f64 {
         eff_value(self.total as f64, self.sum_sq, mode)
     }

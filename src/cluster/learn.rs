@@ -17,35 +17,54 @@ pub enum LearnError {
             "give the domain exactly one `(:action ...)`, the template the learned actions c1..cK instantiate"
         )
     )]
-    Template { domain: String, count: usize },
+    /// The domain declares `count` action templates, not one.
+    Template {
+        /// The domain's name.
+        domain: String,
+        /// Its action templates.
+        count: usize,
+    },
     #[error("there are no experiences to learn from")]
     #[diagnostic(
         code(capel::learn::empty),
         help("collect some with `capel collect SCENARIO -o DATA.jsonl`")
     )]
+    /// No experiences were given.
     Empty,
     #[error("K = {k} actions cannot be learned from {n} experiences")]
     #[diagnostic(
         code(capel::learn::k),
         help("pass a K from 1 to the number of experiences, or collect more")
     )]
-    K { k: usize, n: usize },
+    /// More actions (`k`) than experiences (`n`).
+    K {
+        /// The actions asked for.
+        k: usize,
+        /// The experiences given.
+        n: usize,
+    },
 }
 
 /// What CAPEL learns from: a checked domain, the symbols the experiences were interned
 /// with, and the experiences with their commanded directions (one per example).
 #[derive(Clone, Copy)]
 pub struct LearnData<'a> {
+    /// The domain whose one action template the learned actions instantiate.
     pub domain: &'a Domain,
+    /// The symbols the examples were interned with.
     pub symbols: &'a Symbols,
+    /// The experiences in relational form.
     pub examples: &'a [Example],
+    /// The commanded direction of each example, in the object's frame.
     pub directions: &'a [V3],
 }
 
 /// How the learned model is named: `name`, and `data` as its `:data` header.
 #[derive(Clone, Copy, Debug)]
 pub struct ModelName<'a> {
+    /// The model's name (`(define (model NAME) ...)`).
     pub name: &'a str,
+    /// The experience file the model was learned from, for its `:data` header.
     pub data: Option<&'a str>,
 }
 

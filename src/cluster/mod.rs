@@ -31,17 +31,25 @@ use crate::rules::learn::{AlphaSearch, LearnParams, learn_weighted_sets_auto};
 
 pub use crate::direction::{V3, dot, nearest, normalise, sim_action};
 
+/// How the actions are found: CAPEL or one of the paper's baselines (Sec. V).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Strategy {
+    /// CAPEL: action and effect space clustered at once (Alg. 1).
     CapelSimul,
+    /// k-means in action space, then the effect-only optimisation from there.
     ActEff,
+    /// The effect-only optimisation, then k-means in action space from there.
     EffAct,
+    /// k-means on the directions alone (`L_action`).
     ActionOnly,
+    /// The coupled optimisation of `L_effect` alone.
     EffectOnly,
+    /// The random initial clustering, not optimised.
     Random,
 }
 
 impl Strategy {
+    /// Every strategy, in the order of the paper's tables.
     pub const ALL: [Strategy; 6] = [
         Strategy::CapelSimul,
         Strategy::ActEff,
@@ -51,6 +59,7 @@ impl Strategy {
         Strategy::Random,
     ];
 
+    /// The strategy's name on the command line and in run files.
     pub fn name(self) -> &'static str {
         match self {
             Strategy::CapelSimul => "capel-simul",
@@ -62,6 +71,7 @@ impl Strategy {
         }
     }
 
+    /// The strategy named `s`.
     pub fn parse(s: &str) -> Option<Self> {
         Strategy::ALL.into_iter().find(|x| x.name() == s)
     }
@@ -81,8 +91,10 @@ pub enum FinalModels {
 }
 
 impl FinalModels {
+    /// Both choices, the default first.
     pub const ALL: [FinalModels; 2] = [FinalModels::Nearest, FinalModels::Members];
 
+    /// The choice's name on the command line and in run files.
     pub fn name(self) -> &'static str {
         match self {
             FinalModels::Nearest => "nearest",
@@ -90,6 +102,7 @@ impl FinalModels {
         }
     }
 
+    /// The choice named `s`.
     pub fn parse(s: &str) -> Option<Self> {
         FinalModels::ALL.into_iter().find(|x| x.name() == s)
     }
@@ -98,10 +111,13 @@ impl FinalModels {
 /// CAPEL's settings.
 #[derive(Clone, Copy, Debug)]
 pub struct Params {
+    /// The number of actions K.
     pub k: usize,
+    /// Seed of the initialisation and of the rule learner's random choices.
     pub seed: u64,
     /// Weight of the multi-effect penalty (paper: 1).
     pub beta: f64,
+    /// Which form of the multi-effect penalty EFF (Eq. 6) is used.
     pub eff: EffMode,
     /// An experience moves only when its similarity gain exceeds this (paper: 0.05).
     pub threshold: f64,
@@ -162,8 +178,11 @@ impl Default for Params {
 
 /// The experiences to cluster, in relational form with their (commanded) directions.
 pub struct Input<'a> {
+    /// The experiences in relational form.
     pub examples: &'a [Example],
+    /// The commanded direction of each example, in the object's frame.
     pub directions: &'a [V3],
+    /// The symbols the examples were interned with.
     pub symbols: &'a Symbols,
     /// The action template every example instantiates.
     pub action: ActionId,
@@ -219,6 +238,7 @@ pub struct Clustering {
     /// The alpha of the final rule sets, and when it was chosen by cross-validation the
     /// selection's folds, held-out log-likelihood and default-rule pricing.
     pub final_alpha: f64,
+    /// The cross-validated selection of `final_alpha`, when there was one: its folds, the held-out log-likelihood and the default rule's pricing.
     pub final_selection: Option<(usize, f64, crate::rules::DefaultCost)>,
     /// Iterations run, over all phases.
     pub iterations: usize,

@@ -38,10 +38,12 @@ pub struct Loss {
 }
 
 impl Loss {
+    /// The effect part of the loss: likelihood, penalty and EFF.
     pub fn effect(&self) -> f64 {
         self.likelihood + self.penalty + self.eff
     }
 
+    /// The whole loss of Eq. 2: `L_action + L_effect`.
     pub fn total(&self) -> f64 {
         self.action + self.effect()
     }
@@ -54,12 +56,16 @@ impl Loss {
     }
 }
 
+/// A clustering of the experiences into K actions: assignments, centroids and rule sets.
 #[derive(Clone, Debug)]
 pub struct Partition {
     /// `assign[e]`: the cluster of experience e.
     pub assign: Vec<usize>,
+    /// The direction of each cluster's action (unit vectors).
     pub centroids: Vec<V3>,
+    /// The NID rule set of each cluster.
     pub rule_sets: Vec<RuleSet>,
+    /// How experiences weigh in the rule sets' likelihood (Eq. 5's `w̄_e`).
     pub weighting: Weighting,
     /// What each of `rule_sets` was learned from, so that an update step relearns only
     /// the clusters whose members, weights or settings changed (the learner is a
@@ -91,6 +97,7 @@ pub struct LearnedFrom {
 }
 
 impl Partition {
+    /// The number of clusters K.
     pub fn k(&self) -> usize {
         self.centroids.len()
     }
@@ -283,6 +290,7 @@ impl Partition {
             .collect()
     }
 
+    /// The loss of Eq. 2, summed over the clusters.
     pub fn loss(&self, input: &Input<'_>, params: &Params) -> Loss {
         let mut total = Loss::default();
         for l in self.cluster_losses(input, params) {

@@ -22,6 +22,7 @@ pub const BINS: usize = 10;
 /// Sums over the (prediction, outcome) pairs that fall in one bin.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Bin {
+    /// How many predictions fell in the bin.
     pub n: u64,
     /// Sum of the predicted probabilities.
     pub predicted: f64,
@@ -32,6 +33,7 @@ pub struct Bin {
 /// The running sums of a calibration measurement; [`Calibration::add`] pools them.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Calibration {
+    /// The bins, by predicted probability.
     pub bins: [Bin; BINS],
     /// Sum of `(p - y)^2`.
     pub squared_error: f64,

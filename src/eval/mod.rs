@@ -68,6 +68,7 @@ pub use sweep::{RunRecord, SweepArgs, merge, run_sweep};
 /// One state change to cause with a single action.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Case {
+    /// The scenario configuration the case starts from (an index into its `:configs`).
     pub config: usize,
     /// The atom that changes, as text (`"(jointOpen o2)"`).
     pub atom: String,
@@ -78,8 +79,11 @@ pub struct Case {
 /// How to evaluate: the run's seed, the planning repetitions and PRADA's settings.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct EvalParams {
+    /// The run's seed: PRADA's seeds and the noise streams derive from it.
     pub seed: u64,
+    /// Repetitions of the planning test, each with its own noise stream.
     pub planning_reps: usize,
+    /// PRADA's settings for the planning test.
     pub prada: PradaSettings,
 }
 
@@ -99,12 +103,14 @@ pub struct CaseResult {
     /// `CONFIG: +(atom)` for an atom that becomes true, `CONFIG: -(atom)` for one that
     /// becomes false (`locked-blocked: -(blocked o2)`).
     pub case: String,
+    /// Whether some centroid, executed, caused the change.
     pub success: bool,
 }
 
 /// Success rates of one model (all in [0, 1]), its calibration and planning episodes.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Scores {
+    /// The fraction of centroid test cases some centroid caused.
     pub centroid: f64,
     /// The centroid test case by case.
     pub centroid_cases: Vec<CaseResult>,
@@ -112,12 +118,15 @@ pub struct Scores {
     pub distribution: Option<f64>,
     /// The mean over the repetitions.
     pub planning: f64,
+    /// The centroid test's cases.
     pub cases: usize,
     /// Tasks per repetition.
     pub tasks: usize,
+    /// Repetitions of the planning test.
     pub planning_reps: usize,
     /// Over the centroid test's executions.
     pub calibration: Calibration,
+    /// The planning episodes, for replay.
     pub episodes: Vec<Episode>,
 }
 

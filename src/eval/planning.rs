@@ -27,9 +27,13 @@ use super::{RunRecord, task_sequences};
 /// PRADA's settings, as a run file keeps them (the seed is per repetition).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PradaSettings {
+    /// PRADA's discount of later rewards.
     pub discount: f64,
+    /// Actions per sampled plan.
     pub horizon: usize,
+    /// Sampled plans per decision.
     pub samples: usize,
+    /// A-PRADA: actions that do not add to a plan's value are dropped.
     pub shorten: bool,
     /// A run file without it was planned with PRADA over every action.
     #[serde(default = "prada")]
@@ -54,6 +58,7 @@ impl Default for PradaSettings {
 }
 
 impl PradaSettings {
+    /// The planner's parameters with PRADA's `seed`.
     pub fn params(self, seed: u64) -> PradaParams {
         PradaParams {
             discount: self.discount,
@@ -71,23 +76,29 @@ impl PradaSettings {
 pub struct StepRecord {
     /// `c3(o3)`.
     pub action: String,
+    /// Atoms that became true.
     pub added: Vec<String>,
+    /// Atoms that became false.
     pub removed: Vec<String>,
 }
 
 /// One task of an episode.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct TaskRecord {
+    /// The task's name in the scenario.
     pub task: String,
     /// False when an earlier task of the sequence failed (the task counts as failed).
     pub ran: bool,
+    /// The executed actions.
     pub steps: Vec<StepRecord>,
+    /// Whether the task's goal held at the end.
     pub reached: bool,
 }
 
 /// One task sequence planned and executed in one repetition.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Episode {
+    /// The repetition (its noise stream).
     pub rep: usize,
     /// Index into [`task_sequences`].
     pub sequence: usize,
@@ -97,6 +108,7 @@ pub struct Episode {
     pub prada_seed: u64,
     /// The direction noise's stream (`capel plan --stream`).
     pub stream: u64,
+    /// The sequence's tasks, in order.
     pub tasks: Vec<TaskRecord>,
 }
 
@@ -229,10 +241,13 @@ pub struct Replay {
     pub model: String,
     /// The run's evaluation seed (its initialisation).
     pub seed: u64,
+    /// PRADA's settings of the planning test.
     pub prada: PradaSettings,
+    /// The planning test's episodes.
     pub episodes: Vec<Episode>,
 }
 
+/// Why a run file cannot be replayed.
 #[derive(Debug, Error, Diagnostic)]
 pub enum ReplayError {
     #[error("cannot read run file `{}`", path.display())]
@@ -240,8 +255,11 @@ pub enum ReplayError {
         code(capel::replay::read),
         help("pass a file from the `runs/` folder of a `capel eval` directory")
     )]
+    /// The run file cannot be read.
     Read {
+        /// The run file.
         path: PathBuf,
+        /// The reading error.
         #[source]
         source: std::io::Error,
     },
@@ -251,13 +269,23 @@ pub enum ReplayError {
         code(capel::replay::format),
         help("rerun the sweep: run files of older versions hold no replay")
     )]
-    Format { path: PathBuf, message: String },
+    /// The file is no run file; `message` says why.
+    Format {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong with it.
+        message: String,
+    },
 
+    /// No episode matches the repetition or task asked for.
     #[error("run file `{}` has no episode for {which}", path.display())]
     #[diagnostic(code(capel::replay::episode), help("{known}"))]
     NoEpisode {
+        /// The run file.
         path: PathBuf,
+        /// What was asked for (`--rep`, `--task`).
         which: String,
+        /// The episodes there are, as help.
         known: String,
     },
 
@@ -266,9 +294,13 @@ pub enum ReplayError {
         code(capel::replay::scenario),
         help("replay with the scenario files the sweep ran on")
     )]
+    /// The scenario's tasks no longer match the recorded episode.
     Tasks {
+        /// The scenario file.
         path: PathBuf,
+        /// The episode's task sequence.
         sequence: usize,
+        /// The tasks the episode recorded.
         expected: String,
     },
 }
@@ -288,7 +320,9 @@ pub fn read_run(path: &Path) -> Result<RunRecord, ReplayError> {
 /// A recorded episode and its rerun.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Replayed {
+    /// The episode as the run file recorded it.
     pub recorded: Episode,
+    /// The episode planned and executed again.
     pub replayed: Episode,
 }
 

@@ -90,9 +90,13 @@ fn stat(xs: &[f64]) -> Stat {
 /// The runs of one scenario x strategy x K, summarised.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Summary {
+    /// The scenario's name.
     pub scenario: String,
+    /// The strategy's name.
     pub strategy: String,
+    /// The number of actions K.
     pub k: usize,
+    /// How many runs (datasets x initialisations) the summary pools.
     pub runs: usize,
     /// loss, centroid, distribution, planning.
     pub stats: [Stat; 4],
@@ -296,8 +300,11 @@ fn timings_csv(runs: &[RunRecord]) -> String {
 /// The calibration of one strategy's runs on one scenario, pooled.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Pooled {
+    /// The strategy's name.
     pub strategy: String,
+    /// How many runs were pooled.
     pub runs: usize,
+    /// Their pooled calibration.
     pub calibration: Calibration,
 }
 
@@ -334,8 +341,11 @@ pub fn pooled_calibration(runs: &[RunRecord]) -> Vec<(String, Vec<Pooled>)> {
 /// initialisations on each dataset.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BestInit {
+    /// The scenario's name.
     pub scenario: String,
+    /// The strategy's name.
     pub strategy: String,
+    /// The number of actions K.
     pub k: usize,
     /// Datasets with at least one run.
     pub datasets: usize,
@@ -461,8 +471,6 @@ fn summary_md(
     s
 }
 
-/// Rebuilds `runs.csv`, `timings.csv`, `summary.md`, `fig5-<scenario>.{svg,png}` and
-/// `reliability-<scenario>.{svg,png}` in `dir` from the run files in `dir/runs/`.
 /// How often each effect occurs in each dataset of `DIR/data/` (`None` without datasets,
 /// e.g. after `capel eval merge`).
 fn effects_md(dir: &Path) -> miette::Result<Option<String>> {
@@ -497,6 +505,8 @@ fn effects_md(dir: &Path) -> miette::Result<Option<String>> {
     Ok(Some(t))
 }
 
+/// Rebuilds `runs.csv`, `timings.csv`, `summary.md`, `fig5-<scenario>.{svg,png}` and
+/// `reliability-<scenario>.{svg,png}` in `dir` from the run files in `dir/runs/`.
 pub fn write_reports(dir: &Path) -> miette::Result<()> {
     let runs = read_runs(dir)?;
     let write = |name: &str, text: String| {
