@@ -3,7 +3,8 @@
 //! `blocked`/`blocking` from where the blocker stands), plus the scene's static relations
 //! (`partOf` from the URDF trees and the scenario's `(:relations ...)`).
 
-use super::scene::ObjectId;
+use super::mechanism::{BlockRule, LockRule};
+use super::types::ObjectId;
 use super::world::World;
 use crate::check::SimPredicate;
 
@@ -27,12 +28,32 @@ impl SimPredicate {
             SimPredicate::Blocked => scene
                 .blocks
                 .iter()
-                .any(|b| b.blocked == obj && b.holds(world)),
+                .any(|b| b.blocked == obj && blocks(world, b)),
             SimPredicate::Blocking => scene
                 .blocks
                 .iter()
-                .any(|b| b.blocker == obj && b.holds(world)),
+                .any(|b| b.blocker == obj && blocks(world, b)),
         }
+    }
+}
+
+/// Whether block `rule`'s blocker stands in its region in `world`.
+fn blocks(world: &World<'_>, rule: &BlockRule) -> bool {
+    rule.holds(world.object_position(rule.blocker))
+}
+
+/// Whether lock `rule`'s condition holds (the lock is engaged) in `world`.
+pub(super) fn lock_engaged(world: &World<'_>, rule: &LockRule) -> bool {
+    rule.holds(|pred, obj| holds(world, pred, obj))
+}
+
+impl World<'_> {
+    /// Whether a lock holds object `obj`'s joint in this state (its condition holds).
+    pub fn locked(&self, obj: ObjectId) -> bool {
+        self.scene
+            .locks
+            .iter()
+            .any(|l| l.object == obj && lock_engaged(self, l))
     }
 }
 

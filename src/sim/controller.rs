@@ -11,80 +11,20 @@ use rand_distr::{Distribution, Normal};
 
 use super::abstraction::relational_state;
 use super::error::SimError;
-use super::scene::{ObjectId, TIME_STEP};
+use super::types::{ActionSettings, ObjectId, TIME_STEP};
 use super::world::World;
 use crate::experience::Termination;
-use crate::syntax::ast::CollectPlan;
-
-/// The controller's parameters. The first five come from the scenario's `:collect`.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ActionSettings {
-    /// Standard deviation of the direction noise, degrees.
-    pub noise_deg: f64,
-    /// Newtons.
-    pub force_limit: f64,
-    /// Newtons per second.
-    pub force_rate: f64,
-    /// Seconds.
-    pub time_limit: f64,
-    /// Metres per second at the grasp point that count as moving.
-    pub min_speed: f64,
-    /// Once moving, the force is regulated toward this speed, metres per second.
-    pub cruise_speed: f64,
-    /// Once moving, the action ends after the grasp point travelled this far, metres.
-    pub travel: f64,
-    /// Once moving, the action ends when the part stayed below `min_speed` this long.
-    pub stall_time: f64,
-    /// How strongly the force follows the motion once moving: 0 keeps the commanded
-    /// direction, 1 pushes exactly along the motion.
-    pub compliance: f64,
-    /// Seconds of release (no force) before the outcome is read.
-    pub release: f64,
-}
-
-impl Default for ActionSettings {
-    fn default() -> Self {
-        ActionSettings {
-            noise_deg: 10.0,
-            force_limit: 40.0,
-            force_rate: 50.0,
-            time_limit: 5.0,
-            min_speed: 0.01,
-            cruise_speed: 0.2,
-            travel: 0.3,
-            stall_time: 0.15,
-            compliance: 0.5,
-            release: 0.3,
-        }
-    }
-}
-
-impl ActionSettings {
-    /// The defaults, overridden by whatever `plan` sets.
-    pub fn from_plan(plan: Option<&CollectPlan>) -> Self {
-        let mut s = ActionSettings::default();
-        if let Some(p) = plan {
-            let get = |x: &Option<crate::syntax::Spanned<crate::syntax::Real>>, d: f64| {
-                x.as_ref().map_or(d, |v| v.get())
-            };
-            s.noise_deg = get(&p.noise_deg, s.noise_deg);
-            s.force_limit = get(&p.force_limit, s.force_limit);
-            s.force_rate = get(&p.force_rate, s.force_rate);
-            s.time_limit = get(&p.time_limit, s.time_limit);
-            s.min_speed = get(&p.min_speed, s.min_speed);
-        }
-        s
-    }
-}
 
 /// What one action did.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Trace {
+    /// The name of the grasped object.
     pub object: String,
     /// Commanded unit direction, object frame.
     pub commanded: [f64; 3],
     /// Executed direction after noise, object frame.
     pub executed: [f64; 3],
+    /// Why the force stopped.
     pub termination: Termination,
     /// Newtons.
     pub peak_force: f64,
@@ -94,9 +34,13 @@ pub struct Trace {
     pub travel: f64,
     /// Physics steps of the action, release included.
     pub steps: u64,
+    /// The relational state before the action.
     pub before: Vec<String>,
+    /// The relational state after the release.
     pub after: Vec<String>,
+    /// Joint positions before the action, by object name.
     pub joints_before: BTreeMap<String, f64>,
+    /// Joint positions after the release, by object name.
     pub joints_after: BTreeMap<String, f64>,
 }
 
@@ -145,26 +89,26 @@ enum Phase {
     Moving,
 }
 
-/// Executes one action on object `obj`: `direction` (object frame, need not be unit) plus
-/// noise drawn from `rng`, with `settings`.
-pub fn execute(
+/// How the force phase of an action ended.
+struct Push {
+    termination: Termination,
+    /// Newtons.
+    peak: f64,
+    /// Seconds.
+    duration: f64,
+    /// Metres.
+    travel: f64,
+}
+
+/// Applies the force to object `obj` along world direction `goal`: ramps it up until the
+/// grasp point moves, then regulates it toward the cruise speed, following the motion,
+/// until the part has moved, stalled, or a limit is reached. Leaves the force applied.
+fn push(
     world: &mut World<'_>,
     obj: ObjectId,
-    direction: Vector3<f64>,
+    goal: Vector3<f64>,
     settings: &ActionSettings,
-    rng: &mut impl Rng,
-) -> Result<Trace, SimError> {
-    let norm = direction.norm();
-    if !(norm.is_finite() && norm > 0.0) {
-        return Err(SimError::ZeroDirection);
-    }
-    let commanded = direction / norm;
-    let executed = perturb(&commanded, settings.noise_deg, rng);
-    let before = relational_state(world);
-    let joints_before = world.joint_positions();
-    let start_steps = world.steps;
-
-    let goal = world.object_rotation(obj) * executed;
+) -> Push {
     let mut dir = goal;
     let dt = TIME_STEP;
     let mut force = 0.0_f64;
@@ -235,6 +179,40 @@ pub fn execute(
             }
         }
     };
+    Push {
+        termination,
+        peak,
+        duration: t,
+        travel,
+    }
+}
+
+/// Executes one action on object `obj`: `direction` (object frame, need not be unit) plus
+/// noise drawn from `rng`, with `settings`.
+pub fn execute(
+    world: &mut World<'_>,
+    obj: ObjectId,
+    direction: Vector3<f64>,
+    settings: &ActionSettings,
+    rng: &mut impl Rng,
+) -> Result<Trace, SimError> {
+    let norm = direction.norm();
+    if !(norm.is_finite() && norm > 0.0) {
+        return Err(SimError::ZeroDirection);
+    }
+    let commanded = direction / norm;
+    let executed = perturb(&commanded, settings.noise_deg, rng);
+    let before = relational_state(world);
+    let joints_before = world.joint_positions();
+    let start_steps = world.steps;
+
+    let goal = world.object_rotation(obj) * executed;
+    let Push {
+        termination,
+        peak,
+        duration,
+        travel,
+    } = push(world, obj, goal, settings);
     world.applied = None;
     world.settle(settings.release);
     Ok(Trace {
@@ -243,7 +221,7 @@ pub fn execute(
         executed: executed.into(),
         termination,
         peak_force: peak,
-        duration: t,
+        duration,
         travel,
         steps: world.steps - start_steps,
         before,

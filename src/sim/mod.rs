@@ -4,6 +4,12 @@
 //!
 //! Build a scene once with [`Scene::new`] from a checked scenario, take a settled copy of a configuration with
 //! [`Scene::world`], act with [`execute`], read the state with [`relational_state`].
+//!
+//! The modules form layers, bottom to top, each importing only those below it: `types`
+//! (ids, time step, joint kinds, settings, the rapier sets), `error`, `urdf`, `mechanism`
+//! (lock, block and binding-friction rules as plain data), `scene`, `world`,
+//! `abstraction`, `step` (the mechanisms applied each step), `settle`, `controller`,
+//! `collect`, `render`.
 
 mod abstraction;
 mod collect;
@@ -13,15 +19,18 @@ mod mechanism;
 mod render;
 mod scene;
 mod settle;
+mod step;
+mod types;
 mod urdf;
 mod world;
 
 pub use crate::check::{PART_OF, SimPredicate};
 pub use abstraction::{effect, holds, relational_state};
 pub use collect::{Collection, collect, experience_rng, record, run_experience};
-pub use controller::{ActionSettings, Trace, execute, perturb};
+pub use controller::{Trace, execute, perturb};
 pub use error::SimError;
 pub use render::{Arrow, render};
-pub use scene::{JointKind, ObjectId, SETTLE_SECONDS, Scene, SimObject, TIME_STEP};
+pub use scene::{Scene, SimObject};
 pub use settle::{Unsettled, check_settled, settle_diagnostics, settled_scene, unsettled_joints};
+pub use types::{ActionSettings, JointKind, ObjectId, SETTLE_SECONDS, TIME_STEP};
 pub use world::World;

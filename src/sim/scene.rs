@@ -1,36 +1,30 @@
-//! Scene loading: a checked scenario's [`ScenarioBinding`] becomes one rapier world with the
-//! scenario's objects, mechanisms and static relations ([`Scene`]); each named
-//! configuration is set and settled once, and [`Scene::world`] hands a copy of it
-//! ([`World`]) to the controller.
-
-use std::path::Path;
+//! Scene assembly: a checked scenario's [`ScenarioBinding`] becomes one rapier world with
+//! the scenario's objects, mechanisms and static relations ([`Scene`]), not yet settled.
+//! `settle` sets and settles each configuration once (`Scene::new`), and `world` hands a
+//! copy of one to the controller (`Scene::world`).
 
 use rapier3d::prelude::*;
 
-use super::controller::ActionSettings;
 use super::error::SimError;
 use super::mechanism::{BlockRule, LockRule};
-pub use super::urdf::JointKind;
+use super::types::{ActionSettings, ObjectId, Physics, TIME_STEP};
 use super::urdf::{self, JointBinding};
-use super::world::{Physics, World};
-use crate::check::{BoundConfig, ScenarioBinding, bind};
-use crate::load::CheckedScenario;
+use crate::check::ScenarioBinding;
 use crate::syntax::ast::{JointBound, Scenario};
 use crate::syntax::{Diagnostics, Problem};
-
-/// Seconds a configuration settles before anything acts on it.
-pub const SETTLE_SECONDS: f64 = 0.5;
-
-/// Time step of every simulation, seconds.
-pub const TIME_STEP: f64 = 1.0 / 60.0;
 
 /// A scenario object bound to a body of the world.
 #[derive(Clone, Debug)]
 pub struct SimObject {
+    /// The object's name in the scenario (`o2`).
     pub name: String,
+    /// The object's type (`door`).
     pub ty: String,
+    /// Whether the robot may grasp it.
     pub graspable: bool,
+    /// The joint positions where `jointClosed` holds.
     pub closed: Option<JointBound>,
+    /// The joint positions where `jointOpen` holds.
     pub open: Option<JointBound>,
     /// Binding friction: extra joint friction per newton of force across the joint axis.
     pub binding: Option<f64>,
@@ -43,20 +37,9 @@ pub struct SimObject {
 }
 
 impl SimObject {
+    /// Whether the object has a joint (`(joint o)` holds).
     pub fn has_joint(&self) -> bool {
         self.joint.is_some()
-    }
-}
-
-/// A scenario object in the simulator: its index in [`Scene::objects`], which keeps the
-/// scenario's object order.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub struct ObjectId(pub usize);
-
-impl ObjectId {
-    /// The object's position in [`Scene::objects`] (and in the scenario's `:objects`).
-    pub fn index(self) -> usize {
-        self.0
     }
 }
 
@@ -80,7 +63,9 @@ pub(crate) struct Prepared {
 
 /// A loaded scenario: bodies, bound objects, mechanisms and settled configurations.
 pub struct Scene {
+    /// The scenario's name.
     pub name: String,
+    /// The scenario's objects, in scenario order (indexed by [`ObjectId`]).
     pub objects: Vec<SimObject>,
     /// Names of the configurations, in scenario order.
     pub configs: Vec<String>,
@@ -103,26 +88,17 @@ pub struct Scene {
     pub(crate) params: IntegrationParameters,
     /// The ground plane's collider (not part of any object).
     pub(crate) ground: ColliderHandle,
-    prepared: Vec<Prepared>,
+    /// Per configuration: its settled physics (filled by `settle`).
+    pub(super) prepared: Vec<Prepared>,
 }
 
 impl Scene {
-    /// Builds the world of a checked scenario and settles every configuration.
-    pub fn new(checked: &CheckedScenario) -> Result<Scene, SimError> {
-        Scene::build(&checked.scenario, &checked.binding)
-    }
-
-    /// Binds `scenario` (whose URDF paths are relative to `scenario_path`'s directory) to
-    /// its URDF files, then builds it as [`Scene::new`] does. Prefer [`Scene::new`] with a
-    /// scenario from [`crate::load::checked_scenario`], which reads the URDF files once.
-    pub fn load(scenario: &Scenario, scenario_path: &Path) -> Result<Scene, SimError> {
-        let binding = bind(scenario, scenario_path)
-            .map_err(|problems| SimError::Binding(Diagnostics::new(problems)))?;
-        Scene::build(scenario, &binding)
-    }
-
-    /// Builds the world of `scenario` from its binding and settles every configuration.
-    pub fn build(scenario: &Scenario, binding: &ScenarioBinding) -> Result<Scene, SimError> {
+    /// The scene of `scenario` from its binding, with no configuration settled yet, and
+    /// the physics every configuration starts from.
+    pub(super) fn assemble(
+        scenario: &Scenario,
+        binding: &ScenarioBinding,
+    ) -> Result<(Scene, Prepared), SimError> {
         if binding.objects.len() != scenario.objects.len() {
             return Err(SimError::Binding(Diagnostics::from(
                 Problem::error(
@@ -135,164 +111,38 @@ impl Scene {
                 ),
             )));
         }
-        let mut physics = Physics::new();
-        let ground_body = physics
-            .bodies
-            .insert(RigidBodyBuilder::fixed().translation(Vector::new(0.0, 0.0, -0.05)));
-        let ground = physics.colliders.insert_with_parent(
-            ColliderBuilder::cuboid(5.0, 5.0, 0.05).friction(0.5),
-            ground_body,
-            &mut physics.bodies,
-        );
-        let inserted = urdf::insert_models(binding, &mut physics);
-
-        let mut objects = Vec::new();
-        for (i, o) in scenario.objects.iter().enumerate() {
-            let (body, joint): (RigidBodyHandle, Option<JointBinding>) =
-                urdf::bind_object(binding, &inserted, i, &physics)?;
-            objects.push(SimObject {
-                name: o.name.node.clone(),
-                ty: o.ty.node.clone(),
-                graspable: o.graspable,
-                closed: o.closed.as_ref().map(|b| b.node),
-                open: o.open.as_ref().map(|b| b.node),
-                binding: o.binding.as_ref().map(|b| b.get()),
-                free: binding.model_of(i).free,
-                body,
-                grasp_local: urdf::grasp_point(&physics, body),
-                joint,
-            });
-        }
-
-        let ids = |args: &[usize]| args.iter().copied().map(ObjectId).collect::<Vec<_>>();
-        let mut relations: Vec<(String, Vec<ObjectId>)> = binding
-            .part_of()
-            .into_iter()
-            .map(|(p, args)| (p, ids(&args)))
-            .collect();
-        for (p, args) in &binding.relations {
-            let rel = (p.clone(), ids(args));
-            if !relations.contains(&rel) {
-                relations.push(rel);
-            }
-        }
-        let locks = binding
-            .locks
-            .iter()
-            .map(|l| LockRule {
-                object: ObjectId(l.object),
-                condition: l
-                    .condition
-                    .iter()
-                    .map(|(positive, pred, o)| (*positive, pred.clone(), ObjectId(*o)))
-                    .collect(),
-            })
-            .collect();
-        let blocks = binding
-            .blocks
-            .iter()
-            .map(|b| BlockRule {
-                blocker: ObjectId(b.blocker),
-                blocked: ObjectId(b.blocked),
-                min: b.min,
-                max: b.max,
-            })
-            .collect();
-
-        let settings = ActionSettings::from_plan(scenario.collect.as_ref());
-        let experiences = scenario
-            .collect
-            .as_ref()
-            .and_then(|c| c.experiences.as_ref())
-            .map_or(500, |n| n.node);
-        let seed = scenario
-            .collect
-            .as_ref()
-            .and_then(|c| c.seed.as_ref())
-            .map_or(1, |n| n.node);
-        let chain = scenario
-            .collect
-            .as_ref()
-            .and_then(|c| c.chain.as_ref())
-            .map_or(0.0, |p| p.get());
+        let (physics, ground, objects) = insert_objects(scenario, binding)?;
+        let collect = scenario.collect.as_ref();
         let params = IntegrationParameters {
             dt: TIME_STEP as Real,
             ..IntegrationParameters::default()
         };
-        let mut scene = Scene {
+        let scene = Scene {
             name: scenario.name.node.clone(),
             objects,
             configs: binding.configs.iter().map(|c| c.name.clone()).collect(),
-            settings,
-            experiences,
-            seed,
-            chain,
-            relations,
+            settings: ActionSettings::from_plan(collect),
+            experiences: collect
+                .and_then(|c| c.experiences.as_ref())
+                .map_or(500, |n| n.node),
+            seed: collect.and_then(|c| c.seed.as_ref()).map_or(1, |n| n.node),
+            chain: collect
+                .and_then(|c| c.chain.as_ref())
+                .map_or(0.0, |p| p.get()),
+            relations: relations(binding),
             settled: Vec::new(),
-            locks,
-            blocks,
+            locks: lock_rules(binding),
+            blocks: block_rules(binding),
             params,
             ground,
             prepared: Vec::new(),
         };
-
         let template = Prepared {
             physics,
             locks: vec![None; scene.locks.len()],
             steps: 0,
         };
-        for c in &binding.configs {
-            let (prepared, settled) = scene.settle_config(&template, c)?;
-            scene.prepared.push(prepared);
-            scene.settled.push(settled);
-        }
-        Ok(scene)
-    }
-
-    /// Sets configuration `c` on a copy of `template` and settles it: the settled physics
-    /// and, per joint it sets, (object, position set, position after settling).
-    fn settle_config(
-        &self,
-        template: &Prepared,
-        c: &BoundConfig,
-    ) -> Result<(Prepared, Vec<SettledJoint>), SimError> {
-        let mut world = self.world_from(template);
-        let mut set = Vec::new();
-        for &(i, q) in &c.joints {
-            world.set_joint_position(ObjectId(i), q)?;
-            set.push((ObjectId(i), q));
-        }
-        for &(i, at) in &c.poses {
-            world.set_position(ObjectId(i), at)?;
-        }
-        world.settle(SETTLE_SECONDS);
-        let settled = set
-            .into_iter()
-            .map(|(i, q)| (i, q, world.joint_position(i).unwrap_or(f64::NAN)))
-            .collect();
-        let prepared = Prepared {
-            physics: world.physics,
-            locks: world.locks,
-            steps: world.steps,
-        };
-        Ok((prepared, settled))
-    }
-
-    fn world_from(&self, p: &Prepared) -> World<'_> {
-        World::start(self, p)
-    }
-
-    /// A fresh copy of configuration `config` (an index into [`Scene::configs`]), settled.
-    pub fn world(&self, config: usize) -> Result<World<'_>, SimError> {
-        let p = self
-            .prepared
-            .get(config)
-            .ok_or_else(|| SimError::UnknownConfig {
-                name: config.to_string(),
-                scenario: self.name.clone(),
-                known: self.configs.join(", "),
-            })?;
-        Ok(self.world_from(p))
+        Ok((scene, template))
     }
 
     /// The index of the configuration called `name`.
@@ -349,4 +199,87 @@ impl Scene {
             .filter(|&i| self.objects[i].graspable)
             .collect()
     }
+}
+
+/// The ground and every model of `binding` in a new physics, and the scenario's objects
+/// bound to their bodies.
+fn insert_objects(
+    scenario: &Scenario,
+    binding: &ScenarioBinding,
+) -> Result<(Physics, ColliderHandle, Vec<SimObject>), SimError> {
+    let mut physics = Physics::new();
+    let ground_body = physics
+        .bodies
+        .insert(RigidBodyBuilder::fixed().translation(Vector::new(0.0, 0.0, -0.05)));
+    let ground = physics.colliders.insert_with_parent(
+        ColliderBuilder::cuboid(5.0, 5.0, 0.05).friction(0.5),
+        ground_body,
+        &mut physics.bodies,
+    );
+    let inserted = urdf::insert_models(binding, &mut physics);
+
+    let mut objects = Vec::new();
+    for (i, o) in scenario.objects.iter().enumerate() {
+        let (body, joint): (RigidBodyHandle, Option<JointBinding>) =
+            urdf::bind_object(binding, &inserted, i, &physics)?;
+        objects.push(SimObject {
+            name: o.name.node.clone(),
+            ty: o.ty.node.clone(),
+            graspable: o.graspable,
+            closed: o.closed.as_ref().map(|b| b.node),
+            open: o.open.as_ref().map(|b| b.node),
+            binding: o.binding.as_ref().map(|b| b.get()),
+            free: binding.model_of(i).free,
+            body,
+            grasp_local: urdf::grasp_point(&physics, body),
+            joint,
+        });
+    }
+    Ok((physics, ground, objects))
+}
+
+/// `partOf` from the URDF trees, then the scenario's `(:relations ...)` not already among
+/// them.
+fn relations(binding: &ScenarioBinding) -> Vec<(String, Vec<ObjectId>)> {
+    let ids = |args: &[usize]| args.iter().copied().map(ObjectId).collect::<Vec<_>>();
+    let mut relations: Vec<(String, Vec<ObjectId>)> = binding
+        .part_of()
+        .into_iter()
+        .map(|(p, args)| (p, ids(&args)))
+        .collect();
+    for (p, args) in &binding.relations {
+        let rel = (p.clone(), ids(args));
+        if !relations.contains(&rel) {
+            relations.push(rel);
+        }
+    }
+    relations
+}
+
+fn lock_rules(binding: &ScenarioBinding) -> Vec<LockRule> {
+    binding
+        .locks
+        .iter()
+        .map(|l| LockRule {
+            object: ObjectId(l.object),
+            condition: l
+                .condition
+                .iter()
+                .map(|(positive, pred, o)| (*positive, pred.clone(), ObjectId(*o)))
+                .collect(),
+        })
+        .collect()
+}
+
+fn block_rules(binding: &ScenarioBinding) -> Vec<BlockRule> {
+    binding
+        .blocks
+        .iter()
+        .map(|b| BlockRule {
+            blocker: ObjectId(b.blocker),
+            blocked: ObjectId(b.blocked),
+            min: b.min,
+            max: b.max,
+        })
+        .collect()
 }

@@ -1,16 +1,77 @@
-//! Settle checks: every configuration whose joints move more than its tolerance while it
-//! settles (a lid that falls shut, a value outside the URDF limits pushed back), as
-//! diagnostics on the configuration's joint values with the physics behind them.
+//! Settling: a scene's constructors ([`Scene::new`]) set and settle each configuration
+//! once, and the settle checks report every configuration whose joints move more than its
+//! tolerance while it settles (a lid that falls shut, a value outside the URDF limits
+//! pushed back), as diagnostics on its joint values with the physics behind them.
 
 use std::path::Path;
 
-use super::scene::{ObjectId, Scene};
+use super::error::SimError;
+use super::scene::{Prepared, Scene, SettledJoint};
+use super::types::{ObjectId, SETTLE_SECONDS};
+use super::world::World;
+use crate::check::{BoundConfig, ScenarioBinding, bind};
 use crate::load::{CheckedScenario, checked_scenario};
 use crate::syntax::ast::{DEFAULT_SETTLE_TOLERANCE, Scenario};
 use crate::syntax::{Diagnostics, Problem};
 
 /// Standard gravity, m/s^2 (the simulator's).
 const GRAVITY: f64 = 9.81;
+
+impl Scene {
+    /// Builds the world of a checked scenario and settles every configuration.
+    pub fn new(checked: &CheckedScenario) -> Result<Scene, SimError> {
+        Scene::build(&checked.scenario, &checked.binding)
+    }
+
+    /// Binds `scenario` (whose URDF paths are relative to `scenario_path`'s directory) to
+    /// its URDF files, then builds it as [`Scene::new`] does. Prefer [`Scene::new`] with a
+    /// scenario from [`crate::load::checked_scenario`], which reads the URDF files once.
+    pub fn load(scenario: &Scenario, scenario_path: &Path) -> Result<Scene, SimError> {
+        let binding = bind(scenario, scenario_path)
+            .map_err(|problems| SimError::Binding(Diagnostics::new(problems)))?;
+        Scene::build(scenario, &binding)
+    }
+
+    /// Builds the world of `scenario` from its binding and settles every configuration.
+    pub fn build(scenario: &Scenario, binding: &ScenarioBinding) -> Result<Scene, SimError> {
+        let (mut scene, template) = Scene::assemble(scenario, binding)?;
+        for c in &binding.configs {
+            let (prepared, settled) = scene.settle_config(&template, c)?;
+            scene.prepared.push(prepared);
+            scene.settled.push(settled);
+        }
+        Ok(scene)
+    }
+
+    /// Sets configuration `c` on a copy of `template` and settles it: the settled physics
+    /// and, per joint it sets, (object, position set, position after settling).
+    fn settle_config(
+        &self,
+        template: &Prepared,
+        c: &BoundConfig,
+    ) -> Result<(Prepared, Vec<SettledJoint>), SimError> {
+        let mut world = World::start(self, template);
+        let mut set = Vec::new();
+        for &(i, q) in &c.joints {
+            world.set_joint_position(ObjectId(i), q)?;
+            set.push((ObjectId(i), q));
+        }
+        for &(i, at) in &c.poses {
+            world.set_position(ObjectId(i), at)?;
+        }
+        world.settle(SETTLE_SECONDS);
+        let settled = set
+            .into_iter()
+            .map(|(i, q)| (i, q, world.joint_position(i).unwrap_or(f64::NAN)))
+            .collect();
+        let prepared = Prepared {
+            physics: world.physics,
+            locks: world.locks,
+            steps: world.steps,
+        };
+        Ok((prepared, settled))
+    }
+}
 
 /// One joint that did not hold its value through settling.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -19,9 +80,13 @@ pub struct Unsettled {
     pub config: usize,
     /// Index of the configuration's joint setting (`:joints`), in file order.
     pub setting: usize,
+    /// The object whose joint the setting sets.
     pub object: ObjectId,
+    /// The position the configuration sets.
     pub set: f64,
+    /// The position after settling.
     pub reached: f64,
+    /// The configuration's `:settle-tolerance` (or the default).
     pub tolerance: f64,
 }
 

@@ -9,16 +9,8 @@ use rapier3d::prelude::*;
 use rapier3d_urdf::{UrdfLoaderOptions, UrdfMultibodyOptions, UrdfRobot, urdf_rs};
 
 use super::error::SimError;
-use super::world::Physics;
+use super::types::{JointKind, Physics};
 use crate::check::{ScenarioBinding, UrdfModel};
-
-/// How a bound object's joint moves.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum JointKind {
-    Revolute,
-    Prismatic,
-    Fixed,
-}
 
 /// The joint that moves an object's link relative to its parent link.
 #[derive(Clone, Debug)]

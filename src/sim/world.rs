@@ -1,6 +1,6 @@
-//! The stepped world: a running simulation of one scene from one configuration
-//! ([`World`]): mechanisms, the robot's hand and force, rapier's step, and reading and
-//! setting joint positions.
+//! The world: a running simulation of one scene from one configuration ([`World`]): the
+//! robot's hand and force, rapier's step, holding a joint fixed, and reading and setting
+//! joint positions. `step` runs the mechanisms around [`World::physics_step`].
 //!
 //! This module is the one place where capel's nalgebra geometry meets rapier's glam types.
 
@@ -10,8 +10,8 @@ use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use rapier3d::prelude::*;
 
 use super::error::SimError;
-use super::mechanism;
-use super::scene::{JointKind, ObjectId, Prepared, Scene, TIME_STEP};
+use super::scene::{Prepared, Scene, SimObject};
+use super::types::{JointKind, ObjectId, Physics};
 
 /// Mass of the robot's hand, kilograms, and its rotational inertia, kg m^2.
 const HAND_MASS: Real = 0.05;
@@ -32,37 +32,6 @@ pub(crate) fn rotation_from_glam(q: Rotation) -> UnitQuaternion<f64> {
         f64::from(q.y),
         f64::from(q.z),
     ))
-}
-
-/// Everything rapier steps, cloneable so that one settled configuration can start many
-/// experiences.
-#[derive(Clone)]
-pub(crate) struct Physics {
-    pub bodies: RigidBodySet,
-    pub colliders: ColliderSet,
-    pub impulse_joints: ImpulseJointSet,
-    pub multibody_joints: MultibodyJointSet,
-    pub islands: IslandManager,
-    pub broad_phase: BroadPhaseBvh,
-    pub narrow_phase: NarrowPhase,
-    pub ccd: CCDSolver,
-    pub soft_bodies: SoftBodySet,
-}
-
-impl Physics {
-    pub(crate) fn new() -> Self {
-        Physics {
-            bodies: RigidBodySet::new(),
-            colliders: ColliderSet::new(),
-            impulse_joints: ImpulseJointSet::new(),
-            multibody_joints: MultibodyJointSet::new(),
-            islands: IslandManager::new(),
-            broad_phase: BroadPhaseBvh::default(),
-            narrow_phase: NarrowPhase::new(),
-            ccd: CCDSolver::new(),
-            soft_bodies: SoftBodySet::default(),
-        }
-    }
 }
 
 /// A running simulation of one scene, started from one configuration.
@@ -97,11 +66,55 @@ impl<'s> World<'s> {
     }
 }
 
+impl Scene {
+    /// A fresh copy of configuration `config` (an index into [`Scene::configs`]), settled.
+    pub fn world(&self, config: usize) -> Result<World<'_>, SimError> {
+        let p = self
+            .prepared
+            .get(config)
+            .ok_or_else(|| SimError::UnknownConfig {
+                name: config.to_string(),
+                scenario: self.name.clone(),
+                known: self.configs.join(", "),
+            })?;
+        Ok(World::start(self, p))
+    }
+}
+
+/// Holds object `o`'s joint where it is now, relative to its parent link (a fixed impulse
+/// joint kept in `slot`), while `want`; releases it when not. What a lock and a jammed
+/// latch both do.
+pub(super) fn hold(
+    physics: &mut Physics,
+    slot: &mut Option<ImpulseJointHandle>,
+    want: bool,
+    o: &SimObject,
+) {
+    match (want, *slot) {
+        (true, None) => {
+            let Some(j) = &o.joint else { return };
+            let p = physics;
+            let (Some(parent), Some(child)) = (p.bodies.get(j.parent), p.bodies.get(o.body)) else {
+                return;
+            };
+            let frame1 = parent.position().inverse() * *child.position();
+            let joint = FixedJointBuilder::new()
+                .local_frame1(frame1)
+                .local_frame2(Pose::IDENTITY)
+                .contacts_enabled(false);
+            *slot = Some(p.impulse_joints.insert(j.parent, o.body, joint, true));
+        }
+        (false, Some(handle)) => {
+            physics.impulse_joints.remove(handle, true);
+            *slot = None;
+        }
+        _ => {}
+    }
+}
+
 impl World<'_> {
-    /// One physics step: mechanisms first (locks, binding friction), then the robot's
-    /// force, then rapier.
-    pub fn step(&mut self) {
-        mechanism::update(self);
+    /// One physics step without the mechanisms: the robot's force, then rapier.
+    pub(super) fn physics_step(&mut self) {
         self.update_hand();
         if let (Some((_, force)), Some((_, hand, _))) = (self.applied, self.hand)
             && let Some(rb) = self.physics.bodies.get_mut(hand)
@@ -184,15 +197,7 @@ impl World<'_> {
         self.applied = Some((obj, force));
     }
 
-    /// Steps without any applied force for `seconds`.
-    pub fn settle(&mut self, seconds: f64) {
-        self.applied = None;
-        let n = (seconds / TIME_STEP).round() as usize;
-        for _ in 0..n {
-            self.step();
-        }
-    }
-
+    /// The scene this world simulates.
     pub fn scene(&self) -> &Scene {
         self.scene
     }
