@@ -24,9 +24,11 @@ use crate::experience::Experience;
 /// A collected dataset and what it cost.
 #[derive(Clone, Debug)]
 pub struct Collection {
+    /// The experiences, in index order.
     pub experiences: Vec<Experience>,
     /// Physics steps taken by the actions (settling of configurations excluded).
     pub steps: u64,
+    /// Wall time of the collection.
     pub elapsed: Duration,
 }
 

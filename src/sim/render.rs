@@ -19,8 +19,11 @@ const ARROW_LENGTH: f64 = 0.12;
 /// A labelled arrow in world coordinates: from `from` along the unit vector `direction`.
 #[derive(Clone, Debug)]
 pub struct Arrow {
+    /// Where the arrow starts, world frame, metres.
     pub from: [f64; 3],
+    /// Its unit direction, world frame.
     pub direction: [f64; 3],
+    /// The text drawn at its tip.
     pub label: String,
 }
 
