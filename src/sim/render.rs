@@ -5,6 +5,7 @@
 use std::path::Path;
 
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use rapier3d::prelude::*;
 
@@ -189,101 +190,119 @@ fn draw<DB: DrawingBackend>(
         .map_err(|e| e.to_string())?;
     let halves = root.split_evenly((1, 2));
     for (k, area) in halves.iter().enumerate() {
-        let pick = |o: &Outline| {
-            if k == 0 {
-                o.front.clone()
-            } else {
-                o.top.clone()
-            }
-        };
-        let ((x0, x1), (y0, y1)) = bounds(
-            shapes
-                .iter()
-                .flat_map(pick)
-                .chain(arrows.iter().flat_map(|a| a.projected(k)[..2].to_vec())),
-        );
-        let (caption, ylabel) = if k == 0 {
-            ("front (from +x)", "z [m]")
-        } else {
-            ("top (from +z)", "x [m]")
-        };
-        let mut chart = ChartBuilder::on(area)
-            .caption(caption, ("sans-serif", 18))
-            .margin(12)
-            .x_label_area_size(32)
-            .y_label_area_size(44)
-            .build_cartesian_2d(x0..x1, y0..y1)
-            .map_err(|e| e.to_string())?;
-        chart
-            .configure_mesh()
-            .x_desc("-y [m]")
-            .y_desc(ylabel)
-            .light_line_style(WHITE)
-            .draw()
-            .map_err(|e| e.to_string())?;
-        for o in shapes {
-            let poly = pick(o);
-            chart
-                .draw_series(std::iter::once(Polygon::new(
-                    poly.clone(),
-                    o.colour.mix(0.25),
-                )))
-                .map_err(|e| e.to_string())?;
-            chart
-                .draw_series(std::iter::once(PathElement::new(
-                    poly,
-                    o.colour.stroke_width(2),
-                )))
-                .map_err(|e| e.to_string())?;
-        }
-        for a in arrows {
-            let [from, tip, left, right] = a.projected(k);
-            let style = BLACK.stroke_width(2);
-            chart
-                .draw_series([
-                    PathElement::new(vec![from, tip], style),
-                    PathElement::new(vec![left, tip, right], style),
-                ])
-                .map_err(|e| e.to_string())?;
-            chart
-                .draw_series(std::iter::once(Text::new(
-                    a.label.clone(),
-                    tip,
-                    ("sans-serif", 13),
-                )))
-                .map_err(|e| e.to_string())?;
-        }
-        if k == 0 {
-            // Legend: one entry per object.
-            let mut seen = Vec::new();
-            for o in shapes {
-                if let Some(l) = &o.label {
-                    if seen.contains(l) {
-                        continue;
-                    }
-                    seen.push(l.clone());
-                    let c = o.colour;
-                    chart
-                        .draw_series(std::iter::once(PathElement::new(
-                            Vec::<(f64, f64)>::new(),
-                            c,
-                        )))
-                        .map_err(|e| e.to_string())?
-                        .label(l.clone())
-                        .legend(move |(x, y)| {
-                            Rectangle::new([(x, y - 5), (x + 14, y + 5)], c.filled())
-                        });
-                }
-            }
-            chart
-                .configure_series_labels()
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .draw()
-                .map_err(|e| e.to_string())?;
-        }
+        draw_view(area, k, shapes, arrows)?;
     }
     root.present().map_err(|e| e.to_string())
+}
+
+/// One view (`k` 0: front, 1: top) of the outlines and arrows on `area`, with the legend
+/// on the front view.
+fn draw_view<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    k: usize,
+    shapes: &[Outline],
+    arrows: &[Arrow],
+) -> Result<(), String> {
+    let pick = |o: &Outline| {
+        if k == 0 {
+            o.front.clone()
+        } else {
+            o.top.clone()
+        }
+    };
+    let ((x0, x1), (y0, y1)) = bounds(
+        shapes
+            .iter()
+            .flat_map(pick)
+            .chain(arrows.iter().flat_map(|a| a.projected(k)[..2].to_vec())),
+    );
+    let (caption, ylabel) = if k == 0 {
+        ("front (from +x)", "z [m]")
+    } else {
+        ("top (from +z)", "x [m]")
+    };
+    let mut chart = ChartBuilder::on(area)
+        .caption(caption, ("sans-serif", 18))
+        .margin(12)
+        .x_label_area_size(32)
+        .y_label_area_size(44)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(|e| e.to_string())?;
+    chart
+        .configure_mesh()
+        .x_desc("-y [m]")
+        .y_desc(ylabel)
+        .light_line_style(WHITE)
+        .draw()
+        .map_err(|e| e.to_string())?;
+    for o in shapes {
+        let poly = pick(o);
+        chart
+            .draw_series(std::iter::once(Polygon::new(
+                poly.clone(),
+                o.colour.mix(0.25),
+            )))
+            .map_err(|e| e.to_string())?;
+        chart
+            .draw_series(std::iter::once(PathElement::new(
+                poly,
+                o.colour.stroke_width(2),
+            )))
+            .map_err(|e| e.to_string())?;
+    }
+    for a in arrows {
+        let [from, tip, left, right] = a.projected(k);
+        let style = BLACK.stroke_width(2);
+        chart
+            .draw_series([
+                PathElement::new(vec![from, tip], style),
+                PathElement::new(vec![left, tip, right], style),
+            ])
+            .map_err(|e| e.to_string())?;
+        chart
+            .draw_series(std::iter::once(Text::new(
+                a.label.clone(),
+                tip,
+                ("sans-serif", 13),
+            )))
+            .map_err(|e| e.to_string())?;
+    }
+    if k == 0 {
+        legend(&mut chart, shapes)?;
+    }
+    Ok(())
+}
+
+/// The legend: one entry per object.
+fn legend<'a, DB: DrawingBackend + 'a>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    shapes: &[Outline],
+) -> Result<(), String> {
+    let mut seen = Vec::new();
+    for o in shapes {
+        if let Some(l) = &o.label {
+            if seen.contains(l) {
+                continue;
+            }
+            seen.push(l.clone());
+            let c = o.colour;
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    Vec::<(f64, f64)>::new(),
+                    c,
+                )))
+                .map_err(|e| e.to_string())?
+                .label(l.clone())
+                .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 14, y + 5)], c.filled()));
+        }
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()
+        .map_err(|e| e.to_string())?;
+    Ok(())
 }
 
 /// Draws `world`'s colliders and `arrows` to `path` (`.svg` or `.png`), written
