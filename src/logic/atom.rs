@@ -2,10 +2,7 @@
 //! sorted integer vectors and comparison is a single instruction.
 
 use super::error::LogicError;
-use super::symbols::{ObjId, PredId, Symbols};
-
-/// The largest predicate or action arity capel represents.
-pub const MAX_ARITY: usize = 3;
+use super::symbols::{MAX_ARITY, ObjId, PredId, Symbols};
 
 /// `(pred o1 o2 o3)`: bits 48..63 hold the predicate, then 16 bits per argument
 /// (object id + 1; 0 marks an unused slot).

@@ -1,9 +1,9 @@
 //! Lifted literals: a possibly negated atom over rule variables (and, in hand-written
 //! rules, constants), packed into one `u64` so rule contexts are sorted integer vectors.
 
-use super::atom::{GroundAtom, MAX_ARITY};
+use super::atom::GroundAtom;
 use super::state::State;
-use super::symbols::{ObjId, PredId};
+use super::symbols::{MAX_ARITY, ObjId, PredId};
 
 /// A literal's argument.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]

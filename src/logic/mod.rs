@@ -11,14 +11,14 @@ mod state;
 mod substitution;
 mod symbols;
 
-pub use atom::{GroundAtom, MAX_ARITY, parse_ground_atom};
+pub use crate::syntax::ast::Semantics;
+pub use atom::{GroundAtom, parse_ground_atom};
 pub use error::LogicError;
 pub use example::Example;
 pub use literal::{Arg, Lit};
 pub use matching::{
-    Binding, Semantics, bind, bind_joint, holds_all, outcome_explains, outcome_makes_change,
-    resolve_reference,
+    Binding, bind, bind_joint, holds_all, outcome_explains, outcome_makes_change, resolve_reference,
 };
 pub use state::State;
 pub use substitution::Substitution;
-pub use symbols::{ActionId, ObjId, PredId, Symbols};
+pub use symbols::{ActionId, MAX_ARITY, ObjId, PredId, Symbols};

@@ -3,9 +3,12 @@
 
 use std::collections::HashMap;
 
-use super::atom::MAX_ARITY;
 use super::error::LogicError;
 use crate::syntax::ast::Domain;
+
+/// The largest predicate or action arity capel represents (packed atoms and literals
+/// hold three arguments).
+pub const MAX_ARITY: usize = 3;
 
 /// Symbols are stored in 15 bits inside packed atoms and literals.
 pub(crate) const MAX_SYMBOLS: usize = 0x7FFE;

@@ -10,13 +10,15 @@ mod ground;
 mod prada;
 mod relevance;
 mod task;
+mod value;
 
 pub use belief::Belief;
 pub use exact::{Goal, expectimax, first_action_value, successors};
 pub use ground::{GLit, GroundAction, Grounding, Instance};
-pub use prada::{Plan, PlannerKind, PradaParams, Step, evaluate, goal_probability, plan};
+pub use prada::{PlannerKind, PradaParams, plan};
 pub use relevance::{Budget, bounded, relevant};
 pub use task::task_of;
+pub use value::{Plan, Step, evaluate, goal_probability};
 
 use crate::logic::{GroundAtom, ObjId, State, Symbols, parse_ground_atom};
 use crate::rules::RuleSet;

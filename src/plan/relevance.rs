@@ -13,7 +13,7 @@ use std::collections::HashMap;
 
 use super::belief::Belief;
 use super::ground::{GLit, Grounding, Instance};
-use super::prada::{Plan, evaluate};
+use super::value::{Plan, evaluate};
 
 /// The ground actions that can matter to `goal` from `start`, by index in `g.actions`.
 pub fn relevant(g: &Grounding, start: &Belief, goal: &[GLit]) -> Vec<bool> {

@@ -7,7 +7,7 @@
 //!   (:action push ?o))
 //! ```
 
-use super::Comments;
+use super::comments::Comments;
 use super::formula::Ident;
 use crate::syntax::span::Loc;
 

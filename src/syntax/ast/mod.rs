@@ -2,10 +2,14 @@
 //!
 //! Built by [`crate::syntax::parse_file`], printed by [`crate::syntax::print_file`].
 
+mod comments;
 mod domain;
 mod formula;
 mod model;
 mod scenario;
+mod semantics;
+
+pub use comments::Comments;
 
 pub use domain::{ActionDecl, Domain, PredicateDecl};
 pub use formula::{Atom, Conjunction, Ident, Literal, Term};
@@ -17,19 +21,9 @@ pub use scenario::{
     Block, CollectPlan, Config, DEFAULT_SETTLE_TOLERANCE, Expect, Expectation, JointBound,
     JointSetting, Lock, ModelInstance, ObjectDecl, PoseSetting, Relation, Scenario, Task,
 };
+pub use semantics::Semantics;
 
 use super::span::Spanned;
-
-/// Whole-line comments (without the leading `;` and one space) attached to the item that
-/// follows them.
-#[derive(Clone, Debug, Default, PartialEq, Eq)]
-pub struct Comments(pub Vec<String>);
-
-impl Comments {
-    pub fn is_empty(&self) -> bool {
-        self.0.is_empty()
-    }
-}
 
 /// One parsed file: which kind it is follows from its first keyword.
 #[derive(Clone, Debug, PartialEq)]

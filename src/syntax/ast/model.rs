@@ -13,8 +13,9 @@
 //!     (default :outcomes ((0.97 (and)) (0.03 noise)))))
 //! ```
 
-use super::Comments;
+use super::comments::Comments;
 use super::formula::{Atom, Conjunction, Ident, Literal, Term};
+use super::semantics::Semantics;
 use crate::syntax::real::Real;
 use crate::syntax::span::{Loc, Spanned};
 
@@ -33,7 +34,7 @@ pub struct Model {
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct ModelHeader {
     pub domain: Ident,
-    /// What the outcomes mean (`pasula` or `changes`, [`crate::logic::Semantics`]);
+    /// What the outcomes mean (`pasula` or `changes`, [`Semantics`]);
     /// a model without it reads as `pasula`.
     pub coverage: Option<Ident>,
     /// The experience file the model was learned from.
@@ -149,10 +150,10 @@ pub struct DefaultRuleDecl {
 impl ModelHeader {
     /// The semantics `:coverage` names; Pasula's when it is absent (or unknown: the
     /// checker reports that).
-    pub fn semantics(&self) -> crate::logic::Semantics {
+    pub fn semantics(&self) -> Semantics {
         self.coverage
             .as_ref()
-            .and_then(|c| crate::logic::Semantics::from_name(&c.node))
+            .and_then(|c| Semantics::from_name(&c.node))
             .unwrap_or_default()
     }
 }

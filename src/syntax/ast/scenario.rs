@@ -17,7 +17,7 @@
 //!
 //! URDF paths are relative to the scenario file.
 
-use super::Comments;
+use super::comments::Comments;
 use super::formula::{Atom, Conjunction, Ident};
 use crate::syntax::real::Real;
 use crate::syntax::span::{Loc, Spanned};
