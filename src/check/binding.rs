@@ -8,9 +8,10 @@ use std::path::{Path, PathBuf};
 
 use nalgebra::Vector3;
 
-use super::{closest, list};
+use super::words::list;
 use crate::syntax::Problem;
 use crate::syntax::ast::{ObjectDecl, Scenario};
+use crate::syntax::closest;
 
 /// A predicate the simulator computes from the continuous state (beside each object's
 /// type and the scene's static relations): the paper's Table I. Part of a scenario's

@@ -1,6 +1,6 @@
 //! Domain checks: every symbol declared once, parameters distinct.
 
-use super::Checker;
+use super::checker::Checker;
 use crate::syntax::Problem;
 use crate::syntax::ast::{Domain, Ident};
 

@@ -3,8 +3,11 @@
 
 use std::path::Path;
 
-use super::{Checker, STRATEGIES, closest, list};
+use super::checker::Checker;
+use super::model::STRATEGIES;
+use super::words::list;
 use crate::syntax::ast::{Domain, Expect, Ident, Scenario};
+use crate::syntax::closest;
 use crate::syntax::{Problem, Real, Spanned};
 
 impl Checker {

@@ -7,7 +7,8 @@
 use std::collections::BTreeSet;
 
 use super::binding::{PART_OF, ScenarioBinding, SimPredicate};
-use super::{Checker, list};
+use super::checker::Checker;
+use super::words::list;
 use crate::syntax::Problem;
 use crate::syntax::ast::{CollectPlan, Domain, JointBound, Scenario};
 

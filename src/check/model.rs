@@ -1,7 +1,8 @@
 //! Model checks: actions against the domain's templates, rules' symbols and variables,
 //! outcome probabilities and contradictions.
 
-use super::{Checker, list, plural};
+use super::checker::Checker;
+use super::words::{list, plural};
 use crate::syntax::ast::{
     Conjunction, DefaultRuleDecl, Domain, LearnedAction, Model, OutcomeDecl, OutcomeEffect,
     RuleDecl, Term,

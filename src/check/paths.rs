@@ -1,9 +1,9 @@
 //! `capel check`'s library step: read files from disk, find the domains they name
-//! (among the files given, then as [`crate::load`] finds them), check every file.
+//! (among the files given, then as the loader finds them), check every file.
 
 use std::path::{Path, PathBuf};
 
-use crate::load::{Loaded, check_loaded, load_domain, parse_path};
+use super::loaded::{Loaded, check_loaded, load_domain, parse_path};
 use crate::syntax::Diagnostics;
 
 /// Checks `files`; `domain` is an explicit domain file for models and scenarios.

@@ -4,9 +4,11 @@
 use std::path::Path;
 
 use super::binding::{self, ScenarioBinding};
-use super::{Checker, closest, list};
+use super::checker::Checker;
+use super::words::list;
 use crate::syntax::Problem;
 use crate::syntax::ast::{Conjunction, Domain, Ident, Literal, Scenario};
+use crate::syntax::closest;
 
 impl Checker {
     pub(super) fn scenario(&mut self, s: &Scenario, d: &Domain, path: &Path) {
