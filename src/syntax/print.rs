@@ -608,7 +608,7 @@ fn signature(name: &str, params: &[super::ast::Ident]) -> String {
 /// `(KIND NAME PROPERTY...)`, properties in the order the AST documents them.
 fn expectation(e: &Expectation) -> String {
     let mut t = format!("({} {}", e.body.kind(), e.name.node);
-    let seed = |t: &mut String, s: &Option<crate::syntax::Spanned<u64>>| {
+    let seed = |t: &mut String, s: &Option<super::span::Spanned<u64>>| {
         if let Some(s) = s {
             let _ = write!(t, " :seed {}", s.node);
         }

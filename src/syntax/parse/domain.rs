@@ -2,7 +2,8 @@
 
 use pest::iterators::Pair;
 
-use super::{Builder, Form, G, Pending, children, comment, ident, span_of, variable};
+use super::builder::{Builder, Form, Pending, children, comment, ident, span_of, variable};
+use super::grammar::Rule as G;
 use crate::syntax::ast::{ActionDecl, Comments, Domain, Ident, PredicateDecl};
 use crate::syntax::span::Loc;
 

@@ -183,7 +183,10 @@ pub(super) fn syntax_error(e: pest::error::Error<G>, text: &str, src: &Source) -
                         .all(|c| c.is_ascii_alphabetic() || c == '-')
                 })
                 .collect();
-            p = p.replace_with(crate::syntax::closest(&text[span.start..span.end], &words));
+            p = p.replace_with(crate::syntax::nearest::closest(
+                &text[span.start..span.end],
+                &words,
+            ));
             p = p.help(if !unexpected.is_empty() {
                 format!("{} cannot appear here", unexpected.join(", "))
             } else if found == "end of file" {

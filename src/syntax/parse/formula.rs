@@ -2,7 +2,8 @@
 
 use pest::iterators::Pair;
 
-use super::{Builder, G, children, ident, span_of, variable};
+use super::builder::{Builder, children, ident, span_of, variable};
+use super::grammar::Rule as G;
 use crate::syntax::ast::{Atom, Conjunction, Literal, Term};
 use crate::syntax::span::Loc;
 

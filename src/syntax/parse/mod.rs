@@ -6,9 +6,11 @@
 //! builder files mirror `ast/`: [`formula`], [`domain`], [`model`], [`scenario`], with
 //! the `:key value` engine they share in [`property`].
 
+mod builder;
 mod domain;
 mod error;
 mod formula;
+mod grammar;
 mod model;
 mod nesting;
 mod property;
@@ -16,11 +18,10 @@ mod recover;
 mod scenario;
 
 use pest::Parser as _;
-use pest::iterators::Pair;
 
-use super::ast::{Comments, Conjunction, File, Ident};
-use super::diagnostics::{Diagnostics, Problem, Source, source};
-use super::span::{Loc, Span, Spanned};
+use super::ast::{Conjunction, File};
+use super::diagnostics::{Diagnostics, Problem, source};
+use super::span::Span;
 
 use error::{detailed_error, syntax_error};
 
@@ -29,14 +30,7 @@ pub use scenario::{DEFAULT_MAX_ACTIONS, EXPECTATION_KINDS};
 
 use recover::MAX_SYNTAX_ERRORS;
 
-/// The parser pest derives from `grammar/capel.pest`. Its `Rule` enum names grammar
-/// rules; it is used as `G` here so that it never meets the AST's rules.
-mod grammar {
-    #[derive(pest_derive::Parser)]
-    #[grammar = "../grammar/capel.pest"]
-    pub struct CapelParser;
-}
-
+use builder::{Builder, Pending, comment, span_of};
 use grammar::{CapelParser, Rule as G};
 
 /// The `:keys` a form takes, by the word that opens it (`model`, `action`, `rule`,
@@ -225,139 +219,6 @@ fn wrong_kind(file: &File, expected: &str, text: &str, path: &str) -> Diagnostic
     .help(format!("pass a file that starts with `({expected} ...`"))
     .in_source(&src)
     .into()
-}
-
-/// Builds the AST of one file from its pairs, collecting every problem it finds.
-struct Builder {
-    src: Source,
-    problems: Vec<Problem>,
-    /// The comments given to an item (the others are lost when the file is printed).
-    kept: Vec<Span>,
-}
-
-impl Builder {
-    fn new(src: Source) -> Self {
-        Builder {
-            src,
-            problems: Vec::new(),
-            kept: Vec::new(),
-        }
-    }
-
-    fn problem(&mut self, p: Problem) {
-        self.problems.push(p.in_source(&self.src));
-    }
-}
-
-/// A form `(KEYWORD NAME PROPERTY... CHILD...)` taken apart: its location, name and
-/// property pairs, and its other children each with the comments written before it.
-struct Form<'a> {
-    loc: Loc,
-    name: Ident,
-    props: Vec<Pair<'a, G>>,
-    children: Vec<(Pending, Pair<'a, G>)>,
-}
-
-impl<'a> Form<'a> {
-    fn of(pair: Pair<'a, G>) -> Self {
-        let mut form = Form {
-            loc: Loc(span_of(&pair)),
-            name: Ident::default(),
-            props: Vec::new(),
-            children: Vec::new(),
-        };
-        let mut pending = Vec::new();
-        for item in children(pair) {
-            match item.as_rule() {
-                G::COMMENT => pending.push(comment(&item)),
-                G::name if form.name.node.is_empty() => form.name = ident(&item),
-                G::property => form.props.push(item),
-                _ => form.children.push((std::mem::take(&mut pending), item)),
-            }
-        }
-        form
-    }
-}
-
-/// Comments read and not yet given to an item: their text and where they are.
-type Pending = Vec<(String, Span)>;
-
-impl Builder {
-    /// Gives the pending comments to the item that follows them; the printer keeps them.
-    fn attach(&mut self, pending: &mut Pending) -> Comments {
-        let taken = std::mem::take(pending);
-        self.kept.extend(taken.iter().map(|(_, span)| *span));
-        Comments(taken.into_iter().map(|(text, _)| text).collect())
-    }
-}
-
-fn comment(pair: &Pair<'_, G>) -> (String, Span) {
-    (comment_text(pair), span_of(pair))
-}
-
-fn comment_text(pair: &Pair<'_, G>) -> String {
-    let text = pair
-        .clone()
-        .into_inner()
-        .next()
-        .map(|p| p.as_str())
-        .unwrap_or("");
-    text.strip_prefix(' ')
-        .unwrap_or(text)
-        .trim_end()
-        .to_string()
-}
-
-fn span_of(pair: &Pair<'_, G>) -> Span {
-    pair.as_span().into()
-}
-
-fn ident(pair: &Pair<'_, G>) -> Ident {
-    Spanned::new(pair.as_str().to_string(), span_of(pair))
-}
-
-/// A variable's name without its `?`.
-fn variable(pair: &Pair<'_, G>) -> Ident {
-    Spanned::new(pair.as_str()[1..].to_string(), span_of(pair))
-}
-
-/// The children of a pair without keywords (fixed words carry no content).
-fn children<'a>(pair: Pair<'a, G>) -> impl Iterator<Item = Pair<'a, G>> {
-    pair.into_inner().filter(|p| !is_keyword(p.as_rule()))
-}
-
-/// The fixed words of the grammar (`kw_*` rules).
-fn is_keyword(r: G) -> bool {
-    matches!(
-        r,
-        G::kw_action
-            | G::kw_action_key
-            | G::kw_and
-            | G::kw_block
-            | G::kw_blocks
-            | G::kw_collect
-            | G::kw_config
-            | G::kw_configs
-            | G::kw_context
-            | G::kw_default
-            | G::kw_deictic
-            | G::kw_domain
-            | G::kw_expect
-            | G::kw_lock
-            | G::kw_locks
-            | G::kw_model
-            | G::kw_models
-            | G::kw_not
-            | G::kw_objects
-            | G::kw_outcomes
-            | G::kw_predicates
-            | G::kw_relations
-            | G::kw_rule
-            | G::kw_scenario
-            | G::kw_task
-            | G::kw_tasks
-            | G::kw_types
-    )
 }
 
 #[cfg(test)]

@@ -3,7 +3,8 @@
 
 use pest::iterators::Pair;
 
-use super::{Builder, Form, G, children, ident, span_of, variable};
+use super::builder::{Builder, Form, children, ident, span_of, variable};
+use super::grammar::Rule as G;
 use crate::syntax::ast::{
     Atom, Comments, Conjunction, DefaultRuleDecl, DeicticRef, Ident, LearnedAction, Model,
     ModelHeader, OutcomeDecl, OutcomeEffect, RuleDecl,

@@ -5,7 +5,8 @@
 
 use pest::iterators::Pair;
 
-use super::{Builder, G, children, ident, span_of};
+use super::builder::{Builder, children, ident, span_of};
+use super::grammar::Rule as G;
 use crate::syntax::ast::{Atom, Conjunction, Ident};
 use crate::syntax::diagnostics::Problem;
 use crate::syntax::real::Real;
@@ -252,7 +253,7 @@ impl Props {
                 )
                 .label("not a property of this")
                 .help(format!("{} takes {}", self.owner, self.known.join(", ")))
-                .replace_with(crate::syntax::closest(&key.node, self.known)),
+                .replace_with(crate::syntax::nearest::closest(&key.node, self.known)),
             );
         }
     }

@@ -4,8 +4,9 @@
 
 use pest::iterators::Pair;
 
+use super::builder::{Builder, Form, Pending, children, comment, span_of};
+use super::grammar::Rule as G;
 use super::property::{Owner, Props};
-use super::{Builder, Form, G, Pending, children, comment, span_of};
 use crate::syntax::ast::{
     Block, CollectPlan, Comments, Config, Expect, Expectation, Ident, JointBound, JointSetting,
     Lock, ModelInstance, ObjectDecl, PoseSetting, Relation, Scenario, Task,
