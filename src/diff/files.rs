@@ -7,7 +7,7 @@ use crate::load::{check_loaded, parse_path, wrong_kind};
 use crate::syntax::ast::{File, Model};
 use crate::syntax::{Diagnostics, Problem};
 
-use super::{ModelDiff, Tolerance, diff_models};
+use super::models::{ModelDiff, Tolerance, diff_models};
 
 /// Reads a model for diffing: parsed and checked when its domain can be found (a
 /// missing domain is not an error here: two rule files can be compared on their own).

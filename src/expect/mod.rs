@@ -9,6 +9,7 @@
 //! parallel and report in file order, so a run is the same whatever the thread count.
 
 pub mod report;
+mod verdict;
 
 use std::path::{Path, PathBuf};
 
@@ -32,35 +33,7 @@ use crate::syntax::ast::{
 };
 use crate::syntax::{Diagnostics, print_atom, print_checked};
 
-/// What became of one expectation.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
-pub struct Verdict {
-    pub scenario: String,
-    pub name: String,
-    /// `effect`, `never`, `plan`, `snapshot` or `settle`.
-    pub kind: String,
-    pub passed: bool,
-    /// Trials that did what was expected, out of `trials`.
-    pub successes: u64,
-    pub trials: u64,
-    /// What was required, e.g. `>= 0.90`, `never`, `equal to snapshots/x.rules`.
-    pub required: String,
-    /// What happened, with how often: effects for `effect`/`never`, the step sequences
-    /// of `plan` trials.
-    pub seen: Vec<(String, usize)>,
-    /// Further lines: the diff of a snapshot, the joints of a settle check.
-    pub detail: Vec<String>,
-}
-
-impl Verdict {
-    pub fn rate(&self) -> f64 {
-        if self.trials == 0 {
-            0.0
-        } else {
-            self.successes as f64 / self.trials as f64
-        }
-    }
-}
+pub use verdict::Verdict;
 
 /// What a snapshot expectation does with a learned model that differs from its file.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

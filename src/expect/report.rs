@@ -2,7 +2,7 @@
 
 use std::fmt::Write as _;
 
-use super::Verdict;
+use super::verdict::Verdict;
 
 /// One block per outcome: `PASS`/`FAIL`, name, observed rate and requirement, then what
 /// was seen with its count and any detail, indented; a summary line last.
