@@ -71,6 +71,7 @@ pub struct LineIndex {
 }
 
 impl LineIndex {
+    /// The line starts of `text`.
     pub fn new(text: &str) -> Self {
         let mut starts = vec![0];
         starts.extend(text.match_indices('\n').map(|(i, _)| i + 1));
@@ -91,6 +92,14 @@ impl LineIndex {
         let start = self.starts.get(line).copied().unwrap_or(0).min(offset);
         let col: usize = text[start..offset].chars().map(char::len_utf16).sum();
         Position::new(to_u32(line), to_u32(col))
+    }
+
+    /// The range of `span` in `text` (a file that is not open, e.g. a URDF file).
+    pub fn range(&self, text: &str, span: Span) -> Range {
+        Range::new(
+            self.position(text, span.start),
+            self.position(text, span.end),
+        )
     }
 
     /// The byte offset of a position; a line past the end is the end of the text, a
