@@ -85,65 +85,77 @@ impl Checker {
                     ..
                 } => {
                     self.known("task", task, &tasks);
-                    let file = base.join(&model.node);
-                    if !file.is_file() {
-                        self.report(
-                            Problem::error(
-                                "capel::check::expectation",
-                                format!("model file `{}` not found", model.node),
-                                model.span,
-                            )
-                            .label(format!("looked for {}", file.display()))
-                            .help("model paths are relative to the scenario file's directory"),
-                        );
-                    }
+                    self.model_file(base, model);
                     self.trials(trials);
                     self.rate(at_least);
                 }
-                Expect::Snapshot {
-                    strategy,
-                    k,
-                    experiences,
-                    tolerance,
-                    angle_tolerance,
-                    ..
-                } => {
-                    if !STRATEGIES.contains(&strategy.node.as_str()) || strategy.node == "rules" {
-                        self.report(
-                            Problem::error(
-                                "capel::check::strategy",
-                                format!("unknown strategy `{}`", strategy.node),
-                                strategy.span,
-                            )
-                            .label("not a clustering strategy")
-                            .help(format!(
-                                "use one of {}",
-                                list(&STRATEGIES[..STRATEGIES.len() - 1])
-                            )),
-                        );
-                    }
-                    if k.node == 0 {
-                        self.out_of_range(k, "K must be at least 1", "the paper uses K = 5..12");
-                    }
-                    if let Some(n) = experiences
-                        && n.node == 0
-                    {
-                        self.out_of_range(
-                            n,
-                            "a snapshot needs experiences to learn from",
-                            "e.g. `:experiences 300`",
-                        );
-                    }
-                    for t in [tolerance, angle_tolerance].into_iter().flatten() {
-                        if t.node.get().is_nan() || t.node.get() < 0.0 {
-                            self.out_of_range(
-                                t,
-                                "a tolerance cannot be negative",
-                                "e.g. `:tolerance 0.05`",
-                            );
-                        }
-                    }
-                }
+                Expect::Snapshot { .. } => self.snapshot(&e.body),
+            }
+        }
+    }
+
+    /// A `plan` expectation's model file exists (relative to the scenario's directory).
+    fn model_file(&mut self, base: &Path, model: &Spanned<String>) {
+        let file = base.join(&model.node);
+        if !file.is_file() {
+            self.report(
+                Problem::error(
+                    "capel::check::expectation",
+                    format!("model file `{}` not found", model.node),
+                    model.span,
+                )
+                .label(format!("looked for {}", file.display()))
+                .help("model paths are relative to the scenario file's directory"),
+            );
+        }
+    }
+
+    /// A `snapshot` expectation's strategy, K, experiences and tolerances.
+    fn snapshot(&mut self, body: &Expect) {
+        let Expect::Snapshot {
+            strategy,
+            k,
+            experiences,
+            tolerance,
+            angle_tolerance,
+            ..
+        } = body
+        else {
+            return;
+        };
+        if !STRATEGIES.contains(&strategy.node.as_str()) || strategy.node == "rules" {
+            self.report(
+                Problem::error(
+                    "capel::check::strategy",
+                    format!("unknown strategy `{}`", strategy.node),
+                    strategy.span,
+                )
+                .label("not a clustering strategy")
+                .help(format!(
+                    "use one of {}",
+                    list(&STRATEGIES[..STRATEGIES.len() - 1])
+                )),
+            );
+        }
+        if k.node == 0 {
+            self.out_of_range(k, "K must be at least 1", "the paper uses K = 5..12");
+        }
+        if let Some(n) = experiences
+            && n.node == 0
+        {
+            self.out_of_range(
+                n,
+                "a snapshot needs experiences to learn from",
+                "e.g. `:experiences 300`",
+            );
+        }
+        for t in [tolerance, angle_tolerance].into_iter().flatten() {
+            if t.node.get().is_nan() || t.node.get() < 0.0 {
+                self.out_of_range(
+                    t,
+                    "a tolerance cannot be negative",
+                    "e.g. `:tolerance 0.05`",
+                );
             }
         }
     }

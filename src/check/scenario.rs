@@ -3,11 +3,11 @@
 
 use std::path::Path;
 
-use super::binding::{self, ScenarioBinding};
+use super::binding::{self, BoundObject, ScenarioBinding, UrdfModel};
 use super::checker::Checker;
 use super::words::list;
 use crate::syntax::Problem;
-use crate::syntax::ast::{Conjunction, Domain, Ident, Literal, Scenario};
+use crate::syntax::ast::{CollectPlan, Conjunction, Domain, Ident, Literal, Scenario};
 use crate::syntax::closest;
 
 impl Checker {
@@ -24,9 +24,47 @@ impl Checker {
                 self.report(p.clone());
             }
         }
-        let mut bound = Vec::new();
         // What needs the joint of an object that has none: one report per object.
         let mut jointless = Jointless::default();
+        let bound = self.objects(s, d, &models, &mut jointless);
+
+        let objects: Vec<&str> = s.objects.iter().map(|o| o.name.node.as_str()).collect();
+        let relations = Conjunction::new(
+            s.relations
+                .iter()
+                .map(|r| Literal::pos(r.atom.clone()))
+                .collect(),
+        );
+        self.ground_formula(&relations, d, &objects, "relation");
+        self.expectations(s, d, path);
+        self.locks_and_blocks(s, d, &objects, &mut jointless);
+        self.configs(s, &objects, &mut jointless);
+        self.tasks(s, d, &objects);
+        if let Some(c) = &s.collect {
+            self.collect_plan(c);
+        }
+        for (name, uses) in jointless.0 {
+            self.no_joint(&name, &uses);
+        }
+        let models: Vec<_> = models.into_iter().filter_map(Result::ok).collect();
+        if models.len() == s.models.len()
+            && let Some(names) = binding::resolve_names(s, &bound)
+        {
+            let b = ScenarioBinding { models, ..names };
+            self.mechanics(s, d, &b);
+            self.binding = Some(b);
+        }
+    }
+
+    /// Each object's type, and its binding to its model's URDF file (when it binds).
+    fn objects(
+        &mut self,
+        s: &Scenario,
+        d: &Domain,
+        models: &[Result<UrdfModel, Problem>],
+        jointless: &mut Jointless,
+    ) -> Vec<BoundObject> {
+        let mut bound = Vec::new();
         let types: Vec<&str> = d.types.iter().map(|t| t.node.as_str()).collect();
         let model_names: Vec<&str> = s.models.iter().map(|m| m.name.node.as_str()).collect();
         for o in &s.objects {
@@ -69,28 +107,31 @@ impl Checker {
             }
         }
 
-        let objects: Vec<&str> = s.objects.iter().map(|o| o.name.node.as_str()).collect();
+        bound
+    }
+
+    /// Locks name objects with joints and ground conditions; blocks name objects and a
+    /// region whose first corner is below its second.
+    fn locks_and_blocks(
+        &mut self,
+        s: &Scenario,
+        d: &Domain,
+        objects: &[&str],
+        jointless: &mut Jointless,
+    ) {
         let object = |name: &str| s.objects.iter().find(|o| o.name.node == name);
-        let relations = Conjunction::new(
-            s.relations
-                .iter()
-                .map(|r| Literal::pos(r.atom.clone()))
-                .collect(),
-        );
-        self.ground_formula(&relations, d, &objects, "relation");
-        self.expectations(s, d, path);
         for l in &s.locks {
             match object(&l.object.node) {
-                None => self.unknown_object(&l.object, &objects),
+                None => self.unknown_object(&l.object, objects),
                 Some(o) if o.joint.is_none() => jointless.need(&o.name, "a lock".to_string()),
                 Some(_) => {}
             }
-            self.ground_formula(&l.condition, d, &objects, "lock condition");
+            self.ground_formula(&l.condition, d, objects, "lock condition");
         }
         for b in &s.blocks {
             for name in [&b.blocker, &b.blocked] {
                 if object(&name.node).is_none() {
-                    self.unknown_object(name, &objects);
+                    self.unknown_object(name, objects);
                 }
             }
             let [lo, hi] = b.region.node;
@@ -106,10 +147,16 @@ impl Checker {
                 );
             }
         }
+    }
+
+    /// A configuration sets the joints of objects that have one and the poses of free
+    /// objects.
+    fn configs(&mut self, s: &Scenario, objects: &[&str], jointless: &mut Jointless) {
+        let object = |name: &str| s.objects.iter().find(|o| o.name.node == name);
         for c in &s.configs {
             for j in &c.joints {
                 match object(&j.object.node) {
-                    None => self.unknown_object(&j.object, &objects),
+                    None => self.unknown_object(&j.object, objects),
                     Some(o) if o.joint.is_none() => {
                         jointless.need(&o.name, format!("its value in config `{}`", c.name.node))
                     }
@@ -118,7 +165,7 @@ impl Checker {
             }
             for p in &c.poses {
                 match object(&p.object.node) {
-                    None => self.unknown_object(&p.object, &objects),
+                    None => self.unknown_object(&p.object, objects),
                     Some(o) => {
                         let free = s
                             .models
@@ -135,6 +182,11 @@ impl Checker {
                 }
             }
         }
+    }
+
+    /// A task starts from a known configuration, allows at least one action and has a
+    /// ground goal.
+    fn tasks(&mut self, s: &Scenario, d: &Domain, objects: &[&str]) {
         let config_names: Vec<&str> = s.configs.iter().map(|c| c.name.node.as_str()).collect();
         for t in &s.tasks {
             if !t.from.node.is_empty() && s.config(&t.from.node).is_none() {
@@ -167,60 +219,51 @@ impl Checker {
                     .help("use `:max-actions 5`, the paper's limit"),
                 );
             }
-            self.ground_formula(&t.goal, d, &objects, "goal");
+            self.ground_formula(&t.goal, d, objects, "goal");
         }
-        if let Some(c) = &s.collect {
-            if let Some(n) = &c.experiences
-                && n.node == 0
-            {
-                self.report(
-                    Problem::error(
-                        "capel::check::collect",
-                        "the collection plan collects no experiences",
-                        n.span,
-                    )
-                    .label("zero")
-                    .help("collect at least one experience (the paper uses 500 and 1000)"),
-                );
-            }
-            self.action_limits(c);
-            if let Some(x) = &c.chain
-                && !(0.0..1.0).contains(&x.node.get())
-            {
-                self.report(
-                    Problem::error(
-                        "capel::check::collect",
-                        "`:chain` must be a probability below 1",
-                        x.span,
-                    )
-                    .label("not in [0, 1)")
-                    .help("0 starts every experience from a configuration; 0.5 continues half of them from the previous one's end"),
-                );
-            }
-            if let Some(x) = &c.noise_deg
-                && !(0.0..=180.0).contains(&x.node.get())
-            {
-                self.report(
-                    Problem::error(
-                        "capel::check::collect",
-                        "`:noise-deg` must be between 0 and 180 degrees",
-                        x.span,
-                    )
-                    .label("out of range")
-                    .help("the paper uses 10 degrees; 0 turns the noise off"),
-                );
-            }
-        }
-        for (name, uses) in jointless.0 {
-            self.no_joint(&name, &uses);
-        }
-        let models: Vec<_> = models.into_iter().filter_map(Result::ok).collect();
-        if models.len() == s.models.len()
-            && let Some(names) = binding::resolve_names(s, &bound)
+    }
+
+    /// The collection plan's counts and ranges (its action limits: [`Checker::action_limits`]).
+    fn collect_plan(&mut self, c: &CollectPlan) {
+        if let Some(n) = &c.experiences
+            && n.node == 0
         {
-            let b = ScenarioBinding { models, ..names };
-            self.mechanics(s, d, &b);
-            self.binding = Some(b);
+            self.report(
+                Problem::error(
+                    "capel::check::collect",
+                    "the collection plan collects no experiences",
+                    n.span,
+                )
+                .label("zero")
+                .help("collect at least one experience (the paper uses 500 and 1000)"),
+            );
+        }
+        self.action_limits(c);
+        if let Some(x) = &c.chain
+            && !(0.0..1.0).contains(&x.node.get())
+        {
+            self.report(
+                Problem::error(
+                    "capel::check::collect",
+                    "`:chain` must be a probability below 1",
+                    x.span,
+                )
+                .label("not in [0, 1)")
+                .help("0 starts every experience from a configuration; 0.5 continues half of them from the previous one's end"),
+            );
+        }
+        if let Some(x) = &c.noise_deg
+            && !(0.0..=180.0).contains(&x.node.get())
+        {
+            self.report(
+                Problem::error(
+                    "capel::check::collect",
+                    "`:noise-deg` must be between 0 and 180 degrees",
+                    x.span,
+                )
+                .label("out of range")
+                .help("the paper uses 10 degrees; 0 turns the noise off"),
+            );
         }
     }
 
