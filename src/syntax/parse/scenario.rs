@@ -380,134 +380,10 @@ impl Builder {
 
     /// The body of an expectation of `kind`; sets the keys that kind takes.
     fn expect_body(&mut self, kind: &Ident, name: &Ident, props: &mut Props) -> Option<Expect> {
-        let trials = |b: &mut Self, props: &mut Props| {
-            b.p_int(props, ":trials")
-                .unwrap_or_else(|| Spanned::unspanned(DEFAULT_TRIALS))
-        };
-        let at_least = |b: &mut Self, props: &mut Props| {
-            b.p_real(props, ":at-least")
-                .unwrap_or_else(|| Spanned::unspanned(Real(1.0)))
-        };
         let (body, keys) = match kind.node.as_str() {
-            "effect" | "never" => {
-                let from = self.need(
-                    props,
-                    ":from",
-                    Owner::new("expectation", name),
-                    "CONFIG",
-                    Self::p_name,
-                );
-                let object = self.need(
-                    props,
-                    ":object",
-                    Owner::new("expectation", name),
-                    "o3",
-                    Self::p_name,
-                );
-                let effect = self.need(
-                    props,
-                    ":effect",
-                    Owner::new("expectation", name),
-                    "(and (jointOpen o3))",
-                    Self::p_formula,
-                );
-                let seed = self.p_int(props, ":seed");
-                if kind.node == "effect" {
-                    let direction = self.need(
-                        props,
-                        ":direction",
-                        Owner::new("expectation", name),
-                        "(0.0 0.0 -1.0)",
-                        Self::p_vec3,
-                    );
-                    let body = Expect::Effect {
-                        from: from?,
-                        object: object?,
-                        direction: direction?,
-                        effect: effect?,
-                        trials: trials(self, props),
-                        at_least: at_least(self, props),
-                        seed,
-                    };
-                    (body, EFFECT_KEYS)
-                } else {
-                    let directions = self
-                        .p_int(props, ":directions")
-                        .unwrap_or_else(|| Spanned::unspanned(DEFAULT_TRIALS));
-                    let body = Expect::Never {
-                        from: from?,
-                        object: object?,
-                        effect: effect?,
-                        directions,
-                        seed,
-                    };
-                    (body, NEVER_KEYS)
-                }
-            }
-            "plan" => {
-                let task = self.need(
-                    props,
-                    ":task",
-                    Owner::new("expectation", name),
-                    "TASK",
-                    Self::p_name,
-                );
-                let model = self.need(
-                    props,
-                    ":model",
-                    Owner::new("expectation", name),
-                    "\"model.rules\"",
-                    Self::p_string,
-                );
-                let body = Expect::Plan {
-                    task: task?,
-                    model: model?,
-                    trials: trials(self, props),
-                    at_least: at_least(self, props),
-                    seed: self.p_int(props, ":seed"),
-                };
-                (body, PLAN_KEYS)
-            }
-            "snapshot" => {
-                let model = self.need(
-                    props,
-                    ":model",
-                    Owner::new("expectation", name),
-                    "\"snapshots/model.rules\"",
-                    Self::p_string,
-                );
-                let strategy = self.need(
-                    props,
-                    ":strategy",
-                    Owner::new("expectation", name),
-                    "capel-simul",
-                    Self::p_name,
-                );
-                let k = self.need(
-                    props,
-                    ":k",
-                    Owner::new("expectation", name),
-                    "9",
-                    Self::p_int,
-                );
-                let seed = self.need(
-                    props,
-                    ":seed",
-                    Owner::new("expectation", name),
-                    "1",
-                    Self::p_int,
-                );
-                let body = Expect::Snapshot {
-                    model: model?,
-                    strategy: strategy?,
-                    k: k?,
-                    seed: seed?,
-                    experiences: self.p_int(props, ":experiences"),
-                    tolerance: self.p_real(props, ":tolerance"),
-                    angle_tolerance: self.p_real(props, ":angle-tolerance"),
-                };
-                (body, SNAPSHOT_KEYS)
-            }
+            "effect" | "never" => self.effect_expect(kind, name, props)?,
+            "plan" => self.plan_expect(name, props)?,
+            "snapshot" => self.snapshot_expect(name, props)?,
             _ => {
                 self.problem(
                     Problem::error(
@@ -530,6 +406,156 @@ impl Builder {
         };
         props.known = keys;
         Some(body)
+    }
+
+    /// An expectation's `:trials`, 10 when absent.
+    fn trials(&mut self, props: &mut Props) -> Spanned<u64> {
+        self.p_int(props, ":trials")
+            .unwrap_or_else(|| Spanned::unspanned(DEFAULT_TRIALS))
+    }
+
+    /// An expectation's `:at-least` rate, 1 when absent.
+    fn at_least(&mut self, props: &mut Props) -> Spanned<Real> {
+        self.p_real(props, ":at-least")
+            .unwrap_or_else(|| Spanned::unspanned(Real(1.0)))
+    }
+
+    /// An `effect` or `never` expectation, with the keys it takes.
+    fn effect_expect(
+        &mut self,
+        kind: &Ident,
+        name: &Ident,
+        props: &mut Props,
+    ) -> Option<(Expect, &'static [&'static str])> {
+        let from = self.need(
+            props,
+            ":from",
+            Owner::new("expectation", name),
+            "CONFIG",
+            Self::p_name,
+        );
+        let object = self.need(
+            props,
+            ":object",
+            Owner::new("expectation", name),
+            "o3",
+            Self::p_name,
+        );
+        let effect = self.need(
+            props,
+            ":effect",
+            Owner::new("expectation", name),
+            "(and (jointOpen o3))",
+            Self::p_formula,
+        );
+        let seed = self.p_int(props, ":seed");
+        if kind.node == "effect" {
+            let direction = self.need(
+                props,
+                ":direction",
+                Owner::new("expectation", name),
+                "(0.0 0.0 -1.0)",
+                Self::p_vec3,
+            );
+            let body = Expect::Effect {
+                from: from?,
+                object: object?,
+                direction: direction?,
+                effect: effect?,
+                trials: self.trials(props),
+                at_least: self.at_least(props),
+                seed,
+            };
+            Some((body, EFFECT_KEYS))
+        } else {
+            let directions = self
+                .p_int(props, ":directions")
+                .unwrap_or_else(|| Spanned::unspanned(DEFAULT_TRIALS));
+            let body = Expect::Never {
+                from: from?,
+                object: object?,
+                effect: effect?,
+                directions,
+                seed,
+            };
+            Some((body, NEVER_KEYS))
+        }
+    }
+
+    /// A `plan` expectation, with the keys it takes.
+    fn plan_expect(
+        &mut self,
+        name: &Ident,
+        props: &mut Props,
+    ) -> Option<(Expect, &'static [&'static str])> {
+        let task = self.need(
+            props,
+            ":task",
+            Owner::new("expectation", name),
+            "TASK",
+            Self::p_name,
+        );
+        let model = self.need(
+            props,
+            ":model",
+            Owner::new("expectation", name),
+            "\"model.rules\"",
+            Self::p_string,
+        );
+        let body = Expect::Plan {
+            task: task?,
+            model: model?,
+            trials: self.trials(props),
+            at_least: self.at_least(props),
+            seed: self.p_int(props, ":seed"),
+        };
+        Some((body, PLAN_KEYS))
+    }
+
+    /// A `snapshot` expectation, with the keys it takes.
+    fn snapshot_expect(
+        &mut self,
+        name: &Ident,
+        props: &mut Props,
+    ) -> Option<(Expect, &'static [&'static str])> {
+        let model = self.need(
+            props,
+            ":model",
+            Owner::new("expectation", name),
+            "\"snapshots/model.rules\"",
+            Self::p_string,
+        );
+        let strategy = self.need(
+            props,
+            ":strategy",
+            Owner::new("expectation", name),
+            "capel-simul",
+            Self::p_name,
+        );
+        let k = self.need(
+            props,
+            ":k",
+            Owner::new("expectation", name),
+            "9",
+            Self::p_int,
+        );
+        let seed = self.need(
+            props,
+            ":seed",
+            Owner::new("expectation", name),
+            "1",
+            Self::p_int,
+        );
+        let body = Expect::Snapshot {
+            model: model?,
+            strategy: strategy?,
+            k: k?,
+            seed: seed?,
+            experiences: self.p_int(props, ":experiences"),
+            tolerance: self.p_real(props, ":tolerance"),
+            angle_tolerance: self.p_real(props, ":angle-tolerance"),
+        };
+        Some((body, SNAPSHOT_KEYS))
     }
 
     fn collect(&mut self, pair: Pair<'_, G>, comments: Comments) -> CollectPlan {
