@@ -19,10 +19,12 @@ pub use parse::{
 };
 pub use real::{DECIMALS, Real, round_distribution};
 pub use span::{Loc, Span, Spanned};
+mod canonical;
+mod inline;
 mod print;
 
-pub use print::{
-    atom as print_atom, canonical, canonical_model, conj as print_conjunction,
-    literal as print_literal, natural_cmp, print_checked, print_file, print_model,
-    term as print_term,
+pub use canonical::{canonical, canonical_model, natural_cmp};
+pub use inline::{
+    atom as print_atom, conj as print_conjunction, literal as print_literal, term as print_term,
 };
+pub use print::{print_checked, print_file, print_model};

@@ -1,17 +1,17 @@
 //! Step two: AST -> canonical text, checked by reparsing.
 //!
-//! The printer is deterministic: reals at fixed precision ([`Real`]), one item per line,
-//! and model files in canonical order (literals sorted, outcomes by probability with
-//! noise last, rules by action and context, actions by name). Domains and scenarios keep
-//! the author's order. Whole-line comments before an item are printed before it.
+//! The printer is deterministic: reals at fixed precision (`Real`), one item per line,
+//! and model files in canonical order (`canonical`: literals sorted, outcomes by
+//! probability with noise last, rules by action and context, actions by name). Domains
+//! and scenarios keep the author's order. Whole-line comments before an item are printed before it.
 
-use std::cmp::Ordering;
 use std::fmt::Write as _;
 
 use super::ast::*;
+use super::canonical::{canonical, canonical_model};
 use super::diagnostics::{Problem, source};
+use super::inline::{atom, bound, conj, outcome_text, vec3};
 use super::parse::parse_file;
-use super::real::Real;
 use super::span::Span;
 
 /// Prints any file in canonical form.
@@ -71,176 +71,6 @@ fn internal(path: &str, text: &str, why: &str) -> Problem {
     .label("printed text")
     .help("this is a bug in capel's printer; please report it with the input file")
     .in_source(&source(&format!("{path} (printed)"), text))
-}
-
-/// The canonical form of a file: what `parse(print(file))` gives.
-pub fn canonical(file: &File) -> File {
-    match file {
-        File::Model(m) => File::Model(canonical_model(m)),
-        other => other.clone(),
-    }
-}
-
-/// Sorts a model into canonical order (see the module docs).
-pub fn canonical_model(model: &Model) -> Model {
-    let mut m = model.clone();
-    for a in &mut m.actions {
-        for r in &mut a.rules {
-            sort_conj(&mut r.context);
-            for d in &mut r.deictic {
-                sort_conj(&mut d.restriction);
-            }
-            sort_outcomes(&mut r.outcomes);
-        }
-        a.rules.sort_by_cached_key(rule_key);
-        if let Some(d) = &mut a.default {
-            sort_outcomes(&mut d.outcomes);
-        }
-    }
-    m.actions
-        .sort_by(|x, y| natural_cmp(&x.name.node, &y.name.node));
-    m
-}
-
-fn sort_conj(c: &mut Conjunction) {
-    c.literals.sort_by(literal_cmp);
-}
-
-fn literal_cmp(a: &Literal, b: &Literal) -> Ordering {
-    (&a.atom.predicate.node, term_key(&a.atom.args), !a.positive).cmp(&(
-        &b.atom.predicate.node,
-        term_key(&b.atom.args),
-        !b.positive,
-    ))
-}
-
-fn term_key(args: &[Term]) -> Vec<(bool, &str)> {
-    args.iter()
-        .map(|t| (!t.is_var(), t.ident().node.as_str()))
-        .collect()
-}
-
-fn sort_outcomes(os: &mut [OutcomeDecl]) {
-    for o in os.iter_mut() {
-        if let OutcomeEffect::Changes(c) = &mut o.effect {
-            sort_conj(c);
-        }
-    }
-    os.sort_by(|a, b| {
-        a.is_noise()
-            .cmp(&b.is_noise())
-            .then(
-                b.probability
-                    .node
-                    .quantized()
-                    .total_cmp(&a.probability.node.quantized()),
-            )
-            .then_with(|| outcome_text(a).cmp(&outcome_text(b)))
-    });
-}
-
-fn rule_key(r: &super::ast::RuleDecl) -> (String, String, String, String) {
-    let deictic: Vec<String> = r
-        .deictic
-        .iter()
-        .map(|d| format!("(?{} {})", d.var.node, conj(&d.restriction)))
-        .collect();
-    (
-        atom(&r.action),
-        conj(&r.context),
-        deictic.join(" "),
-        r.name.as_ref().map(|n| n.node.clone()).unwrap_or_default(),
-    )
-}
-
-/// `c2` before `c10`: digit runs compare as numbers.
-pub fn natural_cmp(a: &str, b: &str) -> Ordering {
-    fn chunks(s: &str) -> Vec<(bool, String)> {
-        let mut out: Vec<(bool, String)> = Vec::new();
-        for c in s.chars() {
-            let digit = c.is_ascii_digit();
-            match out.last_mut() {
-                Some((d, text)) if *d == digit => text.push(c),
-                _ => out.push((digit, c.to_string())),
-            }
-        }
-        out
-    }
-    let (ca, cb) = (chunks(a), chunks(b));
-    for (x, y) in ca.iter().zip(cb.iter()) {
-        let ord = match (x, y) {
-            ((true, p), (true, q)) => {
-                let (p, q) = (p.trim_start_matches('0'), q.trim_start_matches('0'));
-                p.len().cmp(&q.len()).then_with(|| p.cmp(q))
-            }
-            _ => x.1.cmp(&y.1),
-        };
-        if ord != Ordering::Equal {
-            return ord;
-        }
-    }
-    ca.len().cmp(&cb.len()).then_with(|| a.cmp(b))
-}
-
-// --- inline forms ----------------------------------------------------------------------
-
-pub fn term(t: &Term) -> String {
-    match t {
-        Term::Var(v) => format!("?{}", v.node),
-        Term::Const(c) => c.node.clone(),
-    }
-}
-
-pub fn atom(a: &Atom) -> String {
-    let mut s = format!("({}", a.predicate.node);
-    for t in &a.args {
-        s.push(' ');
-        s.push_str(&term(t));
-    }
-    s.push(')');
-    s
-}
-
-pub fn literal(l: &Literal) -> String {
-    if l.positive {
-        atom(&l.atom)
-    } else {
-        format!("(not {})", atom(&l.atom))
-    }
-}
-
-/// Always `(and ...)`, even for one literal, so every conjunction reads alike.
-pub fn conj(c: &Conjunction) -> String {
-    let mut s = String::from("(and");
-    for l in &c.literals {
-        s.push(' ');
-        s.push_str(&literal(l));
-    }
-    s.push(')');
-    s
-}
-
-fn outcome_text(o: &OutcomeDecl) -> String {
-    let support = o
-        .support
-        .as_ref()
-        .map_or(String::new(), |n| format!(" :support {}", n.node));
-    match &o.effect {
-        OutcomeEffect::Noise => format!("({} noise{support})", o.probability.node),
-        OutcomeEffect::Changes(c) => format!("({} {}{support})", o.probability.node, conj(c)),
-    }
-}
-
-fn vec3(v: &[Real; 3]) -> String {
-    format!("({} {} {})", v[0], v[1], v[2])
-}
-
-fn bound(b: JointBound, open: bool) -> String {
-    let word = if open { "open" } else { "closed" };
-    match b {
-        JointBound::Above(x) => format!(":{word}-above {x}"),
-        JointBound::Below(x) => format!(":{word}-below {x}"),
-    }
 }
 
 // --- layout ----------------------------------------------------------------------------
@@ -466,29 +296,7 @@ impl Printer {
             t.push(')');
             (&m.comments, t)
         });
-        self.section(":objects", &s.objects, |o| {
-            let mut t = format!(
-                "({} {} :model {} :link {}",
-                o.name.node, o.ty.node, o.model.node, o.link.node
-            );
-            if let Some(j) = &o.joint {
-                let _ = write!(t, " :joint {}", j.node);
-            }
-            if let Some(b) = &o.closed {
-                let _ = write!(t, " {}", bound(b.node, false));
-            }
-            if let Some(b) = &o.open {
-                let _ = write!(t, " {}", bound(b.node, true));
-            }
-            if let Some(b) = &o.binding {
-                let _ = write!(t, " :binding {}", b.node);
-            }
-            if o.graspable {
-                t.push_str(" :graspable");
-            }
-            t.push(')');
-            (&o.comments, t)
-        });
+        self.section(":objects", &s.objects, |o| (&o.comments, object_text(o)));
         self.section(":relations", &s.relations, |r| (&r.comments, atom(&r.atom)));
         self.section(":locks", &s.locks, |l| {
             (
@@ -509,55 +317,10 @@ impl Printer {
                 ),
             )
         });
-        self.section(":configs", &s.configs, |c| {
-            let mut t = format!("(config {}", c.name.node);
-            if !c.joints.is_empty() {
-                let js: Vec<String> = c
-                    .joints
-                    .iter()
-                    .map(|j| format!("({} {})", j.object.node, j.position.node))
-                    .collect();
-                let _ = write!(t, " :joints ({})", js.join(" "));
-            }
-            if !c.poses.is_empty() {
-                let ps: Vec<String> = c
-                    .poses
-                    .iter()
-                    .map(|p| format!("({} {})", p.object.node, vec3(&p.at.node)))
-                    .collect();
-                let _ = write!(t, " :poses ({})", ps.join(" "));
-            }
-            if c.unsettled {
-                t.push_str(" :unsettled");
-            }
-            if let Some(x) = &c.settle_tolerance {
-                let _ = write!(t, " :settle-tolerance {}", x.node);
-            }
-            t.push(')');
-            (&c.comments, t)
-        });
+        self.section(":configs", &s.configs, |c| (&c.comments, config_text(c)));
         if let Some(c) = &s.collect {
             self.comments(2, &c.comments);
-            let mut t = String::from("(:collect");
-            for (key, v) in [(":experiences", &c.experiences), (":seed", &c.seed)] {
-                if let Some(x) = v {
-                    let _ = write!(t, " {key} {}", x.node);
-                }
-            }
-            for (key, v) in [
-                (":noise-deg", &c.noise_deg),
-                (":force-limit", &c.force_limit),
-                (":force-rate", &c.force_rate),
-                (":time-limit", &c.time_limit),
-                (":min-speed", &c.min_speed),
-                (":chain", &c.chain),
-            ] {
-                if let Some(x) = v {
-                    let _ = write!(t, " {key} {}", x.node);
-                }
-            }
-            t.push(')');
-            self.line(2, t);
+            self.line(2, collect_text(c));
         }
         self.section(":tasks", &s.tasks, |t| {
             (
@@ -689,6 +452,84 @@ fn expectation(e: &Expectation) -> String {
             if let Some(x) = angle_tolerance {
                 let _ = write!(t, " :angle-tolerance {}", x.node);
             }
+        }
+    }
+    t.push(')');
+    t
+}
+
+/// An object of `:objects`, on one line.
+fn object_text(o: &ObjectDecl) -> String {
+    let mut t = format!(
+        "({} {} :model {} :link {}",
+        o.name.node, o.ty.node, o.model.node, o.link.node
+    );
+    if let Some(j) = &o.joint {
+        let _ = write!(t, " :joint {}", j.node);
+    }
+    if let Some(b) = &o.closed {
+        let _ = write!(t, " {}", bound(b.node, false));
+    }
+    if let Some(b) = &o.open {
+        let _ = write!(t, " {}", bound(b.node, true));
+    }
+    if let Some(b) = &o.binding {
+        let _ = write!(t, " :binding {}", b.node);
+    }
+    if o.graspable {
+        t.push_str(" :graspable");
+    }
+    t.push(')');
+    t
+}
+
+/// A configuration of `:configs`, on one line.
+fn config_text(c: &Config) -> String {
+    let mut t = format!("(config {}", c.name.node);
+    if !c.joints.is_empty() {
+        let js: Vec<String> = c
+            .joints
+            .iter()
+            .map(|j| format!("({} {})", j.object.node, j.position.node))
+            .collect();
+        let _ = write!(t, " :joints ({})", js.join(" "));
+    }
+    if !c.poses.is_empty() {
+        let ps: Vec<String> = c
+            .poses
+            .iter()
+            .map(|p| format!("({} {})", p.object.node, vec3(&p.at.node)))
+            .collect();
+        let _ = write!(t, " :poses ({})", ps.join(" "));
+    }
+    if c.unsettled {
+        t.push_str(" :unsettled");
+    }
+    if let Some(x) = &c.settle_tolerance {
+        let _ = write!(t, " :settle-tolerance {}", x.node);
+    }
+    t.push(')');
+    t
+}
+
+/// The `(:collect ...)` plan, on one line.
+fn collect_text(c: &CollectPlan) -> String {
+    let mut t = String::from("(:collect");
+    for (key, v) in [(":experiences", &c.experiences), (":seed", &c.seed)] {
+        if let Some(x) = v {
+            let _ = write!(t, " {key} {}", x.node);
+        }
+    }
+    for (key, v) in [
+        (":noise-deg", &c.noise_deg),
+        (":force-limit", &c.force_limit),
+        (":force-rate", &c.force_rate),
+        (":time-limit", &c.time_limit),
+        (":min-speed", &c.min_speed),
+        (":chain", &c.chain),
+    ] {
+        if let Some(x) = v {
+            let _ = write!(t, " {key} {}", x.node);
         }
     }
     t.push(')');
