@@ -6,7 +6,7 @@
 
 use std::collections::BTreeSet;
 
-use super::binding::{PART_OF, ScenarioBinding, SimPredicate};
+use super::binding::{BoundLock, PART_OF, ScenarioBinding, SimPredicate};
 use super::checker::Checker;
 use super::words::list;
 use crate::syntax::Problem;
@@ -150,73 +150,8 @@ impl Checker {
     /// held for good, or a `blocked`/`blocking` literal. Objects held for good are found as
     /// a greatest fixed point, so two locks that wait on each other are caught too.
     fn locks_release(&mut self, s: &Scenario, b: &ScenarioBinding) {
-        let can_release = |l: &super::binding::BoundLock, frozen: &BTreeSet<usize>| {
-            l.condition
-                .iter()
-                .any(|(_, pred, o)| match SimPredicate::from_name(pred) {
-                    Some(SimPredicate::Blocked | SimPredicate::Blocking) => true,
-                    Some(SimPredicate::JointOpen | SimPredicate::JointClosed) => {
-                        !frozen.contains(o)
-                    }
-                    _ => false,
-                })
-        };
-        let mut frozen: BTreeSet<usize> = b.locks.iter().map(|l| l.object).collect();
-        loop {
-            let next: BTreeSet<usize> = frozen
-                .iter()
-                .copied()
-                .filter(|&x| {
-                    b.locks
-                        .iter()
-                        .any(|l| l.object == x && !can_release(l, &frozen))
-                })
-                .collect();
-            if next == frozen {
-                break;
-            }
-            frozen = next;
-        }
-        // Report the root causes only: a held lock that waits on itself alone, and locks
-        // that wait on each other; not a lock held because it waits on a root.
-        let stuck: Vec<bool> = b
-            .locks
-            .iter()
-            .map(|l| frozen.contains(&l.object) && !can_release(l, &frozen))
-            .collect();
-        let waits_on = |l: &super::binding::BoundLock| -> BTreeSet<usize> {
-            l.condition
-                .iter()
-                .filter(|(_, pred, o)| {
-                    *o != l.object
-                        && matches!(
-                            SimPredicate::from_name(pred),
-                            Some(SimPredicate::JointOpen | SimPredicate::JointClosed)
-                        )
-                })
-                .map(|(_, _, o)| *o)
-                .collect()
-        };
-        let mut explained: BTreeSet<usize> = BTreeSet::new();
-        let mut roots = vec![false; b.locks.len()];
-        for (k, l) in b.locks.iter().enumerate() {
-            if stuck[k] && waits_on(l).is_empty() {
-                roots[k] = true;
-                explained.insert(l.object);
-            }
-        }
-        loop {
-            let before = explained.len();
-            for (k, l) in b.locks.iter().enumerate() {
-                let on = waits_on(l);
-                if stuck[k] && !on.is_empty() && on.is_subset(&explained) {
-                    explained.insert(l.object);
-                }
-            }
-            if explained.len() == before {
-                break;
-            }
-        }
+        let stuck = stuck_locks(b);
+        let (roots, explained) = root_causes(b, &stuck);
         for (k, (l, decl)) in b.locks.iter().zip(&s.locks).enumerate() {
             if !stuck[k] || (!roots[k] && explained.contains(&l.object)) {
                 continue;
@@ -372,4 +307,81 @@ impl Checker {
             );
         }
     }
+}
+
+/// Whether lock `l` can release while the objects in `frozen` stay as they are.
+fn can_release(l: &BoundLock, frozen: &BTreeSet<usize>) -> bool {
+    l.condition
+        .iter()
+        .any(|(_, pred, o)| match SimPredicate::from_name(pred) {
+            Some(SimPredicate::Blocked | SimPredicate::Blocking) => true,
+            Some(SimPredicate::JointOpen | SimPredicate::JointClosed) => !frozen.contains(o),
+            _ => false,
+        })
+}
+
+/// By lock, whether it is held for good: the objects held for good are the greatest
+/// fixed point of "locked, and its lock cannot release while they stay".
+fn stuck_locks(b: &ScenarioBinding) -> Vec<bool> {
+    let mut frozen: BTreeSet<usize> = b.locks.iter().map(|l| l.object).collect();
+    loop {
+        let next: BTreeSet<usize> = frozen
+            .iter()
+            .copied()
+            .filter(|&x| {
+                b.locks
+                    .iter()
+                    .any(|l| l.object == x && !can_release(l, &frozen))
+            })
+            .collect();
+        if next == frozen {
+            break;
+        }
+        frozen = next;
+    }
+    b.locks
+        .iter()
+        .map(|l| frozen.contains(&l.object) && !can_release(l, &frozen))
+        .collect()
+}
+
+/// The other objects whose joints lock `l`'s condition reads.
+fn waits_on(l: &BoundLock) -> BTreeSet<usize> {
+    l.condition
+        .iter()
+        .filter(|(_, pred, o)| {
+            *o != l.object
+                && matches!(
+                    SimPredicate::from_name(pred),
+                    Some(SimPredicate::JointOpen | SimPredicate::JointClosed)
+                )
+        })
+        .map(|(_, _, o)| *o)
+        .collect()
+}
+
+/// The root causes among the stuck locks, reported alone: by lock, whether it waits on
+/// itself only; and the objects whose locks wait only on roots (explained by them).
+fn root_causes(b: &ScenarioBinding, stuck: &[bool]) -> (Vec<bool>, BTreeSet<usize>) {
+    let mut explained: BTreeSet<usize> = BTreeSet::new();
+    let mut roots = vec![false; b.locks.len()];
+    for (k, l) in b.locks.iter().enumerate() {
+        if stuck[k] && waits_on(l).is_empty() {
+            roots[k] = true;
+            explained.insert(l.object);
+        }
+    }
+    loop {
+        let before = explained.len();
+        for (k, l) in b.locks.iter().enumerate() {
+            let on = waits_on(l);
+            if stuck[k] && !on.is_empty() && on.is_subset(&explained) {
+                explained.insert(l.object);
+            }
+        }
+        if explained.len() == before {
+            break;
+        }
+    }
+    (roots, explained)
 }

@@ -162,47 +162,8 @@ impl Checker {
     }
 
     fn rule(&mut self, r: &RuleDecl, a: &LearnedAction, arity: Option<usize>, d: &Domain) {
+        self.rule_action(r, a, arity);
         let act = &r.action;
-        if !act.predicate.node.is_empty() && act.predicate.node != a.name.node {
-            self.report(
-                Problem::error(
-                    "capel::check::rule-action",
-                    format!(
-                        "a rule of action `{}` is written for `{}`",
-                        a.name.node, act.predicate.node
-                    ),
-                    act.predicate.span,
-                )
-                .label("a different action")
-                .help(format!(
-                    "write `:action ({} ...)` or move the rule into `(action {} ...)`",
-                    a.name.node, act.predicate.node
-                )),
-            );
-        }
-        if let Some(n) = arity
-            && n != act.args.len()
-            && !act.predicate.node.is_empty()
-        {
-            self.report(
-                Problem::error(
-                    "capel::check::arity",
-                    format!(
-                        "action `{}` takes {n} argument{}, but is given {}",
-                        a.name.node,
-                        plural(n),
-                        act.args.len()
-                    ),
-                    act.loc.0,
-                )
-                .label(format!(
-                    "{} argument{}",
-                    act.args.len(),
-                    plural(act.args.len())
-                ))
-                .help(format!("give the action exactly {n} variable{}", plural(n))),
-            );
-        }
         // Bound variables, in binding order.
         let mut bound: Vec<&str> = Vec::new();
         for t in &act.args {
@@ -268,6 +229,51 @@ impl Checker {
         self.outcomes(&r.outcomes, Span::new(span.start, span.start + 5), false);
     }
 
+    /// A rule's `:action` names its learned action, with the action's arity.
+    fn rule_action(&mut self, r: &RuleDecl, a: &LearnedAction, arity: Option<usize>) {
+        let act = &r.action;
+        if !act.predicate.node.is_empty() && act.predicate.node != a.name.node {
+            self.report(
+                Problem::error(
+                    "capel::check::rule-action",
+                    format!(
+                        "a rule of action `{}` is written for `{}`",
+                        a.name.node, act.predicate.node
+                    ),
+                    act.predicate.span,
+                )
+                .label("a different action")
+                .help(format!(
+                    "write `:action ({} ...)` or move the rule into `(action {} ...)`",
+                    a.name.node, act.predicate.node
+                )),
+            );
+        }
+        if let Some(n) = arity
+            && n != act.args.len()
+            && !act.predicate.node.is_empty()
+        {
+            self.report(
+                Problem::error(
+                    "capel::check::arity",
+                    format!(
+                        "action `{}` takes {n} argument{}, but is given {}",
+                        a.name.node,
+                        plural(n),
+                        act.args.len()
+                    ),
+                    act.loc.0,
+                )
+                .label(format!(
+                    "{} argument{}",
+                    act.args.len(),
+                    plural(act.args.len())
+                ))
+                .help(format!("give the action exactly {n} variable{}", plural(n))),
+            );
+        }
+    }
+
     fn constant_in_rule(&mut self, span: Span, name: &str) {
         self.report(
             Problem::error("capel::check::constant", format!("a rule cannot name object `{name}`"), span)
@@ -315,6 +321,13 @@ impl Checker {
     /// Probabilities in [0, 1] summing to one; one noise outcome at most; no outcome that
     /// both adds and deletes a literal; no two outcomes with the same changes.
     fn outcomes(&mut self, os: &[OutcomeDecl], head: Span, is_default: bool) {
+        self.probabilities(os, head, is_default);
+        self.changes(os);
+    }
+
+    /// Probabilities in [0, 1] summing to one (within libPRADA's rounding for its
+    /// models), and at least one outcome.
+    fn probabilities(&mut self, os: &[OutcomeDecl], head: Span, is_default: bool) {
         let mut sum = 0.0;
         for o in os {
             let p = o.probability.node.quantized();
@@ -370,6 +383,11 @@ impl Checker {
                 }),
             );
         }
+    }
+
+    /// One noise outcome at most; no outcome that both adds and deletes a literal; no two
+    /// outcomes with the same changes.
+    fn changes(&mut self, os: &[OutcomeDecl]) {
         let noises: Vec<&OutcomeDecl> = os.iter().filter(|o| o.is_noise()).collect();
         if let Some(second) = noises.get(1) {
             self.report(

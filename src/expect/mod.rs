@@ -241,74 +241,90 @@ impl Context<'_> {
         seed.map_or(self.scene.seed, |s| s.node)
     }
 
+    /// An `effect` expectation: the effect in at least the required share of trials.
+    fn effect(&self, out: &mut Verdict, body: &Expect) -> Result<(), ExpectError> {
+        let Expect::Effect {
+            from,
+            object,
+            direction,
+            effect: expected,
+            trials,
+            at_least,
+            seed,
+        } = body
+        else {
+            return Ok(());
+        };
+        let config = self.scene.config_index(&from.node)?;
+        let obj = self.scene.object_index(&object.node)?;
+        let seed = self.seed(seed.as_ref());
+        let d = direction.node.map(|x| x.get());
+        let mut seen = Vec::new();
+        for t in 0..trials.node {
+            let tr = self.trial(config, obj, seed, t, |_| d)?;
+            out.successes += u64::from(matches(expected, &tr.before, &tr.after));
+            seen.push(effect_text(&tr.before, &tr.after));
+        }
+        out.trials = trials.node;
+        out.seen = counted(seen);
+        out.required = format!(
+            "{} in >= {:.2} of trials",
+            crate::syntax::print_conjunction(expected),
+            at_least.get()
+        );
+        out.passed = out.rate() >= at_least.get() - 1e-12;
+        Ok(())
+    }
+
+    /// A `never` expectation: the effect under none of the uniformly drawn directions.
+    fn never(&self, out: &mut Verdict, body: &Expect) -> Result<(), ExpectError> {
+        let Expect::Never {
+            from,
+            object,
+            effect: unwanted,
+            directions,
+            seed,
+        } = body
+        else {
+            return Ok(());
+        };
+        let config = self.scene.config_index(&from.node)?;
+        let obj = self.scene.object_index(&object.node)?;
+        let seed = self.seed(seed.as_ref());
+        let mut seen = Vec::new();
+        for t in 0..directions.node {
+            let mut drawn = [0.0; 3];
+            let tr = self.trial(config, obj, seed, t, |rng| {
+                drawn = UnitSphere.sample(rng);
+                drawn
+            })?;
+            let [x, y, z] = drawn;
+            let happened = matches(unwanted, &tr.before, &tr.after);
+            out.successes += u64::from(!happened);
+            if happened {
+                out.detail.push(format!(
+                    "direction ({x:.3} {y:.3} {z:.3}) caused it: {}",
+                    effect_text(&tr.before, &tr.after)
+                ));
+            }
+            seen.push(effect_text(&tr.before, &tr.after));
+        }
+        out.trials = directions.node;
+        out.seen = counted(seen);
+        out.required = format!(
+            "{} under none of {} uniform directions",
+            crate::syntax::print_conjunction(unwanted),
+            directions.node
+        );
+        out.passed = out.successes == out.trials;
+        Ok(())
+    }
+
     fn expectation(&self, e: &Expectation) -> Result<Verdict, ExpectError> {
         let mut out = self.outcome(&e.name.node, e.body.kind());
         match &e.body {
-            Expect::Effect {
-                from,
-                object,
-                direction,
-                effect: expected,
-                trials,
-                at_least,
-                seed,
-            } => {
-                let config = self.scene.config_index(&from.node)?;
-                let obj = self.scene.object_index(&object.node)?;
-                let seed = self.seed(seed.as_ref());
-                let d = direction.node.map(|x| x.get());
-                let mut seen = Vec::new();
-                for t in 0..trials.node {
-                    let tr = self.trial(config, obj, seed, t, |_| d)?;
-                    out.successes += u64::from(matches(expected, &tr.before, &tr.after));
-                    seen.push(effect_text(&tr.before, &tr.after));
-                }
-                out.trials = trials.node;
-                out.seen = counted(seen);
-                out.required = format!(
-                    "{} in >= {:.2} of trials",
-                    crate::syntax::print_conjunction(expected),
-                    at_least.get()
-                );
-                out.passed = out.rate() >= at_least.get() - 1e-12;
-            }
-            Expect::Never {
-                from,
-                object,
-                effect: unwanted,
-                directions,
-                seed,
-            } => {
-                let config = self.scene.config_index(&from.node)?;
-                let obj = self.scene.object_index(&object.node)?;
-                let seed = self.seed(seed.as_ref());
-                let mut seen = Vec::new();
-                for t in 0..directions.node {
-                    let mut drawn = [0.0; 3];
-                    let tr = self.trial(config, obj, seed, t, |rng| {
-                        drawn = UnitSphere.sample(rng);
-                        drawn
-                    })?;
-                    let [x, y, z] = drawn;
-                    let happened = matches(unwanted, &tr.before, &tr.after);
-                    out.successes += u64::from(!happened);
-                    if happened {
-                        out.detail.push(format!(
-                            "direction ({x:.3} {y:.3} {z:.3}) caused it: {}",
-                            effect_text(&tr.before, &tr.after)
-                        ));
-                    }
-                    seen.push(effect_text(&tr.before, &tr.after));
-                }
-                out.trials = directions.node;
-                out.seen = counted(seen);
-                out.required = format!(
-                    "{} under none of {} uniform directions",
-                    crate::syntax::print_conjunction(unwanted),
-                    directions.node
-                );
-                out.passed = out.successes == out.trials;
-            }
+            Expect::Effect { .. } => self.effect(&mut out, &e.body)?,
+            Expect::Never { .. } => self.never(&mut out, &e.body)?,
             Expect::Plan {
                 task,
                 model,

@@ -111,20 +111,7 @@ pub(super) fn syntax_error(e: pest::error::Error<G>, text: &str, src: &Source) -
                 .collect()
         })
         .unwrap_or_default();
-    let span = match e.location {
-        pest::error::InputLocation::Pos(p) => Span::new(p, p),
-        pest::error::InputLocation::Span((a, b)) => Span::new(a, b),
-    };
-    // Point at the whole offending token, not just its first byte.
-    let end = text[span.start.min(text.len())..]
-        .char_indices()
-        .find(|&(i, c)| c.is_whitespace() || (i > 0 && (c == '(' || c == ')')))
-        .map(|(i, c)| span.start + if i == 0 { c.len_utf8() } else { i })
-        .unwrap_or(text.len());
-    let span = Span::new(
-        span.start.min(text.len()),
-        end.max(span.start).min(text.len()),
-    );
+    let span = token_span(&e.location, text);
     let found = if span.start >= text.len() {
         "end of file".to_string()
     } else {
@@ -143,17 +130,7 @@ pub(super) fn syntax_error(e: pest::error::Error<G>, text: &str, src: &Source) -
             expected.extend(literals);
             expected.sort();
             expected.dedup();
-            let list = match expected.len() {
-                0 => String::new(),
-                1 => expected[0].clone(),
-                _ => {
-                    let (last, rest) = expected
-                        .split_last()
-                        .map(|(l, r)| (l.clone(), r.to_vec()))
-                        .unwrap_or_default();
-                    format!("{} or {last}", rest.join(", "))
-                }
-            };
+            let list = or_list(&expected);
             if expected.iter().any(|t| t == "`)`")
                 && let Some(open) = unclosed_at(text, span.start)
                 && text[open..span.start].contains('\n')
@@ -200,6 +177,38 @@ pub(super) fn syntax_error(e: pest::error::Error<G>, text: &str, src: &Source) -
             Problem::error("capel::syntax", message, span)
                 .label("here")
                 .in_source(src)
+        }
+    }
+}
+
+/// The whole token at pest's error location, not just its first byte, within `text`.
+fn token_span(location: &pest::error::InputLocation, text: &str) -> Span {
+    let span = match *location {
+        pest::error::InputLocation::Pos(p) => Span::new(p, p),
+        pest::error::InputLocation::Span((a, b)) => Span::new(a, b),
+    };
+    let end = text[span.start.min(text.len())..]
+        .char_indices()
+        .find(|&(i, c)| c.is_whitespace() || (i > 0 && (c == '(' || c == ')')))
+        .map(|(i, c)| span.start + if i == 0 { c.len_utf8() } else { i })
+        .unwrap_or(text.len());
+    Span::new(
+        span.start.min(text.len()),
+        end.max(span.start).min(text.len()),
+    )
+}
+
+/// `a`, `a or b`, `a, b or c`; empty for no tokens.
+fn or_list(expected: &[String]) -> String {
+    match expected.len() {
+        0 => String::new(),
+        1 => expected[0].clone(),
+        _ => {
+            let (last, rest) = expected
+                .split_last()
+                .map(|(l, r)| (l.clone(), r.to_vec()))
+                .unwrap_or_default();
+            format!("{} or {last}", rest.join(", "))
         }
     }
 }
