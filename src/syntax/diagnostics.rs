@@ -144,12 +144,15 @@ pub struct Problem {
     pub code: &'static str,
     /// Lowercase, user names in backticks.
     pub message: String,
+    /// The text the problem is about (empty: the file as a whole).
     pub span: Span,
     /// What the span shows.
     pub label: String,
     /// How to fix it.
     pub help: Option<String>,
+    /// Error or warning.
     pub severity: Severity,
+    /// The file the span points into, when known.
     pub src: Option<Source>,
     /// A machine-applicable fix, when one is certain enough to offer (an editor's quick
     /// fix): the nearest known name for a misspelled one, the missing `)`.
@@ -159,11 +162,14 @@ pub struct Problem {
 /// Replace the text of `span` with `text` (an empty span inserts).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Fix {
+    /// The text replaced.
     pub span: Span,
+    /// The text to put there.
     pub text: String,
 }
 
 impl Problem {
+    /// An error with `code` and `message` at `span`, with no label, help or source yet.
     pub fn error(code: &'static str, message: impl Into<String>, span: Span) -> Self {
         Problem {
             code,
@@ -194,21 +200,25 @@ impl Problem {
         self
     }
 
+    /// Sets what the span shows.
     pub fn label(mut self, label: impl Into<String>) -> Self {
         self.label = label.into();
         self
     }
 
+    /// Sets how to fix it.
     pub fn help(mut self, help: impl Into<String>) -> Self {
         self.help = Some(help.into());
         self
     }
 
+    /// Makes it a warning: reported, but the file still loads.
     pub fn warning(mut self) -> Self {
         self.severity = Severity::Warning;
         self
     }
 
+    /// Places it in `src`, the file its span points into.
     pub fn in_source(mut self, src: &Source) -> Self {
         self.src = Some(src.clone());
         self
@@ -219,6 +229,7 @@ impl Problem {
         self.src.as_ref().map(|s| s.name())
     }
 
+    /// Whether it is an error rather than a warning.
     pub fn is_error(&self) -> bool {
         self.severity == Severity::Error
     }
@@ -277,26 +288,32 @@ impl Diagnostic for Problem {
 /// problems render as related diagnostics.
 #[derive(Clone, Debug, Default)]
 pub struct Diagnostics {
+    /// The problems, in the order found.
     pub problems: Vec<Problem>,
 }
 
 impl Diagnostics {
+    /// The diagnostics of `problems`.
     pub fn new(problems: Vec<Problem>) -> Self {
         Diagnostics { problems }
     }
 
+    /// Whether there are no problems at all.
     pub fn is_empty(&self) -> bool {
         self.problems.is_empty()
     }
 
+    /// Whether any problem is an error (warnings alone are not).
     pub fn has_errors(&self) -> bool {
         self.problems.iter().any(Problem::is_error)
     }
 
+    /// Appends `other`'s problems.
     pub fn extend(&mut self, other: Diagnostics) {
         self.problems.extend(other.problems);
     }
 
+    /// Appends one problem.
     pub fn push(&mut self, p: Problem) {
         self.problems.push(p);
     }

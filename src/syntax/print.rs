@@ -25,6 +25,7 @@ pub fn print_file(file: &File) -> String {
     p.finish()
 }
 
+/// Prints a model in canonical form (see [`print_file`]).
 pub fn print_model(model: &Model) -> String {
     let mut p = Printer::default();
     p.model(&canonical_model(model));

@@ -13,10 +13,13 @@ pub const DECIMALS: i32 = 4;
 /// hyper-parameters such as `alpha = 1e-5` survive a round trip.
 const SCIENTIFIC_BELOW: f64 = 1e-3;
 
+/// A real read from or written to a file: printed at fixed precision, compared after
+/// rounding to it, so a printed value reads back equal.
 #[derive(Clone, Copy, Default)]
 pub struct Real(pub f64);
 
 impl Real {
+    /// The value.
     pub fn get(self) -> f64 {
         self.0
     }

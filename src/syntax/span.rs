@@ -9,11 +9,14 @@ use std::hash::{Hash, Hasher};
 /// A byte range `[start, end)` in one source text.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct Span {
+    /// The first byte.
     pub start: usize,
+    /// One past the last byte.
     pub end: usize,
 }
 
 impl Span {
+    /// The bytes `start..end`.
     pub const fn new(start: usize, end: usize) -> Self {
         Self { start, end }
     }
@@ -23,10 +26,12 @@ impl Span {
         Span::new(self.start.min(other.start), self.end.max(other.end))
     }
 
+    /// Its length in bytes.
     pub fn len(self) -> usize {
         self.end.saturating_sub(self.start)
     }
 
+    /// Whether it covers no bytes.
     pub fn is_empty(self) -> bool {
         self.len() == 0
     }
@@ -47,11 +52,14 @@ impl From<pest::Span<'_>> for Span {
 /// A value and the span it was parsed from (the default span for built values).
 #[derive(Clone, Default)]
 pub struct Spanned<T> {
+    /// The value.
     pub node: T,
+    /// Where it was written (ignored by `==`).
     pub span: Span,
 }
 
 impl<T> Spanned<T> {
+    /// `node` written at `span`.
     pub fn new(node: T, span: Span) -> Self {
         Self { node, span }
     }
@@ -64,6 +72,7 @@ impl<T> Spanned<T> {
         }
     }
 
+    /// The same span around `f(node)`.
     pub fn map<U>(self, f: impl FnOnce(T) -> U) -> Spanned<U> {
         Spanned {
             node: f(self.node),

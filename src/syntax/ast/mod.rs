@@ -32,8 +32,11 @@ use super::span::Spanned;
     reason = "one value per file read; boxing the model would cost every user a deref"
 )]
 pub enum File {
+    /// A `(domain ...)` file.
     Domain(Domain),
+    /// A `(model ...)` file: learned rules.
     Model(Model),
+    /// A `(scenario ...)` file.
     Scenario(Scenario),
 }
 

@@ -19,13 +19,19 @@ use super::semantics::Semantics;
 use crate::syntax::real::Real;
 use crate::syntax::span::{Loc, Spanned};
 
+/// `(model NAME :domain D ... (action ...)...)`: learned actions with their rules, as
+/// `capel learn` prints them.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Model {
+    /// The model's name.
     pub name: Ident,
+    /// How the model was learned, and its losses.
     pub header: ModelHeader,
+    /// The learned actions, each with its rule set.
     pub actions: Vec<LearnedAction>,
     /// Whole-line `;` comments written just before it, kept by the printer.
     pub comments: Comments,
+    /// Where the whole form was written.
     pub loc: Loc,
 }
 
@@ -33,6 +39,7 @@ pub struct Model {
 /// Only `:domain` is required.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct ModelHeader {
+    /// The domain whose symbols the rules use.
     pub domain: Ident,
     /// What the outcomes mean (`pasula` or `changes`, [`Semantics`]);
     /// a model without it reads as `pasula`.
@@ -42,19 +49,29 @@ pub struct ModelHeader {
     /// `capel-simul`, `act-eff`, `eff-act`, `action-only`, `effect-only`, `random`, or
     /// `rules` for a model learned without clustering.
     pub strategy: Option<Ident>,
+    /// The number of learned actions (clusters) asked for.
     pub k: Option<Spanned<u64>>,
+    /// The learner's random seed.
     pub seed: Option<Spanned<u64>>,
+    /// The clustering's iteration limit per optimisation phase.
     pub iterations: Option<Spanned<u64>>,
+    /// The rule learner's complexity penalty (Pasula's alpha).
     pub alpha: Option<Spanned<Real>>,
+    /// The weight of the multi-effect penalty in the loss (paper: 1).
     pub beta: Option<Spanned<Real>>,
+    /// The noise outcome's probability of any one successor state.
     pub p_min: Option<Spanned<Real>>,
     /// Which multi-effect penalty was used (`specialise` or `printed`).
     pub eff: Option<Ident>,
     /// The total loss of Eq. 2 and its terms.
     pub loss: Option<Spanned<Real>>,
+    /// The action (direction) term of the loss.
     pub loss_action: Option<Spanned<Real>>,
+    /// The likelihood term of the loss.
     pub loss_likelihood: Option<Spanned<Real>>,
+    /// The rule complexity term of the loss.
     pub loss_penalty: Option<Spanned<Real>>,
+    /// The multi-effect penalty term of the loss.
     pub loss_eff: Option<Spanned<Real>>,
     /// Which experiences the printed rule sets were learned from: `nearest` (every
     /// experience whose nearest centroid the action's is) or `members` (the cluster's).
@@ -62,6 +79,7 @@ pub struct ModelHeader {
     /// The loss of Eq. 2 of the printed rule sets on the experiences they were learned
     /// from, and its likelihood term.
     pub final_loss: Option<Spanned<Real>>,
+    /// The likelihood term of `final_loss`.
     pub final_loss_likelihood: Option<Spanned<Real>>,
     /// The rule learner's alpha for the printed rule sets when it differs from the
     /// clustering's `:alpha` (chosen by cross-validation: `:folds`, `:validation-ll`).
@@ -69,6 +87,7 @@ pub struct ModelHeader {
     /// When `:alpha` was chosen by cross-validation: the number of folds, and the
     /// held-out log-likelihood at that alpha (summed over folds and actions).
     pub folds: Option<Spanned<u64>>,
+    /// The held-out log-likelihood at the chosen alpha.
     pub validation_ll: Option<Spanned<Real>>,
     /// How the learner priced the default rule's examples (`fitted` or `prada`).
     pub default_cost: Option<Ident>,
@@ -80,6 +99,7 @@ pub struct ModelHeader {
 /// `(action c3 :direction (x y z) :experiences 57 RULE... DEFAULT)`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LearnedAction {
+    /// The learned action's name, `c1`..`cK`.
     pub name: Ident,
     /// The domain action template this action instantiates, when it is not itself a
     /// domain action (`:template push`); defaults to the domain's only template.
@@ -88,10 +108,13 @@ pub struct LearnedAction {
     pub direction: Option<Spanned<[Real; 3]>>,
     /// How many experiences the action's cluster holds.
     pub experiences: Option<Spanned<u64>>,
+    /// The action's NID rules.
     pub rules: Vec<RuleDecl>,
+    /// The rule for examples no rule (or several) covers; none when omitted.
     pub default: Option<DefaultRuleDecl>,
     /// Whole-line `;` comments written just before it, kept by the printer.
     pub comments: Comments,
+    /// Where the whole form was written.
     pub loc: Loc,
 }
 
@@ -105,19 +128,24 @@ pub struct RuleDecl {
     /// Deictic references, each binding a new variable to the unique object that
     /// satisfies its restriction.
     pub deictic: Vec<DeicticRef>,
+    /// The literals that must hold for the rule to apply.
     pub context: Conjunction,
     /// The outcomes, the noise outcome (if any) among them.
     pub outcomes: Vec<OutcomeDecl>,
     /// Whole-line `;` comments written just before it, kept by the printer.
     pub comments: Comments,
+    /// Where the whole form was written.
     pub loc: Loc,
 }
 
 /// `(?y (and (plane ?y) (jointClosed ?y)))`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct DeicticRef {
+    /// The variable the reference binds, without its `?`.
     pub var: Ident,
+    /// What picks out the object: it must hold of exactly one.
     pub restriction: Conjunction,
+    /// Where the reference was written.
     pub loc: Loc,
 }
 
@@ -125,17 +153,23 @@ pub struct DeicticRef {
 /// that change (`(and)` is the no-change outcome).
 #[derive(Clone, Debug, PartialEq)]
 pub struct OutcomeDecl {
+    /// The outcome's probability.
     pub probability: Spanned<Real>,
+    /// The literals it changes, or noise.
     pub effect: OutcomeEffect,
     /// `:support N`: how many of the experiences the model was learned from the outcome
     /// explains (noise: how many no other outcome of its rule explains).
     pub support: Option<Spanned<u64>>,
+    /// Where the outcome was written.
     pub loc: Loc,
 }
 
+/// What an outcome does.
 #[derive(Clone, Debug, PartialEq)]
 pub enum OutcomeEffect {
+    /// The literals that change; `(and)` changes nothing.
     Changes(Conjunction),
+    /// Anything may happen (Pasula's noise outcome).
     Noise,
 }
 
@@ -143,7 +177,9 @@ pub enum OutcomeEffect {
 /// rule, or more than one, covers. It predicts no change or noise.
 #[derive(Clone, Debug, PartialEq)]
 pub struct DefaultRuleDecl {
+    /// The outcomes: no change and noise only.
     pub outcomes: Vec<OutcomeDecl>,
+    /// Where the whole form was written.
     pub loc: Loc,
 }
 
@@ -179,6 +215,7 @@ impl RuleDecl {
 }
 
 impl OutcomeDecl {
+    /// An outcome with `probability`, no support count and no span.
     pub fn new(probability: f64, effect: OutcomeEffect) -> Self {
         OutcomeDecl {
             probability: Spanned::unspanned(Real(probability)),
@@ -188,6 +225,7 @@ impl OutcomeDecl {
         }
     }
 
+    /// Whether it is the noise outcome.
     pub fn is_noise(&self) -> bool {
         matches!(self.effect, OutcomeEffect::Noise)
     }
