@@ -63,21 +63,28 @@ pub const PART_OF: &str = "partOf";
 /// One `(:models ...)` entry with its URDF read.
 #[derive(Clone, Debug)]
 pub struct UrdfModel {
+    /// The instance's name in the scenario.
     pub name: String,
     /// The URDF file, relative paths resolved against the scenario's directory.
     pub path: PathBuf,
+    /// The URDF file, parsed.
     pub robot: urdf_rs::Robot,
     /// Where the model's root stands (metres) and its yaw about +Z (degrees).
     pub at: Vector3<f64>,
+    /// The yaw about +Z, degrees.
     pub yaw_deg: f64,
+    /// A free body (`:free`) rather than an articulation fixed to the world.
     pub free: bool,
 }
 
 /// A scenario object's place in its model: indices into the model's URDF links and joints.
 #[derive(Clone, Debug)]
 pub struct BoundObject {
+    /// Index into [`ScenarioBinding::models`].
     pub model: usize,
+    /// Index into the model's URDF links.
     pub link: usize,
+    /// Index into the model's URDF joints, for an object with `:joint`.
     pub joint: Option<usize>,
 }
 
@@ -85,37 +92,50 @@ pub struct BoundObject {
 /// (positive, predicate, object) literals.
 #[derive(Clone, Debug)]
 pub struct BoundLock {
+    /// The held object, by scenario object index.
     pub object: usize,
+    /// The condition's literals: (positive, predicate, object index).
     pub condition: Vec<(bool, String, usize)>,
 }
 
 /// `(block o4 :blocks o2 :region ...)` resolved; the region's corners sorted.
 #[derive(Clone, Debug)]
 pub struct BoundBlock {
+    /// The blocking object, by scenario object index.
     pub blocker: usize,
+    /// The blocked object, by scenario object index.
     pub blocked: usize,
+    /// The region's lower corner, world frame, metres.
     pub min: Vector3<f64>,
+    /// The region's upper corner.
     pub max: Vector3<f64>,
 }
 
 /// A configuration resolved: joint positions and free-body positions by object.
 #[derive(Clone, Debug)]
 pub struct BoundConfig {
+    /// The configuration's name.
     pub name: String,
+    /// Joint positions: (object index, radians or metres).
     pub joints: Vec<(usize, f64)>,
+    /// Free-body positions: (object index, world position).
     pub poses: Vec<(usize, Vector3<f64>)>,
 }
 
 /// A scenario whose every name resolves: what the simulator builds its world from.
 #[derive(Clone, Debug)]
 pub struct ScenarioBinding {
+    /// The `(:models ...)` entries, URDFs read, in scenario order.
     pub models: Vec<UrdfModel>,
     /// By scenario object order.
     pub objects: Vec<BoundObject>,
+    /// The locks, in scenario order.
     pub locks: Vec<BoundLock>,
+    /// The blocks, in scenario order.
     pub blocks: Vec<BoundBlock>,
     /// The scenario's `(:relations ...)`, by object index.
     pub relations: Vec<(String, Vec<usize>)>,
+    /// The configurations, in scenario order.
     pub configs: Vec<BoundConfig>,
 }
 

@@ -19,6 +19,7 @@ impl GroundAtom {
         GroundAtom(bits)
     }
 
+    /// The predicate.
     pub fn pred(self) -> PredId {
         PredId((self.0 >> 48) as u16)
     }
@@ -32,14 +33,17 @@ impl GroundAtom {
         raw.checked_sub(1).map(ObjId)
     }
 
+    /// The arguments, in order.
     pub fn args(self) -> impl Iterator<Item = ObjId> {
         (0..MAX_ARITY).map_while(move |i| self.arg(i))
     }
 
+    /// How many arguments it has.
     pub fn arity(self) -> usize {
         self.args().count()
     }
 
+    /// Whether `o` is one of its arguments.
     pub fn mentions(self, o: ObjId) -> bool {
         self.args().any(|a| a == o)
     }

@@ -5,12 +5,17 @@ use super::atom::GroundAtom;
 use super::state::State;
 use super::symbols::{ActionId, ObjId};
 
+/// One experience in integers: an action applied to its arguments, the state
+/// before and after, and what changed.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Example {
+    /// The action symbol.
     pub action: ActionId,
     /// The action's arguments, e.g. the grasped object.
     pub args: Vec<ObjId>,
+    /// The state the action was applied in.
     pub before: State,
+    /// The state it led to.
     pub after: State,
     /// The objects deictic references range over: every object the states or the action
     /// mention, sorted.
@@ -22,6 +27,8 @@ pub struct Example {
 }
 
 impl Example {
+    /// The example of `action(args)` from `before` to `after`; the changes and the objects
+    /// are computed.
     pub fn new(action: ActionId, args: Vec<ObjId>, before: State, after: State) -> Self {
         let added = after.minus(&before);
         let removed = before.minus(&after);

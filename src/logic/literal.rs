@@ -10,6 +10,7 @@ use super::symbols::{MAX_ARITY, ObjId, PredId};
 pub enum Arg {
     /// The rule's `i`-th variable in binding order.
     Var(u8),
+    /// A constant object.
     Obj(ObjId),
 }
 
@@ -23,6 +24,8 @@ const NEG_BIT: u64 = 1 << 48;
 pub struct Lit(pub u64);
 
 impl Lit {
+    /// The literal `pred(args)`, negated unless `positive`; arguments past [`MAX_ARITY`]
+    /// are ignored.
     pub fn new(positive: bool, pred: PredId, args: &[Arg]) -> Self {
         let mut bits = (pred.0 as u64) << 49;
         if !positive {
@@ -44,14 +47,17 @@ impl Lit {
         Lit::new(true, pred, &args)
     }
 
+    /// The predicate.
     pub fn pred(self) -> PredId {
         PredId((self.0 >> 49) as u16)
     }
 
+    /// False for a negated literal.
     pub fn positive(self) -> bool {
         self.0 & NEG_BIT == 0
     }
 
+    /// The same atom with the other sign.
     pub fn negated(self) -> Lit {
         Lit(self.0 ^ NEG_BIT)
     }
@@ -61,6 +67,7 @@ impl Lit {
         Lit(self.0 & !NEG_BIT)
     }
 
+    /// The `i`-th argument, if the literal has one.
     pub fn arg(self, i: usize) -> Option<Arg> {
         if i >= MAX_ARITY {
             return None;
@@ -75,10 +82,12 @@ impl Lit {
         }
     }
 
+    /// The arguments, in order.
     pub fn args(self) -> impl Iterator<Item = Arg> {
         (0..MAX_ARITY).map_while(move |i| self.arg(i))
     }
 
+    /// Whether variable `v` is one of its arguments.
     pub fn mentions_var(self, v: u8) -> bool {
         self.args().any(|a| a == Arg::Var(v))
     }

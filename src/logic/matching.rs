@@ -39,6 +39,7 @@ pub enum Binding {
 }
 
 impl Binding {
+    /// The binding `--binding` names (`ordered`, `joint`).
     pub fn parse(s: &str) -> Option<Binding> {
         match s {
             "ordered" => Some(Binding::Ordered),
@@ -47,6 +48,7 @@ impl Binding {
         }
     }
 
+    /// The name `--binding` takes.
     pub fn name(self) -> &'static str {
         match self {
             Binding::Ordered => "ordered",

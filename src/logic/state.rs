@@ -4,22 +4,26 @@
 use super::atom::GroundAtom;
 use super::symbols::{ObjId, PredId};
 
+/// The true ground atoms, sorted and without duplicates.
 #[derive(Clone, Debug, Default, PartialEq, Eq, Hash)]
 pub struct State {
     atoms: Vec<GroundAtom>,
 }
 
 impl State {
+    /// The state where exactly `atoms` hold (sorted and deduplicated here).
     pub fn new(mut atoms: Vec<GroundAtom>) -> Self {
         atoms.sort_unstable();
         atoms.dedup();
         State { atoms }
     }
 
+    /// Whether `atom` is true (closed world: unlisted atoms are false).
     pub fn holds(&self, atom: GroundAtom) -> bool {
         self.atoms.binary_search(&atom).is_ok()
     }
 
+    /// The true atoms, sorted.
     pub fn atoms(&self) -> &[GroundAtom] {
         &self.atoms
     }
@@ -31,10 +35,12 @@ impl State {
         &self.atoms[lo..hi]
     }
 
+    /// How many atoms are true.
     pub fn len(&self) -> usize {
         self.atoms.len()
     }
 
+    /// Whether no atom is true.
     pub fn is_empty(&self) -> bool {
         self.atoms.is_empty()
     }

@@ -13,12 +13,15 @@ pub const MAX_ARITY: usize = 3;
 /// Symbols are stored in 15 bits inside packed atoms and literals.
 pub(crate) const MAX_SYMBOLS: usize = 0x7FFE;
 
+/// A predicate (object types included), by declaration order.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct PredId(pub u16);
 
+/// An object, by the order it was first interned.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct ObjId(pub u16);
 
+/// An action symbol, by declaration order.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct ActionId(pub u16);
 
@@ -108,6 +111,7 @@ pub struct Symbols {
 }
 
 impl Symbols {
+    /// An empty table: no predicates, actions or objects.
     pub fn new() -> Self {
         Self::default()
     }
@@ -172,38 +176,46 @@ impl Symbols {
         usize::from(p.0) < self.types
     }
 
+    /// The predicate called `name`.
     pub fn predicate(&self, name: &str) -> Option<PredId> {
         self.pred_index.get(name).copied()
     }
 
+    /// The action called `name`.
     pub fn action(&self, name: &str) -> Option<ActionId> {
         self.action_index.get(name).copied()
     }
 
+    /// The object called `name`, if interned.
     pub fn object(&self, name: &str) -> Option<ObjId> {
         self.object_index.get(name).copied()
     }
 
+    /// A predicate's name (`?` for an id not in the table).
     pub fn predicate_name(&self, p: PredId) -> &str {
         self.preds
             .get(p.0 as usize)
             .map_or("?", |n| n.name.as_str())
     }
 
+    /// A predicate's arity (0 for an id not in the table).
     pub fn arity(&self, p: PredId) -> usize {
         self.preds.get(p.0 as usize).map_or(0, |n| n.arity)
     }
 
+    /// An action's name (`?` for an id not in the table).
     pub fn action_name(&self, a: ActionId) -> &str {
         self.actions
             .get(a.0 as usize)
             .map_or("?", |n| n.name.as_str())
     }
 
+    /// An action's arity (0 for an id not in the table).
     pub fn action_arity(&self, a: ActionId) -> usize {
         self.actions.get(a.0 as usize).map_or(0, |n| n.arity)
     }
 
+    /// An object's name (`?` for an id not in the table).
     pub fn object_name(&self, o: ObjId) -> &str {
         self.objects.get(o.0 as usize).map_or("?", String::as_str)
     }
@@ -216,6 +228,7 @@ impl Symbols {
             .map(|(i, n)| (PredId(i as u16), n.arity))
     }
 
+    /// Every action with its arity, in declaration order.
     pub fn actions(&self) -> impl Iterator<Item = (ActionId, usize)> + '_ {
         self.actions
             .iter()
@@ -223,6 +236,7 @@ impl Symbols {
             .map(|(i, n)| (ActionId(i as u16), n.arity))
     }
 
+    /// How many objects are interned.
     pub fn object_count(&self) -> usize {
         self.objects.len()
     }

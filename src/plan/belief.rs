@@ -25,6 +25,8 @@ thread_local! {
         const { std::cell::RefCell::new((Vec::new(), Vec::new())) };
 }
 
+/// The factored belief: the probability of each atom of the [`Grounding`], by atom
+/// index, atoms taken as independent.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Belief(pub Vec<f64>);
 

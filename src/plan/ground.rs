@@ -21,6 +21,7 @@ pub struct Instance {
     pub exclusive: Vec<Vec<GLit>>,
     /// Outcomes: probability and ground changes.
     pub outcomes: Vec<(f64, Vec<GLit>)>,
+    /// The noise outcome's probability.
     pub noise: f64,
     /// Change semantics: an outcome is an option only where all its changes are false,
     /// and the options renormalise ([`crate::logic::Semantics`]).
@@ -32,7 +33,9 @@ pub struct Instance {
 pub struct GroundAction {
     /// Index of the rule set (learned action) in the model.
     pub action: usize,
+    /// The object it is applied to (its argument).
     pub object: ObjId,
+    /// Its rules, grounded for every binding of their deictic references.
     pub instances: Vec<Instance>,
     /// How many rules the action's rule set has.
     pub rules: usize,
@@ -41,12 +44,15 @@ pub struct GroundAction {
 /// Every ground action of a model over a set of objects, and the atoms they mention.
 #[derive(Clone, Debug, Default)]
 pub struct Grounding {
+    /// The ground atoms the actions mention, by atom index.
     pub atoms: Vec<GroundAtom>,
     index: HashMap<GroundAtom, usize>,
+    /// The ground actions, by rule set, then object.
     pub actions: Vec<GroundAction>,
 }
 
 impl Grounding {
+    /// The index of `a`, added to the atoms when new.
     pub fn atom_index(&mut self, a: GroundAtom) -> usize {
         if let Some(&i) = self.index.get(&a) {
             return i;
@@ -56,6 +62,7 @@ impl Grounding {
         self.atoms.len() - 1
     }
 
+    /// The index of `a`, if the grounding mentions it.
     pub fn find(&self, a: GroundAtom) -> Option<usize> {
         self.index.get(&a).copied()
     }

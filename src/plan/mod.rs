@@ -28,12 +28,17 @@ use crate::syntax::{Diagnostics, Problem as Diag, Span};
 /// A model ready to plan with over a set of objects.
 #[derive(Clone, Debug)]
 pub struct Planner {
+    /// The domain's and the scenario's symbols.
     pub symbols: Symbols,
+    /// The model's rule sets, one per learned action.
     pub rule_sets: Vec<RuleSet>,
     /// The learned actions' names (`c1`..), by rule-set index.
     pub names: Vec<String>,
+    /// The scenario's objects, which deictic references range over.
     pub objects: Vec<ObjId>,
+    /// The objects actions apply to.
     pub graspable: Vec<ObjId>,
+    /// The ground actions over those objects.
     pub grounding: Grounding,
 }
 

@@ -32,12 +32,14 @@ pub enum PlannerKind {
 }
 
 impl PlannerKind {
+    /// Every planner, in the order `--planner` lists them.
     pub const ALL: [PlannerKind; 3] = [
         PlannerKind::Prada,
         PlannerKind::Relevant,
         PlannerKind::Expectimax,
     ];
 
+    /// The name `--planner` takes.
     pub fn name(self) -> &'static str {
         match self {
             PlannerKind::Prada => "prada",
@@ -46,19 +48,26 @@ impl PlannerKind {
         }
     }
 
+    /// The planner `--planner NAME` names.
     pub fn from_name(name: &str) -> Option<Self> {
         Self::ALL.into_iter().find(|k| k.name() == name)
     }
 }
 
+/// PRADA's settings.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PradaParams {
+    /// The reward's discount per step.
     pub discount: f64,
+    /// How many steps a sampled sequence has.
     pub horizon: usize,
+    /// How many sequences are sampled.
     pub samples: usize,
+    /// The sampler's seed.
     pub seed: u64,
     /// A-PRADA: shorten the best sequence by dropping actions that do not add value.
     pub shorten: bool,
+    /// How the decision is searched for.
     pub planner: PlannerKind,
 }
 

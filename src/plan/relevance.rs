@@ -88,6 +88,7 @@ pub fn relevant(g: &Grounding, start: &Belief, goal: &[GLit]) -> Vec<bool> {
 /// one depth), a count, so the cut-off is the same on every machine.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Budget {
+    /// The most successor expansions before [`bounded`] gives up.
     pub expansions: usize,
 }
 
