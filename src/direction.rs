@@ -3,10 +3,12 @@
 /// A 3D direction.
 pub type V3 = [f64; 3];
 
+/// The dot product.
 pub fn dot(a: V3, b: V3) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
+/// The unit vector along `a`; none for a (near) zero vector.
 pub fn normalise(a: V3) -> Option<V3> {
     let n = dot(a, a).sqrt();
     (n > 1e-12).then(|| [a[0] / n, a[1] / n, a[2] / n])

@@ -9,7 +9,9 @@ use crate::syntax::{Diagnostics, Problem, Span, print_checked};
 /// A file and its canonical form.
 #[derive(Clone, Debug)]
 pub struct Formatted {
+    /// The file (`-`: standard input).
     pub path: PathBuf,
+    /// Its canonical text.
     pub text: String,
     /// Whether `text` differs from the file's.
     pub changed: bool,

@@ -19,6 +19,7 @@ pub use crate::io::read_text;
 /// and evaluation take.
 #[derive(Clone, Debug)]
 pub struct CheckedDomain {
+    /// The domain.
     pub domain: Domain,
     /// Types (unary), predicates and action templates, in declaration order.
     pub symbols: Symbols,
@@ -82,10 +83,13 @@ pub fn model_of(l: Loaded, explicit: Option<&Domain>) -> Result<(Model, Domain),
 /// files: what the simulator, the planner and the evaluation take.
 #[derive(Clone, Debug)]
 pub struct CheckedScenario {
+    /// The scenario.
     pub scenario: Scenario,
+    /// Its domain.
     pub domain: Domain,
     /// The scenario file; relative URDF paths are relative to its directory.
     pub path: PathBuf,
+    /// Its names resolved in the URDF files, read once.
     pub binding: ScenarioBinding,
     /// The domain's symbols, interned.
     pub symbols: Symbols,

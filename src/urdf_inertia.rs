@@ -23,6 +23,7 @@ pub const SIGNIFICANT: usize = 6;
 /// largest moment of the link (values written with 3 significant digits pass).
 pub const TOLERANCE: f64 = 1e-2;
 
+/// Why a URDF file's inertias could not be computed or rewritten.
 #[derive(Debug, Error, Diagnostic)]
 pub enum InertiaError {
     #[error("cannot read `{path}`: {message}")]
@@ -30,16 +31,26 @@ pub enum InertiaError {
         code(capel::urdf::read),
         help("check the path and that the file is URDF")
     )]
-    Read { path: String, message: String },
+    /// The file could not be read or parsed.
+    Read {
+        /// The URDF file.
+        path: String,
+        /// Why.
+        message: String,
+    },
 
     #[error("link `{link}` of `{path}`: {message}")]
     #[diagnostic(
         code(capel::urdf::geometry),
         help("give the link box, cylinder or sphere colliders, or compute its inertia by hand")
     )]
+    /// A link whose colliders give no inertia.
     Geometry {
+        /// The URDF file.
         path: String,
+        /// The link.
         link: String,
+        /// What is wrong.
         message: String,
     },
 
@@ -50,13 +61,21 @@ pub enum InertiaError {
             "write `<inertial>` with one `<origin .../>`, `<mass .../>` and `<inertia .../>` element each"
         )
     )]
-    Rewrite { path: String, link: String },
+    /// A link's `<inertial>` text is not in the shape [`rewrite`] replaces.
+    Rewrite {
+        /// The URDF file.
+        path: String,
+        /// The link.
+        link: String,
+    },
 }
 
 /// The computed inertial of one link.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Inertial {
+    /// The link's name.
     pub link: String,
+    /// Its mass, kept from the file, kilograms.
     pub mass: f64,
     /// Centre of mass in the link frame.
     pub com: [f64; 3],
@@ -195,7 +214,9 @@ pub fn triangle_holds(i: &[f64; 6]) -> bool {
 /// One difference between a file and the computed inertial.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Mismatch {
+    /// The link.
     pub link: String,
+    /// The value, as found and as computed.
     pub what: String,
 }
 

@@ -28,10 +28,14 @@ impl Default for Tolerance {
     }
 }
 
+/// What happened to an item from the first model to the second.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Change {
+    /// Only in the second model (`+`).
     Added,
+    /// Only in the first model (`-`).
     Removed,
+    /// In both, with a different value (`~`).
     Changed,
 }
 
@@ -48,17 +52,23 @@ impl Change {
 /// One difference: where it is (`scope`, e.g. `c3 ~ c4 / rule (c3 ?x) ...`) and what.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Entry {
+    /// Added, removed or changed.
     pub kind: Change,
+    /// Where: the matched actions, then the rule.
     pub scope: String,
+    /// What differs, as printed.
     pub what: String,
 }
 
+/// Every difference between two models, in the order found; printed one per line.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct ModelDiff {
+    /// The differences.
     pub entries: Vec<Entry>,
 }
 
 impl ModelDiff {
+    /// Whether the models are the same (within the tolerance).
     pub fn is_empty(&self) -> bool {
         self.entries.is_empty()
     }

@@ -47,12 +47,15 @@ pub enum Snapshots {
 /// Why expectations could not be run at all (a failed expectation is a [`Verdict`]).
 #[derive(Debug, thiserror::Error, miette::Diagnostic)]
 pub enum ExpectError {
+    /// The scenario could not be simulated.
     #[error(transparent)]
     #[diagnostic(transparent)]
     Sim(#[from] SimError),
+    /// A file could not be loaded or checked.
     #[error(transparent)]
     #[diagnostic(transparent)]
     Load(#[from] Diagnostics),
+    /// A snapshot's model could not be learned.
     #[error(transparent)]
     #[diagnostic(transparent)]
     Learn(#[from] cluster::LearnError),
@@ -61,8 +64,11 @@ pub enum ExpectError {
         code(capel::test::snapshot),
         help("check that the directory exists and is writable")
     )]
+    /// A snapshot file could not be written (`--accept`).
     Write {
+        /// The snapshot file.
         path: PathBuf,
+        /// Why.
         source: std::io::Error,
     },
 }

@@ -3,13 +3,17 @@
 /// What became of one expectation.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct Verdict {
+    /// The scenario the expectation is in.
     pub scenario: String,
+    /// The expectation's name.
     pub name: String,
     /// `effect`, `never`, `plan`, `snapshot` or `settle`.
     pub kind: String,
+    /// Whether it held.
     pub passed: bool,
     /// Trials that did what was expected, out of `trials`.
     pub successes: u64,
+    /// Trials run.
     pub trials: u64,
     /// What was required, e.g. `>= 0.90`, `never`, `equal to snapshots/x.rules`.
     pub required: String,
@@ -21,6 +25,7 @@ pub struct Verdict {
 }
 
 impl Verdict {
+    /// `successes / trials`; 0 when nothing ran.
     pub fn rate(&self) -> f64 {
         if self.trials == 0 {
             0.0

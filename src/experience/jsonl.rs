@@ -12,7 +12,9 @@ use super::record::Experience;
 /// Where an experience was written: its 1-based line and the line's span.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Line {
+    /// The line number, from 1.
     pub number: usize,
+    /// The line's bytes in the file.
     pub span: Span,
 }
 

@@ -20,10 +20,13 @@ pub enum Termination {
 /// optional, and unknown fields are kept (in `extra`) and written back.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Experience {
+    /// The scenario the experience was collected in.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub scenario: Option<String>,
+    /// The collection's seed (with `index`, it seeds the experience's own generator).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub dataset_seed: Option<u64>,
+    /// The experience's index in its collection.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub index: Option<u64>,
     /// The relational action symbol; without it, the domain's single action template.
@@ -40,10 +43,13 @@ pub struct Experience {
     pub before: Vec<String>,
     /// True ground atoms after the action.
     pub after: Vec<String>,
+    /// Joint positions before the action, by object.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub joints_before: Option<BTreeMap<String, f64>>,
+    /// Joint positions after the action, by object.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub joints_after: Option<BTreeMap<String, f64>>,
+    /// Why the push ended.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub termination: Option<Termination>,
     /// Newtons.

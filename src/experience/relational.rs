@@ -71,8 +71,11 @@ fn type_change(ex: &Example, symbols: &Symbols) -> Option<String> {
 /// Experiences read from a file with their relational form.
 #[derive(Clone, Debug)]
 pub struct Dataset {
+    /// The experiences, in file order.
     pub experiences: Vec<Experience>,
+    /// Their relational examples, one per experience.
     pub examples: Vec<Example>,
+    /// Where each was written.
     pub lines: Vec<Line>,
 }
 
