@@ -25,7 +25,7 @@ thread_local! {
         const { std::cell::RefCell::new((Vec::new(), Vec::new())) };
 }
 
-/// The factored belief: the probability of each atom of the [`Grounding`], by atom
+/// The factored belief: the probability of each atom of the [`Grounding`](super::Grounding), by atom
 /// index, atoms taken as independent.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Belief(pub Vec<f64>);
