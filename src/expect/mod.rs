@@ -9,6 +9,7 @@
 //! parallel and report in file order, so a run is the same whatever the thread count.
 
 pub mod report;
+mod verdict;
 
 use std::path::{Path, PathBuf};
 
@@ -32,35 +33,7 @@ use crate::syntax::ast::{
 };
 use crate::syntax::{Diagnostics, print_atom, print_checked};
 
-/// What became of one expectation.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
-pub struct Verdict {
-    pub scenario: String,
-    pub name: String,
-    /// `effect`, `never`, `plan`, `snapshot` or `settle`.
-    pub kind: String,
-    pub passed: bool,
-    /// Trials that did what was expected, out of `trials`.
-    pub successes: u64,
-    pub trials: u64,
-    /// What was required, e.g. `>= 0.90`, `never`, `equal to snapshots/x.rules`.
-    pub required: String,
-    /// What happened, with how often: effects for `effect`/`never`, the step sequences
-    /// of `plan` trials.
-    pub seen: Vec<(String, usize)>,
-    /// Further lines: the diff of a snapshot, the joints of a settle check.
-    pub detail: Vec<String>,
-}
-
-impl Verdict {
-    pub fn rate(&self) -> f64 {
-        if self.trials == 0 {
-            0.0
-        } else {
-            self.successes as f64 / self.trials as f64
-        }
-    }
-}
+pub use verdict::Verdict;
 
 /// What a snapshot expectation does with a learned model that differs from its file.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -74,12 +47,15 @@ pub enum Snapshots {
 /// Why expectations could not be run at all (a failed expectation is a [`Verdict`]).
 #[derive(Debug, thiserror::Error, miette::Diagnostic)]
 pub enum ExpectError {
+    /// The scenario could not be simulated.
     #[error(transparent)]
     #[diagnostic(transparent)]
     Sim(#[from] SimError),
+    /// A file could not be loaded or checked.
     #[error(transparent)]
     #[diagnostic(transparent)]
     Load(#[from] Diagnostics),
+    /// A snapshot's model could not be learned.
     #[error(transparent)]
     #[diagnostic(transparent)]
     Learn(#[from] cluster::LearnError),
@@ -88,8 +64,11 @@ pub enum ExpectError {
         code(capel::test::snapshot),
         help("check that the directory exists and is writable")
     )]
+    /// A snapshot file could not be written (`--accept`).
     Write {
+        /// The snapshot file.
         path: PathBuf,
+        /// Why.
         source: std::io::Error,
     },
 }
@@ -268,74 +247,90 @@ impl Context<'_> {
         seed.map_or(self.scene.seed, |s| s.node)
     }
 
+    /// An `effect` expectation: the effect in at least the required share of trials.
+    fn effect(&self, out: &mut Verdict, body: &Expect) -> Result<(), ExpectError> {
+        let Expect::Effect {
+            from,
+            object,
+            direction,
+            effect: expected,
+            trials,
+            at_least,
+            seed,
+        } = body
+        else {
+            return Ok(());
+        };
+        let config = self.scene.config_index(&from.node)?;
+        let obj = self.scene.object_index(&object.node)?;
+        let seed = self.seed(seed.as_ref());
+        let d = direction.node.map(|x| x.get());
+        let mut seen = Vec::new();
+        for t in 0..trials.node {
+            let tr = self.trial(config, obj, seed, t, |_| d)?;
+            out.successes += u64::from(matches(expected, &tr.before, &tr.after));
+            seen.push(effect_text(&tr.before, &tr.after));
+        }
+        out.trials = trials.node;
+        out.seen = counted(seen);
+        out.required = format!(
+            "{} in >= {:.2} of trials",
+            crate::syntax::print_conjunction(expected),
+            at_least.get()
+        );
+        out.passed = out.rate() >= at_least.get() - 1e-12;
+        Ok(())
+    }
+
+    /// A `never` expectation: the effect under none of the uniformly drawn directions.
+    fn never(&self, out: &mut Verdict, body: &Expect) -> Result<(), ExpectError> {
+        let Expect::Never {
+            from,
+            object,
+            effect: unwanted,
+            directions,
+            seed,
+        } = body
+        else {
+            return Ok(());
+        };
+        let config = self.scene.config_index(&from.node)?;
+        let obj = self.scene.object_index(&object.node)?;
+        let seed = self.seed(seed.as_ref());
+        let mut seen = Vec::new();
+        for t in 0..directions.node {
+            let mut drawn = [0.0; 3];
+            let tr = self.trial(config, obj, seed, t, |rng| {
+                drawn = UnitSphere.sample(rng);
+                drawn
+            })?;
+            let [x, y, z] = drawn;
+            let happened = matches(unwanted, &tr.before, &tr.after);
+            out.successes += u64::from(!happened);
+            if happened {
+                out.detail.push(format!(
+                    "direction ({x:.3} {y:.3} {z:.3}) caused it: {}",
+                    effect_text(&tr.before, &tr.after)
+                ));
+            }
+            seen.push(effect_text(&tr.before, &tr.after));
+        }
+        out.trials = directions.node;
+        out.seen = counted(seen);
+        out.required = format!(
+            "{} under none of {} uniform directions",
+            crate::syntax::print_conjunction(unwanted),
+            directions.node
+        );
+        out.passed = out.successes == out.trials;
+        Ok(())
+    }
+
     fn expectation(&self, e: &Expectation) -> Result<Verdict, ExpectError> {
         let mut out = self.outcome(&e.name.node, e.body.kind());
         match &e.body {
-            Expect::Effect {
-                from,
-                object,
-                direction,
-                effect: expected,
-                trials,
-                at_least,
-                seed,
-            } => {
-                let config = self.scene.config_index(&from.node)?;
-                let obj = self.scene.object_index(&object.node)?;
-                let seed = self.seed(seed.as_ref());
-                let d = direction.node.map(|x| x.get());
-                let mut seen = Vec::new();
-                for t in 0..trials.node {
-                    let tr = self.trial(config, obj, seed, t, |_| d)?;
-                    out.successes += u64::from(matches(expected, &tr.before, &tr.after));
-                    seen.push(effect_text(&tr.before, &tr.after));
-                }
-                out.trials = trials.node;
-                out.seen = counted(seen);
-                out.required = format!(
-                    "{} in >= {:.2} of trials",
-                    crate::syntax::print_conjunction(expected),
-                    at_least.get()
-                );
-                out.passed = out.rate() >= at_least.get() - 1e-12;
-            }
-            Expect::Never {
-                from,
-                object,
-                effect: unwanted,
-                directions,
-                seed,
-            } => {
-                let config = self.scene.config_index(&from.node)?;
-                let obj = self.scene.object_index(&object.node)?;
-                let seed = self.seed(seed.as_ref());
-                let mut seen = Vec::new();
-                for t in 0..directions.node {
-                    let mut drawn = [0.0; 3];
-                    let tr = self.trial(config, obj, seed, t, |rng| {
-                        drawn = UnitSphere.sample(rng);
-                        drawn
-                    })?;
-                    let [x, y, z] = drawn;
-                    let happened = matches(unwanted, &tr.before, &tr.after);
-                    out.successes += u64::from(!happened);
-                    if happened {
-                        out.detail.push(format!(
-                            "direction ({x:.3} {y:.3} {z:.3}) caused it: {}",
-                            effect_text(&tr.before, &tr.after)
-                        ));
-                    }
-                    seen.push(effect_text(&tr.before, &tr.after));
-                }
-                out.trials = directions.node;
-                out.seen = counted(seen);
-                out.required = format!(
-                    "{} under none of {} uniform directions",
-                    crate::syntax::print_conjunction(unwanted),
-                    directions.node
-                );
-                out.passed = out.successes == out.trials;
-            }
+            Expect::Effect { .. } => self.effect(&mut out, &e.body)?,
+            Expect::Never { .. } => self.never(&mut out, &e.body)?,
             Expect::Plan {
                 task,
                 model,

@@ -2,10 +2,7 @@
 //! sorted integer vectors and comparison is a single instruction.
 
 use super::error::LogicError;
-use super::symbols::{ObjId, PredId, Symbols};
-
-/// The largest predicate or action arity capel represents.
-pub const MAX_ARITY: usize = 3;
+use super::symbols::{MAX_ARITY, ObjId, PredId, Symbols};
 
 /// `(pred o1 o2 o3)`: bits 48..63 hold the predicate, then 16 bits per argument
 /// (object id + 1; 0 marks an unused slot).
@@ -22,6 +19,7 @@ impl GroundAtom {
         GroundAtom(bits)
     }
 
+    /// The predicate.
     pub fn pred(self) -> PredId {
         PredId((self.0 >> 48) as u16)
     }
@@ -35,14 +33,17 @@ impl GroundAtom {
         raw.checked_sub(1).map(ObjId)
     }
 
+    /// The arguments, in order.
     pub fn args(self) -> impl Iterator<Item = ObjId> {
         (0..MAX_ARITY).map_while(move |i| self.arg(i))
     }
 
+    /// How many arguments it has.
     pub fn arity(self) -> usize {
         self.args().count()
     }
 
+    /// Whether `o` is one of its arguments.
     pub fn mentions(self, o: ObjId) -> bool {
         self.args().any(|a| a == o)
     }

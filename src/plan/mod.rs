@@ -10,13 +10,15 @@ mod ground;
 mod prada;
 mod relevance;
 mod task;
+mod value;
 
 pub use belief::Belief;
 pub use exact::{Goal, expectimax, first_action_value, successors};
 pub use ground::{GLit, GroundAction, Grounding, Instance};
-pub use prada::{Plan, PlannerKind, PradaParams, Step, evaluate, goal_probability, plan};
+pub use prada::{PlannerKind, PradaParams, plan};
 pub use relevance::{Budget, bounded, relevant};
 pub use task::task_of;
+pub use value::{Plan, Step, evaluate, goal_probability};
 
 use crate::logic::{GroundAtom, ObjId, State, Symbols, parse_ground_atom};
 use crate::rules::RuleSet;
@@ -26,12 +28,17 @@ use crate::syntax::{Diagnostics, Problem as Diag, Span};
 /// A model ready to plan with over a set of objects.
 #[derive(Clone, Debug)]
 pub struct Planner {
+    /// The domain's and the scenario's symbols.
     pub symbols: Symbols,
+    /// The model's rule sets, one per learned action.
     pub rule_sets: Vec<RuleSet>,
     /// The learned actions' names (`c1`..), by rule-set index.
     pub names: Vec<String>,
+    /// The scenario's objects, which deictic references range over.
     pub objects: Vec<ObjId>,
+    /// The objects actions apply to.
     pub graspable: Vec<ObjId>,
+    /// The ground actions over those objects.
     pub grounding: Grounding,
 }
 

@@ -13,7 +13,7 @@ use std::collections::HashMap;
 
 use super::belief::Belief;
 use super::ground::{GLit, Grounding, Instance};
-use super::prada::{Plan, evaluate};
+use super::value::{Plan, evaluate};
 
 /// The ground actions that can matter to `goal` from `start`, by index in `g.actions`.
 pub fn relevant(g: &Grounding, start: &Belief, goal: &[GLit]) -> Vec<bool> {
@@ -88,6 +88,7 @@ pub fn relevant(g: &Grounding, start: &Belief, goal: &[GLit]) -> Vec<bool> {
 /// one depth), a count, so the cut-off is the same on every machine.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Budget {
+    /// The most successor expansions before [`bounded`] gives up.
     pub expansions: usize,
 }
 
