@@ -26,7 +26,7 @@ use crate::load::load_model;
 use crate::logic::Symbols;
 use crate::plan::PradaParams;
 use crate::sim::{
-    ObjectId, Scene, SimError, collect, effect, execute, experience_rng, unsettled_joints,
+    Scene, SceneObjectId, SimError, collect, effect, execute, experience_rng, unsettled_joints,
 };
 use crate::syntax::ast::{
     Conjunction, DEFAULT_SETTLE_TOLERANCE, Domain, Expect, Expectation, File, Scenario,
@@ -226,7 +226,7 @@ impl Context<'_> {
     fn trial(
         &self,
         config: usize,
-        obj: ObjectId,
+        obj: SceneObjectId,
         seed: u64,
         t: u64,
         direction: impl FnOnce(&mut rand_chacha::ChaCha12Rng) -> [f64; 3],

@@ -17,7 +17,8 @@ pub(crate) const MAX_SYMBOLS: usize = 0x7FFE;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct PredId(pub u16);
 
-/// An object, by the order it was first interned.
+/// An object symbol of the relational layer (`o3`), by the order it was first interned;
+/// the simulator's object is `sim::SceneObjectId`, an index into a scene.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct ObjId(pub u16);
 

@@ -4,13 +4,13 @@
 //! (`partOf` from the URDF trees and the scenario's `(:relations ...)`).
 
 use super::mechanism::{BlockRule, LockRule};
-use super::types::ObjectId;
+use super::types::SceneObjectId;
 use super::world::World;
 use crate::check::SimPredicate;
 
 impl SimPredicate {
     /// Whether `(self o)` holds for object `obj`.
-    pub fn holds(self, world: &World<'_>, obj: ObjectId) -> bool {
+    pub fn holds(self, world: &World<'_>, obj: SceneObjectId) -> bool {
         let scene = world.scene;
         let Some(o) = scene.object(obj) else {
             return false;
@@ -49,7 +49,7 @@ pub(super) fn lock_engaged(world: &World<'_>, rule: &LockRule) -> bool {
 
 impl World<'_> {
     /// Whether a lock holds object `obj`'s joint in this state (its condition holds).
-    pub fn locked(&self, obj: ObjectId) -> bool {
+    pub fn locked(&self, obj: SceneObjectId) -> bool {
         self.scene
             .locks
             .iter()
@@ -59,7 +59,7 @@ impl World<'_> {
 
 /// Whether the unary atom `(pred o)` holds for object `obj`: a simulator predicate, or
 /// else the object's type.
-pub fn holds(world: &World<'_>, pred: &str, obj: ObjectId) -> bool {
+pub fn holds(world: &World<'_>, pred: &str, obj: SceneObjectId) -> bool {
     match SimPredicate::from_name(pred) {
         Some(p) => p.holds(world, obj),
         None => world.scene.object(obj).is_some_and(|o| o.ty == pred),

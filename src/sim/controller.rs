@@ -11,7 +11,7 @@ use rand_distr::{Distribution, Normal};
 
 use super::abstraction::relational_state;
 use super::error::SimError;
-use super::types::{ActionSettings, ObjectId, TIME_STEP};
+use super::types::{ActionSettings, SceneObjectId, TIME_STEP};
 use super::world::World;
 use crate::experience::Termination;
 
@@ -105,7 +105,7 @@ struct Push {
 /// until the part has moved, stalled, or a limit is reached. Leaves the force applied.
 fn push(
     world: &mut World<'_>,
-    obj: ObjectId,
+    obj: SceneObjectId,
     goal: Vector3<f64>,
     settings: &ActionSettings,
 ) -> Push {
@@ -191,7 +191,7 @@ fn push(
 /// noise drawn from `rng`, with `settings`.
 pub fn execute(
     world: &mut World<'_>,
-    obj: ObjectId,
+    obj: SceneObjectId,
     direction: Vector3<f64>,
     settings: &ActionSettings,
     rng: &mut impl Rng,

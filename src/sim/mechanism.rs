@@ -6,20 +6,20 @@
 
 use nalgebra::Vector3;
 
-use super::types::ObjectId;
+use super::types::SceneObjectId;
 
 /// `(lock o2 :while (jointClosed o3))`: object index and the condition as
 /// (positive, predicate, object index) literals.
 #[derive(Clone, Debug)]
 pub(crate) struct LockRule {
-    pub object: ObjectId,
-    pub condition: Vec<(bool, String, ObjectId)>,
+    pub object: SceneObjectId,
+    pub condition: Vec<(bool, String, SceneObjectId)>,
 }
 
 impl LockRule {
     /// Whether the lock's condition holds (the lock is engaged), given whether each unary
     /// atom `(pred o)` holds.
-    pub fn holds(&self, atom: impl Fn(&str, ObjectId) -> bool) -> bool {
+    pub fn holds(&self, atom: impl Fn(&str, SceneObjectId) -> bool) -> bool {
         self.condition
             .iter()
             .all(|(positive, pred, obj)| atom(pred, *obj) == *positive)
@@ -29,8 +29,8 @@ impl LockRule {
 /// `(block o4 :blocks o2 :region (min max))`, world-frame region.
 #[derive(Clone, Debug)]
 pub(crate) struct BlockRule {
-    pub blocker: ObjectId,
-    pub blocked: ObjectId,
+    pub blocker: SceneObjectId,
+    pub blocked: SceneObjectId,
     pub min: Vector3<f64>,
     pub max: Vector3<f64>,
 }

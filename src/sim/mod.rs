@@ -32,5 +32,5 @@ pub use error::SimError;
 pub use render::{Arrow, render};
 pub use scene::{Scene, SimObject};
 pub use settle::{Unsettled, check_settled, settle_diagnostics, settled_scene, unsettled_joints};
-pub use types::{ActionSettings, JointKind, ObjectId, SETTLE_SECONDS, TIME_STEP};
+pub use types::{ActionSettings, JointKind, SETTLE_SECONDS, SceneObjectId, TIME_STEP};
 pub use world::World;

@@ -7,7 +7,7 @@ use rapier3d::prelude::*;
 
 use super::error::SimError;
 use super::mechanism::{BlockRule, LockRule};
-use super::types::{ActionSettings, ObjectId, Physics, TIME_STEP};
+use super::types::{ActionSettings, Physics, SceneObjectId, TIME_STEP};
 use super::urdf::{self, JointBinding};
 use crate::check::ScenarioBinding;
 use crate::syntax::ast::{JointBound, Scenario};
@@ -43,15 +43,15 @@ impl SimObject {
     }
 }
 
-impl std::ops::Index<ObjectId> for Vec<SimObject> {
+impl std::ops::Index<SceneObjectId> for Vec<SimObject> {
     type Output = SimObject;
-    fn index(&self, id: ObjectId) -> &SimObject {
+    fn index(&self, id: SceneObjectId) -> &SimObject {
         &self[id.0]
     }
 }
 
 /// One joint a configuration sets: (object, position set, position after settling).
-pub type SettledJoint = (ObjectId, f64, f64);
+pub type SettledJoint = (SceneObjectId, f64, f64);
 
 /// A settled configuration: its physics and the lock joints active in it.
 #[derive(Clone)]
@@ -65,7 +65,7 @@ pub(crate) struct Prepared {
 pub struct Scene {
     /// The scenario's name.
     pub name: String,
-    /// The scenario's objects, in scenario order (indexed by [`ObjectId`]).
+    /// The scenario's objects, in scenario order (indexed by [`SceneObjectId`]).
     pub objects: Vec<SimObject>,
     /// Names of the configurations, in scenario order.
     pub configs: Vec<String>,
@@ -79,7 +79,7 @@ pub struct Scene {
     pub chain: f64,
     /// Static relations between objects, `(pred args...)` by object index: `partOf`
     /// derived from the URDF trees, then the scenario's `(:relations ...)`.
-    pub relations: Vec<(String, Vec<ObjectId>)>,
+    pub relations: Vec<(String, Vec<SceneObjectId>)>,
     /// Per configuration: every joint it sets, as (object, position set, position after
     /// settling).
     pub settled: Vec<Vec<SettledJoint>>,
@@ -158,11 +158,11 @@ impl Scene {
     }
 
     /// The object called `name`.
-    pub fn object_index(&self, name: &str) -> Result<ObjectId, SimError> {
+    pub fn object_index(&self, name: &str) -> Result<SceneObjectId, SimError> {
         self.objects
             .iter()
             .position(|o| o.name == name)
-            .map(ObjectId)
+            .map(SceneObjectId)
             .ok_or_else(|| SimError::UnknownObject {
                 name: name.to_string(),
                 scenario: self.name.clone(),
@@ -176,25 +176,25 @@ impl Scene {
     }
 
     /// Every object, in scenario order.
-    pub fn object_ids(&self) -> impl Iterator<Item = ObjectId> + use<> {
-        (0..self.objects.len()).map(ObjectId)
+    pub fn object_ids(&self) -> impl Iterator<Item = SceneObjectId> + use<> {
+        (0..self.objects.len()).map(SceneObjectId)
     }
 
     /// Every object with its id, in scenario order.
-    pub fn objects_with_ids(&self) -> impl Iterator<Item = (ObjectId, &SimObject)> {
+    pub fn objects_with_ids(&self) -> impl Iterator<Item = (SceneObjectId, &SimObject)> {
         self.objects
             .iter()
             .enumerate()
-            .map(|(i, o)| (ObjectId(i), o))
+            .map(|(i, o)| (SceneObjectId(i), o))
     }
 
     /// The object with id `id`, if the scene has it.
-    pub fn object(&self, id: ObjectId) -> Option<&SimObject> {
+    pub fn object(&self, id: SceneObjectId) -> Option<&SimObject> {
         self.objects.get(id.0)
     }
 
     /// The objects the robot may grasp.
-    pub fn graspable(&self) -> Vec<ObjectId> {
+    pub fn graspable(&self) -> Vec<SceneObjectId> {
         self.object_ids()
             .filter(|&i| self.objects[i].graspable)
             .collect()
@@ -240,9 +240,9 @@ fn insert_objects(
 
 /// `partOf` from the URDF trees, then the scenario's `(:relations ...)` not already among
 /// them.
-fn relations(binding: &ScenarioBinding) -> Vec<(String, Vec<ObjectId>)> {
-    let ids = |args: &[usize]| args.iter().copied().map(ObjectId).collect::<Vec<_>>();
-    let mut relations: Vec<(String, Vec<ObjectId>)> = binding
+fn relations(binding: &ScenarioBinding) -> Vec<(String, Vec<SceneObjectId>)> {
+    let ids = |args: &[usize]| args.iter().copied().map(SceneObjectId).collect::<Vec<_>>();
+    let mut relations: Vec<(String, Vec<SceneObjectId>)> = binding
         .part_of()
         .into_iter()
         .map(|(p, args)| (p, ids(&args)))
@@ -261,11 +261,11 @@ fn lock_rules(binding: &ScenarioBinding) -> Vec<LockRule> {
         .locks
         .iter()
         .map(|l| LockRule {
-            object: ObjectId(l.object),
+            object: SceneObjectId(l.object),
             condition: l
                 .condition
                 .iter()
-                .map(|(positive, pred, o)| (*positive, pred.clone(), ObjectId(*o)))
+                .map(|(positive, pred, o)| (*positive, pred.clone(), SceneObjectId(*o)))
                 .collect(),
         })
         .collect()
@@ -276,8 +276,8 @@ fn block_rules(binding: &ScenarioBinding) -> Vec<BlockRule> {
         .blocks
         .iter()
         .map(|b| BlockRule {
-            blocker: ObjectId(b.blocker),
-            blocked: ObjectId(b.blocked),
+            blocker: SceneObjectId(b.blocker),
+            blocked: SceneObjectId(b.blocked),
             min: b.min,
             max: b.max,
         })

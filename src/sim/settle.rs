@@ -7,7 +7,7 @@ use std::path::Path;
 
 use super::error::SimError;
 use super::scene::{Prepared, Scene, SettledJoint};
-use super::types::{ObjectId, SETTLE_SECONDS};
+use super::types::{SETTLE_SECONDS, SceneObjectId};
 use super::world::World;
 use crate::check::{BoundConfig, ScenarioBinding, bind};
 use crate::load::{CheckedScenario, checked_scenario};
@@ -53,11 +53,11 @@ impl Scene {
         let mut world = World::start(self, template);
         let mut set = Vec::new();
         for &(i, q) in &c.joints {
-            world.set_joint_position(ObjectId(i), q)?;
-            set.push((ObjectId(i), q));
+            world.set_joint_position(SceneObjectId(i), q)?;
+            set.push((SceneObjectId(i), q));
         }
         for &(i, at) in &c.poses {
-            world.set_position(ObjectId(i), at)?;
+            world.set_position(SceneObjectId(i), at)?;
         }
         world.settle(SETTLE_SECONDS);
         let settled = set
@@ -81,7 +81,7 @@ pub struct Unsettled {
     /// Index of the configuration's joint setting (`:joints`), in file order.
     pub setting: usize,
     /// The object whose joint the setting sets.
-    pub object: ObjectId,
+    pub object: SceneObjectId,
     /// The position the configuration sets.
     pub set: f64,
     /// The position after settling.
@@ -184,7 +184,7 @@ pub fn check_settled(path: &Path, domain: Option<&Path>) -> miette::Result<Diagn
 /// Why a joint may not hold, from its URDF: its friction against the gravity load of its
 /// link (m·g·r for a hinge, r the centre of mass's distance from the joint; m·g for a
 /// slide).
-fn hint(checked: &CheckedScenario, object: ObjectId) -> String {
+fn hint(checked: &CheckedScenario, object: SceneObjectId) -> String {
     let b = &checked.binding;
     let tail = "or mark the configuration `:unsettled` (a value outside the joint's URDF limits is pushed back to them)";
     let Some(joint) = b.joint(object.index()) else {

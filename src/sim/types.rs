@@ -12,14 +12,14 @@ pub const SETTLE_SECONDS: f64 = 0.5;
 /// Time step of every simulation, seconds.
 pub const TIME_STEP: f64 = 1.0 / 60.0;
 
-/// A scenario object in the simulator: its index in [`Scene::objects`], which keeps the
+/// A scenario object in the simulator (the relational layer's is `logic::ObjId`): its index in [`Scene::objects`], which keeps the
 /// scenario's object order.
 ///
 /// [`Scene::objects`]: crate::sim::Scene::objects
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub struct ObjectId(pub usize);
+pub struct SceneObjectId(pub usize);
 
-impl ObjectId {
+impl SceneObjectId {
     /// The object's position in [`Scene::objects`] (and in the scenario's `:objects`).
     ///
     /// [`Scene::objects`]: crate::sim::Scene::objects

@@ -11,7 +11,7 @@ use rapier3d::prelude::*;
 
 use super::error::SimError;
 use super::scene::{Prepared, Scene, SimObject};
-use super::types::{JointKind, ObjectId, Physics};
+use super::types::{JointKind, Physics, SceneObjectId};
 
 /// Mass of the robot's hand, kilograms, and its rotational inertia, kg m^2.
 const HAND_MASS: Real = 0.05;
@@ -41,11 +41,11 @@ pub struct World<'s> {
     pipeline: PhysicsPipeline,
     pub(crate) locks: Vec<Option<ImpulseJointHandle>>,
     /// The force the robot applies this step: object index and world-frame force.
-    pub(crate) applied: Option<(ObjectId, Vector3<f64>)>,
+    pub(crate) applied: Option<(SceneObjectId, Vector3<f64>)>,
     /// Per object: the fixed joint that holds a jammed latch (binding friction).
     pub(crate) jams: Vec<Option<ImpulseJointHandle>>,
     /// The robot's hand while it grasps: object, hand body, grasp joint.
-    hand: Option<(ObjectId, RigidBodyHandle, ImpulseJointHandle)>,
+    hand: Option<(SceneObjectId, RigidBodyHandle, ImpulseJointHandle)>,
     /// Physics steps taken since the scene was built (settling included).
     pub steps: u64,
 }
@@ -193,7 +193,7 @@ impl World<'_> {
 
     /// Sets the force the robot applies to object `obj`'s grasp point from the next step
     /// on (world frame, newtons).
-    pub fn applied_force(&mut self, obj: ObjectId, force: Vector3<f64>) {
+    pub fn applied_force(&mut self, obj: SceneObjectId, force: Vector3<f64>) {
         self.applied = Some((obj, force));
     }
 
@@ -202,7 +202,7 @@ impl World<'_> {
         self.scene
     }
 
-    fn grasp_point_glam(&self, obj: ObjectId) -> Vector {
+    fn grasp_point_glam(&self, obj: SceneObjectId) -> Vector {
         let o = &self.scene.objects[obj];
         self.physics.bodies[o.body]
             .position()
@@ -210,12 +210,12 @@ impl World<'_> {
     }
 
     /// Where the robot grasps object `obj`, world frame.
-    pub fn grasp_point(&self, obj: ObjectId) -> Vector3<f64> {
+    pub fn grasp_point(&self, obj: SceneObjectId) -> Vector3<f64> {
         from_glam(self.grasp_point_glam(obj))
     }
 
     /// The rotation of object `obj`'s frame (its link) in the world.
-    pub fn object_rotation(&self, obj: ObjectId) -> UnitQuaternion<f64> {
+    pub fn object_rotation(&self, obj: SceneObjectId) -> UnitQuaternion<f64> {
         rotation_from_glam(
             self.physics.bodies[self.scene.objects[obj].body]
                 .position()
@@ -224,7 +224,7 @@ impl World<'_> {
     }
 
     /// The world position of object `obj`'s link origin.
-    pub fn object_position(&self, obj: ObjectId) -> Vector3<f64> {
+    pub fn object_position(&self, obj: SceneObjectId) -> Vector3<f64> {
         from_glam(
             self.physics.bodies[self.scene.objects[obj].body]
                 .position()
@@ -233,7 +233,7 @@ impl World<'_> {
     }
 
     /// The joint's world axis of object `obj`, if it has a moving joint.
-    pub(crate) fn joint_axis_world(&self, obj: ObjectId) -> Option<Vector3<f64>> {
+    pub(crate) fn joint_axis_world(&self, obj: SceneObjectId) -> Option<Vector3<f64>> {
         let o = &self.scene.objects[obj];
         let j = o.joint.as_ref()?;
         Some(from_glam(
@@ -242,7 +242,7 @@ impl World<'_> {
     }
 
     /// The position of object `obj`'s joint (radians or metres), if it has a joint.
-    pub fn joint_position(&self, obj: ObjectId) -> Option<f64> {
+    pub fn joint_position(&self, obj: SceneObjectId) -> Option<f64> {
         let o = &self.scene.objects[obj];
         let j = o.joint.as_ref()?;
         if j.kind == JointKind::Fixed {
@@ -254,7 +254,7 @@ impl World<'_> {
     }
 
     /// The travel `[lower, upper]` of object `obj`'s joint, if it is limited.
-    pub fn joint_limits(&self, obj: ObjectId) -> Option<[f64; 2]> {
+    pub fn joint_limits(&self, obj: SceneObjectId) -> Option<[f64; 2]> {
         self.scene.objects[obj]
             .joint
             .as_ref()
@@ -272,7 +272,7 @@ impl World<'_> {
 
     /// Moves object `obj`'s joint to `q` (kinematically, at rest), for setting up a
     /// configuration.
-    pub fn set_joint_position(&mut self, obj: ObjectId, q: f64) -> Result<(), SimError> {
+    pub fn set_joint_position(&mut self, obj: SceneObjectId, q: f64) -> Result<(), SimError> {
         let o = &self.scene.objects[obj];
         let no_joint = || SimError::NoJoint {
             object: o.name.clone(),
@@ -304,7 +304,7 @@ impl World<'_> {
     }
 
     /// Places free object `obj` at world position `at`, at rest.
-    pub fn set_position(&mut self, obj: ObjectId, at: Vector3<f64>) -> Result<(), SimError> {
+    pub fn set_position(&mut self, obj: SceneObjectId, at: Vector3<f64>) -> Result<(), SimError> {
         let o = &self.scene.objects[obj];
         if !o.free {
             return Err(SimError::NotFree {
@@ -321,7 +321,13 @@ impl World<'_> {
 
     /// Every collider of the scene with its world pose and the object it belongs to
     /// (`None` for the ground and for links that are no object), for drawing.
-    pub fn colliders(&self) -> Vec<(Option<ObjectId>, Pose, &dyn rapier3d::parry::shape::Shape)> {
+    pub fn colliders(
+        &self,
+    ) -> Vec<(
+        Option<SceneObjectId>,
+        Pose,
+        &dyn rapier3d::parry::shape::Shape,
+    )> {
         let mut out = Vec::new();
         for (h, co) in self.physics.colliders.iter() {
             if h == self.scene.ground {
@@ -330,7 +336,7 @@ impl World<'_> {
             let owner = co
                 .parent()
                 .and_then(|b| self.scene.objects.iter().position(|o| o.body == b))
-                .map(ObjectId);
+                .map(SceneObjectId);
             out.push((owner, *co.position(), co.shape()));
         }
         out

@@ -77,7 +77,7 @@ fn the_demo_models_unblocking_rule_predicts_what_the_simulator_does() {
 
     let d = directions(&model)[best].unwrap();
     let box_index =
-        capel::sim::ObjectId(scene.objects.iter().position(|o| o.name == "o4").unwrap());
+        capel::sim::SceneObjectId(scene.objects.iter().position(|o| o.name == "o4").unwrap());
     let freed = (0..EXECUTIONS)
         .filter(|&seed| {
             let mut world = scene.world(config).unwrap();
