@@ -16,17 +16,7 @@ const SHARED: &[&str] = &["domains", "urdf", "tests", "results", "scripts"];
 /// README.md and every Markdown file under `docs/src/` that holds a console block.
 fn documents(root: &Path) -> Vec<PathBuf> {
     let mut files = vec![root.join("README.md")];
-    let mut dirs = vec![root.join("docs/src")];
-    while let Some(dir) = dirs.pop() {
-        for entry in fs::read_dir(&dir).unwrap() {
-            let path = entry.unwrap().path();
-            if path.is_dir() {
-                dirs.push(path);
-            } else if path.extension().is_some_and(|e| e == "md") {
-                files.push(path);
-            }
-        }
-    }
+    files.extend(super::markdown_under(&root.join("docs/src")));
     files.retain(|f| {
         let text = fs::read_to_string(f).unwrap();
         text.lines()

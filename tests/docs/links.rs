@@ -20,22 +20,15 @@ fn documents(root: &Path) -> Vec<PathBuf> {
     .map(|f| root.join(f))
     .filter(|f| f.exists())
     .collect();
-    let mut dirs = vec![root.join("docs/src"), root.join("editors")];
-    while let Some(dir) = dirs.pop() {
-        for entry in fs::read_dir(&dir).unwrap() {
-            let path = entry.unwrap().path();
-            let name = path.file_name().unwrap().to_string_lossy().into_owned();
-            if path.is_dir() {
-                if name != "node_modules" {
-                    dirs.push(path);
-                }
-            } else if name.ends_with(".md")
-                && (path.starts_with(root.join("docs/src")) || name.starts_with("README"))
-            {
-                files.push(path);
-            }
-        }
-    }
+    files.extend(super::markdown_under(&root.join("docs/src")));
+    files.extend(
+        super::markdown_under(&root.join("editors"))
+            .into_iter()
+            .filter(|f| {
+                f.file_name()
+                    .is_some_and(|n| n.to_string_lossy().starts_with("README"))
+            }),
+    );
     files.sort();
     files
 }
