@@ -271,3 +271,33 @@ fn slugs_follow_mdbook() {
     assert_eq!(slug("Final models (`--final`)"), "final-models---final");
     assert_eq!(slug("The `capel lsp` server"), "the-capel-lsp-server");
 }
+
+/// The headings that help texts and diagnostics send readers to ("see the book, Coverage
+/// semantics"): renaming one breaks those pointers, so it must be done with them.
+const NAMED_HEADINGS: &[(&str, &str)] = &[
+    ("docs/src/formats.md", "file-formats"),
+    ("docs/src/formats.md", "scenario"),
+    ("docs/src/editing.md", "editing"),
+    ("docs/src/learning.md", "rule-learning"),
+    ("docs/src/learning.md", "references-through-relations"),
+    ("docs/src/learning.md", "explainexamples-budget"),
+    ("docs/src/learning.md", "coverage-semantics"),
+    ("docs/src/learning.md", "support-that-shows"),
+    ("docs/src/capel.md", "final-models"),
+    ("docs/src/planning.md", "planning-at-scale"),
+    ("docs/src/evaluation.md", "evaluation-protocol"),
+    ("docs/src/interop.md", "interop"),
+    ("docs/src/interop.md", "ppddl-export"),
+    ("docs/src/cli.md", "how-the-domain-is-found"),
+];
+
+#[test]
+fn headings_that_help_texts_name_exist() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let missing: Vec<String> = NAMED_HEADINGS
+        .iter()
+        .filter(|(file, anchor)| !anchors(&root.join(file)).contains(*anchor))
+        .map(|(file, anchor)| format!("{file}#{anchor}"))
+        .collect();
+    assert!(missing.is_empty(), "no such heading: {missing:?}");
+}
