@@ -14,8 +14,9 @@ use crate::logic::{ActionId, Binding, Example, Semantics, Symbols};
 use crate::syntax::ast::{Comments, Domain, Model, ModelHeader};
 use crate::syntax::{Diagnostics, Loc, Problem, Real, Span, Spanned};
 
+use super::evaluate::{DefaultPricing, EvalOptions, ModelScore, score_model};
 use super::learn::{AlphaSearch, LearnParams, learn_rule_set, learn_rule_sets_auto};
-use super::{DefaultPricing, EvalOptions, ModelScore, RuleSet, score_model};
+use super::rule_set::RuleSet;
 
 /// A diagnostic about a whole file.
 fn problem(code: &'static str, message: String, help: &str) -> Diagnostics {

@@ -306,7 +306,7 @@ impl RuleSet {
 mod tests {
     use super::*;
     use crate::logic::{GroundAtom, Lit, ObjId, PredId, State};
-    use crate::rules::Outcome;
+    use crate::rules::outcome::Outcome;
 
     const HANDLE: PredId = PredId(0);
     const OPEN: PredId = PredId(1);
