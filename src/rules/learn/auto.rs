@@ -12,12 +12,16 @@ use rand::seq::SliceRandom;
 use rand_chacha::ChaCha8Rng;
 
 use crate::logic::{ActionId, Example, Symbols};
-use crate::rules::{DefaultCost, DefaultRule};
+use crate::rules::rule_set::{DefaultRule, RuleSet};
+use crate::rules::score::{DefaultCost, Score};
 
 use super::bits::Bits;
-use super::search::Cand;
-use super::workspace::{Workspace, positive};
-use super::{LearnParams, LearnReport, learn_in, search, workspace_for};
+use super::explain::Explanations;
+use super::outcomes::Fits;
+use super::params::{LearnParams, LearnReport};
+use super::search;
+use super::types::{Cand, positive};
+use super::workspace::Workspace;
 
 /// The coarse grid, whether to refine around its best value, and the number of folds.
 #[derive(Clone, Debug, PartialEq)]
@@ -76,11 +80,11 @@ pub fn learn_rule_set_auto(
 ) -> AutoReport {
     let mut shared = learn_rule_sets_auto(examples, weights, &[action], symbols, params, search);
     let report = shared.reports.pop().unwrap_or_else(|| LearnReport {
-        rule_set: crate::rules::RuleSet {
+        rule_set: RuleSet {
             semantics: params.semantics,
-            ..crate::rules::RuleSet::new(action)
+            ..RuleSet::new(action)
         },
-        score: crate::rules::Score::new(0.0, 0, params.alpha),
+        score: Score::new(0.0, 0, params.alpha),
         trace: Vec::new(),
         initial_score: 0.0,
     });
@@ -189,12 +193,22 @@ pub fn best_of(curve: &[(f64, DefaultCost, f64)]) -> Option<(f64, DefaultCost, f
 /// One action's examples dealt into folds, with the workspace every run shares: the
 /// held-out likelihood of any alpha, then the rule set learned from all examples.
 pub struct AlphaSelection<'a> {
-    ws: Workspace<'a>,
+    fits: Fits<'a>,
+    explained: Explanations,
     w_all: Vec<f64>,
     action: ActionId,
     params: LearnParams,
-    /// Per fold: the training examples, their weights, the held-out examples.
-    folds: Vec<(Bits, Vec<f64>, Vec<usize>)>,
+    folds: Vec<Fold>,
+}
+
+/// One fold of the cross-validation.
+struct Fold {
+    /// The training examples.
+    active: Bits,
+    /// Their weights (0 for the held-out ones).
+    weights: Vec<f64>,
+    /// The held-out examples.
+    held: Vec<usize>,
 }
 
 impl<'a> AlphaSelection<'a> {
@@ -208,13 +222,14 @@ impl<'a> AlphaSelection<'a> {
         params: &LearnParams,
         folds: usize,
     ) -> Self {
-        let ws = workspace_for(examples, weights, action, symbols, params);
+        let ws = Workspace::of_action(examples, weights, action, symbols, params.score_params());
         let n = ws.n();
         let w_all = ws.w.clone();
         let mut order: Vec<usize> = (0..n).filter(|&i| w_all[i] > 0.0).collect();
         let k = folds.min(order.len());
         let mut sel = AlphaSelection {
-            ws,
+            explained: Explanations::new(n),
+            fits: Fits::new(ws),
             w_all,
             action,
             params: *params,
@@ -240,7 +255,11 @@ impl<'a> AlphaSelection<'a> {
                     active.clear(i);
                 }
             }
-            sel.folds.push((active, w, held));
+            sel.folds.push(Fold {
+                active,
+                weights: w,
+                held,
+            });
         }
         sel
     }
@@ -253,22 +272,22 @@ impl<'a> AlphaSelection<'a> {
     /// The held-out log-likelihood of `alpha` with the default rule's examples priced
     /// by `cost`, summed over the folds.
     pub fn held_out(&mut self, alpha: f64, cost: DefaultCost) -> f64 {
-        let n = self.ws.n();
-        self.ws.params.default_cost = cost;
+        let n = self.fits.ws.n();
+        self.fits.ws.params.default_cost = cost;
         let mut total = 0.0;
-        for f in 0..self.folds.len() {
-            let (active, w, _) = &self.folds[f];
-            self.ws.restart(active.clone(), w.clone(), alpha);
-            let p = &self.params;
-            let found = search::run(&mut self.ws, p);
+        for fold in &self.folds {
+            self.fits
+                .ws
+                .restart(fold.active.clone(), fold.weights.clone(), alpha);
+            let found = search::run(&mut self.fits, &mut self.explained, &self.params);
             let mut covered = Bits::zeros(n);
             for c in &found.rules {
                 covered.or_with(&c.cov);
             }
-            let (default, _) = self.ws.default_fit(&covered);
-            let held = &self.folds[f].2;
+            let (default, _) = self.fits.ws.default_fit(&covered);
+            let held = &fold.held;
             total += held_out_ll(
-                &mut self.ws,
+                &mut self.fits.ws,
                 &found.rules,
                 default,
                 held,
@@ -281,9 +300,16 @@ impl<'a> AlphaSelection<'a> {
 
     /// The rule set learned from all examples with `alpha` and `cost`.
     pub fn learn(mut self, alpha: f64, cost: DefaultCost) -> LearnReport {
-        self.ws.params.default_cost = cost;
-        self.ws.restart(positive(&self.w_all), self.w_all, alpha);
-        learn_in(&mut self.ws, self.action, &self.params)
+        self.fits.ws.params.default_cost = cost;
+        self.fits
+            .ws
+            .restart(positive(&self.w_all), self.w_all, alpha);
+        search::learn(
+            &mut self.fits,
+            &mut self.explained,
+            self.action,
+            &self.params,
+        )
     }
 }
 

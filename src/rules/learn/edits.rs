@@ -33,7 +33,7 @@ use crate::rules::outcome::Outcome;
 use crate::rules::rule::Rule;
 use crate::rules::rule_set::{Coverage, DefaultRule, RuleSet};
 
-use super::outcomes::lifted_change;
+use super::types::lifted_change;
 
 /// Experiences and their coverage groups ([`coverage_groups`]).
 #[derive(Clone, Copy)]

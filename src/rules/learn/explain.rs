@@ -1,16 +1,82 @@
 //! ExplainExamples (Pasula et al. 2007, Sec. 5.2): a rule built from one example (its
 //! action arguments, deictic references to the other objects that changed, and every
 //! literal over those variables as context), then trimmed greedily in the context of
-//! the rules learned so far.
+//! the rules learned so far. [`Explanations`] remembers every example's most specific
+//! rule for the search.
 
 use std::rc::Rc;
 
-use crate::logic::{Example, Lit, ObjId, resolve_reference};
+use crate::logic::{Example, Lit, ObjId, PredId, resolve_reference};
 
+use super::base::{Added, Base};
 use super::bits::Bits;
-use super::outcomes::Fit;
-use super::search::{Base, Cand, RuleKey, drop_ref};
-use super::workspace::{Workspace, tuples};
+use super::outcomes::Fits;
+use super::types::{Cand, Fit, FxMap, RuleKey, lifted_change, tuples};
+use super::workspace::Workspace;
+
+/// Which most specific rule an example explains by, and how it changes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct ExplainId {
+    /// The number of the example's most specific rule (examples with the same rule
+    /// share it).
+    pub rule: usize,
+    /// The number of its change lifted onto that rule's variables (examples that change
+    /// alike in terms of their most specific rules' variables share it).
+    pub change: usize,
+}
+
+/// The most specific rule ExplainExamples builds from each example of a workspace,
+/// computed on demand and kept for every search on it.
+pub(crate) struct Explanations {
+    ids: Vec<Option<ExplainId>>,
+    change_index: FxMap<Option<Vec<Lit>>, usize>,
+    rules: Vec<RuleKey>,
+    rule_index: FxMap<RuleKey, usize>,
+}
+
+impl Explanations {
+    /// Nothing computed yet, for a workspace of `n` examples.
+    pub fn new(n: usize) -> Self {
+        Explanations {
+            ids: vec![None; n],
+            change_index: FxMap::default(),
+            rules: Vec::new(),
+            rule_index: FxMap::default(),
+        }
+    }
+
+    /// The numbers of example `i`'s most specific rule (with at most `max_refs`
+    /// references) and lifted change.
+    pub fn id(&mut self, ws: &Workspace<'_>, i: usize, max_refs: usize) -> ExplainId {
+        if let Some(id) = self.ids[i] {
+            return id;
+        }
+        let (key, sub) = most_specific(ws.exs[i], &ws.preds, max_refs);
+        let next = self.rules.len();
+        let rule = *self.rule_index.entry(key.clone()).or_insert(next);
+        if rule == next {
+            self.rules.push(key);
+        }
+        let next = self.change_index.len();
+        let change = *self
+            .change_index
+            .entry(lifted_change(ws.exs[i], &sub))
+            .or_insert(next);
+        let id = ExplainId { rule, change };
+        self.ids[i] = Some(id);
+        id
+    }
+
+    /// Most specific rule number `rule`.
+    pub fn rule(&self, rule: usize) -> &RuleKey {
+        &self.rules[rule]
+    }
+
+    /// The number of distinct most specific rules so far.
+    pub fn rule_count(&self) -> usize {
+        self.rules.len()
+    }
+}
 
 /// References and context of the most specific rule that covers `ex`, and the objects
 /// its variables name in `ex` (arguments, then references). References go
@@ -23,7 +89,7 @@ use super::workspace::{Workspace, tuples};
 /// literals go to the context, where the search can test them.
 pub(crate) fn most_specific(
     ex: &Example,
-    preds: &[(crate::logic::PredId, usize)],
+    preds: &[(PredId, usize)],
     max_refs: usize,
 ) -> (RuleKey, Vec<ObjId>) {
     let mut sub: Vec<ObjId> = ex.args.clone();
@@ -103,7 +169,7 @@ pub(crate) fn most_specific(
 /// hold in `ex`'s before-state, and the negations of those that do not.
 fn literals_of(
     ex: &Example,
-    preds: &[(crate::logic::PredId, usize)],
+    preds: &[(PredId, usize)],
     sub: &[ObjId],
     o: ObjId,
 ) -> (Vec<Lit>, Vec<Lit>) {
@@ -133,7 +199,7 @@ fn literals_of(
 /// its negative ones, until it picks out `o` alone. `None` when even all of them do not.
 fn relational_restriction(
     ex: &Example,
-    preds: &[(crate::logic::PredId, usize)],
+    preds: &[(PredId, usize)],
     sub: &mut Vec<ObjId>,
     o: ObjId,
 ) -> Option<Vec<Lit>> {
@@ -199,8 +265,38 @@ pub(crate) fn without_refs(
     Some(out)
 }
 
-/// A context drop: its score, tie key, position, coverage and fit.
-type ContextDrop = (f64, (bool, Lit), usize, Bits, Rc<Fit>);
+/// The references and context without reference `r`: literals that mention its
+/// variable go, later variables shift down. `None` when a later restriction empties.
+pub(crate) fn drop_ref(
+    arity: usize,
+    refs: &[Vec<Lit>],
+    context: &[Lit],
+    r: usize,
+) -> Option<(Vec<Vec<Lit>>, Vec<Lit>)> {
+    let var = (arity + r) as u8;
+    let shift = |l: Lit| l.map_vars(|v| if v > var { v - 1 } else { v });
+    let keep = |lits: &[Lit]| -> Vec<Lit> {
+        let mut out: Vec<Lit> = lits
+            .iter()
+            .filter(|l| !l.mentions_var(var))
+            .map(|&l| shift(l))
+            .collect();
+        out.sort_unstable();
+        out
+    };
+    let mut new_refs = Vec::with_capacity(refs.len() - 1);
+    for (i, restriction) in refs.iter().enumerate() {
+        if i == r {
+            continue;
+        }
+        let kept = keep(restriction);
+        if kept.is_empty() {
+            return None;
+        }
+        new_refs.push(kept);
+    }
+    Some((new_refs, keep(context)))
+}
 
 /// The score of the current rule set with `c` integrated: `c` replaces every rule it
 /// overlaps, the default rule takes what no rule covers.
@@ -208,133 +304,218 @@ fn in_context(c: &Cand, base: &Base) -> f64 {
     base.score_with(&[], &[c])
 }
 
+/// How good a drop is: the score after it, and the tie key of the literal dropped
+/// (negative literals first, then literal order).
+#[derive(Clone, Copy)]
+struct Rank {
+    score: f64,
+    key: (bool, Lit),
+}
+
+impl Rank {
+    fn new(score: f64, lit: Lit) -> Self {
+        Rank {
+            score,
+            key: (lit.positive(), lit),
+        }
+    }
+
+    /// Whether this drop raises `score` and beats `best`.
+    fn beats(&self, score: f64, best: Option<Rank>) -> bool {
+        let s = self.score;
+        s > score + 1e-12
+            && best.is_none_or(|b| s > b.score + 1e-12 || (s > b.score - 1e-12 && self.key < b.key))
+    }
+}
+
+/// A trimmed candidate and its rank.
+struct Trimmed {
+    rank: Rank,
+    cand: Cand,
+}
+
 /// Drops context literals, then restriction literals, one at a time while the score of
 /// the current rule set `base` with the rule integrated improves (best drop first;
 /// ties drop negative literals first). Pasula et al. trim against the default rule
 /// alone; trimming in context keeps a new rule from swallowing rules already learned.
 pub(crate) fn trim(
-    ws: &mut Workspace<'_>,
+    fits: &mut Fits<'_>,
     refs: Vec<Vec<Lit>>,
     context: Vec<Lit>,
     base: &Base,
 ) -> Option<Cand> {
-    let mut cur = Cand::build(ws, refs, context)?;
+    let mut cur = fits.cand(refs, context)?;
     let mut score = in_context(&cur, base);
-    // Scratch bit sets, reused by every round (the context only shrinks).
-    let mut suffix: Vec<Bits> = Vec::new();
-    let mut prefix = Bits::zeros(ws.n());
-    let mut cov = Bits::zeros(ws.n());
-    // The context literals' bits, kept in step with `cur.context` while the table stays.
-    let mut bits: Vec<Rc<Bits>> = Vec::new();
-    let mut bits_of = usize::MAX;
+    let mut scratch = DropScratch::new(fits.ws.n());
     loop {
-        let mut best: Option<(f64, (bool, Lit), Cand)> = None;
-        // Context drops: coverage without literal j via prefix and suffix intersections.
-        let t = cur.t;
-        if bits_of != t {
-            bits = cur.context.iter().map(|&l| ws.lit_bits(t, l)).collect();
-            bits_of = t;
-        }
-        let n = cur.context.len();
-        let valid = ws.valid_active(t);
-        suffix.truncate(n + 1);
-        suffix.resize(n + 1, Bits::zeros(ws.n()));
-        suffix[n].assign(&valid);
-        for j in (0..n).rev() {
-            let (lo, hi) = suffix.split_at_mut(j + 1);
-            lo[j].assign_and(&hi[0], &bits[j]);
-        }
-        // The best drop so far: score, tie key, position, coverage and fit; the
-        // candidate is built only for the one taken.
-        let mut best_drop: Option<ContextDrop> = None;
-        let ref_lits: usize = cur.refs.iter().map(Vec::len).sum();
-        // A drop that leaves the coverage as it is keeps the fit: one price for all.
-        let same = {
-            let fit = ws.fit(t, &cur.cov);
-            let lits = n.saturating_sub(1) + ref_lits + fit.literal_count();
-            (base.score_with_parts(&[], &[(&cur.cov, &fit, lits)]), fit)
+        let best = match best_context_drop(fits, &cur, score, base, &mut scratch) {
+            Some(best) => Some(best),
+            None => best_restriction_drop(fits, &cur, score, base),
         };
-        prefix.assign(&valid);
-        for j in 0..n {
-            cov.assign_and(&prefix, &suffix[j + 1]);
-            let lit = cur.context[j];
-            let (s, fit) = if cov == cur.cov {
-                (same.0, same.1.clone())
-            } else {
-                let fit = ws.fit(t, &cov);
-                let lits = n - 1 + ref_lits + fit.literal_count();
-                (base.score_with_parts(&[], &[(&cov, &fit, lits)]), fit)
-            };
-            let key = (lit.positive(), lit);
-            if s > score + 1e-12
-                && best_drop
-                    .as_ref()
-                    .is_none_or(|b| s > b.0 + 1e-12 || (s > b.0 - 1e-12 && key < b.1))
-            {
-                best_drop = Some((s, key, j, cov.clone(), fit));
-            }
-            prefix.and_with(&bits[j]);
-        }
-        if let Some((s, key, j, cov, fit)) = best_drop {
-            let mut context = cur.context.clone();
-            context.remove(j);
-            bits.remove(j);
-            let cand = Cand {
-                t,
-                refs: cur.refs.clone(),
-                context,
-                cov,
-                fit,
-            };
-            best = Some((s, key, cand));
-        }
-        if best.is_none() {
-            for r in 0..cur.refs.len() {
-                for j in 0..cur.refs[r].len() {
-                    if cur.refs[r].len() == 1 {
-                        continue;
-                    }
-                    let lit = cur.refs[r][j];
-                    let mut refs = cur.refs.clone();
-                    refs[r].remove(j);
-                    let t = ws.table_of(&refs);
-                    let cov = ws.coverage(t, &cur.context);
-                    // A reference with fewer restriction literals that is still unique
-                    // names the same object, so on the same coverage the substitutions,
-                    // and with them the fit, are the ones of `cur`.
-                    let cand = if cov == cur.cov {
-                        Cand {
-                            t,
-                            refs,
-                            context: cur.context.clone(),
-                            cov,
-                            fit: cur.fit.clone(),
-                        }
-                    } else {
-                        let Some(cand) = Cand::with_cov(ws, t, refs, cur.context.clone(), cov)
-                        else {
-                            continue;
-                        };
-                        cand
-                    };
-                    let s = in_context(&cand, base);
-                    let key = (lit.positive(), lit);
-                    if s > score + 1e-12
-                        && best
-                            .as_ref()
-                            .is_none_or(|b| s > b.0 + 1e-12 || (s > b.0 - 1e-12 && key < b.1))
-                    {
-                        best = Some((s, key, cand));
-                    }
-                }
-            }
-        }
         match best {
-            Some((s, _, cand)) => {
-                cur = cand;
-                score = s;
+            Some(b) => {
+                cur = b.cand;
+                score = b.rank.score;
             }
             None => return Some(cur),
         }
     }
+}
+
+/// The scratch of context drops, reused by every round of one trim (the context only
+/// shrinks).
+struct DropScratch {
+    suffix: Vec<Bits>,
+    prefix: Bits,
+    cov: Bits,
+    /// The context literals' bits, kept in step with the context while the table
+    /// (`bits_of`) stays.
+    bits: Vec<Rc<Bits>>,
+    bits_of: usize,
+}
+
+impl DropScratch {
+    fn new(n: usize) -> Self {
+        DropScratch {
+            suffix: Vec::new(),
+            prefix: Bits::zeros(n),
+            cov: Bits::zeros(n),
+            bits: Vec::new(),
+            bits_of: usize::MAX,
+        }
+    }
+}
+
+/// The best context drop so far: its rank, position, coverage and fit; the candidate
+/// is built only for the one taken.
+struct ContextDrop {
+    rank: Rank,
+    at: usize,
+    cov: Bits,
+    fit: Rc<Fit>,
+}
+
+/// The best context literal of `cur` to drop, if one raises `score`: the coverage
+/// without literal `j` via prefix and suffix intersections.
+fn best_context_drop(
+    fits: &mut Fits<'_>,
+    cur: &Cand,
+    score: f64,
+    base: &Base,
+    scratch: &mut DropScratch,
+) -> Option<Trimmed> {
+    let t = cur.t;
+    let DropScratch {
+        suffix,
+        prefix,
+        cov,
+        bits,
+        bits_of,
+    } = scratch;
+    if *bits_of != t {
+        *bits = cur
+            .context
+            .iter()
+            .map(|&l| fits.ws.lit_bits(t, l))
+            .collect();
+        *bits_of = t;
+    }
+    let n = cur.context.len();
+    let valid = fits.ws.valid_active(t);
+    suffix.truncate(n + 1);
+    suffix.resize(n + 1, Bits::zeros(fits.ws.n()));
+    suffix[n].assign(&valid);
+    for j in (0..n).rev() {
+        let (lo, hi) = suffix.split_at_mut(j + 1);
+        lo[j].assign_and(&hi[0], &bits[j]);
+    }
+    let mut best_drop: Option<ContextDrop> = None;
+    let ref_lits: usize = cur.refs.iter().map(Vec::len).sum();
+    let price = |cov: &Bits, fit: &Fit| {
+        let lits = n.saturating_sub(1) + ref_lits + fit.literal_count();
+        base.score_with_parts(&[], &[Added { cov, fit, lits }])
+    };
+    // A drop that leaves the coverage as it is keeps the fit: one price for all.
+    let same_fit = fits.fit(t, &cur.cov);
+    let same = price(&cur.cov, &same_fit);
+    prefix.assign(&valid);
+    for j in 0..n {
+        cov.assign_and(prefix, &suffix[j + 1]);
+        let (s, fit) = if *cov == cur.cov {
+            (same, same_fit.clone())
+        } else {
+            let fit = fits.fit(t, cov);
+            (price(cov, &fit), fit)
+        };
+        let rank = Rank::new(s, cur.context[j]);
+        if rank.beats(score, best_drop.as_ref().map(|b| b.rank)) {
+            best_drop = Some(ContextDrop {
+                rank,
+                at: j,
+                cov: cov.clone(),
+                fit,
+            });
+        }
+        prefix.and_with(&bits[j]);
+    }
+    let drop = best_drop?;
+    let mut context = cur.context.clone();
+    context.remove(drop.at);
+    bits.remove(drop.at);
+    let cand = Cand {
+        t,
+        refs: cur.refs.clone(),
+        context,
+        cov: drop.cov,
+        fit: drop.fit,
+    };
+    Some(Trimmed {
+        rank: drop.rank,
+        cand,
+    })
+}
+
+/// The best restriction literal of `cur` to drop (a reference keeps at least one), if
+/// one raises `score`.
+fn best_restriction_drop(
+    fits: &mut Fits<'_>,
+    cur: &Cand,
+    score: f64,
+    base: &Base,
+) -> Option<Trimmed> {
+    let mut best: Option<Trimmed> = None;
+    for r in 0..cur.refs.len() {
+        for j in 0..cur.refs[r].len() {
+            if cur.refs[r].len() == 1 {
+                continue;
+            }
+            let lit = cur.refs[r][j];
+            let mut refs = cur.refs.clone();
+            refs[r].remove(j);
+            let t = fits.ws.table_of(&refs);
+            let cov = fits.ws.coverage(t, &cur.context);
+            // A reference with fewer restriction literals that is still unique names the
+            // same object, so on the same coverage the substitutions, and with them the
+            // fit, are the ones of `cur`.
+            let cand = if cov == cur.cov {
+                Cand {
+                    t,
+                    refs,
+                    context: cur.context.clone(),
+                    cov,
+                    fit: cur.fit.clone(),
+                }
+            } else {
+                let Some(cand) = fits.cand_with_cov(t, refs, cur.context.clone(), cov) else {
+                    continue;
+                };
+                cand
+            };
+            let rank = Rank::new(in_context(&cand, base), lit);
+            if rank.beats(score, best.as_ref().map(|b| b.rank)) {
+                best = Some(Trimmed { rank, cand });
+            }
+        }
+    }
+    best
 }

@@ -1,53 +1,22 @@
 //! The learner's evaluation engine for one action's weighted examples: binding tables
 //! per list of deictic references, literal truth as bit sets over the examples, and
-//! outcome fits cached by coverage. Scoring a candidate rule is then mostly bit-set ANDs.
+//! the examples' changes lifted onto each table. Scoring a candidate rule's coverage is
+//! then mostly bit-set ANDs; outcome fits are cached a layer up ([`super::outcomes`]).
 
 use std::cell::RefCell;
-use std::collections::HashMap;
-use std::hash::{BuildHasherDefault, Hasher};
 use std::rc::Rc;
 
-use crate::logic::{Example, Lit, ObjId, PredId, resolve_reference};
-use crate::rules::DefaultRule;
+use crate::logic::{ActionId, Example, Lit, ObjId, PredId, Symbols, resolve_reference};
+use crate::rules::rule_set::DefaultRule;
 use crate::rules::score::ScoreParams;
 
 use super::bits::Bits;
-use super::explain::most_specific;
-use super::outcomes::{Fit, MixtureMemo, induce, lifted_change};
-use super::search::RuleKey;
-
-/// The Fx hash (rustc's): the caches are keyed by integers and bit sets built here, so
-/// SipHash's flooding resistance buys nothing and costs a tenth of the run time.
-#[derive(Default)]
-pub(crate) struct FxHasher(u64);
-
-impl Hasher for FxHasher {
-    fn write(&mut self, bytes: &[u8]) {
-        for chunk in bytes.chunks(8) {
-            let mut word = [0u8; 8];
-            word[..chunk.len()].copy_from_slice(chunk);
-            self.write_u64(u64::from_le_bytes(word));
-        }
-    }
-
-    fn write_u64(&mut self, x: u64) {
-        self.0 = (self.0.rotate_left(5) ^ x).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
-    }
-
-    fn write_usize(&mut self, x: usize) {
-        self.write_u64(x as u64);
-    }
-
-    fn finish(&self) -> u64 {
-        self.0
-    }
-}
-
-pub(crate) type FxMap<K, V> = HashMap<K, V, BuildHasherDefault<FxHasher>>;
+use super::types::{FxMap, lifted_change, positive, tuples};
 
 /// The substitutions of one list of deictic references in every example, computed on
 /// demand: a rule tried with one more reference only needs the examples it covers.
 pub(crate) struct Table {
+    /// The number of variables: the action's arguments and one per reference.
     pub nvars: usize,
     subs: Vec<ObjId>,
     /// Examples where every reference picks out exactly one object (among `computed`).
@@ -58,6 +27,7 @@ pub(crate) struct Table {
 }
 
 impl Table {
+    /// The objects the variables name in example `i` (meaningful where `valid`).
     #[inline]
     pub fn sub(&self, i: usize) -> &[ObjId] {
         &self.subs[i * self.nvars..(i + 1) * self.nvars]
@@ -69,7 +39,9 @@ impl Table {
 /// (`known`).
 pub(crate) struct AfterBits {
     known: Bits,
+    /// The literal holds after the action as it says.
     pub ok: Bits,
+    /// The literal's atom changed.
     pub changed: Bits,
 }
 
@@ -85,30 +57,26 @@ struct Lifted {
 const UNKNOWN: u32 = u32::MAX;
 const UNLIFTABLE: u32 = u32::MAX - 1;
 
+/// One action's examples with their weights, binding tables and literal bits.
 pub(crate) struct Workspace<'a> {
+    /// The examples.
     pub exs: Vec<&'a Example>,
+    /// Their weights (0 for an example held out).
     pub w: Vec<f64>,
+    /// The action's arity.
     pub arity: usize,
+    /// The domain's predicates with their arities.
     pub preds: Vec<(PredId, usize)>,
+    /// The score the search maximises.
     pub params: ScoreParams,
+    /// The examples without a change.
     pub void: Bits,
     /// The examples rules are learned from (all but a held-out fold); binding tables
     /// and literal bits span every example, coverages only these.
     active: Bits,
-    /// Per example, the number of the most specific rule ExplainExamples builds from
-    /// it in `explain_rules` (examples with the same rule share it), and the number of
-    /// its change lifted onto that rule's variables.
-    explain_ids: Vec<Option<(usize, usize)>>,
-    change_index: FxMap<Option<Vec<Lit>>, usize>,
-    pub explain_rules: Vec<RuleKey>,
-    explain_index: FxMap<RuleKey, usize>,
     tables: Vec<Table>,
     table_index: FxMap<Vec<Vec<Lit>>, usize>,
     lit_bits: FxMap<(usize, Lit), Rc<Bits>>,
-    /// Fits by table and coverage; a coverage's examples and weights are the same in
-    /// every fold.
-    fits: Vec<FxMap<Bits, Vec<Rc<Fit>>>>,
-    memo: MixtureMemo,
     universes: FxMap<usize, Rc<Vec<Lit>>>,
     /// By table and literal (outcome induction asks through a shared borrow).
     after: RefCell<FxMap<(usize, Lit), AfterBits>>,
@@ -116,6 +84,29 @@ pub(crate) struct Workspace<'a> {
 }
 
 impl<'a> Workspace<'a> {
+    /// The workspace of `action`'s examples among `examples` (those of its arity), with
+    /// their `weights` (missing ones 1, negative ones 0).
+    pub fn of_action(
+        examples: &[&'a Example],
+        weights: &[f64],
+        action: ActionId,
+        symbols: &Symbols,
+        params: ScoreParams,
+    ) -> Self {
+        let mut exs = Vec::new();
+        let mut w = Vec::new();
+        let arity = symbols.action_arity(action);
+        for (i, ex) in examples.iter().enumerate() {
+            if ex.action == action && ex.args.len() == arity {
+                exs.push(*ex);
+                w.push(weights.get(i).copied().unwrap_or(1.0).max(0.0));
+            }
+        }
+        let preds: Vec<_> = symbols.predicates().collect();
+        Workspace::new(exs, w, arity, preds, params)
+    }
+
+    /// The workspace of `exs` with weights `w`, all active.
     pub fn new(
         exs: Vec<&'a Example>,
         w: Vec<f64>,
@@ -132,10 +123,6 @@ impl<'a> Workspace<'a> {
         }
         let active = positive(&w);
         Workspace {
-            explain_ids: vec![None; n],
-            change_index: FxMap::default(),
-            explain_rules: Vec::new(),
-            explain_index: FxMap::default(),
             active,
             exs,
             w,
@@ -146,45 +133,23 @@ impl<'a> Workspace<'a> {
             tables: Vec::new(),
             table_index: FxMap::default(),
             lit_bits: FxMap::default(),
-            fits: Vec::new(),
-            memo: MixtureMemo::default(),
             universes: FxMap::default(),
             after: RefCell::new(FxMap::default()),
             lifted: RefCell::new(Lifted::default()),
         }
     }
 
-    /// The number in `explain_rules` of example `i`'s most specific rule, and the
-    /// number of `i`'s lifted change (examples that change alike in terms of their most
-    /// specific rules' variables share it).
-    pub fn explain_id(&mut self, i: usize, max_refs: usize) -> (usize, usize) {
-        if let Some(ids) = self.explain_ids[i] {
-            return ids;
-        }
-        let (key, sub) = most_specific(self.exs[i], &self.preds, max_refs);
-        let next = self.explain_rules.len();
-        let id = *self.explain_index.entry(key.clone()).or_insert(next);
-        if id == next {
-            self.explain_rules.push(key);
-        }
-        let next = self.change_index.len();
-        let change = *self
-            .change_index
-            .entry(lifted_change(self.exs[i], &sub))
-            .or_insert(next);
-        self.explain_ids[i] = Some((id, change));
-        (id, change)
-    }
-
+    /// The number of examples.
     pub fn n(&self) -> usize {
         self.exs.len()
     }
 
     /// Learn from the examples in `active` with weights `w` and penalty `alpha` next.
-    /// Binding tables and literal bits are kept; outcome fits too, which is right when
-    /// every example either keeps its weight or is inactive in every run that may read
-    /// them (a coverage then always means the same weighted rows), as in
-    /// cross-validation, where a held-out example has weight 0 only while inactive.
+    /// Binding tables and literal bits are kept; so are the outcome fits cached on top
+    /// ([`super::outcomes::Fits`]), which is right when every example either keeps its
+    /// weight or is inactive in every run that may read them (a coverage then always
+    /// means the same weighted rows), as in cross-validation, where a held-out example
+    /// has weight 0 only while inactive.
     pub fn restart(&mut self, active: Bits, w: Vec<f64>, alpha: f64) {
         self.active = active;
         self.w = w;
@@ -210,6 +175,7 @@ impl<'a> Workspace<'a> {
         cov
     }
 
+    /// Binding table `t`.
     pub fn table(&self, t: usize) -> &Table {
         &self.tables[t]
     }
@@ -255,7 +221,6 @@ impl<'a> Workspace<'a> {
         };
         let t = self.tables.len();
         self.tables.push(table);
-        self.fits.push(FxMap::default());
         self.table_index.insert(refs.to_vec(), t);
         t
     }
@@ -366,28 +331,6 @@ impl<'a> Workspace<'a> {
             }
         }
         cov
-    }
-
-    /// The outcomes induced for (and fitted to) the examples in `cov`. A fit is reused
-    /// for every alpha in its [`Fit::alpha_range`].
-    pub fn fit(&mut self, t: usize, cov: &Bits) -> Rc<Fit> {
-        let alpha = self.params.alpha;
-        if let Some(fs) = self.fits[t].get(cov)
-            && let Some(f) = fs
-                .iter()
-                .find(|f| f.alpha_range.0 <= alpha && alpha <= f.alpha_range.1)
-        {
-            return f.clone();
-        }
-        self.ensure(t, cov);
-        let mut memo = std::mem::take(&mut self.memo);
-        let fit = Rc::new(induce(self, t, cov, &mut memo));
-        self.memo = memo;
-        self.fits[t]
-            .entry(cov.clone())
-            .or_default()
-            .push(fit.clone());
-        fit
     }
 
     /// The default rule fitted to the examples outside `covered`, and its log-likelihood.
@@ -505,35 +448,4 @@ impl<'a> Workspace<'a> {
         self.universes.insert(nvars, rc.clone());
         rc
     }
-}
-
-/// The examples with positive weight: the only ones rules are learned from (a weight-0
-/// example takes no part in coverage and overlap either).
-pub(crate) fn positive(w: &[f64]) -> Bits {
-    let mut b = Bits::zeros(w.len());
-    for (i, &x) in w.iter().enumerate() {
-        if x > 0.0 {
-            b.set(i);
-        }
-    }
-    b
-}
-
-/// All `arity`-tuples of distinct variables below `nvars`.
-pub(crate) fn tuples(nvars: usize, arity: usize) -> Vec<Vec<u8>> {
-    let mut out = vec![Vec::new()];
-    for _ in 0..arity {
-        let mut next = Vec::new();
-        for t in &out {
-            for v in 0..nvars as u8 {
-                if !t.contains(&v) {
-                    let mut t2 = t.clone();
-                    t2.push(v);
-                    next.push(t2);
-                }
-            }
-        }
-        out = next;
-    }
-    out
 }

@@ -1,0 +1,157 @@
+//! The learner's shared vocabulary, below every other step: a rule's key, its fitted
+//! outcomes ([`Fit`]), a candidate rule ([`Cand`]), the hash map of the caches, and the
+//! lifting of an example's change and of variable tuples.
+
+use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
+use std::rc::Rc;
+
+use crate::logic::{ActionId, Example, Lit, ObjId};
+use crate::rules::outcome::Outcome;
+use crate::rules::rule::Rule;
+
+use super::bits::Bits;
+
+/// The Fx hash (rustc's): the caches are keyed by integers and bit sets built here, so
+/// SipHash's flooding resistance buys nothing and costs a tenth of the run time.
+#[derive(Default)]
+pub(crate) struct FxHasher(u64);
+
+impl Hasher for FxHasher {
+    fn write(&mut self, bytes: &[u8]) {
+        for chunk in bytes.chunks(8) {
+            let mut word = [0u8; 8];
+            word[..chunk.len()].copy_from_slice(chunk);
+            self.write_u64(u64::from_le_bytes(word));
+        }
+    }
+
+    fn write_u64(&mut self, x: u64) {
+        self.0 = (self.0.rotate_left(5) ^ x).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+
+    fn write_usize(&mut self, x: usize) {
+        self.write_u64(x as u64);
+    }
+
+    fn finish(&self) -> u64 {
+        self.0
+    }
+}
+
+/// A hash map with the [`FxHasher`].
+pub(crate) type FxMap<K, V> = HashMap<K, V, BuildHasherDefault<FxHasher>>;
+
+/// A rule's deictic restrictions and context.
+pub(crate) type RuleKey = (Vec<Vec<Lit>>, Vec<Lit>);
+
+/// The outcomes of one candidate rule, fitted to the examples it covers.
+#[derive(Clone, Debug)]
+pub(crate) struct Fit {
+    /// The outcomes with positive probability, sorted by their changes.
+    pub outcomes: Vec<Outcome>,
+    /// The noise probability.
+    pub noise: f64,
+    /// The weighted log-likelihood of the covered examples.
+    pub ll: f64,
+    /// Weight of the covered examples without a change.
+    pub void: f64,
+    /// Weight of the covered examples with a change.
+    pub changed: f64,
+    /// The penalties `alpha` for which outcome induction returns this same fit.
+    pub alpha_range: (f64, f64),
+}
+
+impl Fit {
+    /// Literals in the outcomes (charged by the rule-set score).
+    pub fn literal_count(&self) -> usize {
+        self.outcomes.iter().map(|o| o.changes.len()).sum()
+    }
+}
+
+/// A candidate rule: references, context, what it covers and its fitted outcomes.
+#[derive(Clone, Debug)]
+pub(crate) struct Cand {
+    /// The binding table of `refs` in the workspace.
+    pub t: usize,
+    /// The deictic references' restrictions.
+    pub refs: Vec<Vec<Lit>>,
+    /// The context literals, sorted.
+    pub context: Vec<Lit>,
+    /// The active examples the rule covers.
+    pub cov: Bits,
+    /// The outcomes fitted to `cov`.
+    pub fit: Rc<Fit>,
+}
+
+impl Cand {
+    /// Context, restriction and outcome literals: what the penalty charges.
+    pub fn literal_count(&self) -> usize {
+        self.context.len()
+            + self.refs.iter().map(Vec::len).sum::<usize>()
+            + self.fit.literal_count()
+    }
+
+    /// The candidate as a rule of `action`.
+    pub fn to_rule(&self, action: ActionId, arity: usize) -> Rule {
+        let mut rule = Rule::new(action, arity, self.refs.clone(), self.context.clone());
+        rule.outcomes = self.fit.outcomes.clone();
+        rule.noise = self.fit.noise;
+        rule
+    }
+
+    /// The number of variables: the action's `arity` arguments and one per reference.
+    pub fn nvars(&self, arity: usize) -> usize {
+        arity + self.refs.len()
+    }
+
+    /// The rule's references and context.
+    pub fn key(&self) -> RuleKey {
+        (self.refs.clone(), self.context.clone())
+    }
+}
+
+/// The change of `ex` in terms of `sub`'s variables, sorted; `None` when it touches an
+/// object `sub` does not bind (then only noise explains it).
+pub fn lifted_change(ex: &Example, sub: &[ObjId]) -> Option<Vec<Lit>> {
+    let mut out = Vec::with_capacity(ex.added.len() + ex.removed.len());
+    for &a in &ex.added {
+        out.push(Lit::lift(a, true, sub)?);
+    }
+    for &a in &ex.removed {
+        out.push(Lit::lift(a, false, sub)?);
+    }
+    out.sort_unstable();
+    Some(out)
+}
+
+/// The examples with positive weight: the only ones rules are learned from (a weight-0
+/// example takes no part in coverage and overlap either).
+pub(crate) fn positive(w: &[f64]) -> Bits {
+    let mut b = Bits::zeros(w.len());
+    for (i, &x) in w.iter().enumerate() {
+        if x > 0.0 {
+            b.set(i);
+        }
+    }
+    b
+}
+
+/// All `arity`-tuples of distinct variables below `nvars`.
+pub(crate) fn tuples(nvars: usize, arity: usize) -> Vec<Vec<u8>> {
+    let mut out = vec![Vec::new()];
+    for _ in 0..arity {
+        let mut next = Vec::new();
+        for t in &out {
+            for v in 0..nvars as u8 {
+                if !t.contains(&v) {
+                    let mut t2 = t.clone();
+                    t2.push(v);
+                    next.push(t2);
+                }
+            }
+        }
+        out = next;
+    }
+    out
+}
