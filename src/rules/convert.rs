@@ -81,6 +81,7 @@ fn outcomes_to_ast(
 }
 
 impl Rule {
+    /// The rule as a `(rule ...)` declaration, names from `symbols`.
     pub fn to_ast(&self, symbols: &Symbols) -> ast::RuleDecl {
         self.to_ast_as(symbols, symbols.action_name(self.action))
     }

@@ -26,6 +26,7 @@ pub enum DefaultPricing {
 }
 
 impl DefaultPricing {
+    /// The pricing named `s` (`model` or `pasula`, `prada`).
     pub fn parse(s: &str) -> Option<DefaultPricing> {
         match s {
             "model" | "pasula" => Some(DefaultPricing::Model),
@@ -42,7 +43,9 @@ pub struct EvalOptions {
     pub alpha: f64,
     /// The probability the noise outcome gives any successor state.
     pub p_min: f64,
+    /// How deictic references bind.
     pub binding: Binding,
+    /// How the default rule's experiences are priced.
     pub default: DefaultPricing,
     /// `p_min` of the default rule under [`DefaultPricing::Prada`].
     pub p_min_default: f64,
@@ -67,14 +70,19 @@ impl Default for EvalOptions {
 /// The score of one action's rule set (or of all together).
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct ActionScore {
+    /// The action's name (`all` for the sums).
     pub action: String,
+    /// The experiences scored.
     pub experiences: usize,
     /// `sum_e log max(P(s'_e | s_e, a_e), floor)`.
     pub total_ll: f64,
+    /// `total_ll / experiences`.
     pub mean_ll: f64,
+    /// The number of rules, the default rule not counted.
     pub rules: usize,
     /// Literals in contexts and deictic restrictions.
     pub context_literals: usize,
+    /// Literals in outcomes.
     pub outcome_literals: usize,
     /// `alpha * (context_literals + outcome_literals)`.
     pub penalty: f64,
@@ -95,9 +103,13 @@ pub struct ActionScore {
 /// and the sums over all.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ModelScore {
+    /// The penalty per literal used.
     pub alpha: f64,
+    /// The noise probability scale used.
     pub p_min: f64,
+    /// One score per action.
     pub actions: Vec<ActionScore>,
+    /// The sums over all actions.
     pub total: ActionScore,
 }
 

@@ -28,7 +28,9 @@ fn problem(code: &'static str, message: String, help: &str) -> Diagnostics {
 /// What `learn-rules` learns from and with.
 #[derive(Clone, Debug)]
 pub struct LearnRulesOptions<'a> {
+    /// The experiences (JSON Lines).
     pub data: &'a Path,
+    /// The domain they are of.
     pub domain: &'a Domain,
     /// `params.alpha` is used when `auto` is `None`.
     pub params: LearnParams,
@@ -136,10 +138,13 @@ pub fn learn_rules_model(args: &LearnRulesOptions<'_>) -> Result<Model, Diagnost
 /// What to sample.
 #[derive(Clone, Debug)]
 pub struct SampleOptions<'a> {
+    /// The model to sample from.
     pub model: &'a Path,
+    /// The experiences whose before-states and actions are sampled.
     pub from: &'a Path,
     /// The model's domain file (otherwise found by name next to the model).
     pub domain: Option<&'a Path>,
+    /// Seeds the sampling.
     pub seed: u64,
 }
 
@@ -225,14 +230,19 @@ fn learned_directions(model: &Model) -> Option<Vec<[f64; 3]>> {
 /// What to score and how.
 #[derive(Clone, Debug)]
 pub struct ScoreOptions<'a> {
+    /// The model to score.
     pub model: &'a Path,
+    /// The experiences to score it on.
     pub data: &'a Path,
+    /// The model's domain file (otherwise found by name next to the model).
     pub domain: Option<&'a Path>,
     /// Penalty per literal (default: the model's `:alpha`, else 0.5).
     pub alpha: Option<f64>,
     /// Noise probability scale (default: the model's `:p-min`, else 1e-10).
     pub p_min: Option<f64>,
+    /// How deictic references bind.
     pub binding: Binding,
+    /// How the default rule's experiences are priced.
     pub default: DefaultPricing,
 }
 

@@ -2,14 +2,17 @@
 
 use crate::logic::{Example, Lit, ObjId, Semantics, State};
 
+/// One outcome of a rule: the literals its action makes true (or false).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Outcome {
     /// Sorted, distinct, non-contradictory literals; empty for "no change".
     pub changes: Vec<Lit>,
+    /// Its probability.
     pub probability: f64,
 }
 
 impl Outcome {
+    /// The outcome with `changes` (sorted and deduplicated here) and `probability`.
     pub fn new(mut changes: Vec<Lit>, probability: f64) -> Self {
         changes.sort_unstable();
         changes.dedup();

@@ -13,6 +13,7 @@ use super::outcome::Outcome;
 /// per deictic reference. A reference's variable ranges over objects not yet bound.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Rule {
+    /// The action the rule is of.
     pub action: ActionId,
     /// The number of action arguments.
     pub arity: usize,
@@ -21,6 +22,7 @@ pub struct Rule {
     pub deictic: Vec<Vec<Lit>>,
     /// Sorted literals over all bound variables.
     pub context: Vec<Lit>,
+    /// The outcomes other than noise.
     pub outcomes: Vec<Outcome>,
     /// The probability of the noise outcome.
     pub noise: f64,
@@ -97,6 +99,7 @@ impl Rule {
         self.outcomes.iter().map(|o| o.changes.len()).sum()
     }
 
+    /// Whether the rule covers `ex` (see [`Rule::bind`]).
     pub fn covers(&self, ex: &Example) -> bool {
         self.bind(ex).is_some()
     }

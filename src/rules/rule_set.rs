@@ -9,7 +9,9 @@ use super::score::{DefaultCost, NOISE_FLOOR, Score, ScoreParams};
 /// The default rule predicts no change (`no_change`) or noise (`noise`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DefaultRule {
+    /// The probability of no change.
     pub no_change: f64,
+    /// The probability of noise.
     pub noise: f64,
 }
 
@@ -23,6 +25,7 @@ impl Default for DefaultRule {
 }
 
 impl DefaultRule {
+    /// The probability of `ex`'s successor state, noise giving `p_min`.
     pub fn likelihood(&self, ex: &Example, p_min: f64) -> f64 {
         let no_change = if ex.is_void() { self.no_change } else { 0.0 };
         no_change + self.noise * p_min
@@ -117,15 +120,27 @@ pub struct Support {
 #[derive(Clone, Debug, PartialEq)]
 pub enum Coverage {
     /// Exactly one rule covers it, under this substitution.
-    Rule { index: usize, sub: Substitution },
+    Rule {
+        /// The rule's number.
+        index: usize,
+        /// The substitution it covers the example under.
+        sub: Substitution,
+    },
     /// The default rule: no rule covers it, or several do (`ambiguous`).
-    Default { ambiguous: bool },
+    Default {
+        /// Whether several rules cover it.
+        ambiguous: bool,
+    },
 }
 
+/// One action's rules and default rule (Pasula et al.'s NID rule set).
 #[derive(Clone, Debug, PartialEq)]
 pub struct RuleSet {
+    /// The action.
     pub action: ActionId,
+    /// The rules; an example several cover falls to the default rule.
     pub rules: Vec<Rule>,
+    /// What predicts the examples no rule, or several, cover.
     pub default: DefaultRule,
     /// What the outcomes mean: the model's `:coverage`.
     pub semantics: Semantics,

@@ -42,6 +42,7 @@ pub enum DefaultCost {
 }
 
 impl DefaultCost {
+    /// The pricing named `s` (`fitted`, `prada`).
     pub fn parse(s: &str) -> Option<DefaultCost> {
         match s {
             "fitted" => Some(DefaultCost::Fitted),
@@ -50,6 +51,7 @@ impl DefaultCost {
         }
     }
 
+    /// The pricing's name, as [`DefaultCost::parse`] reads it.
     pub fn name(self) -> &'static str {
         match self {
             DefaultCost::Fitted => "fitted",
@@ -58,9 +60,12 @@ impl DefaultCost {
     }
 }
 
+/// How a rule set is scored while learning.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ScoreParams {
+    /// The penalty per literal.
     pub alpha: f64,
+    /// The probability the noise outcome gives any successor state.
     pub p_min: f64,
     /// The least fitted noise probability.
     pub noise_floor: f64,
@@ -82,6 +87,7 @@ impl Default for ScoreParams {
     }
 }
 
+/// A rule set's score: the weighted log-likelihood minus `alpha` per literal.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Score {
     /// `sum_e w_e log P(s'_e | s_e, a_e)`.
@@ -93,6 +99,7 @@ pub struct Score {
 }
 
 impl Score {
+    /// The score of `log_likelihood` and `literals` at `alpha`.
     pub fn new(log_likelihood: f64, literals: usize, alpha: f64) -> Self {
         Score {
             log_likelihood,

@@ -12,8 +12,11 @@ pub const MAX_OUTCOMES: usize = 64;
 /// `P = (sum_{j in mask} p_j + p_noise p_min) / (sum_{j in applicable} p_j + p_noise)`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Pattern {
+    /// Bit `j`: outcome `j` explains the examples.
     pub mask: u64,
+    /// Bit `j`: outcome `j` is an option in their before-states.
     pub applicable: u64,
+    /// Their summed weight.
     pub weight: f64,
 }
 

@@ -31,6 +31,7 @@ pub struct AlphaSearch {
     pub grid: Vec<f64>,
     /// Also try the best grid value times 2 and divided by 2.
     pub refine: bool,
+    /// The number of folds.
     pub folds: usize,
     /// The ways of pricing the default rule's examples to choose among (with alpha).
     pub costs: Vec<DefaultCost>,
@@ -52,6 +53,7 @@ impl Default for AlphaSearch {
 pub struct AutoReport {
     /// The rule set learned from all examples with `alpha`.
     pub report: LearnReport,
+    /// The chosen penalty per literal.
     pub alpha: f64,
     /// The chosen pricing of the default rule's examples.
     pub default_cost: DefaultCost,
@@ -104,11 +106,15 @@ pub fn learn_rule_set_auto(
 pub struct SharedAlpha {
     /// One report per action, in the order given.
     pub reports: Vec<LearnReport>,
+    /// The chosen penalty per literal.
     pub alpha: f64,
+    /// The chosen pricing of the default rule's examples.
     pub default_cost: DefaultCost,
     /// The held-out log-likelihood at `alpha`, summed over folds and actions.
     pub validation_ll: Option<f64>,
+    /// The number of folds used (0 without cross-validation).
     pub folds: usize,
+    /// `(alpha, pricing, held-out log-likelihood)` for every pair tried.
     pub curve: Vec<(f64, DefaultCost, f64)>,
 }
 

@@ -1,17 +1,20 @@
 //! Fixed-size bit sets over the examples of one learning problem.
 
+/// A set of example numbers below a fixed size, as 64-bit words.
 #[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub(crate) struct Bits {
     words: Vec<u64>,
 }
 
 impl Bits {
+    /// The empty set over `n` examples.
     pub fn zeros(n: usize) -> Self {
         Bits {
             words: vec![0; n.div_ceil(64)],
         }
     }
 
+    /// Every example of `n`.
     pub fn ones(n: usize) -> Self {
         let mut b = Bits {
             words: vec![!0; n.div_ceil(64)],
@@ -24,21 +27,25 @@ impl Bits {
         b
     }
 
+    /// Adds `i`.
     #[inline]
     pub fn set(&mut self, i: usize) {
         self.words[i / 64] |= 1 << (i % 64);
     }
 
+    /// Removes `i`.
     #[inline]
     pub fn clear(&mut self, i: usize) {
         self.words[i / 64] &= !(1 << (i % 64));
     }
 
+    /// Whether `i` is a member.
     #[inline]
     pub fn get(&self, i: usize) -> bool {
         self.words[i / 64] >> (i % 64) & 1 == 1
     }
 
+    /// Intersects with `other` (of the same size).
     pub fn and_with(&mut self, other: &Bits) {
         for (a, b) in self.words.iter_mut().zip(&other.words) {
             *a &= *b;
@@ -57,26 +64,31 @@ impl Bits {
         self.words.copy_from_slice(&other.words);
     }
 
+    /// Unites with `other` (of the same size).
     pub fn or_with(&mut self, other: &Bits) {
         for (a, b) in self.words.iter_mut().zip(&other.words) {
             *a |= *b;
         }
     }
 
+    /// Removes the members of `other` (of the same size).
     pub fn and_not_with(&mut self, other: &Bits) {
         for (a, b) in self.words.iter_mut().zip(&other.words) {
             *a &= !*b;
         }
     }
 
+    /// Whether the two share a member.
     pub fn intersects(&self, other: &Bits) -> bool {
         self.words.iter().zip(&other.words).any(|(a, b)| a & b != 0)
     }
 
+    /// Whether there is no member.
     pub fn is_empty(&self) -> bool {
         self.words.iter().all(|&w| w == 0)
     }
 
+    /// The number of members.
     pub fn count(&self) -> usize {
         self.words.iter().map(|w| w.count_ones() as usize).sum()
     }
@@ -106,6 +118,7 @@ impl Bits {
         out
     }
 
+    /// The members, ascending.
     pub fn iter(&self) -> impl Iterator<Item = usize> + '_ {
         self.words.iter().enumerate().flat_map(|(wi, &w)| {
             let mut m = w;

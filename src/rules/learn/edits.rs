@@ -38,7 +38,9 @@ use super::types::lifted_change;
 /// Experiences and their coverage groups ([`coverage_groups`]).
 #[derive(Clone, Copy)]
 pub struct Pool<'a> {
+    /// The experiences.
     pub examples: &'a [Example],
+    /// Their coverage groups ([`coverage_groups`]).
     pub groups: &'a [usize],
 }
 
@@ -176,18 +178,26 @@ pub struct Indexed<'a> {
 /// experiences ([`Indexed::coverage_edits`]).
 #[derive(Clone, Debug)]
 pub struct CoverageEdit {
+    /// What the edit does to the rule set.
     pub kind: CoverageKind,
     reach: Reach,
 }
 
+/// The rule-set change of a [`CoverageEdit`].
 #[derive(Clone, Debug)]
 pub enum CoverageKind {
     /// A new rule; its outcomes are one per distinct change of the members it takes.
-    NewRule { rule: Rule },
+    NewRule {
+        /// The new rule.
+        rule: Rule,
+    },
     /// Rule `replaces` becomes `rule`, which lacks `dropped` of its context literals.
     DropLiterals {
+        /// The rule without the literals.
         rule: Rule,
+        /// The rule it replaces.
         replaces: usize,
+        /// How many context literals it lacks.
         dropped: usize,
     },
 }
@@ -214,9 +224,17 @@ struct Reach {
 #[derive(Clone, Debug)]
 pub enum Addition<'e> {
     /// The covering rule refitted with it.
-    Refit { rule: usize },
+    Refit {
+        /// The covering rule's number.
+        rule: usize,
+    },
     /// The covering rule gets an outcome for the experience's change.
-    NewOutcome { rule: usize, change: Vec<Lit> },
+    NewOutcome {
+        /// The covering rule's number.
+        rule: usize,
+        /// The new outcome's change.
+        change: Vec<Lit>,
+    },
     /// The default rule takes it.
     Default,
     /// A coverage edit.
@@ -226,7 +244,9 @@ pub enum Addition<'e> {
 /// An addition and its cost (`-Δ log-likelihood + alpha · Δ literals`).
 #[derive(Clone, Debug)]
 pub struct Priced<'e> {
+    /// The addition.
     pub addition: Addition<'e>,
+    /// Its cost.
     pub cost: f64,
 }
 
@@ -291,6 +311,7 @@ impl<'a> Indexed<'a> {
         v
     }
 
+    /// The rule set the index is of.
     pub fn rule_set(&self) -> &RuleSet {
         self.rule_set
     }

@@ -93,6 +93,7 @@ pub(super) struct Sums {
 }
 
 impl Sums {
+    /// The sums of `rows` with their `masks`, by class when the weights allow.
     pub fn new(rows: &[Row<'_>], masks: &[u64]) -> Self {
         const EXACT: f64 = (1u64 << f64::MANTISSA_DIGITS) as f64;
         let integral = rows

@@ -8,9 +8,13 @@ use crate::rules::learn::workspace::Workspace;
 
 /// A covered example: its weight and the group (distinct lifted change) it belongs to.
 pub(super) struct Row<'e> {
+    /// The example.
     pub ex: &'e Example,
+    /// The objects the rule's variables name in it.
     pub sub: &'e [ObjId],
+    /// Its weight.
     pub weight: f64,
+    /// Its group, `None` for a change that does not lift or fell to the 64-outcome cap.
     pub group: Option<usize>,
     /// Whether the change is liftable: a change touching an object the rule does not
     /// bind is explained by no outcome, only by noise.
@@ -29,9 +33,13 @@ pub(super) fn part_of(g: &[Lit], o: &[Lit]) -> bool {
 /// table `t`.
 #[derive(Clone, Copy)]
 pub(super) struct TableSource<'w, 'e> {
+    /// The workspace.
     pub ws: &'w Workspace<'e>,
+    /// The table.
     pub t: usize,
+    /// The examples, ascending.
     pub examples: &'w [usize],
+    /// The same examples as a set.
     pub set: &'w Bits,
 }
 
