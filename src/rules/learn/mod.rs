@@ -28,6 +28,13 @@
 //! `explain.rs`). The search charges `alpha` per context, restriction and outcome
 //! literal; [`LearnParams::default_cost`] chooses how the default rule's examples are
 //! priced.
+//!
+//! **Layers**, bottom to top; a file imports only from files below it: `bits` and
+//! `params`; `types` (the shared `Cand`, `Fit`, `RuleKey`); `workspace` (binding tables
+//! and literal bits); `base` (the current rule set, for pricing edits); `outcomes`
+//! (induction, and the fits cached by coverage); `explain` (most specific rules and
+//! trimming); `search` (one function per operator); `auto` (alpha by cross-validation);
+//! `edits` beside them on `types`; this file on top.
 
 mod auto;
 mod base;
