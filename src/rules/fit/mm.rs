@@ -11,7 +11,7 @@ pub(super) const RATIO_FLOOR: f64 = 1e-12;
 /// Under Pasula semantics the sweep is EM; under change semantics it is Hunter's (2004)
 /// MM for choice models (Jensen on each numerator, the tangent on each log-denominator);
 /// both maximise their surrogate exactly over the cone `p_noise >= floor / (1 - floor)
-/// sum_j p_j` (see [`mm_update`]). Slow, especially at optima on the boundary: not for
+/// sum_j p_j` (see `mm_update`). Slow, especially at optima on the boundary: not for
 /// production.
 pub fn fit_mixture_reference(
     patterns: &[Pattern],

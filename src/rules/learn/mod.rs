@@ -35,6 +35,10 @@
 //! (induction, and the fits cached by coverage); `explain` (most specific rules and
 //! trimming); `search` (one function per operator); `auto` (alpha by cross-validation);
 //! `edits` beside them on `types`; this file on top.
+//!
+//! [`RuleSet`]: crate::rules::RuleSet
+//! [`RuleSet::coverage`]: crate::rules::RuleSet::coverage
+//! [`RuleSet::log_likelihood`]: crate::rules::RuleSet::log_likelihood
 
 mod auto;
 mod base;
