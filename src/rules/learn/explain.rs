@@ -162,7 +162,7 @@ pub(crate) fn most_specific(
         }
     }
     context.sort_unstable();
-    ((refs, context), sub)
+    (RuleKey { refs, context }, sub)
 }
 
 /// The literals over a new variable bound to `o` (and the variables of `sub`) that
@@ -257,10 +257,13 @@ pub(crate) fn without_refs(
     refs: &[Vec<Lit>],
     context: &[Lit],
     drop: &[usize],
-) -> Option<(Vec<Vec<Lit>>, Vec<Lit>)> {
-    let mut out = (refs.to_vec(), context.to_vec());
+) -> Option<RuleKey> {
+    let mut out = RuleKey {
+        refs: refs.to_vec(),
+        context: context.to_vec(),
+    };
     for &r in drop {
-        out = drop_ref(arity, &out.0, &out.1, r)?;
+        out = drop_ref(arity, &out.refs, &out.context, r)?;
     }
     Some(out)
 }
@@ -272,7 +275,7 @@ pub(crate) fn drop_ref(
     refs: &[Vec<Lit>],
     context: &[Lit],
     r: usize,
-) -> Option<(Vec<Vec<Lit>>, Vec<Lit>)> {
+) -> Option<RuleKey> {
     let var = (arity + r) as u8;
     let shift = |l: Lit| l.map_vars(|v| if v > var { v - 1 } else { v });
     let keep = |lits: &[Lit]| -> Vec<Lit> {
@@ -295,7 +298,10 @@ pub(crate) fn drop_ref(
         }
         new_refs.push(kept);
     }
-    Some((new_refs, keep(context)))
+    Some(RuleKey {
+        refs: new_refs,
+        context: keep(context),
+    })
 }
 
 /// The score of the current rule set with `c` integrated: `c` replaces every rule it

@@ -101,8 +101,8 @@ pub fn induced_log_likelihood(covered: &[(&Example, &[ObjId], f64)], params: &Sc
 /// alone: CAPEL's "add a new rule" edit.
 pub fn explain_example(ex: &Example, symbols: &Symbols, params: &LearnParams) -> Rule {
     let preds: Vec<_> = symbols.predicates().collect();
-    let ((refs, context), _) = explain::most_specific(ex, &preds, params.max_refs);
-    let mut rule = Rule::new(ex.action, ex.args.len(), refs, context);
+    let (key, _) = explain::most_specific(ex, &preds, params.max_refs);
+    let mut rule = Rule::new(ex.action, ex.args.len(), key.refs, key.context);
     if let Some(sub) = rule.bind(ex) {
         induce_outcomes(
             &mut rule,

@@ -256,7 +256,7 @@ fn explain_rule(
     tried: &mut HashSet<RuleKey>,
     params: &LearnParams,
 ) {
-    let (refs, context) = key.clone();
+    let RuleKey { refs, context } = key.clone();
     let Some(c) = trim(fits, refs, context, &step.base) else {
         return;
     };
@@ -271,11 +271,10 @@ fn explain_rule(
     // Without the unused references: a competitor only when it covers other examples
     // (a reference that names an object wherever the rule applies costs nothing but a
     // literal, and AddLits may still need its variable).
-    let (refs, context) = key;
     if let Some(full_cov) = full_cov
-        && let Some((refs, context)) = without_refs(arity, refs, context, &unused)
-        && tried.insert((refs.clone(), context.clone()))
-        && let Some(c) = trim(fits, refs, context, &step.base)
+        && let Some(smaller) = without_refs(arity, &key.refs, &key.context, &unused)
+        && tried.insert(smaller.clone())
+        && let Some(c) = trim(fits, smaller.refs, smaller.context, &step.base)
         && c.cov != full_cov
     {
         step.consider(Operator::ExplainExamples, &[], vec![c]);
@@ -314,8 +313,8 @@ fn drop_lits(fits: &mut Fits<'_>, step: &mut Step<'_>, ri: usize, rule: &Cand) {
 /// DropRefs: rule `ri` without one reference and the literals that mention it.
 fn drop_refs(fits: &mut Fits<'_>, step: &mut Step<'_>, ri: usize, rule: &Cand) {
     for r in 0..rule.refs.len() {
-        if let Some((refs, ctx)) = drop_ref(fits.ws.arity, &rule.refs, &rule.context, r)
-            && let Some(c) = fits.cand(refs, ctx)
+        if let Some(key) = drop_ref(fits.ws.arity, &rule.refs, &rule.context, r)
+            && let Some(c) = fits.cand(key.refs, key.context)
         {
             step.consider(Operator::DropRefs, &[ri], vec![c]);
         }

@@ -42,8 +42,14 @@ impl Hasher for FxHasher {
 /// A hash map with the [`FxHasher`].
 pub(crate) type FxMap<K, V> = HashMap<K, V, BuildHasherDefault<FxHasher>>;
 
-/// A rule's deictic restrictions and context.
-pub(crate) type RuleKey = (Vec<Vec<Lit>>, Vec<Lit>);
+/// A rule's deictic restrictions and context: what tells rules of one action apart.
+#[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub(crate) struct RuleKey {
+    /// The deictic references' restrictions.
+    pub refs: Vec<Vec<Lit>>,
+    /// The context literals, sorted.
+    pub context: Vec<Lit>,
+}
 
 /// The outcomes of one candidate rule, fitted to the examples it covers.
 #[derive(Clone, Debug)]
@@ -107,7 +113,10 @@ impl Cand {
 
     /// The rule's references and context.
     pub fn key(&self) -> RuleKey {
-        (self.refs.clone(), self.context.clone())
+        RuleKey {
+            refs: self.refs.clone(),
+            context: self.context.clone(),
+        }
     }
 }
 
