@@ -4,9 +4,11 @@
 
 use std::path::PathBuf;
 
-use crate::export::{PpddlForm, PpddlTask, ppddl_domain, ppddl_domain_name, ppddl_problem};
 use crate::load::load_model;
 use crate::plan::task_of;
+use crate::ppddl::{PpddlForm, PpddlTask, ppddl_domain, ppddl_domain_name, ppddl_problem};
+use crate::sim::{Scene, SimError, relational_state};
+use crate::syntax::ast::Conjunction;
 
 use super::write_file;
 
@@ -109,8 +111,7 @@ pub fn run(args: &Args) -> miette::Result<()> {
     };
     for t in &names {
         let (config, goal, max_actions) = task_of(&sc, Some(t), None, None)?;
-        let exported =
-            PpddlTask::of_scene(&scene, t, scene.config_index(&config)?, goal, max_actions)?;
+        let exported = scene_task(&scene, t, scene.config_index(&config)?, goal, max_actions)?;
         let file = if task.is_some() {
             "problem.pddl".to_string()
         } else {
@@ -122,4 +123,29 @@ pub fn run(args: &Args) -> miette::Result<()> {
         )?;
     }
     Ok(())
+}
+
+/// Scenario task `name` of `scene` as a PPDDL task: its objects, the graspable ones and
+/// the settled state of configuration `config` (an index into the scene's
+/// configurations).
+pub fn scene_task(
+    scene: &Scene,
+    name: &str,
+    config: usize,
+    goal: Conjunction,
+    max_actions: usize,
+) -> Result<PpddlTask, SimError> {
+    let world = scene.world(config)?;
+    Ok(PpddlTask {
+        name: name.to_string(),
+        objects: scene.objects.iter().map(|o| o.name.clone()).collect(),
+        graspable: scene
+            .graspable()
+            .into_iter()
+            .map(|i| scene.objects[i].name.clone())
+            .collect(),
+        atoms: relational_state(&world),
+        goal,
+        max_actions,
+    })
 }

@@ -19,9 +19,10 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use capel::export::{PpddlForm, PpddlTask, ppddl_domain, ppddl_domain_name, ppddl_problem};
+use capel::commands::export::scene_task;
 use capel::logic::State;
 use capel::plan::{Goal, Planner, PradaParams, plan, successors};
+use capel::ppddl::{PpddlForm, PpddlTask, ppddl_domain, ppddl_domain_name, ppddl_problem};
 use capel::sim::Scene;
 use capel::syntax::ast::{Domain, Model};
 use capel::syntax::{parse_domain, parse_formula, parse_model, parse_scenario};
@@ -214,7 +215,7 @@ fn scenario_problems(path: &Path, step: bool) -> Vec<Problem> {
     sc.tasks
         .iter()
         .map(|t| Problem {
-            task: PpddlTask::of_scene(
+            task: scene_task(
                 &scene,
                 &t.name.node,
                 scene.config_index(&t.from.node).unwrap(),

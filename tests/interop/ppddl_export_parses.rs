@@ -11,9 +11,7 @@
 
 use std::path::Path;
 
-use capel::export::{
-    PpddlForm, PpddlTask, decimal, ppddl_domain, ppddl_domain_name, ppddl_problem,
-};
+use capel::ppddl::{PpddlForm, PpddlTask, decimal, ppddl_domain, ppddl_domain_name, ppddl_problem};
 use capel::syntax::{parse_domain, parse_formula, parse_model};
 
 fn furniture() -> capel::syntax::ast::Domain {
