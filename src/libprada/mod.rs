@@ -25,6 +25,7 @@
 //! restrictions and context, go in `# capel` comments that libPRADA skips, so a capel
 //! file converted to libPRADA and back is the same model.
 
+mod blocks;
 mod experiences;
 mod rules;
 mod symbols;

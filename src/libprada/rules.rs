@@ -3,166 +3,14 @@
 
 use std::fmt::Write as _;
 
-use super::{LibpradaError, PLit, parse_lits, var_char};
+use super::blocks::{Block, number, parse_blocks, write_block};
+use super::{LibpradaError, PLit, var_char};
 use crate::rules::var_name;
 use crate::syntax::ast::{
     Atom, Comments, Conjunction, DefaultRuleDecl, DeicticRef, Domain, LearnedAction, Literal,
     Model, ModelHeader, OutcomeDecl, OutcomeEffect, RuleDecl, Term,
 };
 use crate::syntax::{Loc, Real, Spanned, canonical_model, parse_model, print_model};
-
-/// Probabilities are written with this many significant digits (libPRADA writes 3).
-const DIGITS: usize = 6;
-
-/// A rule block of a libPRADA file.
-#[derive(Clone, Debug)]
-struct Block {
-    /// `None` for `default()`.
-    action: Option<PLit>,
-    context: Vec<PLit>,
-    /// Outcomes other than noise: probability and changes (empty: `<no-change>`).
-    outcomes: Vec<(f64, Vec<PLit>)>,
-    noise: f64,
-    /// The restriction sizes a `# capel rule:` comment gave, one per reference.
-    split: Option<Vec<usize>>,
-    /// The comment said the capel rule has no noise outcome.
-    no_noise: bool,
-    line: usize,
-}
-
-fn number(p: f64) -> String {
-    if p == 0.0 {
-        return "0".to_string();
-    }
-    let s = format!("{:.*e}", DIGITS - 1, p);
-    let v: f64 = s.parse().unwrap_or(p);
-    format!("{v}")
-}
-
-fn parse_blocks(text: &str) -> Result<(Vec<Block>, Vec<String>), LibpradaError> {
-    let lines: Vec<&str> = text.lines().collect();
-    let mut blocks = Vec::new();
-    let mut skeleton = Vec::new();
-    let mut split: Option<Vec<usize>> = None;
-    let mut no_noise = false;
-    let mut i = 0;
-    let next = |i: &mut usize| -> Option<(usize, &str)> {
-        while *i < lines.len() {
-            let l = lines[*i].trim();
-            *i += 1;
-            if !l.is_empty() {
-                return Some((*i, l));
-            }
-        }
-        None
-    };
-    while let Some((n, l)) = next(&mut i) {
-        if let Some(rest) = l.strip_prefix("# capel:") {
-            skeleton.push(rest.strip_prefix(' ').unwrap_or(rest).to_string());
-            continue;
-        }
-        if let Some(rest) = l.strip_prefix("# capel rule:") {
-            // `deictic K1 K2 ...` (restriction sizes) and `no-noise`.
-            let words: Vec<&str> = rest.split_whitespace().collect();
-            no_noise = words.contains(&"no-noise");
-            split = words.iter().position(|w| *w == "deictic").map(|at| {
-                words[at + 1..]
-                    .iter()
-                    .map_while(|x| x.parse().ok())
-                    .collect()
-            });
-            continue;
-        }
-        if l.starts_with('#') {
-            continue;
-        }
-        if l != "ACTION:" {
-            return Err(LibpradaError::syntax(
-                n,
-                format!("expected `ACTION:`, found `{l}`"),
-            ));
-        }
-        let (an, action_line) =
-            next(&mut i).ok_or_else(|| LibpradaError::syntax(n, "`ACTION:` without an action"))?;
-        let mut action = parse_lits(action_line, an)?;
-        if action.len() != 1 {
-            return Err(LibpradaError::syntax(an, "expected one action literal"));
-        }
-        let action = action.remove(0);
-        let action = (action.pred != "default").then_some(action);
-        match next(&mut i) {
-            Some((_, "CONTEXT:")) => {}
-            Some((cn, other)) => {
-                return Err(LibpradaError::syntax(
-                    cn,
-                    format!("expected `CONTEXT:`, found `{other}`"),
-                ));
-            }
-            None => return Err(LibpradaError::syntax(an, "the rule ends before `CONTEXT:`")),
-        }
-        let (cn, ctx_line) =
-            next(&mut i).ok_or_else(|| LibpradaError::syntax(an, "`CONTEXT:` without a line"))?;
-        let context = if ctx_line.starts_with("--") {
-            Vec::new()
-        } else {
-            parse_lits(ctx_line, cn)?
-        };
-        match next(&mut i) {
-            Some((_, "OUTCOMES:")) => {}
-            Some((on, other)) => {
-                return Err(LibpradaError::syntax(
-                    on,
-                    format!("expected `OUTCOMES:`, found `{other}`"),
-                ));
-            }
-            None => {
-                return Err(LibpradaError::syntax(
-                    cn,
-                    "the rule ends before `OUTCOMES:`",
-                ));
-            }
-        }
-        let mut outcomes = Vec::new();
-        let mut noise = None;
-        while i < lines.len() {
-            let l = lines[i].trim();
-            if l.is_empty() || l.starts_with('#') || l == "ACTION:" {
-                break;
-            }
-            i += 1;
-            // A reward (`= REWARD r`) is libPRADA's planning annotation: not part of the model.
-            let l = l.split(" = REWARD").next().unwrap_or(l);
-            let (p, rest) = l.split_once(char::is_whitespace).unwrap_or((l, ""));
-            let p: f64 = p
-                .parse()
-                .map_err(|_| LibpradaError::syntax(i, format!("`{p}` is not a probability")))?;
-            let rest = rest.trim();
-            if rest.starts_with("<noise>") {
-                noise = Some(noise.unwrap_or(0.0) + p);
-            } else if rest.starts_with("<no-change>") || rest.is_empty() {
-                outcomes.push((p, Vec::new()));
-            } else {
-                outcomes.push((p, parse_lits(rest, i)?));
-            }
-        }
-        if outcomes.is_empty() && noise.is_none() {
-            return Err(LibpradaError::syntax(cn, "a rule without outcomes"));
-        }
-        // libPRADA reads a file without `<noise>` as noise 1 - sum.
-        let noise =
-            noise.unwrap_or_else(|| (1.0 - outcomes.iter().map(|(p, _)| p).sum::<f64>()).max(0.0));
-        blocks.push(Block {
-            action,
-            context,
-            outcomes,
-            noise,
-            split: split.take(),
-            no_noise: std::mem::take(&mut no_noise),
-            line: n,
-        });
-    }
-    Ok((blocks, skeleton))
-}
 
 fn lit_ast(l: &PLit, vars: &[String], line: usize) -> Result<Literal, LibpradaError> {
     let args = l
@@ -248,155 +96,12 @@ pub fn prada_to_model(
 ) -> Result<(Model, Vec<String>), LibpradaError> {
     let (blocks, skeleton) = parse_blocks(text)?;
     let mut notes = Vec::new();
-    let mut model = if skeleton.is_empty() {
-        Model {
-            name: Spanned::unspanned(name.to_string()),
-            header: ModelHeader {
-                domain: domain.name.clone(),
-                strategy: Some(Spanned::unspanned("libprada".to_string())),
-                ..ModelHeader::default()
-            },
-            actions: Vec::new(),
-            comments: Comments::default(),
-            loc: Loc::default(),
-        }
-    } else {
-        parse_model(&skeleton.join("\n"), "libPRADA `# capel:` comments").map_err(|e| {
-            LibpradaError::unsupported(
-                format!("the `# capel:` comments do not hold a model: {e}"),
-                "remove the `# capel:` lines to read the file as plain libPRADA rules",
-            )
-        })?
-    };
+    let mut model = model_skeleton(&skeleton, domain, name)?;
     let default = blocks.iter().find(|b| b.action.is_none()).map(default_ast);
     for (bi, b) in blocks.iter().enumerate() {
         let Some(action) = &b.action else { continue };
         let label = format!("rule {bi} (line {}, `{}`)", b.line, action.write());
-        if let Some(v) = action.args.iter().find(|a| !is_var(a)) {
-            return Err(LibpradaError::unsupported(
-                format!("{label}: the action argument `{v}` is not a variable"),
-                "capel rules name no objects",
-            ));
-        }
-        let mut vars: Vec<String> = Vec::new();
-        for a in &action.args {
-            if vars.contains(a) {
-                return Err(LibpradaError::unsupported(
-                    format!("{label}: action argument `{a}` appears twice"),
-                    "give every action argument its own variable",
-                ));
-            }
-            vars.push(a.clone());
-        }
-        let arity = vars.len();
-        for l in &b.context {
-            for a in &l.args {
-                if is_var(a) && !vars.contains(a) {
-                    vars.push(a.clone());
-                }
-            }
-        }
-        let deictic = vars.len() - arity;
-        // The reference of each deictic variable: the comment's split when it fits,
-        // else the literals that mention it and bound variables only.
-        let mut refs: Vec<Vec<&PLit>> = Vec::new();
-        let mut used = vec![false; b.context.len()];
-        let fits = |split: &[usize]| {
-            split.len() == deictic && split.iter().sum::<usize>() <= b.context.len() && {
-                let mut at = 0;
-                split.iter().enumerate().all(|(j, &k)| {
-                    let ok = b.context[at..at + k].iter().all(|l| {
-                        l.args.iter().all(|a| {
-                            vars.iter()
-                                .position(|v| v == a)
-                                .is_some_and(|p| p <= arity + j)
-                        })
-                    });
-                    at += k;
-                    ok
-                })
-            }
-        };
-        match &b.split {
-            Some(split) if fits(split) => {
-                let mut at = 0;
-                for &k in split {
-                    refs.push(b.context[at..at + k].iter().collect());
-                    used[at..at + k].iter_mut().for_each(|u| *u = true);
-                    at += k;
-                }
-            }
-            _ => {
-                for j in 0..deictic {
-                    let v = &vars[arity + j];
-                    let bound = &vars[..=arity + j];
-                    let mut r = Vec::new();
-                    for (li, l) in b.context.iter().enumerate() {
-                        if !used[li]
-                            && l.args.contains(v)
-                            && l.args.iter().all(|a| bound.contains(a))
-                        {
-                            used[li] = true;
-                            r.push(l);
-                        }
-                    }
-                    refs.push(r);
-                }
-                if deictic > 1 {
-                    notes.push(format!(
-                        "{label}: {deictic} deictic variables; libPRADA binds them jointly (and may bind two to one object), capel one after another to distinct objects, each by the literals that mention it and earlier variables: the converted rule can cover other examples"
-                    ));
-                }
-            }
-        }
-        let mut deictic_ast = Vec::new();
-        for (j, r) in refs.iter().enumerate() {
-            let lits = r
-                .iter()
-                .map(|l| lit_ast(l, &vars, b.line))
-                .collect::<Result<Vec<_>, _>>()?;
-            deictic_ast.push(DeicticRef {
-                var: Spanned::unspanned(var_name(arity + j)),
-                restriction: Conjunction::new(lits),
-                loc: Loc::default(),
-            });
-        }
-        let context = b
-            .context
-            .iter()
-            .zip(&used)
-            .filter(|(_, u)| !**u)
-            .map(|(l, _)| lit_ast(l, &vars, b.line))
-            .collect::<Result<Vec<_>, _>>()?;
-        let outs = b
-            .outcomes
-            .iter()
-            .map(|(p, ls)| {
-                ls.iter()
-                    .map(|l| lit_ast(l, &vars, b.line))
-                    .collect::<Result<Vec<_>, _>>()
-                    .map(|ls| (*p, ls))
-            })
-            .collect::<Result<Vec<_>, _>>()?;
-        let (mut outcomes, note) = outcomes_ast(&outs, b.noise);
-        if b.no_noise && b.noise == 0.0 {
-            outcomes.retain(|o| !o.is_noise());
-        }
-        if let Some(n) = note {
-            notes.push(format!("{label}: {n}"));
-        }
-        let rule = RuleDecl {
-            name: None,
-            action: Atom::new(
-                &action.pred,
-                (0..arity).map(|i| Term::var(&var_name(i))).collect(),
-            ),
-            deictic: deictic_ast,
-            context: Conjunction::new(context),
-            outcomes,
-            comments: Comments::default(),
-            loc: Loc::default(),
-        };
+        let rule = rule_ast(b, action, &label, &mut notes)?;
         match model
             .actions
             .iter_mut()
@@ -423,6 +128,186 @@ pub fn prada_to_model(
         }
     }
     Ok((canonical_model(&model), notes))
+}
+
+/// The model the rules go into: the one of the `# capel:` comments, or else an empty
+/// model `name` over `domain` (strategy `libprada`).
+fn model_skeleton(
+    skeleton: &[String],
+    domain: &Domain,
+    name: &str,
+) -> Result<Model, LibpradaError> {
+    if skeleton.is_empty() {
+        return Ok(Model {
+            name: Spanned::unspanned(name.to_string()),
+            header: ModelHeader {
+                domain: domain.name.clone(),
+                strategy: Some(Spanned::unspanned("libprada".to_string())),
+                ..ModelHeader::default()
+            },
+            actions: Vec::new(),
+            comments: Comments::default(),
+            loc: Loc::default(),
+        });
+    }
+    parse_model(&skeleton.join("\n"), "libPRADA `# capel:` comments").map_err(|e| {
+        LibpradaError::unsupported(
+            format!("the `# capel:` comments do not hold a model: {e}"),
+            "remove the `# capel:` lines to read the file as plain libPRADA rules",
+        )
+    })
+}
+
+/// The capel rule of block `b` (its action `action`, `label` naming it in errors and
+/// notes).
+fn rule_ast(
+    b: &Block,
+    action: &PLit,
+    label: &str,
+    notes: &mut Vec<String>,
+) -> Result<RuleDecl, LibpradaError> {
+    let vars = rule_vars(b, action, label)?;
+    let arity = action.args.len();
+    let (refs, used) = deictic_refs(b, &vars, arity, label, notes);
+    let mut deictic_ast = Vec::new();
+    for (j, r) in refs.iter().enumerate() {
+        let lits = r
+            .iter()
+            .map(|l| lit_ast(l, &vars, b.line))
+            .collect::<Result<Vec<_>, _>>()?;
+        deictic_ast.push(DeicticRef {
+            var: Spanned::unspanned(var_name(arity + j)),
+            restriction: Conjunction::new(lits),
+            loc: Loc::default(),
+        });
+    }
+    let context = b
+        .context
+        .iter()
+        .zip(&used)
+        .filter(|(_, u)| !**u)
+        .map(|(l, _)| lit_ast(l, &vars, b.line))
+        .collect::<Result<Vec<_>, _>>()?;
+    let outs = b
+        .outcomes
+        .iter()
+        .map(|(p, ls)| {
+            ls.iter()
+                .map(|l| lit_ast(l, &vars, b.line))
+                .collect::<Result<Vec<_>, _>>()
+                .map(|ls| (*p, ls))
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let (mut outcomes, note) = outcomes_ast(&outs, b.noise);
+    if b.no_noise && b.noise == 0.0 {
+        outcomes.retain(|o| !o.is_noise());
+    }
+    if let Some(n) = note {
+        notes.push(format!("{label}: {n}"));
+    }
+    Ok(RuleDecl {
+        name: None,
+        action: Atom::new(
+            &action.pred,
+            (0..arity).map(|i| Term::var(&var_name(i))).collect(),
+        ),
+        deictic: deictic_ast,
+        context: Conjunction::new(context),
+        outcomes,
+        comments: Comments::default(),
+        loc: Loc::default(),
+    })
+}
+
+/// The variables of block `b`'s rule: the action's arguments (distinct variables), then
+/// the context's other variables in order of appearance.
+fn rule_vars(b: &Block, action: &PLit, label: &str) -> Result<Vec<String>, LibpradaError> {
+    if let Some(v) = action.args.iter().find(|a| !is_var(a)) {
+        return Err(LibpradaError::unsupported(
+            format!("{label}: the action argument `{v}` is not a variable"),
+            "capel rules name no objects",
+        ));
+    }
+    let mut vars: Vec<String> = Vec::new();
+    for a in &action.args {
+        if vars.contains(a) {
+            return Err(LibpradaError::unsupported(
+                format!("{label}: action argument `{a}` appears twice"),
+                "give every action argument its own variable",
+            ));
+        }
+        vars.push(a.clone());
+    }
+    for l in &b.context {
+        for a in &l.args {
+            if is_var(a) && !vars.contains(a) {
+                vars.push(a.clone());
+            }
+        }
+    }
+    Ok(vars)
+}
+
+/// The restriction of each deictic variable of block `b` (`vars` after the `arity`
+/// action arguments): the comment's split when it fits, else the literals that mention
+/// it and bound variables only (with a note when there are several). Returns the
+/// restrictions and which context literals they took.
+fn deictic_refs<'b>(
+    b: &'b Block,
+    vars: &[String],
+    arity: usize,
+    label: &str,
+    notes: &mut Vec<String>,
+) -> (Vec<Vec<&'b PLit>>, Vec<bool>) {
+    let deictic = vars.len() - arity;
+    let mut refs: Vec<Vec<&PLit>> = Vec::new();
+    let mut used = vec![false; b.context.len()];
+    let fits = |split: &[usize]| {
+        split.len() == deictic && split.iter().sum::<usize>() <= b.context.len() && {
+            let mut at = 0;
+            split.iter().enumerate().all(|(j, &k)| {
+                let ok = b.context[at..at + k].iter().all(|l| {
+                    l.args.iter().all(|a| {
+                        vars.iter()
+                            .position(|v| v == a)
+                            .is_some_and(|p| p <= arity + j)
+                    })
+                });
+                at += k;
+                ok
+            })
+        }
+    };
+    match &b.split {
+        Some(split) if fits(split) => {
+            let mut at = 0;
+            for &k in split {
+                refs.push(b.context[at..at + k].iter().collect());
+                used[at..at + k].iter_mut().for_each(|u| *u = true);
+                at += k;
+            }
+        }
+        _ => {
+            for j in 0..deictic {
+                let v = &vars[arity + j];
+                let bound = &vars[..=arity + j];
+                let mut r = Vec::new();
+                for (li, l) in b.context.iter().enumerate() {
+                    if !used[li] && l.args.contains(v) && l.args.iter().all(|a| bound.contains(a)) {
+                        used[li] = true;
+                        r.push(l);
+                    }
+                }
+                refs.push(r);
+            }
+            if deictic > 1 {
+                notes.push(format!(
+                    "{label}: {deictic} deictic variables; libPRADA binds them jointly (and may bind two to one object), capel one after another to distinct objects, each by the literals that mention it and earlier variables: the converted rule can cover other examples"
+                ));
+            }
+        }
+    }
+    (refs, used)
 }
 
 fn prada_lit(l: &Literal, vars: &[&str]) -> Result<PLit, LibpradaError> {
@@ -453,35 +338,6 @@ fn prada_lit(l: &Literal, vars: &[&str]) -> Result<PLit, LibpradaError> {
         pred: l.atom.predicate.node.clone(),
         args,
     })
-}
-
-fn write_block(
-    s: &mut String,
-    index: usize,
-    total: usize,
-    action: &str,
-    context: &[PLit],
-    outcomes: &[(f64, Vec<PLit>)],
-    noise: f64,
-) {
-    let _ = writeln!(s, "# Rule #{index}  ({} out of {total})", index + 1);
-    let _ = writeln!(s, "ACTION:\n  {action}\nCONTEXT:");
-    if context.is_empty() {
-        let _ = writeln!(s, "  --");
-    } else {
-        let lits: Vec<String> = context.iter().map(PLit::write).collect();
-        let _ = writeln!(s, "  {} ", lits.join(" "));
-    }
-    let _ = writeln!(s, "OUTCOMES:");
-    for (p, lits) in outcomes {
-        if lits.is_empty() {
-            let _ = writeln!(s, "  {} <no-change>", number(*p));
-        } else {
-            let l: Vec<String> = lits.iter().map(PLit::write).collect();
-            let _ = writeln!(s, "  {} {} ", number(*p), l.join(" "));
-        }
-    }
-    let _ = writeln!(s, "  {} <noise>\n", number(noise));
 }
 
 /// Ascending numbers as runs: `1, 2, 4-7, 9`.
@@ -526,6 +382,44 @@ pub fn model_to_prada(model: &Model) -> Result<(String, Vec<String>), LibpradaEr
     for line in print_model(&skeleton).lines() {
         let _ = writeln!(s, "# capel: {line}");
     }
+    let (nc, noise) = default_rule(&model, &mut notes);
+    write_block(
+        &mut s,
+        0,
+        total,
+        "default()",
+        &[],
+        &[(nc, Vec::new())],
+        noise,
+    );
+    let mut index = 1;
+    // Rules whose deictic variables libPRADA binds differently, noted once together.
+    let mut joint = Vec::new();
+    for a in &model.actions {
+        for r in &a.rules {
+            if write_rule(&mut s, &a.name.node, r, index, total)? {
+                joint.push(index);
+            }
+            index += 1;
+        }
+    }
+    if !joint.is_empty() {
+        let (what, they) = if joint.len() == 1 {
+            ("rule", "it")
+        } else {
+            ("rules", "they")
+        };
+        notes.push(format!(
+            "{what} {}: libPRADA binds deictic variables jointly by the whole context, capel each by its own restriction, so under libPRADA {they} can cover other examples",
+            ranges(&joint)
+        ));
+    }
+    Ok((s, notes))
+}
+
+/// libPRADA's one default rule, the first action's, as its no-change and noise
+/// probabilities (a note when the actions' default rules differ).
+fn default_rule(model: &Model, notes: &mut Vec<String>) -> (f64, f64) {
     let defaults: Vec<(f64, f64)> = model
         .actions
         .iter()
@@ -558,95 +452,79 @@ pub fn model_to_prada(model: &Model) -> Result<(String, Vec<String>), LibpradaEr
             number(noise)
         ));
     }
-    write_block(
-        &mut s,
-        0,
-        total,
-        "default()",
-        &[],
-        &[(nc, Vec::new())],
-        noise,
-    );
-    let mut index = 1;
-    // Rules whose deictic variables libPRADA binds differently, noted once together.
-    let mut joint = Vec::new();
-    for a in &model.actions {
-        for r in &a.rules {
-            let vars = r.bound_variables();
-            let arity = r.action.args.len();
-            if vars.len() > 6 {
-                return Err(LibpradaError::unsupported(
-                    format!("a rule of `{}` binds {} variables", a.name.node, vars.len()),
-                    "libPRADA names at most 6 variables (X Y Z V W U)",
-                ));
-            }
-            let args: Vec<String> = (0..arity)
-                .filter_map(var_char)
-                .map(|c| c.to_string())
-                .collect();
-            let action = format!("{}({})", a.name.node, args.join(" "));
-            let mut context = Vec::new();
-            let mut split = Vec::new();
-            for d in &r.deictic {
-                split.push(d.restriction.literals.len().to_string());
-                for l in &d.restriction.literals {
-                    context.push(prada_lit(l, &vars)?);
-                }
-            }
-            for l in &r.context.literals {
-                context.push(prada_lit(l, &vars)?);
-            }
-            let deictic: Vec<&str> = vars[arity..].to_vec();
-            let context_mentions = r.context.literals.iter().any(|l| {
-                l.atom
-                    .args
-                    .iter()
-                    .any(|t| matches!(t, Term::Var(v) if deictic.contains(&v.node.as_str())))
-            });
-            if r.deictic.len() > 1 || (r.deictic.len() == 1 && context_mentions) {
-                joint.push(index);
-            }
-            let mut outcomes = Vec::new();
-            let mut noise = 0.0;
-            let has_noise = r.outcomes.iter().any(OutcomeDecl::is_noise);
-            for o in &r.outcomes {
-                match &o.effect {
-                    OutcomeEffect::Noise => noise += o.probability.node.get(),
-                    OutcomeEffect::Changes(c) => outcomes.push((
-                        o.probability.node.get(),
-                        c.literals
-                            .iter()
-                            .map(|l| prada_lit(l, &vars))
-                            .collect::<Result<Vec<_>, _>>()?,
-                    )),
-                }
-            }
-            let mut marks = Vec::new();
-            if !split.is_empty() {
-                marks.push(format!("deictic {}", split.join(" ")));
-            }
-            if !has_noise {
-                marks.push("no-noise".to_string());
-            }
-            if !marks.is_empty() {
-                let _ = writeln!(s, "# capel rule: {}", marks.join(" "));
-            }
-            write_block(&mut s, index, total, &action, &context, &outcomes, noise);
-            index += 1;
-        }
-    }
-    if !joint.is_empty() {
-        let (what, they) = if joint.len() == 1 {
-            ("rule", "it")
-        } else {
-            ("rules", "they")
-        };
-        notes.push(format!(
-            "{what} {}: libPRADA binds deictic variables jointly by the whole context, capel each by its own restriction, so under libPRADA {they} can cover other examples",
-            ranges(&joint)
+    (nc, noise)
+}
+
+/// Writes rule `r` of action `action` as block `index` of `total`, after a `# capel
+/// rule:` comment with its restriction sizes and `no-noise` when it has no noise
+/// outcome. Returns whether libPRADA binds its deictic variables differently (more than
+/// one reference, or a context that mentions the one).
+fn write_rule(
+    s: &mut String,
+    action: &str,
+    r: &RuleDecl,
+    index: usize,
+    total: usize,
+) -> Result<bool, LibpradaError> {
+    let vars = r.bound_variables();
+    let arity = r.action.args.len();
+    if vars.len() > 6 {
+        return Err(LibpradaError::unsupported(
+            format!("a rule of `{action}` binds {} variables", vars.len()),
+            "libPRADA names at most 6 variables (X Y Z V W U)",
         ));
     }
-    Ok((s, notes))
+    let args: Vec<String> = (0..arity)
+        .filter_map(var_char)
+        .map(|c| c.to_string())
+        .collect();
+    let action = format!("{action}({})", args.join(" "));
+    let mut context = Vec::new();
+    let mut split = Vec::new();
+    for d in &r.deictic {
+        split.push(d.restriction.literals.len().to_string());
+        for l in &d.restriction.literals {
+            context.push(prada_lit(l, &vars)?);
+        }
+    }
+    for l in &r.context.literals {
+        context.push(prada_lit(l, &vars)?);
+    }
+    let deictic: Vec<&str> = vars[arity..].to_vec();
+    let context_mentions = r.context.literals.iter().any(|l| {
+        l.atom
+            .args
+            .iter()
+            .any(|t| matches!(t, Term::Var(v) if deictic.contains(&v.node.as_str())))
+    });
+    let joint = r.deictic.len() > 1 || (r.deictic.len() == 1 && context_mentions);
+    let mut outcomes = Vec::new();
+    let mut noise = 0.0;
+    let has_noise = r.outcomes.iter().any(OutcomeDecl::is_noise);
+    for o in &r.outcomes {
+        match &o.effect {
+            OutcomeEffect::Noise => noise += o.probability.node.get(),
+            OutcomeEffect::Changes(c) => outcomes.push((
+                o.probability.node.get(),
+                c.literals
+                    .iter()
+                    .map(|l| prada_lit(l, &vars))
+                    .collect::<Result<Vec<_>, _>>()?,
+            )),
+        }
+    }
+    let mut marks = Vec::new();
+    if !split.is_empty() {
+        marks.push(format!("deictic {}", split.join(" ")));
+    }
+    if !has_noise {
+        marks.push("no-noise".to_string());
+    }
+    if !marks.is_empty() {
+        let _ = writeln!(s, "# capel rule: {}", marks.join(" "));
+    }
+    write_block(s, index, total, &action, &context, &outcomes, noise);
+    Ok(joint)
 }
 
 #[cfg(test)]
