@@ -40,8 +40,10 @@ use thiserror::Error;
 /// The most objects libPRADA numbers (10..=99).
 pub const MAX_OBJECTS: usize = 90;
 
+/// Why a libPRADA file cannot be read, or a capel file cannot be written as one.
 #[derive(Debug, Error, Diagnostic)]
 pub enum LibpradaError {
+    /// The text is not libPRADA's format.
     #[error("line {line}: {message}")]
     #[diagnostic(
         code(capel::libprada::syntax),
@@ -49,11 +51,23 @@ pub enum LibpradaError {
             "libPRADA rules are `ACTION:`/`CONTEXT:`/`OUTCOMES:` blocks; experiences are a state line, an action line `push(12)` and a state line"
         )
     )]
-    Syntax { line: usize, message: String },
+    Syntax {
+        /// The line (1-based).
+        line: usize,
+        /// What is wrong there.
+        message: String,
+    },
 
+    /// The input says something the other format cannot (more objects or variables than
+    /// libPRADA numbers, objects named in a rule, `# capel:` comments that hold no model).
     #[error("{message}")]
     #[diagnostic(code(capel::libprada::unsupported), help("{help}"))]
-    Unsupported { message: String, help: String },
+    Unsupported {
+        /// What cannot be converted.
+        message: String,
+        /// How to get a file that converts.
+        help: String,
+    },
 }
 
 impl LibpradaError {

@@ -9,6 +9,7 @@ use crate::syntax::ast::{Conjunction, Domain};
 /// A planning task to export with [`ppddl_problem`].
 #[derive(Clone, Debug, Default)]
 pub struct PpddlTask {
+    /// The task's name (the problem's name, made a PPDDL name).
     pub name: String,
     /// Every object, in the scenario's order.
     pub objects: Vec<String>,
@@ -17,6 +18,7 @@ pub struct PpddlTask {
     /// The initial state as text atoms, `(jointClosed o3)`, type atoms `(handle o3)`
     /// among them (they give the objects' PDDL types).
     pub atoms: Vec<String>,
+    /// The goal, a conjunction of literals over the objects.
     pub goal: Conjunction,
     /// The task's action limit (`:max-actions`), written as the horizon.
     pub max_actions: usize,
