@@ -3,7 +3,8 @@
 
 use std::fmt::Write as _;
 
-use super::{LibpradaError, PLit, parse_lits};
+use super::error::LibpradaError;
+use super::text::{PLit, parse_lits};
 
 /// Probabilities are written with this many significant digits (libPRADA writes 3).
 const DIGITS: usize = 6;

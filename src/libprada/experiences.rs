@@ -8,7 +8,8 @@
 
 use std::fmt::Write as _;
 
-use super::{LibpradaError, Objects, PLit, parse_lits, split_atom};
+use super::error::LibpradaError;
+use super::text::{Objects, PLit, parse_lits, split_atom};
 use crate::experience::Experience;
 
 fn atom_text(l: &PLit, objects: &Objects, line: usize) -> Result<String, LibpradaError> {

@@ -4,7 +4,8 @@
 use std::fmt::Write as _;
 
 use super::blocks::{Block, number, parse_blocks, write_block};
-use super::{LibpradaError, PLit, var_char};
+use super::error::LibpradaError;
+use super::text::{PLit, var_char};
 use crate::rules::var_name;
 use crate::syntax::ast::{
     Atom, Comments, Conjunction, DefaultRuleDecl, DeicticRef, Domain, LearnedAction, Literal,

@@ -3,7 +3,7 @@
 
 use std::fmt::Write as _;
 
-use super::LibpradaError;
+use super::error::LibpradaError;
 use crate::syntax::ast::{ActionDecl, Comments, Domain, PredicateDecl};
 use crate::syntax::{Loc, Spanned};
 
