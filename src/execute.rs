@@ -1,15 +1,18 @@
-//! The physics-backed executor, above `plan` and `sim` (it uses both): plans executed in
-//! the simulator: plan with PRADA, execute the first action `ck(o)` as
+//! The physics-backed executor, above `plan`, `ppddl` and `sim` (it uses them): plans
+//! executed in the simulator: plan with PRADA, execute the first action `ck(o)` as
 //! centroid k applied to o (with the scenario's direction noise), abstract the observed
-//! state, replan, until the goal holds or the action limit is reached.
+//! state, replan, until the goal holds or the action limit is reached. Also the bridges
+//! from a simulated scene to a planner ([`planner_for`]) and to a PPDDL task
+//! ([`scene_task`]).
 
 use nalgebra::Vector3;
 use rand::Rng;
 
 use crate::plan::{GLit, Planner, PradaParams, plan};
-use crate::sim::{Scene, World, effect, execute, relational_state};
+use crate::ppddl::PpddlTask;
+use crate::sim::{Scene, SimError, World, effect, execute, relational_state};
 use crate::syntax::Diagnostics;
-use crate::syntax::ast::{Domain, Model};
+use crate::syntax::ast::{Conjunction, Domain, Model};
 
 /// A planner for `model` over the scene's objects; actions apply to its graspable ones.
 pub fn planner_for(model: &Model, domain: &Domain, scene: &Scene) -> Result<Planner, Diagnostics> {
@@ -128,4 +131,29 @@ pub fn plan_and_execute(
             .all(|&(a, positive)| state.holds(planner.grounding.atoms[a]) == positive);
     }
     Ok(out)
+}
+
+/// Scenario task `name` of `scene` as a PPDDL task: its objects, the graspable ones and
+/// the settled state of configuration `config` (an index into the scene's
+/// configurations).
+pub fn scene_task(
+    scene: &Scene,
+    name: &str,
+    config: usize,
+    goal: Conjunction,
+    max_actions: usize,
+) -> Result<PpddlTask, SimError> {
+    let world = scene.world(config)?;
+    Ok(PpddlTask {
+        name: name.to_string(),
+        objects: scene.objects.iter().map(|o| o.name.clone()).collect(),
+        graspable: scene
+            .graspable()
+            .into_iter()
+            .map(|i| scene.objects[i].name.clone())
+            .collect(),
+        atoms: relational_state(&world),
+        goal,
+        max_actions,
+    })
 }

@@ -31,4 +31,3 @@ pub use loaded::{
 pub use mechanics::{MAX_FORCE_LIMIT, MAX_FORCE_RATE, MAX_MIN_SPEED, MAX_TIME_LIMIT};
 pub use model::STRATEGIES;
 pub use paths::check_paths;
-pub(crate) use words::plural;

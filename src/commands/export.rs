@@ -4,9 +4,10 @@
 
 use std::path::PathBuf;
 
-use capel::export::{PpddlForm, PpddlTask, ppddl_domain, ppddl_domain_name, ppddl_problem};
+use capel::execute::scene_task;
 use capel::load::load_model;
 use capel::plan::task_of;
+use capel::ppddl::{PpddlForm, ppddl_domain, ppddl_domain_name, ppddl_problem};
 
 use super::shared::DomainArg;
 use super::write_file;
@@ -109,8 +110,7 @@ pub fn run(args: &Args) -> miette::Result<()> {
     };
     for t in &names {
         let (config, goal, max_actions) = task_of(&sc, Some(t), None, None)?;
-        let exported =
-            PpddlTask::of_scene(&scene, t, scene.config_index(&config)?, goal, max_actions)?;
+        let exported = scene_task(&scene, t, scene.config_index(&config)?, goal, max_actions)?;
         let file = if task.is_some() {
             "problem.pddl".to_string()
         } else {
