@@ -140,11 +140,11 @@ pub struct Params {
     pub prior: f64,
 }
 
-/// The outcome semantics of CAPEL's models (README "Coverage semantics": on the
+/// The outcome semantics of CAPEL's models (docs/src/learning.md#coverage-semantics: on the
 /// reduced sweep, change semantics planned better on box-handle for every strategy).
 pub const DEFAULT_SEMANTICS: crate::logic::Semantics = crate::logic::Semantics::Changes;
 
-/// The Dirichlet pseudo-count of CAPEL's printed models (README "Support": Laplace's,
+/// The Dirichlet pseudo-count of CAPEL's printed models (docs/src/learning.md#support-that-shows: Laplace's,
 /// which planned better than maximum likelihood for capel-simul on both scenarios).
 pub const DEFAULT_PRIOR: f64 = 1.0;
 

@@ -15,12 +15,12 @@ use super::write_file;
 /// The formats `capel export` writes.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
 pub enum ExportFormat {
-    /// A PPDDL domain and problems (capel's grounding semantics, see README "Interop").
+    /// A PPDDL domain and problems (capel's grounding semantics, see docs/src/interop.md#interop).
     #[default]
     Ppddl,
 }
 
-/// How the PPDDL domain writes the rules (see README "PPDDL export").
+/// How the PPDDL domain writes the rules (see docs/src/interop.md#ppddl-export).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
 pub enum ExportForm {
     /// One action per learned action, its rules as conditional effects (`when`).

@@ -40,7 +40,7 @@ pub struct Args {
     pub noise_floor: f64,
     /// What an outcome explains: `pasula` (its literals hold afterwards, also where they
     /// already held) or `changes` (it made them true; outcomes that cannot change
-    /// anything in a state are no option there). README "Coverage semantics".
+    /// anything in a state are no option there). docs/src/learning.md#coverage-semantics.
     #[arg(long, default_value = "pasula", value_parser = parse::coverage)]
     pub coverage: capel::logic::Semantics,
     /// How the search prices the default rule's experiences: `fitted`, `prada`, or
@@ -52,7 +52,7 @@ pub struct Args {
     pub max_refs: usize,
     /// Most specific rules ExplainExamples trims per lifted change in one round (a
     /// number from 1), or `all`: every example's in one round, as Pasula et al. (see
-    /// README "Rule learning").
+    /// docs/src/learning.md#rule-learning).
     #[arg(long, default_value_t = Budget(LearnParams::learn_rules().explain_budget), value_parser = explain_budget)]
     pub explain_budget: Budget,
     /// Seed of the learner's random choices.

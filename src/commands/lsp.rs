@@ -6,7 +6,7 @@
     after_help = "Started by an editor, not by hand: diagnostics as `capel check` reports them, \
                   formatting as `capel fmt`, hover, go to definition (into URDF files too), \
                   outline, completion, rename and quick fixes for domain, model and scenario \
-                  files. See README.md, section \"Editing\", for the editor settings.\n\
+                  files. See docs/src/editing.md#editing for the editor settings.\n\
                   Example: capel lsp\n\
                   Exit status: 0 the client said `exit` or closed the stream, 2 an error."
 )]

@@ -16,8 +16,7 @@ use super::parse::{self, Alpha, Format};
 pub struct DomainArg {
     /// The domain file. Without it, the domain a scenario or model names is found beside
     /// it (its directory, its ancestors, their `domains/*/` folders, then the current
-    /// directory's); experiences take the only domain found there (README "Finding the
-    /// domain").
+    /// directory's); experiences take the only domain found there (docs/src/cli.md#how-the-domain-is-found).
     #[arg(long = "domain", value_name = "DOMAIN")]
     pub path: Option<PathBuf>,
 }
@@ -56,16 +55,16 @@ pub struct ModelArgs {
     pub final_models: FinalModels,
     /// The rule learner's alpha for the printed `nearest` rule sets: a number (default:
     /// the clustering's alpha) or `auto` (one alpha for all, by cross-validated
-    /// held-out likelihood; README "Final models" says why it is not the default).
+    /// held-out likelihood; docs/src/capel.md#final-models says why it is not the default).
     #[arg(long, value_parser = parse::alpha)]
     pub final_alpha: Option<Alpha>,
     /// Pseudo-count of a symmetric Dirichlet prior on every printed outcome
-    /// distribution, 0 to 1e6 (0: maximum likelihood). README "Support that shows".
+    /// distribution, 0 to 1e6 (0: maximum likelihood). docs/src/learning.md#support-that-shows.
     #[arg(long, default_value_t = capel::cluster::DEFAULT_PRIOR)]
     pub prior: f64,
     /// What an outcome explains: `pasula` (its literals hold afterwards, also where they
     /// already held) or `changes` (it made them true; outcomes that cannot change
-    /// anything in a state are no option there). README "Coverage semantics".
+    /// anything in a state are no option there). docs/src/learning.md#coverage-semantics.
     #[arg(long, default_value = "changes", value_parser = parse::coverage)]
     pub coverage: Semantics,
 }
@@ -91,8 +90,7 @@ impl ModelArgs {
 pub struct PlannerArg {
     /// `prada` (PRADA over every ground action, the default by measurement), `relevant`
     /// (PRADA over the actions that can matter to the goal, then over all) or
-    /// `expectimax` (depth-bounded expectimax over the relevant actions). README
-    /// "Planning at scale".
+    /// `expectimax` (depth-bounded expectimax over the relevant actions). docs/src/planning.md#planning-at-scale.
     #[arg(long, default_value = PlannerKind::default().name(), value_parser = parse::planner)]
     pub planner: PlannerKind,
 }

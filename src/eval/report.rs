@@ -424,7 +424,7 @@ fn summary_md(
          (`runs` runs each). Success rates are fractions in [0, 1]; planning is each run's \
          mean over its repetitions. Brier and ECE: the models' predicted probability of \
          each case's change against the outcome, over the centroid test's executions \
-         (10 equal-width bins; README, Evaluation protocol).\n",
+         (10 equal-width bins; docs/src/evaluation.md#evaluation-protocol).\n",
     );
     let mut scenario = None;
     // Per scenario: every K together, then K by K.

@@ -272,32 +272,64 @@ fn slugs_follow_mdbook() {
     assert_eq!(slug("The `capel lsp` server"), "the-capel-lsp-server");
 }
 
-/// The headings that help texts and diagnostics send readers to ("see the book, Coverage
-/// semantics"): renaming one breaks those pointers, so it must be done with them.
-const NAMED_HEADINGS: &[(&str, &str)] = &[
-    ("docs/src/formats.md", "file-formats"),
-    ("docs/src/formats.md", "scenario"),
-    ("docs/src/editing.md", "editing"),
-    ("docs/src/learning.md", "rule-learning"),
-    ("docs/src/learning.md", "references-through-relations"),
-    ("docs/src/learning.md", "explainexamples-budget"),
-    ("docs/src/learning.md", "coverage-semantics"),
-    ("docs/src/learning.md", "support-that-shows"),
-    ("docs/src/capel.md", "final-models"),
-    ("docs/src/planning.md", "planning-at-scale"),
-    ("docs/src/evaluation.md", "evaluation-protocol"),
-    ("docs/src/interop.md", "interop"),
-    ("docs/src/interop.md", "ppddl-export"),
-    ("docs/src/cli.md", "how-the-domain-is-found"),
-];
+/// The `docs/src/PAGE.md#anchor` pointers that help texts, diagnostics and comments in
+/// `src/` and `tests/` send readers to, with where each is written.
+fn pointers_in_code(root: &Path) -> Vec<(String, String, String)> {
+    let mut out = Vec::new();
+    let mut dirs = vec![root.join("src"), root.join("tests")];
+    while let Some(dir) = dirs.pop() {
+        for entry in fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                dirs.push(path);
+                continue;
+            }
+            // This file names the pattern itself.
+            if path.extension().is_none_or(|e| e != "rs") || path.ends_with("docs/links.rs") {
+                continue;
+            }
+            let text = fs::read_to_string(&path).unwrap();
+            for (n, line) in text.lines().enumerate() {
+                let mut rest = line;
+                while let Some(i) = rest.find("docs/src/") {
+                    rest = &rest[i..];
+                    let end = rest
+                        .find(|c: char| !(c.is_ascii_alphanumeric() || "/._#-".contains(c)))
+                        .unwrap_or(rest.len());
+                    let target = rest[..end].trim_end_matches(['.', '-']);
+                    if let Some((file, anchor)) = target.split_once('#') {
+                        let at = format!("{}:{}", path.display(), n + 1);
+                        out.push((at, file.to_string(), anchor.to_string()));
+                    } else if target.ends_with(".md") {
+                        let at = format!("{}:{}", path.display(), n + 1);
+                        out.push((at, target.to_string(), String::new()));
+                    }
+                    rest = &rest[end..];
+                }
+            }
+        }
+    }
+    out
+}
 
 #[test]
-fn headings_that_help_texts_name_exist() {
+fn pages_and_headings_that_the_code_names_exist() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let missing: Vec<String> = NAMED_HEADINGS
+    let pointers = pointers_in_code(root);
+    // The help texts of the shared flags name pages: the scan must find them.
+    assert!(
+        pointers
+            .iter()
+            .any(|(at, _, _)| at.contains("commands/shared.rs")),
+        "no docs pointer found in src/commands/shared.rs: {pointers:?}"
+    );
+    let missing: Vec<String> = pointers
         .iter()
-        .filter(|(file, anchor)| !anchors(&root.join(file)).contains(*anchor))
-        .map(|(file, anchor)| format!("{file}#{anchor}"))
+        .filter(|(_, file, anchor)| {
+            let path = root.join(file);
+            !path.is_file() || (!anchor.is_empty() && !anchors(&path).contains(anchor.as_str()))
+        })
+        .map(|(at, file, anchor)| format!("{at}: {file}#{anchor}"))
         .collect();
-    assert!(missing.is_empty(), "no such heading: {missing:?}");
+    assert!(missing.is_empty(), "no such page or heading: {missing:?}");
 }

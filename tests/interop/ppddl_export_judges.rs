@@ -461,7 +461,7 @@ fn exports_of_two_learned_models_per_scenario_parse_step_and_plan_like_capel() {
     learned_models(2, false);
 }
 
-/// The measurement over every scenario and 10 learned models each (see README for its
+/// The measurement over every scenario and 10 learned models each (see CHANGELOG.md#ppddl-export-the-judges for its
 /// time), on demand: `cargo test --test interop -- --ignored learned`.
 #[test]
 #[ignore = "minutes: the measurement run over 10 learned models per scenario"]
@@ -602,7 +602,7 @@ fn learned_models(models: u64, large: bool) {
 
 /// A model whose deictic references are over unary predicates only (no literal links
 /// `?y` to `?x`), so plado's datalog sees the uniqueness of a reference as a negated
-/// atom over otherwise unconnected variables (README "PPDDL export"): in the box-handle
+/// atom over otherwise unconnected variables (docs/src/interop.md#ppddl-export): in the box-handle
 /// start states one reference is ambiguous and capel applies no rule; plado must agree.
 #[test]
 fn unlinked_deictic_references_step_like_capel_in_plado() {

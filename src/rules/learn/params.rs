@@ -28,15 +28,16 @@ pub struct LearnParams {
     pub max_steps: usize,
     /// ExplainExamples also trims each most specific rule without the references its
     /// trimmed form leaves unused, and keeps the better when the coverages differ
-    /// (README "References through relations"). `capel learn-rules` turns it on; CAPEL's
+    /// (docs/src/learning.md#references-through-relations). `capel learn-rules` turns it on; CAPEL's
     /// clustering and final models leave it off (it changes the furniture models).
     pub retrim_unused_refs: bool,
     /// In one round, ExplainExamples trims at most this many most specific rules per
     /// lifted change, going on where the change's last round stopped; a step runs
     /// further rounds only while no operator improves the score, so the search still
     /// stops only where no example's rule improves it. `usize::MAX` (the default):
-    /// every example in one round, as Pasula et al. `capel learn-rules` uses 1 (README
-    /// "Rule learning": the same models at a fraction of the time); CAPEL keeps
+    /// every example in one round, as Pasula et al. `capel learn-rules` uses 1
+    /// (docs/src/learning.md#explainexamples-budget: the same models at a fraction of the
+    /// time); CAPEL keeps
     /// `usize::MAX`, because at its alpha of 1e-5 the many near-ties between rules fall
     /// otherwise in 25 of 425 sweep runs.
     pub explain_budget: usize,

@@ -261,8 +261,9 @@ fn syntax_help(found: &str) -> String {
     if found.starts_with("`?") {
         "variables appear as arguments of atoms and in `:deictic` references".to_string()
     } else if found == "`)`" {
-        "a form is missing something before its `)`; see README.md for the file formats".to_string()
+        "a form is missing something before its `)`; see docs/src/formats.md for the file formats"
+            .to_string()
     } else {
-        "see README.md, section \"File formats\", for what may appear here".to_string()
+        "see docs/src/formats.md#file-formats for what may appear here".to_string()
     }
 }

@@ -51,7 +51,7 @@ pub(super) const SNAPSHOT_KEYS: &[&str] = &[
     ":tolerance",
     ":angle-tolerance",
 ];
-/// The kinds of expectation, in the order the README lists them.
+/// The kinds of expectation, in the order docs/src/formats.md#scenario lists them.
 pub const EXPECTATION_KINDS: &[&str] = &["effect", "never", "plan", "snapshot"];
 /// Trials of an expectation that gives none.
 pub const DEFAULT_TRIALS: u64 = 10;
