@@ -5,7 +5,11 @@
 use crate::logic::{ActionId, Example, PredId, Symbols};
 use crate::syntax::ast::{Domain, Model};
 
-use super::{Clustering, Input, Params, Strategy, V3, run, to_model};
+use crate::direction::V3;
+
+use super::algorithm::{Clustering, run};
+use super::model::to_model;
+use super::setup::{Input, Params, Strategy};
 
 /// Why a model could not be learned.
 #[derive(Debug, thiserror::Error, miette::Diagnostic)]

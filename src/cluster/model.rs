@@ -6,7 +6,8 @@ use crate::logic::Semantics;
 use crate::syntax::ast::{Comments, Ident, LearnedAction, Model, ModelHeader};
 use crate::syntax::{Loc, Real, Spanned};
 
-use super::{Clustering, Input, Params, Strategy};
+use super::algorithm::Clustering;
+use super::setup::{Input, Params, Strategy};
 
 /// Cluster indices in canonical order.
 pub fn canonical_order(c: &Clustering) -> Vec<usize> {
@@ -39,7 +40,7 @@ pub fn to_model(
     data: Option<&str>,
 ) -> Model {
     let members = c.partition.members();
-    let trained = super::final_assignment(c, input, params);
+    let trained = super::algorithm::final_assignment(c, input, params);
     let examples: Vec<&crate::logic::Example> = input.examples.iter().collect();
     let mut actions = Vec::with_capacity(c.partition.k());
     for (i, &k) in canonical_order(c).iter().enumerate() {

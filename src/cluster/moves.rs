@@ -18,7 +18,7 @@ use crate::rules::learn::explain_example;
 
 use super::effect::EffCounts;
 use super::partition::Partition;
-use super::{Input, Params};
+use super::setup::{Input, Params};
 
 /// One cluster's rule set indexed on its members, with their effect counts.
 pub(super) struct View<'a> {
@@ -176,7 +176,7 @@ pub(super) fn assignment_step(
                 views[l].remove_cost(e, part.weight(input, l, e), reference, input, params);
             let sim_a = |c: usize| {
                 if with_action {
-                    super::sim_action(part.centroids[c], input.directions[e])
+                    crate::direction::sim_action(part.centroids[c], input.directions[e])
                 } else {
                     0.0
                 }

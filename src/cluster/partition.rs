@@ -10,7 +10,9 @@ use crate::rules::RuleSet;
 use crate::rules::learn::{LearnParams, learn_rule_set};
 
 use super::effect::EffCounts;
-use super::{Input, Params, V3, dot, normalise, sim_action};
+use crate::direction::{V3, dot, normalise, sim_action};
+
+use super::setup::{Input, Params};
 
 /// How the experiences of a cluster are weighted in its forward model.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -7,9 +7,10 @@ use nalgebra::Vector3;
 
 use capel::sim::{effect, execute, experience_rng};
 
+use super::parse;
 use super::scene::load_scene;
 use super::shared::{DomainArg, ReportArg};
-use super::{parse, problem};
+use super::support::problem;
 
 /// Run one push/pull action in the simulator and print its effect.
 #[derive(clap::Args)]

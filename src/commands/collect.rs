@@ -6,9 +6,10 @@ use std::path::PathBuf;
 use capel::experience::effect_counts;
 use capel::sim::collect;
 
+use super::parse;
 use super::scene::load_settled_scene;
 use super::shared::DomainArg;
-use super::{distinct_output, parse, write_file};
+use super::support::{distinct_output, write_file};
 
 /// Collect random experience in the simulator (JSON Lines, written atomically).
 #[derive(clap::Args)]

@@ -1,6 +1,5 @@
 //! `capel completions SHELL`: a completion script for the shell, on standard output.
 
-use clap::CommandFactory;
 use clap_complete::Shell;
 
 /// Print a shell completion script.
@@ -13,9 +12,8 @@ pub struct Args {
     pub shell: Shell,
 }
 
-/// Writes the script.
-pub fn run(args: &Args) -> miette::Result<()> {
-    let mut cmd = super::Cli::command();
+/// Writes the script for `cmd`, the whole command line.
+pub fn run(args: &Args, mut cmd: clap::Command) -> miette::Result<()> {
     let mut buf = Vec::new();
     clap_complete::generate(args.shell, &mut cmd, "capel", &mut buf);
     out!("{}", String::from_utf8_lossy(&buf));

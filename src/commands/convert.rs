@@ -24,7 +24,7 @@ use capel::syntax::ast::{Domain, File};
 use capel::syntax::{Diagnostics, Problem, Span, print_checked, source};
 
 use super::shared::DomainArg;
-use super::{model_name, write_file};
+use super::support::{model_name, write_file};
 
 fn problem(code: &'static str, message: String, help: &str) -> miette::Report {
     miette::Report::new(Diagnostics::from(
@@ -98,7 +98,7 @@ pub fn run(args: &Args) -> miette::Result<()> {
         args.domain.path(),
         args.symbols.as_deref(),
     );
-    super::distinct_output(out, &[input])?;
+    super::support::distinct_output(out, &[input])?;
     let text = read_text(input)?;
     let kind = detect(&text).ok_or_else(|| {
         problem(

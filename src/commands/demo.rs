@@ -15,8 +15,9 @@ use capel::sim::{Collection, Scene, collect, experience_rng};
 use capel::syntax::ast::{Domain, File, Model, Scenario};
 use capel::syntax::{Diagnostics, print_checked, print_conjunction};
 
+use super::parse;
 use super::shared::ModelArgs;
-use super::{parse, write_file};
+use super::support::write_file;
 
 /// The files of the embedded scenario, by their path in the repository.
 const FILES: &[(&str, &str)] = &[

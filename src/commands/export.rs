@@ -10,7 +10,7 @@ use capel::plan::task_of;
 use capel::ppddl::{PpddlForm, ppddl_domain, ppddl_domain_name, ppddl_problem};
 
 use super::shared::DomainArg;
-use super::write_file;
+use super::support::write_file;
 
 /// The formats `capel export` writes.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]

@@ -10,7 +10,7 @@ use std::path::PathBuf;
 use capel::format::format_path;
 use capel::syntax::Diagnostics;
 
-use super::write_file;
+use super::support::write_file;
 
 /// Print files in canonical form.
 #[derive(clap::Args)]

@@ -14,7 +14,7 @@ use capel::syntax::{Diagnostics, print_checked};
 
 use super::parse::{self};
 use super::shared::{DomainArg, ModelArgs};
-use super::{data_domain, distinct_output, model_name, problem, write_file};
+use super::support::{data_domain, distinct_output, model_name, problem, write_file};
 
 /// Learn K actions (directions and NID rule sets) by clustering experiences (CAPEL).
 #[derive(clap::Args)]

@@ -15,7 +15,7 @@ use capel::syntax::{Diagnostics, print_checked};
 
 use super::parse::{self, Alpha};
 use super::shared::DomainArg;
-use super::{distinct_output, model_name, write_file};
+use super::support::{distinct_output, model_name, write_file};
 
 /// Learn one NID rule set per action symbol from experiences (no clustering).
 #[derive(clap::Args)]
@@ -171,7 +171,7 @@ fn learn_to_file(args: &LearnRulesOptions<'_>, output: &Path) -> miette::Result<
 pub fn run(args: &Args) -> miette::Result<()> {
     let (params, auto) = args.settings()?;
     distinct_output(&args.output, &[&args.data])?;
-    let domain = super::data_domain(args.domain.path(), &args.data)?;
+    let domain = super::support::data_domain(args.domain.path(), &args.data)?;
     let options = LearnRulesOptions {
         data: &args.data,
         domain: &domain,

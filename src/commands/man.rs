@@ -1,7 +1,5 @@
 //! `capel man`: the manual page (roff) of capel or of one verb, on standard output.
 
-use clap::CommandFactory;
-
 /// Print the manual page (roff; `capel man | man -l -`).
 #[derive(clap::Args)]
 #[command(after_help = "Examples:\n  capel man | man -l -\n  capel man learn > capel-learn.1")]
@@ -11,8 +9,7 @@ pub struct Args {
 }
 
 /// Renders the page.
-pub fn run(args: &Args) -> miette::Result<()> {
-    let mut cmd = super::Cli::command();
+pub fn run(args: &Args, mut cmd: clap::Command) -> miette::Result<()> {
     cmd.build();
     let page = match &args.command {
         None => cmd,
@@ -20,7 +17,7 @@ pub fn run(args: &Args) -> miette::Result<()> {
             .find_subcommand(name)
             .cloned()
             .ok_or_else(|| {
-                super::problem(
+                super::support::problem(
                     "capel::args::command",
                     format!("capel has no command `{name}`"),
                     "run `capel --help` for the list of commands",

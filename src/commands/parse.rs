@@ -7,7 +7,7 @@ use std::fmt::Display;
 use capel::cluster::{EffMode, FinalModels, Strategy};
 use capel::syntax::Diagnostics;
 
-use super::problem;
+use super::support::problem;
 
 /// How a verb reports on standard output.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]

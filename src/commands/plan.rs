@@ -12,8 +12,9 @@ use capel::plan::{Belief, GLit, Planner, PradaParams, plan, task_of};
 use capel::sim::{experience_rng, relational_state};
 use capel::syntax::print_conjunction;
 
+use super::parse;
 use super::shared::{DomainArg, PlannerArg, ReportArg};
-use super::{parse, problem};
+use super::support::problem;
 
 /// Plan with a model from a scenario configuration (PRADA).
 ///

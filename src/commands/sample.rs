@@ -8,7 +8,7 @@ use capel::experience::to_jsonl;
 use capel::rules::files::{SampleOptions, sample_experiences};
 
 use super::shared::DomainArg;
-use super::{distinct_output, write_file};
+use super::support::{distinct_output, write_file};
 
 /// Draw new after-states for experiences from a model (ground-truth generator).
 #[derive(clap::Args)]

@@ -9,8 +9,9 @@ use capel::logic::Binding;
 use capel::rules::files::{ScoreOptions, score_files};
 use capel::rules::{DefaultPricing, ModelScore};
 
+use super::parse;
+use super::parse::Format;
 use super::shared::{DomainArg, ReportArg};
-use super::{Format, parse};
 
 /// A model's log-likelihood on experiences, per action, under the model's `:coverage`.
 ///

@@ -7,8 +7,9 @@ use std::path::PathBuf;
 use capel::expect::{self, Snapshots, Verdict, report};
 use capel::load::load_scenario;
 
+use super::parse::Format;
 use super::shared::{DomainArg, ReportArg};
-use super::{Format, write_file};
+use super::support::write_file;
 
 /// Run the expectations of scenario files in the simulator and report what passed.
 #[derive(clap::Args)]

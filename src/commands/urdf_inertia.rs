@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use capel::io::read_text;
 use capel::urdf_inertia::{check, rewrite};
 
-use super::write_file;
+use super::support::write_file;
 
 /// Check URDF inertias against the collision geometry.
 ///

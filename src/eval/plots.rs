@@ -15,7 +15,7 @@ use plotters::prelude::*;
 
 use crate::io::write_atomic;
 
-use super::report::{CaseTable, FIG4_K, Pooled, Stat, Summary, strategy_rank};
+use super::tables::{CaseTable, FIG4_K, Pooled, Stat, Summary, strategy_rank};
 
 type DrawResult<T, DB> = Result<T, DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
 

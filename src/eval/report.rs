@@ -6,10 +6,11 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use crate::cluster::Strategy;
 use crate::io::write_atomic;
 
-use super::{Calibration, RunRecord, plot_fig4, plot_fig5, plot_reliability};
+use super::plots::{plot_fig4, plot_fig5, plot_reliability};
+use super::record::RunRecord;
+use super::tables::{CaseTable, FIG4_K, Pooled, Stat, Summary, strategy_rank};
 
 fn io_err(path: &Path, e: impl std::fmt::Display) -> miette::Report {
     miette::miette!(
@@ -17,13 +18,6 @@ fn io_err(path: &Path, e: impl std::fmt::Display) -> miette::Report {
         "cannot access `{}`: {e}",
         path.display()
     )
-}
-
-pub(super) fn strategy_rank(s: &str) -> usize {
-    Strategy::ALL
-        .iter()
-        .position(|x| x.name() == s)
-        .unwrap_or(Strategy::ALL.len())
 }
 
 /// Every run file in `DIR/runs/`, sorted by scenario, dataset, strategy (in
@@ -66,13 +60,6 @@ pub fn read_runs(dir: &Path) -> miette::Result<Vec<RunRecord>> {
     Ok(out)
 }
 
-/// Mean and standard error of one quantity.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Stat {
-    pub mean: f64,
-    pub se: f64,
-}
-
 fn stat(xs: &[f64]) -> Stat {
     let n = xs.len() as f64;
     if xs.is_empty() {
@@ -85,23 +72,6 @@ fn stat(xs: &[f64]) -> Stat {
         0.0
     };
     Stat { mean, se }
-}
-
-/// The runs of one scenario x strategy x K, summarised.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Summary {
-    /// The scenario's name.
-    pub scenario: String,
-    /// The strategy's name.
-    pub strategy: String,
-    /// The number of actions K.
-    pub k: usize,
-    /// How many runs (datasets x initialisations) the summary pools.
-    pub runs: usize,
-    /// loss, centroid, distribution, planning.
-    pub stats: [Stat; 4],
-    /// Brier score and expected calibration error of the runs.
-    pub calibration: [Stat; 2],
 }
 
 /// Groups sorted runs by scenario, strategy and K.
@@ -149,23 +119,6 @@ fn group_summaries(runs: &[RunRecord], k_of: fn(&RunRecord) -> usize) -> Vec<Sum
             }
         })
         .collect()
-}
-
-/// The K of the paper's Fig. 4 (centroids in the latch scenario at K = 9).
-pub const FIG4_K: usize = 9;
-
-/// Fig. 4 for one scenario: every case of the centroid test (rows) against every
-/// strategy (columns), the fraction of the runs at K = [`FIG4_K`] whose centroids
-/// caused it.
-#[derive(Clone, Debug, PartialEq)]
-pub struct CaseTable {
-    pub scenario: String,
-    pub strategies: Vec<String>,
-    /// Runs per strategy.
-    pub runs: Vec<usize>,
-    pub cases: Vec<String>,
-    /// `means[case][strategy]`.
-    pub means: Vec<Vec<f64>>,
 }
 
 /// One [`CaseTable`] per scenario with runs at K = [`FIG4_K`] that record their cases.
@@ -295,17 +248,6 @@ fn timings_csv(runs: &[RunRecord]) -> String {
         ));
     }
     s
-}
-
-/// The calibration of one strategy's runs on one scenario, pooled.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Pooled {
-    /// The strategy's name.
-    pub strategy: String,
-    /// How many runs were pooled.
-    pub runs: usize,
-    /// Their pooled calibration.
-    pub calibration: Calibration,
 }
 
 /// Per scenario, per strategy (in `Strategy::ALL` order): the runs and their pooled

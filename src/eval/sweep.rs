@@ -8,7 +8,6 @@ use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
-use serde::{Deserialize, Serialize};
 
 use crate::cluster::{self, FinalModels, LearnData, ModelName, Params, Strategy, canonical_order};
 use crate::experience::read_examples;
@@ -20,8 +19,11 @@ use crate::sim::{Scene, collect, settled_scene};
 
 use crate::syntax::{parse_model, print_model};
 
-use super::plots::Fig6Point;
-use super::{Calibration, EvalParams, PradaSettings, Replay, evaluate, plot_fig6};
+use super::episode::{PradaSettings, Replay};
+use super::measure::{EvalParams, evaluate};
+use super::plots::{Fig6Point, plot_fig6};
+use super::record::RunRecord;
+use super::report::write_reports;
 
 /// What `capel eval` sweeps over.
 #[derive(Clone, Debug)]
@@ -58,64 +60,6 @@ pub struct SweepArgs {
     pub prior: f64,
     /// How the planning test searches each decision (`--planner`).
     pub planner: crate::plan::PlannerKind,
-}
-
-/// One finished run, as stored in `DIR/runs/*.json`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct RunRecord {
-    /// The scenario's name.
-    pub scenario: String,
-    /// The dataset (its collection seed).
-    pub dataset: u64,
-    /// The strategy's name.
-    pub strategy: String,
-    /// The number of actions K.
-    pub k: usize,
-    /// The initialisation (the clustering seed).
-    pub init: u64,
-    /// The final loss of Eq. 2, and its terms below.
-    pub loss: f64,
-    /// `L_action`.
-    pub loss_action: f64,
-    /// The likelihood term of `L_effect`.
-    pub loss_likelihood: f64,
-    /// The literal-count penalty `alpha * PEN`.
-    pub loss_penalty: f64,
-    /// The multi-effect penalty `beta * EFF`.
-    pub loss_eff: f64,
-    /// Clustering iterations, over all phases.
-    pub iterations: usize,
-    /// Centroid test success rate (paper Fig. 4).
-    pub centroid: f64,
-    /// The centroid test case by case (paper Fig. 4); empty in run files written before
-    /// it was recorded.
-    #[serde(default)]
-    pub centroid_cases: Vec<super::CaseResult>,
-    /// Distribution test success rate.
-    pub distribution: f64,
-    /// The mean over `planning_reps` repetitions.
-    pub planning: f64,
-    /// Repetitions of the planning test.
-    pub planning_reps: usize,
-    /// Brier score and expected calibration error over the centroid test's executions.
-    pub brier: f64,
-    /// Expected calibration error.
-    pub ece: f64,
-    /// The calibration's running sums, for pooling.
-    pub calibration: Calibration,
-    /// Seconds spent learning (varies from run to run; kept out of `runs.csv`).
-    pub learn_seconds: f64,
-    /// Seconds spent evaluating (as `learn_seconds`).
-    pub eval_seconds: f64,
-    /// The evaluated model and the planning episodes, for `capel plan --replay`.
-    pub replay: Replay,
-}
-
-impl RunRecord {
-    /// The run file's name for a scenario, dataset, strategy, K and initialisation.
-    pub fn file_name(scenario: &str, dataset: u64, strategy: &str, k: usize, init: u64) -> String {
-        format!("{scenario}-d{dataset}-{strategy}-k{k}-i{init}.json")
-    }
 }
 
 fn io_err(path: &Path, e: impl std::fmt::Display) -> miette::Report {
@@ -428,7 +372,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> miette::Result<usize> {
             copied += 1;
         }
     }
-    super::write_reports(out)?;
+    write_reports(out)?;
     Ok(copied)
 }
 
@@ -508,7 +452,7 @@ pub fn run_sweep(args: &SweepArgs) -> miette::Result<usize> {
         for p in &prepared {
             fig6(args, p)?;
         }
-        super::write_reports(&args.out)?;
+        write_reports(&args.out)?;
         Ok(jobs.len())
     })
 }

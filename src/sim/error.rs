@@ -136,7 +136,7 @@ pub enum SimError {
 
     /// Drawing a picture failed.
     #[error("cannot draw `{}`: {message}", path.display())]
-    #[diagnostic(code(capel::sim::render), help("use a `.png` or `.svg` output path"))]
+    #[diagnostic(code(capel::sim::draw), help("use a `.png` or `.svg` output path"))]
     Render {
         /// The picture's file.
         path: PathBuf,
