@@ -429,7 +429,7 @@ fn effects_md(dir: &Path) -> miette::Result<Option<String>> {
         "# Effects in the datasets\n\nExperiences per relational effect (atoms made true, then `not` those made false; `(and)`: no change).\n",
     );
     for f in files {
-        let (exps, _) = crate::experience::read_experiences(&f)?;
+        let exps = crate::experience::read_experiences(&f)?;
         let exps: Vec<crate::experience::Experience> = exps.into_iter().map(|(e, _)| e).collect();
         let name = f
             .file_stem()

@@ -3,9 +3,11 @@
 
 use std::path::Path;
 
-use crate::io::write_atomic;
-use crate::load::read_text;
-use crate::syntax::{Diagnostics, Problem, Source, Span, source};
+use std::fs::File;
+use std::io::{BufRead, BufReader, Read};
+
+use crate::io::{is_std, write_atomic};
+use crate::syntax::{Diagnostics, Problem, Source, Span, line_source, source};
 
 use super::record::Experience;
 
@@ -38,32 +40,145 @@ pub fn parse_experiences(
             number: i + 1,
             span: Span::new(start, start + body.len()),
         };
-        match serde_json::from_str::<Experience>(body) {
-            Ok(e) => {
-                let problems = validate(&e, body, &line, path);
-                if problems.is_empty() {
-                    out.push((e, line));
-                }
-                for p in problems {
-                    diags.push(p.code.to_string(), p.in_source(&src));
-                }
+        if let Some(e) = parse_line(body, &line, path, &src, &mut diags) {
+            out.push((e, line));
+        }
+    }
+    diags.finish().into_result((out, src))
+}
+
+/// One line's experience, or its problems (in `src`) added to `diags`.
+fn parse_line(
+    body: &str,
+    line: &Line,
+    path: &str,
+    src: &Source,
+    diags: &mut LineProblems,
+) -> Option<Experience> {
+    match serde_json::from_str::<Experience>(body) {
+        Ok(e) => {
+            let problems = validate(&e, body, line, path);
+            let ok = problems.is_empty();
+            for p in problems {
+                diags.push(p.code.to_string(), p.in_source(src));
             }
-            Err(e) => diags.push(
+            ok.then_some(e)
+        }
+        Err(e) => {
+            diags.push(
                 json_error_kind(&e),
                 Problem::error(
                     "capel::experience::json",
                     format!("{path}:{}: not an experience: {e}", line.number),
-                    json_error_span(&line, body, &e),
+                    json_error_span(line, body, &e),
                 )
                 .label("here")
                 .help(
                     "each line is one JSON object with `object`, `direction` ([x, y, z]), `before` and `after` (lists of atoms such as \"(jointClosed o3)\")",
                 )
-                .in_source(&src),
-            ),
+                .in_source(src),
+            );
+            None
         }
     }
-    diags.finish().into_result((out, src))
+}
+
+/// The longest line an experience file may hold: 64 MiB (an experience is 500 to
+/// 2,000 bytes).
+pub const MAX_LINE: u64 = 64 << 20;
+
+/// Problems after which reading a file stops: the rest of a file that bad would only
+/// repeat them.
+pub const MAX_PROBLEMS: usize = 100;
+
+/// Reads experiences from `path` (`-`: standard input) as a stream, a line at a time, so
+/// that the file's text is never held whole: memory grows with what `keep` keeps. `keep`
+/// takes each valid experience with its line and returns the problems it finds in it
+/// (spans in the file, as [`Line::span`], and what each says without the line, as
+/// [`LineProblems::push`] groups them). Every bad line is reported, each problem shown
+/// in a source of its own line; the count of experiences read when there is none.
+pub fn stream_experiences(
+    path: &Path,
+    mut keep: impl FnMut(Experience, &Line) -> Vec<(String, Problem)>,
+) -> Result<usize, Diagnostics> {
+    let name = path.display().to_string();
+    let fail = |code: &'static str, what: String, help: &str| -> Diagnostics {
+        Problem::error(code, what, Span::default())
+            .help(help)
+            .into()
+    };
+    let cannot_read = |e: std::io::Error| {
+        fail(
+            "capel::io",
+            format!("cannot read `{name}`: {e}"),
+            "check the path and the file's permissions",
+        )
+    };
+    let mut reader: Box<dyn BufRead> = if is_std(path) {
+        Box::new(BufReader::new(std::io::stdin().lock()))
+    } else {
+        Box::new(BufReader::with_capacity(
+            1 << 20,
+            File::open(path).map_err(cannot_read)?,
+        ))
+    };
+    let mut diags = LineProblems::default();
+    let (mut buf, mut offset, mut number, mut read) = (Vec::new(), 0, 0, 0);
+    loop {
+        buf.clear();
+        let n = (&mut reader)
+            .take(MAX_LINE + 1)
+            .read_until(b'\n', &mut buf)
+            .map_err(cannot_read)?;
+        if n == 0 {
+            break;
+        }
+        let start = offset;
+        offset += n;
+        number += 1;
+        if n as u64 > MAX_LINE {
+            return Err(fail(
+                "capel::io::too-large",
+                format!(
+                    "{name}:{number}: the line is longer than {} MiB",
+                    MAX_LINE >> 20
+                ),
+                "each line holds one experience; check that this is a JSON Lines file",
+            ));
+        }
+        let Ok(raw) = std::str::from_utf8(&buf) else {
+            return Err(fail(
+                "capel::io",
+                format!("{name}:{number}: the line is not UTF-8 text"),
+                "capel's files are UTF-8 text",
+            ));
+        };
+        let body = raw.trim_end_matches(['\n', '\r']);
+        if body.trim().is_empty() {
+            continue;
+        }
+        let line = Line {
+            number,
+            span: Span::new(start, start + body.len()),
+        };
+        let src = line_source(&name, number, start, body);
+        let Some(e) = parse_line(body, &line, &name, &src, &mut diags) else {
+            if diags.shown() >= MAX_PROBLEMS {
+                diags.stopped_at(number);
+                break;
+            }
+            continue;
+        };
+        read += 1;
+        for (kind, p) in keep(e, &line) {
+            diags.push(kind, p.in_source(&src));
+        }
+        if diags.shown() >= MAX_PROBLEMS {
+            diags.stopped_at(number);
+            break;
+        }
+    }
+    diags.finish().into_result(read)
 }
 
 /// A serde error without its position: the same mistake on every line reads the same.
@@ -86,6 +201,8 @@ pub struct LineProblems {
     problems: Vec<Problem>,
     /// Per kind of problem: how many lines had it, and the last line not shown.
     repeats: Vec<(String, usize, Option<Problem>)>,
+    /// The line reading stopped after, when it stopped before the end.
+    stopped: Option<usize>,
 }
 
 impl LineProblems {
@@ -107,6 +224,18 @@ impl LineProblems {
         }
     }
 
+    /// How many problems will be shown.
+    pub fn shown(&self) -> usize {
+        self.problems.len()
+    }
+
+    /// Records that reading stopped after line `number`, with problems enough.
+    pub fn stopped_at(&mut self, number: usize) {
+        self.stopped = Some(number);
+    }
+
+    /// The problems to show: each kind's first [`REPEATS_SHOWN`] lines, then one counting
+    /// the rest, and where reading stopped, if it stopped early.
     pub fn finish(mut self) -> Diagnostics {
         for (kind, n, last) in self.repeats {
             if let Some(last) = last {
@@ -118,6 +247,16 @@ impl LineProblems {
                     ..last
                 });
             }
+        }
+        if let (Some(number), Some(last)) = (self.stopped, self.problems.last().cloned()) {
+            self.problems.push(Problem {
+                message: format!(
+                    "stopped reading after line {number}: {MAX_PROBLEMS} problems are enough to go on with"
+                ),
+                label: "the last line read".to_string(),
+                help: Some("fix these, then check the file again".to_string()),
+                ..last
+            });
         }
         Diagnostics::new(self.problems)
     }
@@ -245,10 +384,15 @@ fn json_error_span(line: &Line, body: &str, e: &serde_json::Error) -> Span {
     }
 }
 
-/// Reads and parses a `.jsonl` file.
-pub fn read_experiences(path: &Path) -> Result<(Vec<(Experience, Line)>, Source), Diagnostics> {
-    let text = read_text(path)?;
-    parse_experiences(&text, &path.display().to_string())
+/// Reads a `.jsonl` file as a stream ([`stream_experiences`]): its experiences with their
+/// lines, or every bad line's problems.
+pub fn read_experiences(path: &Path) -> Result<Vec<(Experience, Line)>, Diagnostics> {
+    let mut out = Vec::new();
+    stream_experiences(path, |e, line| {
+        out.push((e, *line));
+        Vec::new()
+    })?;
+    Ok(out)
 }
 
 /// One compact JSON object per line, in the given order.

@@ -5,9 +5,9 @@
 use std::path::Path;
 
 use crate::logic::{Example, LogicError, State, Symbols, parse_ground_atom};
-use crate::syntax::{Diagnostics, Problem, Span};
+use crate::syntax::{Diagnostics, Problem, Span, source};
 
-use super::jsonl::{Line, LineProblems, read_experiences};
+use super::jsonl::{Line, stream_experiences};
 use super::record::Experience;
 
 /// The relational example of one experience.
@@ -79,53 +79,42 @@ pub struct Dataset {
     pub lines: Vec<Line>,
 }
 
-/// Reads a `.jsonl` file and converts every experience; every bad line is reported.
+/// Reads a `.jsonl` file as a stream and converts every experience as it is read; every
+/// bad line is reported (with its number, before any caller learns from the data), and
+/// memory holds the experiences and their examples, not the file's text.
 pub fn read_examples(path: &Path, symbols: &mut Symbols) -> Result<Dataset, Diagnostics> {
-    let (records, src) = read_experiences(path)?;
-    let mut diags = LineProblems::default();
     let mut data = Dataset {
         experiences: Vec::new(),
         examples: Vec::new(),
         lines: Vec::new(),
     };
-    if records.is_empty() {
-        return Err(Problem::error(
-            "capel::experience::empty",
-            format!("`{}` holds no experiences", path.display()),
-            Span::default(),
-        )
-        .label("empty")
-        .help("collect some with `capel collect SCENARIO -o DATA.jsonl`: nothing can be learned or scored from no experience")
-        .in_source(&src)
-        .into());
-    }
-    for (e, line) in records {
-        match to_example(&e, symbols) {
-            Ok(ex) if let Some(atom) = type_change(&ex, symbols) => diags.push(
+    let name = path.display();
+    let read = stream_experiences(path, |e, line| {
+        let problem = match to_example(&e, symbols) {
+            Ok(ex) if let Some(atom) = type_change(&ex, symbols) => (
                 format!("type-change {atom}"),
                 Problem::error(
                     "capel::experience::type-change",
                     format!(
-                        "{}:{}: the action changes `{atom}`, an object's type",
-                        path.display(),
+                        "{name}:{}: the action changes `{atom}`, an object's type",
                         line.number
                     ),
                     line.span,
                 )
                 .label("in this experience")
-                .help("an object's type holds in every state: write the same type atoms in `before` and `after`")
-                .in_source(&src),
+                .help("an object's type holds in every state: write the same type atoms in `before` and `after`"),
             ),
             Ok(ex) => {
                 data.examples.push(ex);
                 data.experiences.push(e);
-                data.lines.push(line);
+                data.lines.push(*line);
+                return Vec::new();
             }
-            Err(err) => diags.push(
+            Err(err) => (
                 err.to_string(),
                 Problem::error(
                     "capel::experience::atom",
-                    format!("{}:{}: {err}", path.display(), line.number),
+                    format!("{name}:{}: {err}", line.number),
                     line.span,
                 )
                 .label("in this experience")
@@ -133,10 +122,21 @@ pub fn read_examples(path: &Path, symbols: &mut Symbols) -> Result<Dataset, Diag
                     miette::Diagnostic::help(&err)
                         .map(|h| h.to_string())
                         .unwrap_or_else(|| "check the experience against the domain".to_string()),
-                )
-                .in_source(&src),
+                ),
             ),
-        }
+        };
+        vec![problem]
+    })?;
+    if read == 0 {
+        return Err(Problem::error(
+            "capel::experience::empty",
+            format!("`{name}` holds no experiences"),
+            Span::default(),
+        )
+        .label("empty")
+        .help("collect some with `capel collect SCENARIO -o DATA.jsonl`: nothing can be learned or scored from no experience")
+        .in_source(&source(&name.to_string(), ""))
+        .into());
     }
-    diags.finish().into_result(data)
+    Ok(data)
 }

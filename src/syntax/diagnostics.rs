@@ -21,6 +21,20 @@ pub fn source(path: &str, text: &str) -> Source {
     Arc::new(SourceFile {
         name: path.to_string(),
         text: text.to_string(),
+        offset: 0,
+        first_line: 0,
+    })
+}
+
+/// The source of one line of a file too large to hold whole (a streamed experience
+/// file): `text` is line `number` (1-based), which starts at byte `offset` of the file.
+/// Problems keep their spans in the file, and are drawn with the line's own number.
+pub fn line_source(path: &str, number: usize, offset: usize, text: &str) -> Source {
+    Arc::new(SourceFile {
+        name: path.to_string(),
+        text: text.to_string(),
+        offset,
+        first_line: number.saturating_sub(1),
     })
 }
 
@@ -38,6 +52,11 @@ const SHOWN: usize = 200;
 pub struct SourceFile {
     name: String,
     text: String,
+    /// Where `text` starts in the file: 0 for a whole file, a line's start for a
+    /// [`line_source`]. Spans are in the file; `text` is read at `span - offset`.
+    offset: usize,
+    /// The 0-based line of the file `text` starts at.
+    first_line: usize,
 }
 
 impl SourceFile {
@@ -101,7 +120,9 @@ impl SourceCode for SourceFile {
         context_lines_before: usize,
         context_lines_after: usize,
     ) -> Result<Box<dyn SpanContents<'a> + 'a>, MietteError> {
-        let asked = Span::new(span.offset(), span.offset() + span.len());
+        let local = span.offset().saturating_sub(self.offset);
+        let span = &SourceSpan::from((local, span.len()));
+        let asked = Span::new(local, local + span.len());
         let whole = |before, after| {
             self.text
                 .read_span(span, before, after)
@@ -130,6 +151,8 @@ impl SourceCode for SourceFile {
                 (data, (from, to - from).into(), line, column, 0)
             }
         };
+        let at = SourceSpan::from((at.offset() + self.offset, at.len()));
+        let line = line + self.first_line;
         let contents =
             MietteSpanContents::new_named(self.name.clone(), data, at, line, column, line_count)
                 .with_language("lisp");

@@ -11,7 +11,7 @@ mod parse;
 mod real;
 mod span;
 
-pub use diagnostics::{Diagnostics, Fix, Problem, Source, source};
+pub use diagnostics::{Diagnostics, Fix, Problem, Source, line_source, source};
 pub use nearest::{closest, edit_distance};
 pub use parse::{
     DEFAULT_MAX_ACTIONS, EXPECTATION_KINDS, Partial, parse_domain, parse_file, parse_formula,

@@ -585,3 +585,58 @@ fn shared_flags_read_the_same_in_every_verb() {
         }
     }
 }
+
+/// Experience files are read as a stream: one larger than the 256 MiB that bounds
+/// domains, scenarios and models is read to its end, a malformed line deep in it is
+/// reported with its number before any learning starts, and no model is written.
+#[test]
+fn a_bad_line_deep_in_a_large_experience_file_stops_learning_before_it_starts() {
+    let dir = tempfile::tempdir().unwrap();
+    let good = std::fs::read_to_string(tiny_data(dir.path())).unwrap();
+    let data = dir.path().join("large.jsonl");
+    let mut f = std::io::BufWriter::new(std::fs::File::create(&data).unwrap());
+    f.write_all(good.as_bytes()).unwrap();
+    // 270 MiB of blank lines (skipped as blank), then the malformed line.
+    let blank = format!("{}\n", " ".repeat(1023));
+    let blanks = 270 * 1024;
+    for _ in 0..blanks {
+        f.write_all(blank.as_bytes()).unwrap();
+    }
+    f.write_all(b"{\"object\": \"o1\", \"direction\": [1, 0]}\n")
+        .unwrap();
+    f.write_all(good.as_bytes()).unwrap();
+    drop(f);
+    assert!(std::fs::metadata(&data).unwrap().len() > capel::io::MAX_READ);
+    let bad_line = 2 + blanks + 1;
+    let model = dir.path().join("model.rules");
+    let d = data.display().to_string();
+    let m = model.display().to_string();
+    for verb in ["learn", "learn-rules"] {
+        let o = capel(&[verb, &d, "--domain", &path(DOMAIN), "-o", &m]);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{verb}: {err}");
+        assert!(
+            err.contains(&format!("{d}:{bad_line}: not an experience")),
+            "{verb}: {err}"
+        );
+        assert!(!err.contains("too-large"), "{verb}: {err}");
+        assert!(!model.exists(), "{verb} wrote a model");
+    }
+    // The same file with the malformed line mended is read to its end and learned from.
+    let text = std::fs::read_to_string(&data)
+        .unwrap()
+        .replace("{\"object\": \"o1\", \"direction\": [1, 0]}\n", "\n");
+    std::fs::write(&data, text).unwrap();
+    let o = capel(&[
+        "learn-rules",
+        &d,
+        "--domain",
+        &path(DOMAIN),
+        "--alpha",
+        "0.5",
+        "-o",
+        &m,
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(model.exists());
+}

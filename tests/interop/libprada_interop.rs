@@ -63,7 +63,7 @@ fn libprada_data_reads_as_the_jsonl_beside_it_and_round_trips() {
         let dat = std::fs::read_to_string(peer.join(set).join("data.dat")).unwrap();
         assert_eq!(detect(&dat), Some(FileKind::PradaExperiences));
         let read = sas_to_experiences(&dat).unwrap();
-        let (jsonl, _) = read_experiences(&peer.join(set).join("data.jsonl")).unwrap();
+        let jsonl = read_experiences(&peer.join(set).join("data.jsonl")).unwrap();
         let want: Vec<_> = jsonl.iter().map(|(e, _)| key(e)).collect();
         let got: Vec<_> = read.iter().map(key).collect();
         assert_eq!(got, want, "{set}: data.dat and data.jsonl differ");
