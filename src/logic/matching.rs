@@ -65,7 +65,9 @@ pub fn holds_all(lits: &[Lit], state: &State, sub: &[ObjId]) -> bool {
 
 /// The unique object, among `ex`'s objects not yet bound in `sub`, for which
 /// `restriction` holds in the before-state with the new variable (index `sub.len()`)
-/// bound to it. `None` when no object or several qualify.
+/// bound to it. `None` when no object or several qualify. A positive literal on the new
+/// variable names its candidates among the true atoms of its predicate; otherwise every
+/// object is a candidate.
 pub fn resolve_reference(restriction: &[Lit], ex: &Example, sub: &mut Vec<ObjId>) -> Option<ObjId> {
     let var = sub.len() as u8;
     // A positive literal on the new variable names its candidates among the true atoms
@@ -73,24 +75,12 @@ pub fn resolve_reference(restriction: &[Lit], ex: &Example, sub: &mut Vec<ObjId>
     let anchor = restriction
         .iter()
         .find(|l| l.positive() && l.mentions_var(var));
-    let mut from_atoms: Vec<ObjId> = Vec::new();
-    let candidates: &[ObjId] = match anchor {
-        Some(&l) => {
-            for atom in ex.before.atoms_of(l.pred()) {
-                if let Some(o) = anchor_object(l, atom, var, sub) {
-                    from_atoms.push(o);
-                }
-            }
-            from_atoms.sort_unstable();
-            from_atoms.dedup();
-            &from_atoms
-        }
-        None => &ex.objects,
-    };
     let mut found = None;
-    for &o in candidates {
-        if sub.contains(&o) {
-            continue;
+    // Whether object `o` is one more object the restriction holds for: `None` when it
+    // is the second, which makes the reference ambiguous.
+    let mut consider = |o: ObjId, sub: &mut Vec<ObjId>| -> Option<()> {
+        if found == Some(o) || sub.contains(&o) {
+            return Some(());
         }
         sub.push(o);
         let ok = holds_all(restriction, &ex.before, sub);
@@ -100,6 +90,23 @@ pub fn resolve_reference(restriction: &[Lit], ex: &Example, sub: &mut Vec<ObjId>
                 return None;
             }
             found = Some(o);
+        }
+        Some(())
+    };
+    match anchor {
+        // Its candidates are the objects the true atoms of its predicate give it (an
+        // object may come from several atoms).
+        Some(&l) => {
+            for atom in ex.before.atoms_of(l.pred()) {
+                if let Some(o) = anchor_object(l, atom, var, sub) {
+                    consider(o, sub)?;
+                }
+            }
+        }
+        None => {
+            for &o in &ex.objects {
+                consider(o, sub)?;
+            }
         }
     }
     found
