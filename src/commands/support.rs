@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use capel::syntax::{Diagnostics, Problem, Span};
+use capel::syntax::{Diagnostics, Problem, Span, reads_as_name};
 
 /// A diagnostic without a span: a problem with the command line or a whole file.
 pub(crate) fn problem(code: &'static str, message: String, help: &str) -> Diagnostics {
@@ -56,18 +56,9 @@ pub(crate) fn model_name(output: &Path, fallback: &str) -> String {
     output
         .file_stem()
         .and_then(|s| s.to_str())
-        .filter(|s| valid_name(s))
+        .filter(|s| reads_as_name(s))
         .unwrap_or(fallback)
         .to_string()
-}
-
-/// Whether `s` can name a model.
-fn valid_name(s: &str) -> bool {
-    let mut chars = s.chars();
-    chars
-        .next()
-        .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
-        && chars.all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-'))
 }
 
 /// The domain of experiences: `--domain` when given, else the only one found near the

@@ -83,7 +83,7 @@ pub struct TaskRecord {
 pub struct Episode {
     /// The repetition (its noise stream).
     pub rep: usize,
-    /// Index into [`task_sequences`].
+    /// Index into [`crate::eval::task_sequences`].
     pub sequence: usize,
     /// The start configuration (the first task's).
     pub from: String,

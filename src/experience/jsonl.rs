@@ -7,7 +7,7 @@ use std::fs::File;
 use std::io::{BufRead, BufReader, Read};
 
 use crate::io::{is_std, write_atomic};
-use crate::syntax::{Diagnostics, Problem, Source, Span, line_source, source};
+use crate::syntax::{Diagnostics, Problem, Source, Span, is_name, line_source, source};
 
 use super::record::Experience;
 
@@ -93,10 +93,11 @@ pub const MAX_PROBLEMS: usize = 100;
 
 /// Reads experiences from `path` (`-`: standard input) as a stream, a line at a time, so
 /// that the file's text is never held whole: memory grows with what `keep` keeps. `keep`
-/// takes each valid experience with its line and returns the problems it finds in it
-/// (spans in the file, as [`Line::span`], and what each says without the line, as
-/// [`LineProblems::push`] groups them). Every bad line is reported, each problem shown
-/// in a source of its own line; the count of experiences read when there is none.
+/// takes each valid experience with its line and returns the problems it finds in it,
+/// each with its kind (what it says without the line number, by which repeated
+/// problems are grouped) and its span in the file ([`Line::span`]). Every bad line is
+/// reported, each problem shown in a source of its own line; without problems, the
+/// number of experiences read.
 pub fn stream_experiences(
     path: &Path,
     mut keep: impl FnMut(Experience, &Line) -> Vec<(String, Problem)>,
@@ -359,15 +360,6 @@ fn validate(e: &Experience, body: &str, line: &Line, path: &str) -> Vec<Problem>
         );
     }
     out
-}
-
-/// `[A-Za-z_][A-Za-z0-9_-]*`, the names of capel's files.
-fn is_name(s: &str) -> bool {
-    let mut chars = s.chars();
-    chars
-        .next()
-        .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
-        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
 }
 
 /// The column serde reports, as a one-character span inside the line.

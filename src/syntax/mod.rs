@@ -6,12 +6,14 @@
 
 pub mod ast;
 mod diagnostics;
+mod names;
 mod nearest;
 mod parse;
 mod real;
 mod span;
 
 pub use diagnostics::{Diagnostics, Fix, Problem, Source, line_source, source};
+pub use names::{is_name, reads_as_name};
 pub use nearest::{closest, edit_distance};
 pub use parse::{
     DEFAULT_MAX_ACTIONS, EXPECTATION_KINDS, Partial, parse_domain, parse_file, parse_formula,

@@ -12,6 +12,7 @@ use crate::lsp::document::LineIndex;
 use crate::lsp::index::{Index, Sym};
 use crate::lsp::workspace::{DomainSource, Workspace};
 use crate::syntax::ast::File;
+use crate::syntax::reads_as_name;
 
 fn renamable(sym: &Sym) -> bool {
     matches!(
@@ -35,21 +36,11 @@ pub(super) fn prepare_rename(
     Some(PrepareRenameResponse::Range(doc.range(occ.span)))
 }
 
-/// Whether `s` is a name the grammar reads as one.
-fn valid_name(s: &str) -> bool {
-    let mut chars = s.chars();
-    chars
-        .next()
-        .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
-        && chars.all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-'))
-        && !matches!(s, "and" | "not" | "noise")
-}
-
 pub(super) fn rename(ws: &Workspace, p: RenameParams) -> Result<Option<WorkspaceEdit>, Failure> {
     let Some((doc, at)) = doc_at(ws, &p.text_document_position) else {
         return Ok(None);
     };
-    if !valid_name(&p.new_name) {
+    if !reads_as_name(&p.new_name) {
         return Err(Failure::Params(format!(
             "`{}` is not a name: a letter or `_`, then letters, digits, `_` or `-`",
             p.new_name
