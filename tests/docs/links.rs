@@ -276,36 +276,27 @@ fn slugs_follow_mdbook() {
 /// `src/` and `tests/` send readers to, with where each is written.
 fn pointers_in_code(root: &Path) -> Vec<(String, String, String)> {
     let mut out = Vec::new();
-    let mut dirs = vec![root.join("src"), root.join("tests")];
-    while let Some(dir) = dirs.pop() {
-        for entry in fs::read_dir(&dir).unwrap() {
-            let path = entry.unwrap().path();
-            if path.is_dir() {
-                dirs.push(path);
-                continue;
-            }
-            // This file names the pattern itself.
-            if path.extension().is_none_or(|e| e != "rs") || path.ends_with("docs/links.rs") {
-                continue;
-            }
-            let text = fs::read_to_string(&path).unwrap();
-            for (n, line) in text.lines().enumerate() {
-                let mut rest = line;
-                while let Some(i) = rest.find("docs/src/") {
-                    rest = &rest[i..];
-                    let end = rest
-                        .find(|c: char| !(c.is_ascii_alphanumeric() || "/._#-".contains(c)))
-                        .unwrap_or(rest.len());
-                    let target = rest[..end].trim_end_matches(['.', '-']);
-                    if let Some((file, anchor)) = target.split_once('#') {
-                        let at = format!("{}:{}", path.display(), n + 1);
-                        out.push((at, file.to_string(), anchor.to_string()));
-                    } else if target.ends_with(".md") {
-                        let at = format!("{}:{}", path.display(), n + 1);
-                        out.push((at, target.to_string(), String::new()));
-                    }
-                    rest = &rest[end..];
+    let mut files = super::files_under(&root.join("src"), "rs");
+    files.extend(super::files_under(&root.join("tests"), "rs"));
+    // This file names the pattern itself.
+    files.retain(|p| !p.ends_with("docs/links.rs"));
+    for path in files {
+        let text = fs::read_to_string(&path).unwrap();
+        for (n, line) in text.lines().enumerate() {
+            let mut rest = line;
+            while let Some(i) = rest.find("docs/src/") {
+                rest = &rest[i..];
+                let end = rest
+                    .find(|c: char| !(c.is_ascii_alphanumeric() || "/._#-".contains(c)))
+                    .unwrap_or(rest.len());
+                let target = rest[..end].trim_end_matches(['.', '-']);
+                let anchored = target.split_once('#');
+                let (file, anchor) = anchored.unwrap_or((target, ""));
+                if anchored.is_some() || file.ends_with(".md") {
+                    let at = format!("{}:{}", path.display(), n + 1);
+                    out.push((at, file.to_string(), anchor.to_string()));
                 }
+                rest = &rest[end..];
             }
         }
     }

@@ -15,6 +15,11 @@ mod links;
 
 /// Every Markdown file under `dir` (not under a `node_modules`), sorted.
 fn markdown_under(dir: &Path) -> Vec<PathBuf> {
+    files_under(dir, "md")
+}
+
+/// Every file with extension `ext` under `dir` (not under a `node_modules`), sorted.
+fn files_under(dir: &Path, ext: &str) -> Vec<PathBuf> {
     let mut files = Vec::new();
     let mut dirs = vec![dir.to_path_buf()];
     while let Some(dir) = dirs.pop() {
@@ -24,7 +29,7 @@ fn markdown_under(dir: &Path) -> Vec<PathBuf> {
                 if !path.ends_with("node_modules") {
                     dirs.push(path);
                 }
-            } else if path.extension().is_some_and(|e| e == "md") {
+            } else if path.extension().is_some_and(|e| e == ext) {
                 files.push(path);
             }
         }
