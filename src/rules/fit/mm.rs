@@ -6,6 +6,23 @@ use super::pattern::{MAX_OUTCOMES, Pattern, low_bits, ones};
 /// The noise floor with more than one choice set (see [`effective_floor`]).
 pub(super) const RATIO_FLOOR: f64 = 1e-12;
 
+/// The outcome count (`k`, at most [`MAX_OUTCOMES`]) and the effective noise floor
+/// ([`effective_floor`] of `floor` clamped to [0, 1]) a fit works with, or, when there
+/// is nothing to fit (no weight, or a floor of 1), the fit itself: everything to noise.
+pub(super) fn fit_bounds(
+    patterns: &[Pattern],
+    k: usize,
+    floor: f64,
+) -> Result<(usize, f64), (Vec<f64>, f64)> {
+    let k = k.min(MAX_OUTCOMES);
+    let floor = floor.clamp(0.0, 1.0);
+    let total: f64 = patterns.iter().map(|p| p.weight.max(0.0)).sum();
+    if total <= 0.0 || floor >= 1.0 {
+        return Err((vec![0.0; k], 1.0));
+    }
+    Ok((k, effective_floor(patterns, k, floor)))
+}
+
 /// A plainly correct long-run reference for tests: monotone MM from an interior start
 /// until no probability moves by more than `1e-15` in a sweep (or after `10^7` sweeps).
 /// Under Pasula semantics the sweep is EM; under change semantics it is Hunter's (2004)
@@ -22,13 +39,10 @@ pub fn fit_mixture_reference(
     /// Stop when no probability moves by more than this in a sweep, or after so many.
     const TOLERANCE: f64 = 1e-15;
     const MAX_SWEEPS: usize = 10_000_000;
-    let k = k.min(MAX_OUTCOMES);
-    let floor = floor.clamp(0.0, 1.0);
-    let total: f64 = patterns.iter().map(|p| p.weight.max(0.0)).sum();
-    if total <= 0.0 || floor >= 1.0 {
-        return (vec![0.0; k], 1.0);
-    }
-    let floor = effective_floor(patterns, k, floor);
+    let (k, floor) = match fit_bounds(patterns, k, floor) {
+        Ok(bounds) => bounds,
+        Err(fit) => return fit,
+    };
     let low = low_bits(k);
     let live: Vec<(u64, u64, f64)> = patterns
         .iter()

@@ -53,7 +53,7 @@ pub use mm::fit_mixture_reference;
 pub use pattern::{MAX_OUTCOMES, Pattern, mixture_log_likelihood};
 
 use super::score::NOISE_FLOOR;
-use mm::effective_floor;
+use mm::fit_bounds;
 use newton::Problem;
 
 /// The maximum-likelihood probabilities of `k` outcomes and the noise outcome, noise at
@@ -71,13 +71,10 @@ pub fn fit_mixture_floor(
     p_min: f64,
     floor: f64,
 ) -> (Vec<f64>, f64) {
-    let k = k.min(MAX_OUTCOMES);
-    let floor = floor.clamp(0.0, 1.0);
-    let total: f64 = patterns.iter().map(|p| p.weight.max(0.0)).sum();
-    if total <= 0.0 || floor >= 1.0 {
-        return (vec![0.0; k], 1.0);
-    }
-    let floor = effective_floor(patterns, k, floor);
+    let (k, floor) = match fit_bounds(patterns, k, floor) {
+        Ok(bounds) => bounds,
+        Err(fit) => return fit,
+    };
     let problem = Problem::new(patterns, k, p_min, floor);
     let x = problem.closed_form().unwrap_or_else(|| problem.solve());
     problem.expand(&x, k)
