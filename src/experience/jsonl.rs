@@ -20,6 +20,19 @@ pub struct Line {
     pub span: Span,
 }
 
+impl Line {
+    /// Line `number` of a file, `raw` with its line ending, starting at byte `start`:
+    /// the line and its text without the ending, or `None` for a blank line.
+    fn of(number: usize, start: usize, raw: &str) -> Option<(Line, &str)> {
+        let body = raw.trim_end_matches(['\n', '\r']);
+        let line = Line {
+            number,
+            span: Span::new(start, start + body.len()),
+        };
+        (!body.trim().is_empty()).then_some((line, body))
+    }
+}
+
 /// Parses JSON Lines text (blank lines are skipped). `path` names the file in diagnostics.
 pub fn parse_experiences(
     text: &str,
@@ -32,13 +45,8 @@ pub fn parse_experiences(
     for (i, raw) in text.split_inclusive('\n').enumerate() {
         let start = offset;
         offset += raw.len();
-        let body = raw.trim_end_matches(['\n', '\r']);
-        if body.trim().is_empty() {
+        let Some((line, body)) = Line::of(i + 1, start, raw) else {
             continue;
-        }
-        let line = Line {
-            number: i + 1,
-            span: Span::new(start, start + body.len()),
         };
         if let Some(e) = parse_line(body, &line, path, &src, &mut diags) {
             out.push((e, line));
@@ -154,13 +162,8 @@ pub fn stream_experiences(
                 "capel's files are UTF-8 text",
             ));
         };
-        let body = raw.trim_end_matches(['\n', '\r']);
-        if body.trim().is_empty() {
+        let Some((line, body)) = Line::of(number, start, raw) else {
             continue;
-        }
-        let line = Line {
-            number,
-            span: Span::new(start, start + body.len()),
         };
         let src = line_source(&name, number, start, body);
         let Some(e) = parse_line(body, &line, &name, &src, &mut diags) else {
