@@ -9,22 +9,7 @@
     reason = "test code: a failure should stop the run"
 )]
 
-use std::process::Command;
-
-use crate::support::sim;
-
-fn capel(args: &[&str]) -> String {
-    let out = Command::new(env!("CARGO_BIN_EXE_capel"))
-        .args(args)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "capel {args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).unwrap()
-}
+use crate::support::{capel_ok, sim};
 
 #[test]
 fn a_capel_model_scores_held_out_pushes_by_their_nearest_action() {
@@ -32,7 +17,7 @@ fn a_capel_model_scores_held_out_pushes_by_their_nearest_action() {
     let path = |name: &str| dir.path().join(name).to_str().unwrap().to_string();
     let scenario = sim::scenario_path("box-handle");
     let scenario = scenario.to_str().unwrap();
-    capel(&[
+    capel_ok(&[
         "collect",
         scenario,
         "-n",
@@ -42,7 +27,7 @@ fn a_capel_model_scores_held_out_pushes_by_their_nearest_action() {
         "-o",
         &path("train.jsonl"),
     ]);
-    capel(&[
+    capel_ok(&[
         "collect",
         scenario,
         "-n",
@@ -54,7 +39,7 @@ fn a_capel_model_scores_held_out_pushes_by_their_nearest_action() {
     ]);
     let domain = sim::scenario_path("domain");
     let domain = domain.with_extension("capel");
-    capel(&[
+    capel_ok(&[
         "learn",
         &path("train.jsonl"),
         "--domain",
@@ -66,7 +51,7 @@ fn a_capel_model_scores_held_out_pushes_by_their_nearest_action() {
         "-o",
         &path("model.rules"),
     ]);
-    let json = capel(&[
+    let json = capel_ok(&[
         "score",
         &path("model.rules"),
         &path("test.jsonl"),

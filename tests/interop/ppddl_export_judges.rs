@@ -32,7 +32,7 @@ const MODELS_PER_SCENARIO: u64 = 10;
 /// States per task whose ground actions are compared (the start and what plans reach).
 const MAX_STATES: usize = 4;
 
-use crate::support::root;
+use crate::support::{capel_ok, root};
 
 fn judges_available() -> bool {
     let ok = Command::new("python3")
@@ -374,18 +374,6 @@ fn hand_models_step_to_their_goals_in_pddlgym_and_fast_downward_agrees() {
     assert_eq!(s["pddlgym_no_when"], 5);
 }
 
-fn capel(args: &[&str]) {
-    let out = Command::new(env!("CARGO_BIN_EXE_capel"))
-        .args(args)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "capel {args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-}
-
 /// The yardstick for a planner's plan length: the shortest prefix of capel's plan
 /// `steps` after which the goal holds in some state the prefix reaches with positive
 /// probability under capel's exact successors. (PRADA's own goal probability multiplies
@@ -495,7 +483,7 @@ fn learned_models(models: u64, large: bool) {
     for sc in &scenarios {
         let stem = sc.file_stem().unwrap().to_str().unwrap().to_string();
         let data = dir.join(format!("{stem}.jsonl"));
-        capel(&[
+        capel_ok(&[
             "collect",
             sc.to_str().unwrap(),
             "-o",
@@ -512,7 +500,7 @@ fn learned_models(models: u64, large: bool) {
                 _ => format!("{stem}-s{seed}-{coverage}"),
             };
             let rules = dir.join(format!("{name}.rules"));
-            capel(&[
+            capel_ok(&[
                 "learn",
                 data.to_str().unwrap(),
                 "--domain",
