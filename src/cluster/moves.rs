@@ -68,12 +68,13 @@ impl<'a> View<'a> {
 
     /// ΔL_effect of adding experience `e` (not a member) with weight `w`: the best edit,
     /// and the share `1 - w` the action-blind model explains at `reference`
-    /// ([`Partition::reference`]).
+    /// ([`Partition::reference`]); `None` when it is provably at least `limit` (see
+    /// [`Indexed::cheapest_below`]).
     #[allow(
         clippy::too_many_arguments,
         reason = "one price, of one experience in one cluster"
     )]
-    fn add_cost(
+    fn add_cost_below(
         &self,
         e: usize,
         w: f64,
@@ -82,18 +83,22 @@ impl<'a> View<'a> {
         k: usize,
         input: &Input<'_>,
         params: &Params,
-    ) -> f64 {
+        limit: f64,
+    ) -> Option<f64> {
         let deff = params.beta
             * (self.eff.value_with(input.classes[e].as_ref(), params.eff)
                 - self.eff.value(params.eff));
+        let fixed = (1.0 - w) * reference + deff;
         let edits = cache.edits(input.groups[e], k);
-        let best = self
-            .indexed
-            .additions(e, w, edits, input.pool(), params.learn.alpha)
-            .iter()
-            .map(|p| p.cost)
-            .fold(f64::INFINITY, f64::min);
-        best + (1.0 - w) * reference + deff
+        let best = self.indexed.cheapest_below(
+            e,
+            w,
+            edits,
+            input.pool(),
+            params.learn.alpha,
+            limit - fixed,
+        )?;
+        Some(best + (1.0 - w) * reference + deff)
     }
 }
 
@@ -188,7 +193,15 @@ pub(super) fn assignment_step(
                     continue;
                 }
                 let w = part.weight(input, k, e);
-                let add = view.add_cost(e, w, reference, &cache, k, input, params);
+                // Only a cluster of similarity above the best so far, and above staying
+                // by the threshold, can be the move: it must cost less than `limit`.
+                let bar = best.1.max(stay + params.threshold);
+                let limit = sim_a(k) - remove - bar;
+                let Some(add) =
+                    view.add_cost_below(e, w, reference, &cache, k, input, params, limit)
+                else {
+                    continue;
+                };
                 let sim = sim_a(k) - (add + remove);
                 if sim > best.1 {
                     best = (k, sim);

@@ -68,13 +68,9 @@ fn world(seed: u64) -> World {
     }
 }
 
-fn close(a: f64, b: f64) -> bool {
-    (a - b).abs() <= 1e-7 * (1.0 + a.abs().max(b.abs()))
-}
-
-#[test]
-fn every_priced_edit_equals_the_change_of_a_full_refit() {
-    let (mut priced, mut coverage_edits, mut new_outcomes, mut removals) = (0, 0, 0, 0);
+/// Calls `f` on each of 24 random worlds with its pool, its rule set indexed on its
+/// members, and the learner's settings at its alpha.
+fn for_each_world(mut f: impl FnMut(u64, &World, Pool<'_>, &Indexed<'_>, &LearnParams)) {
     for seed in 0..24 {
         let w = world(seed);
         let groups = coverage_groups(&w.examples);
@@ -82,12 +78,29 @@ fn every_priced_edit_equals_the_change_of_a_full_refit() {
             examples: &w.examples,
             groups: &groups,
         };
-        let p_min = LearnParams::default().p_min;
         let params = LearnParams {
             alpha: w.alpha,
             ..LearnParams::default()
         };
-        let indexed = Indexed::new(&w.rule_set, pool, &w.members, w.weights.clone(), p_min);
+        let indexed = Indexed::new(
+            &w.rule_set,
+            pool,
+            &w.members,
+            w.weights.clone(),
+            params.p_min,
+        );
+        f(seed, &w, pool, &indexed, &params);
+    }
+}
+
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-7 * (1.0 + a.abs().max(b.abs()))
+}
+
+#[test]
+fn every_priced_edit_equals_the_change_of_a_full_refit() {
+    let (mut priced, mut coverage_edits, mut new_outcomes, mut removals) = (0, 0, 0, 0);
+    for_each_world(|seed, w, pool, indexed, params| {
         let refs: Vec<&Example> = w.members.iter().map(|&e| &w.examples[e]).collect();
         let base = refitted_score(&w.rule_set, &refs, &w.weights, w.alpha);
 
@@ -132,7 +145,7 @@ fn every_priced_edit_equals_the_change_of_a_full_refit() {
                 }
             }
         }
-    }
+    });
     // The worlds exercise every kind of edit, not only refits.
     assert!(
         removals > 500 && priced > 500,
@@ -188,4 +201,46 @@ fn an_unpredicted_change_gets_an_outcome_or_a_rule() {
         noise.cost,
         best.cost
     );
+}
+
+#[test]
+fn the_cheapest_addition_is_priced_unless_its_bound_shows_it_too_dear() {
+    // `cheapest_below` prunes a cluster by a chord of the concave cost in the weight: at
+    // every weight it must price the cheapest addition exactly whenever that is below
+    // the limit, and at weight 1 (the chord's end) the bound is the price itself, so a
+    // limit just under it prunes.
+    let (mut exact, mut pruned_at_one, mut pruned_inside) = (0, 0, 0);
+    for_each_world(|seed, w, pool, indexed, params| {
+        for e in (0..w.examples.len()).filter(|e| !w.members.contains(e)) {
+            let explained = explain_example(&w.examples[e], &w.symbols, &params);
+            let edits = indexed.coverage_edits(e, Some(&explained), pool);
+            for weight in [0.0, 0.05, 0.3, 0.7, 1.0] {
+                let cheapest = indexed
+                    .additions(e, weight, &edits, pool, w.alpha)
+                    .iter()
+                    .map(|p| p.cost)
+                    .fold(f64::INFINITY, f64::min);
+                let slack = 1e-6 * (1.0 + cheapest.abs());
+                let priced =
+                    indexed.cheapest_below(e, weight, &edits, pool, w.alpha, cheapest + slack);
+                assert_eq!(priced, Some(cheapest), "seed {seed}, add {e} at {weight}");
+                assert_eq!(
+                    indexed.cheapest_below(e, weight, &edits, pool, w.alpha, f64::INFINITY),
+                    Some(cheapest)
+                );
+                exact += 1;
+                let under =
+                    indexed.cheapest_below(e, weight, &edits, pool, w.alpha, cheapest - slack);
+                match (under, weight) {
+                    (None, 1.0) => pruned_at_one += 1,
+                    (None, _) => pruned_inside += 1,
+                    (Some(_), 1.0) => panic!("seed {seed}, add {e}: not pruned at weight 1"),
+                    (Some(c), _) => assert_eq!(c, cheapest),
+                }
+            }
+        }
+    });
+    assert!(exact > 1000, "{exact} prices");
+    assert!(pruned_at_one > 200, "{pruned_at_one} pruned at weight 1");
+    eprintln!("{exact} prices, {pruned_at_one} pruned at 1, {pruned_inside} inside");
 }

@@ -35,6 +35,8 @@ use crate::rules::rule_set::{Coverage, DefaultRule, RuleSet};
 
 use super::types::lifted_change;
 
+mod bound;
+
 /// Experiences and their coverage groups ([`coverage_groups`]).
 #[derive(Clone, Copy)]
 pub struct Pool<'a> {
@@ -172,6 +174,8 @@ pub struct Indexed<'a> {
     groups: BTreeMap<usize, Vec<usize>>,
     /// Position of each member experience in `members`.
     position: HashMap<usize, usize>,
+    /// The ends of the chords that bound the additions' costs ([`bound`]).
+    chords: bound::Chords,
 }
 
 /// An edit that changes coverage, prepared for one coverage group of uncovered
@@ -278,6 +282,7 @@ impl<'a> Indexed<'a> {
             changed: 0.0,
             groups: BTreeMap::new(),
             position: HashMap::new(),
+            chords: bound::Chords::default(),
         };
         for (pos, &e) in members.iter().enumerate() {
             let ex = &pool.examples[e];
@@ -487,96 +492,164 @@ impl<'a> Indexed<'a> {
         pool: Pool<'_>,
         alpha: f64,
     ) -> Vec<Priced<'e>> {
+        self.priced(
+            cover_of(self.rule_set, &pool.examples[e]),
+            e,
+            w,
+            edits,
+            pool,
+            alpha,
+        )
+    }
+
+    /// [`Indexed::additions`] of `e`, whose coverage is `cover`.
+    fn priced<'e>(
+        &self,
+        cover: Cover,
+        e: usize,
+        w: f64,
+        edits: &'e [CoverageEdit],
+        pool: Pool<'_>,
+        alpha: f64,
+    ) -> Vec<Priced<'e>> {
         let ex = &pool.examples[e];
-        let p_min = self.p_min;
         let mut out = Vec::new();
-        match cover_of(self.rule_set, ex) {
+        match cover {
             Cover::One { rule, sub, mask } => {
-                let st = &self.rules[rule];
-                let mut pats = st.patterns.clone();
-                *pats.entry(mask).or_insert(0.0) += w;
                 out.push(Priced {
                     addition: Addition::Refit { rule },
-                    cost: -(refit_ll(&pats, st.outcomes, p_min) - st.ll),
+                    cost: self.refit_cost(rule, mask, w),
                 });
-                if mask.0 == 0
-                    && st.outcomes < MAX_OUTCOMES
-                    && let Some(change) = lifted_change(ex, &sub)
-                {
-                    let sem = self.rule_set.semantics;
-                    let bit = 1u64 << st.outcomes;
-                    let mut pats: BTreeMap<Key, f64> = BTreeMap::new();
-                    for entry in st.entries.values() {
-                        let other = &pool.examples[entry.rep];
-                        let m = with_outcome(
-                            entry.mask,
-                            bit,
-                            sem.explains(&change, other, &entry.sub),
-                            sem.applicable(&change, &other.before, &entry.sub),
-                        );
-                        *pats.entry(m).or_insert(0.0) += entry.weight;
-                    }
-                    *pats
-                        .entry(with_outcome(mask, bit, true, true))
-                        .or_insert(0.0) += w;
-                    let cost = -(refit_ll(&pats, st.outcomes + 1, p_min) - st.ll);
+                if let Some((change, base)) = self.new_outcome_base(rule, mask, &sub, ex, pool) {
                     out.push(Priced {
+                        cost: self.new_outcome_cost(rule, &base, mask, w),
                         addition: Addition::NewOutcome { rule, change },
-                        cost,
                     });
                 }
             }
             Cover::Default { ambiguous } => {
-                let (v, c) = if ex.is_void() {
-                    (self.void + w, self.changed)
-                } else {
-                    (self.void, self.changed + w)
-                };
-                let d0 = default_ll(self.void, self.changed, p_min);
                 out.push(Priced {
                     addition: Addition::Default,
-                    cost: -(default_ll(v, c, p_min) - d0),
+                    cost: self.default_cost(ex, w),
                 });
                 if ambiguous {
                     return out;
                 }
                 for edit in edits {
-                    let reach = &edit.reach;
-                    let v = self.void - reach.default_out.0 + reach.default_in.0;
-                    let c = self.changed - reach.default_out.1 + reach.default_in.1;
-                    let dd = default_ll(v, c, p_min) - d0;
-                    let (rule_ll, lits) = match &edit.kind {
-                        CoverageKind::NewRule { rule } => (
-                            self.new_rule_ll(reach, ex, w, pool),
-                            rule.literal_count() as f64,
-                        ),
-                        CoverageKind::DropLiterals {
-                            rule,
-                            replaces,
-                            dropped,
-                        } => {
-                            let st = &self.rules[*replaces];
-                            let mut pats = st.patterns.clone();
-                            for entry in &reach.joined {
-                                *pats.entry(entry.mask).or_insert(0.0) += entry.weight;
-                            }
-                            *pats
-                                .entry(rule_key(rule, ex, &reach.sub, self.rule_set.semantics))
-                                .or_insert(0.0) += w;
-                            (
-                                refit_ll(&pats, st.outcomes, p_min) - st.ll,
-                                -(*dropped as f64),
-                            )
-                        }
-                    };
                     out.push(Priced {
                         addition: Addition::Coverage(edit),
-                        cost: -(rule_ll + dd + reach.displaced_ll) + alpha * lits,
+                        cost: self.coverage_cost(edit, ex, w, pool, alpha),
                     });
                 }
             }
         }
         out
+    }
+
+    /// The cost of refitting `rule` with one more example of pattern `mask`, weight `w`.
+    fn refit_cost(&self, rule: usize, mask: Key, w: f64) -> f64 {
+        let st = &self.rules[rule];
+        let mut pats = st.patterns.clone();
+        *pats.entry(mask).or_insert(0.0) += w;
+        -(refit_ll(&pats, st.outcomes, self.p_min) - st.ll)
+    }
+
+    /// When no outcome of `rule` (under `sub`) explains `ex` and the rule has room for
+    /// one more: `ex`'s change, and the patterns of the rule's members with an outcome
+    /// for that change (what [`Indexed::new_outcome_cost`] adds `ex` to).
+    fn new_outcome_base(
+        &self,
+        rule: usize,
+        mask: Key,
+        sub: &[ObjId],
+        ex: &Example,
+        pool: Pool<'_>,
+    ) -> Option<(Vec<Lit>, BTreeMap<Key, f64>)> {
+        let st = &self.rules[rule];
+        if mask.0 != 0 || st.outcomes >= MAX_OUTCOMES {
+            return None;
+        }
+        let change = lifted_change(ex, sub)?;
+        let sem = self.rule_set.semantics;
+        let bit = 1u64 << st.outcomes;
+        let mut pats: BTreeMap<Key, f64> = BTreeMap::new();
+        for entry in st.entries.values() {
+            let other = &pool.examples[entry.rep];
+            let m = with_outcome(
+                entry.mask,
+                bit,
+                sem.explains(&change, other, &entry.sub),
+                sem.applicable(&change, &other.before, &entry.sub),
+            );
+            *pats.entry(m).or_insert(0.0) += entry.weight;
+        }
+        Some((change, pats))
+    }
+
+    /// The cost of giving `rule` an outcome for the change of an example of pattern
+    /// `mask` and weight `w`, `base` the members' patterns with that outcome
+    /// ([`Indexed::new_outcome_base`]).
+    fn new_outcome_cost(&self, rule: usize, base: &BTreeMap<Key, f64>, mask: Key, w: f64) -> f64 {
+        let st = &self.rules[rule];
+        let bit = 1u64 << st.outcomes;
+        let mut pats = base.clone();
+        *pats
+            .entry(with_outcome(mask, bit, true, true))
+            .or_insert(0.0) += w;
+        -(refit_ll(&pats, st.outcomes + 1, self.p_min) - st.ll)
+    }
+
+    /// The cost of the default rule taking `ex` with weight `w`.
+    fn default_cost(&self, ex: &Example, w: f64) -> f64 {
+        let (v, c) = if ex.is_void() {
+            (self.void + w, self.changed)
+        } else {
+            (self.void, self.changed + w)
+        };
+        let d0 = default_ll(self.void, self.changed, self.p_min);
+        -(default_ll(v, c, self.p_min) - d0)
+    }
+
+    /// The cost of coverage edit `edit` taking `ex` with weight `w`.
+    fn coverage_cost(
+        &self,
+        edit: &CoverageEdit,
+        ex: &Example,
+        w: f64,
+        pool: Pool<'_>,
+        alpha: f64,
+    ) -> f64 {
+        let p_min = self.p_min;
+        let d0 = default_ll(self.void, self.changed, p_min);
+        let reach = &edit.reach;
+        let v = self.void - reach.default_out.0 + reach.default_in.0;
+        let c = self.changed - reach.default_out.1 + reach.default_in.1;
+        let dd = default_ll(v, c, p_min) - d0;
+        let (rule_ll, lits) = match &edit.kind {
+            CoverageKind::NewRule { rule } => (
+                self.new_rule_ll(reach, ex, w, pool),
+                rule.literal_count() as f64,
+            ),
+            CoverageKind::DropLiterals {
+                rule,
+                replaces,
+                dropped,
+            } => {
+                let st = &self.rules[*replaces];
+                let mut pats = st.patterns.clone();
+                for entry in &reach.joined {
+                    *pats.entry(entry.mask).or_insert(0.0) += entry.weight;
+                }
+                *pats
+                    .entry(rule_key(rule, ex, &reach.sub, self.rule_set.semantics))
+                    .or_insert(0.0) += w;
+                (
+                    refit_ll(&pats, st.outcomes, p_min) - st.ll,
+                    -(*dropped as f64),
+                )
+            }
+        };
+        -(rule_ll + dd + reach.displaced_ll) + alpha * lits
     }
 
     /// The log-likelihood of a new rule on the members it takes and `ex` (weight `w`),

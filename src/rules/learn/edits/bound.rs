@@ -1,0 +1,183 @@
+//! A lower bound on the cheapest addition, so that CAPEL's assignment step prices
+//! exactly only the clusters an experience could move to.
+//!
+//! Every addition's cost is concave in the added weight `w`: it is a constant minus
+//! the maximum, over the edited rule's probabilities, of its members' log-likelihood
+//! plus `w` times the added example's, and a maximum of functions affine in `w` is
+//! convex. On `[0, 1]` (a weight is a `sim_action`) a concave function lies above its
+//! chord: `cost(w) >= (1 - w) cost(0) + w cost(1)`. The two ends depend on the added
+//! example only through what the edit sees of it (the rule it falls to, the outcomes
+//! that explain it, its change, its coverage group), so each is computed once per
+//! cluster and remembered. With uniform weights (`w = 1`) the bound is the price.
+//!
+//! The chord bounds the price the fit computes as long as each fit is the maximum it
+//! is the maximum of: always under Pasula semantics and, with `p_min = 0`, under change
+//! semantics (see [`crate::rules::fit`]); with a noise floor under change semantics a
+//! fit is a KKT point, and the bound is a sound reading of what was priced to the
+//! extent those points are the maxima. [`Indexed::cheapest_below`] therefore prunes
+//! only with a margin.
+
+use std::collections::HashMap;
+use std::sync::{Mutex, PoisonError};
+
+use crate::logic::Lit;
+
+use super::{Cover, CoverageEdit, CoverageKind, Indexed, Key, Pool, cover_of, mask_over, rule_key};
+use super::{lifted_change, new_rule_outcomes};
+
+/// What an edit's cost depends on, of the added example.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+enum Chord {
+    /// Refitting `rule` with a pattern `mask`.
+    Refit { rule: usize, mask: Key },
+    /// Giving `rule` an outcome for `change`, the example's pattern `mask`.
+    NewOutcome {
+        rule: usize,
+        change: Vec<Lit>,
+        mask: Key,
+    },
+    /// Coverage edit `edit` of coverage group `group` at literal weight `alpha` (as
+    /// bits), for an example with this change and pattern under the edited rule.
+    Coverage {
+        group: usize,
+        edit: usize,
+        alpha: u64,
+        change: Option<Vec<Lit>>,
+        mask: Key,
+    },
+}
+
+/// The costs at weight 0 and 1 of every [`Chord`] priced so far (shared by the threads
+/// that price; each value is a function of its key alone).
+#[derive(Debug, Default)]
+pub(super) struct Chords(Mutex<HashMap<Chord, (f64, f64)>>);
+
+impl Chords {
+    /// The ends of `key`'s chord, computed by `cost` (at 0 and 1) the first time.
+    fn ends(&self, key: Chord, cost: impl Fn(f64) -> f64) -> (f64, f64) {
+        let known = self
+            .0
+            .lock()
+            .unwrap_or_else(PoisonError::into_inner)
+            .get(&key)
+            .copied();
+        known.unwrap_or_else(|| {
+            let ends = (cost(0.0), cost(1.0));
+            self.0
+                .lock()
+                .unwrap_or_else(PoisonError::into_inner)
+                .insert(key, ends);
+            ends
+        })
+    }
+}
+
+/// The chord through `(0, c0)` and `(1, c1)` at `w` in `[0, 1]`.
+fn chord((c0, c1): (f64, f64), w: f64) -> f64 {
+    if w <= 0.0 {
+        c0
+    } else if w >= 1.0 {
+        c1
+    } else {
+        (1.0 - w) * c0 + w * c1
+    }
+}
+
+impl Indexed<'_> {
+    /// The cost of the cheapest of [`Indexed::additions`] of experience `e` (not a
+    /// member) at weight `w` in `[0, 1]`, or `None` when its lower bound shows it costs
+    /// at least `limit` (by a relative margin of `1e-9`). The cost is the one
+    /// `additions` gives.
+    pub fn cheapest_below(
+        &self,
+        e: usize,
+        w: f64,
+        edits: &[CoverageEdit],
+        pool: Pool<'_>,
+        alpha: f64,
+        limit: f64,
+    ) -> Option<f64> {
+        let ex = &pool.examples[e];
+        let cover = cover_of(self.rule_set, ex);
+        let floor = self.cheapest_bound(&cover, e, w, edits, pool, alpha);
+        if floor >= limit + 1e-9 * limit.abs().max(1.0) {
+            return None;
+        }
+        let cheapest = self
+            .priced(cover, e, w, edits, pool, alpha)
+            .iter()
+            .map(|p| p.cost)
+            .fold(f64::INFINITY, f64::min);
+        Some(cheapest)
+    }
+
+    /// A lower bound on every addition's cost of `e` at `w`, `cover` its coverage.
+    fn cheapest_bound(
+        &self,
+        cover: &Cover,
+        e: usize,
+        w: f64,
+        edits: &[CoverageEdit],
+        pool: Pool<'_>,
+        alpha: f64,
+    ) -> f64 {
+        let ex = &pool.examples[e];
+        match cover {
+            Cover::One { rule, sub, mask } => {
+                let (rule, mask) = (*rule, *mask);
+                let refit = self.chords.ends(Chord::Refit { rule, mask }, |w| {
+                    self.refit_cost(rule, mask, w)
+                });
+                let mut floor = chord(refit, w);
+                let st = &self.rules[rule];
+                if mask.0 == 0
+                    && st.outcomes < super::MAX_OUTCOMES
+                    && let Some(change) = lifted_change(ex, sub)
+                {
+                    let key = Chord::NewOutcome { rule, change, mask };
+                    let ends = self.chords.ends(key, |w| {
+                        self.new_outcome_base(rule, mask, sub, ex, pool)
+                            .map_or(f64::INFINITY, |(_, base)| {
+                                self.new_outcome_cost(rule, &base, mask, w)
+                            })
+                    });
+                    floor = floor.min(chord(ends, w));
+                }
+                floor
+            }
+            Cover::Default { ambiguous } => {
+                let mut floor = self.default_cost(ex, w);
+                if *ambiguous {
+                    return floor;
+                }
+                let group = pool.groups[e];
+                let sem = self.rule_set.semantics;
+                for (i, edit) in edits.iter().enumerate() {
+                    let reach = &edit.reach;
+                    let (change, mask) = match &edit.kind {
+                        CoverageKind::NewRule { .. } => {
+                            let outcomes = new_rule_outcomes(reach, ex);
+                            let mask = mask_over(&outcomes, ex, &reach.sub, sem);
+                            (lifted_change(ex, &reach.sub), mask)
+                        }
+                        CoverageKind::DropLiterals { rule, .. } => {
+                            (None, rule_key(rule, ex, &reach.sub, sem))
+                        }
+                    };
+                    let key = Chord::Coverage {
+                        group,
+                        edit: i,
+                        alpha: alpha.to_bits(),
+                        change,
+                        mask,
+                    };
+                    let ends = self
+                        .chords
+                        .ends(key, |w| self.coverage_cost(edit, ex, w, pool, alpha));
+                    floor = floor.min(chord(ends, w));
+                }
+                floor
+            }
+        }
+    }
+}
