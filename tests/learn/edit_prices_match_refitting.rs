@@ -120,7 +120,7 @@ fn every_priced_edit_equals_the_change_of_a_full_refit() {
         }
 
         for e in (0..w.examples.len()).filter(|e| !w.members.contains(e)) {
-            let explained = explain_example(&w.examples[e], &w.symbols, &params);
+            let explained = explain_example(&w.examples[e], &w.symbols, params);
             let edits = indexed.coverage_edits(e, Some(&explained), pool);
             let weight = 0.7;
             let mut more = refs.clone();
@@ -212,7 +212,7 @@ fn the_cheapest_addition_is_priced_unless_its_bound_shows_it_too_dear() {
     let (mut exact, mut pruned_at_one, mut pruned_inside) = (0, 0, 0);
     for_each_world(|seed, w, pool, indexed, params| {
         for e in (0..w.examples.len()).filter(|e| !w.members.contains(e)) {
-            let explained = explain_example(&w.examples[e], &w.symbols, &params);
+            let explained = explain_example(&w.examples[e], &w.symbols, params);
             let edits = indexed.coverage_edits(e, Some(&explained), pool);
             for weight in [0.0, 0.05, 0.3, 0.7, 1.0] {
                 let cheapest = indexed
