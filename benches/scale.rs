@@ -28,6 +28,10 @@ use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 
 use sim_support::Collected;
 
+/// The allocator of the `capel` binary, so that the bench times what the CLI runs.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 /// Resets the peak resident set (Linux: `5` to `/proc/self/clear_refs`).
 fn reset_peak() {
     let _ = std::fs::write("/proc/self/clear_refs", "5");

@@ -5,6 +5,11 @@ use clap::Parser;
 
 mod commands;
 
+/// mimalloc: the learner allocates many small, short-lived sets and maps (about a tenth
+/// of CAPEL's time went to the system allocator).
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 use commands::{Cli, Exit};
 
 fn main() -> Exit {
