@@ -129,3 +129,33 @@ fn bad_lines_are_diagnostics_not_panics() {
     let text = format!("{:?}", miette::Report::new(err));
     assert!(text.contains("bad.jsonl:3"), "{text}");
 }
+
+#[test]
+fn the_cross_validation_scores_alike_on_any_number_of_threads() {
+    // Each thread of the alpha search keeps its own caches and scores the pairs it
+    // happens to take: the curve, the choice and the rule set must not depend on that.
+    let (mut symbols, truth, _) = common::truth("three-contexts.rules");
+    let examples = common::sampled_examples(&truth, &mut symbols, 400, 3);
+    let refs: Vec<&capel::logic::Example> = examples.iter().collect();
+    let weights = vec![1.0; refs.len()];
+    let run = |threads: usize| {
+        let search = AlphaSearch {
+            threads,
+            ..AlphaSearch::default()
+        };
+        capel::rules::learn::learn_rule_set_auto(
+            &refs,
+            &weights,
+            truth.action,
+            &symbols,
+            &LearnParams::default(),
+            &search,
+        )
+    };
+    let one = run(1);
+    assert_eq!(one.folds, 3);
+    assert!(one.curve.len() >= 8, "{:?}", one.curve);
+    for threads in [2, 3, 8] {
+        assert_eq!(run(threads), one, "{threads} threads");
+    }
+}

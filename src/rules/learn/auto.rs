@@ -7,21 +7,12 @@
 //! Binding tables, literal bits, the most specific rule of every example and every
 //! outcome fit (valid for a range of alphas) are computed once and shared by all runs.
 
-use rand::SeedableRng;
-use rand::seq::SliceRandom;
-use rand_chacha::ChaCha8Rng;
-
 use crate::logic::{ActionId, Example, Symbols};
-use crate::rules::rule_set::{DefaultRule, RuleSet};
+use crate::rules::rule_set::RuleSet;
 use crate::rules::score::{DefaultCost, Score};
 
-use super::bits::Bits;
-use super::explain::Explanations;
-use super::outcomes::Fits;
+use super::cv::{AlphaSelection, Selections, Workers};
 use super::params::{LearnParams, LearnReport};
-use super::search;
-use super::types::{Cand, positive};
-use super::workspace::Workspace;
 
 /// The coarse grid, whether to refine around its best value, and the number of folds.
 #[derive(Clone, Debug, PartialEq)]
@@ -35,6 +26,9 @@ pub struct AlphaSearch {
     pub folds: usize,
     /// The ways of pricing the default rule's examples to choose among (with alpha).
     pub costs: Vec<DefaultCost>,
+    /// The threads that score the pairs: 0 for the rayon pool's number (one inside a
+    /// parallel job, where the pool is busy already). The result does not depend on it.
+    pub threads: usize,
 }
 
 impl Default for AlphaSearch {
@@ -44,6 +38,7 @@ impl Default for AlphaSearch {
             refine: true,
             folds: 3,
             costs: vec![DefaultCost::Fitted, DefaultCost::Prada],
+            threads: 0,
         }
     }
 }
@@ -142,46 +137,63 @@ pub fn learn_weighted_sets_auto(
     params: &LearnParams,
     search: &AlphaSearch,
 ) -> SharedAlpha {
-    let mut sels: Vec<AlphaSelection<'_>> = sets
-        .iter()
-        .map(|&(a, w)| AlphaSelection::new(examples, w, a, symbols, params, search.folds))
-        .collect();
-    let folds = sels.iter().map(|s| s.folds()).max().unwrap_or(0);
-    let mut curve: Vec<(f64, DefaultCost, f64)> = Vec::new();
-    if folds > 0 {
-        let mut eval = |a: f64, c: DefaultCost, curve: &mut Vec<(f64, DefaultCost, f64)>| {
-            if a.is_finite() && a >= 0.0 && !curve.iter().any(|p| p.0 == a && p.1 == c) {
-                let v: f64 = sels.iter_mut().map(|s| s.held_out(a, c)).sum();
-                curve.push((a, c, v));
-            }
-        };
-        for &c in &search.costs {
-            for &a in &search.grid {
-                eval(a, c, &mut curve);
-            }
-        }
-        if search.refine
-            && let Some((b, c, _)) = best_of(&curve)
-        {
-            eval(b / 2.0, c, &mut curve);
-            eval(b * 2.0, c, &mut curve);
-        }
-    }
-    let (alpha, default_cost, validation_ll) = match best_of(&curve) {
-        Some((a, c, v)) => (a, c, Some(v)),
-        None => (params.alpha, params.default_cost, None),
-    };
-    SharedAlpha {
-        reports: sels
-            .into_iter()
-            .map(|s| s.learn(alpha, default_cost))
+    let select = || Selections {
+        sels: sets
+            .iter()
+            .map(|&(a, w)| AlphaSelection::new(examples, w, a, symbols, params, search.folds))
             .collect(),
-        alpha,
-        default_cost,
-        validation_ll,
-        folds,
-        curve,
+    };
+    let threads = match (search.threads, rayon::current_thread_index()) {
+        (0, Some(_)) => 1,
+        (0, None) => rayon::current_num_threads(),
+        (n, _) => n,
     }
+    .clamp(1, (search.grid.len() * search.costs.len()).max(1));
+    std::thread::scope(|scope| {
+        let mut workers = Workers::start(scope, threads, &select);
+        let folds = workers.folds();
+        let mut curve: Vec<(f64, DefaultCost, f64)> = Vec::new();
+        if folds > 0 {
+            let mut eval = |pairs: Vec<(f64, DefaultCost)>,
+                            curve: &mut Vec<(f64, DefaultCost, f64)>| {
+                let mut fresh: Vec<(f64, DefaultCost)> = Vec::new();
+                for (a, c) in pairs {
+                    let known = |p: &(f64, DefaultCost)| p.0 == a && p.1 == c;
+                    if a.is_finite()
+                        && a >= 0.0
+                        && !curve.iter().any(|p| known(&(p.0, p.1)))
+                        && !fresh.iter().any(known)
+                    {
+                        fresh.push((a, c));
+                    }
+                }
+                let values = workers.held_out(&fresh);
+                curve.extend(fresh.into_iter().zip(values).map(|((a, c), v)| (a, c, v)));
+            };
+            let grid = search
+                .costs
+                .iter()
+                .flat_map(|&c| search.grid.iter().map(move |&a| (a, c)));
+            eval(grid.collect(), &mut curve);
+            if search.refine
+                && let Some((b, c, _)) = best_of(&curve)
+            {
+                eval(vec![(b / 2.0, c), (b * 2.0, c)], &mut curve);
+            }
+        }
+        let (alpha, default_cost, validation_ll) = match best_of(&curve) {
+            Some((a, c, v)) => (a, c, Some(v)),
+            None => (params.alpha, params.default_cost, None),
+        };
+        SharedAlpha {
+            reports: workers.learn(alpha, default_cost),
+            alpha,
+            default_cost,
+            validation_ll,
+            folds,
+            curve,
+        }
+    })
 }
 
 /// The pair with the highest held-out log-likelihood (on a tie the larger alpha, then
@@ -194,169 +206,4 @@ pub fn best_of(curve: &[(f64, DefaultCost, f64)]) -> Option<(f64, DefaultCost, f
         }
     }
     best
-}
-
-/// One action's examples dealt into folds, with the workspace every run shares: the
-/// held-out likelihood of any alpha, then the rule set learned from all examples.
-pub struct AlphaSelection<'a> {
-    fits: Fits<'a>,
-    explained: Explanations,
-    w_all: Vec<f64>,
-    action: ActionId,
-    params: LearnParams,
-    folds: Vec<Fold>,
-}
-
-/// One fold of the cross-validation.
-struct Fold {
-    /// The training examples.
-    active: Bits,
-    /// Their weights (0 for the held-out ones).
-    weights: Vec<f64>,
-    /// The held-out examples.
-    held: Vec<usize>,
-}
-
-impl<'a> AlphaSelection<'a> {
-    /// Deals `action`'s examples with positive weight into `folds` folds (none when
-    /// fewer than two such examples).
-    pub fn new(
-        examples: &[&'a Example],
-        weights: &[f64],
-        action: ActionId,
-        symbols: &Symbols,
-        params: &LearnParams,
-        folds: usize,
-    ) -> Self {
-        let ws = Workspace::of_action(examples, weights, action, symbols, params.score_params());
-        let n = ws.n();
-        let w_all = ws.w.clone();
-        let mut order: Vec<usize> = (0..n).filter(|&i| w_all[i] > 0.0).collect();
-        let k = folds.min(order.len());
-        let mut sel = AlphaSelection {
-            explained: Explanations::new(n),
-            fits: Fits::new(ws),
-            w_all,
-            action,
-            params: *params,
-            folds: Vec::new(),
-        };
-        if k < 2 {
-            return sel;
-        }
-        order.shuffle(&mut ChaCha8Rng::seed_from_u64(params.seed ^ 0x0a1f_a5e1));
-        let mut fold_of = vec![usize::MAX; n];
-        for (j, &i) in order.iter().enumerate() {
-            fold_of[i] = j % k;
-        }
-        for f in 0..k {
-            let mut active = positive(&sel.w_all);
-            let mut w = sel.w_all.clone();
-            let mut held = Vec::new();
-            for i in 0..n {
-                if fold_of[i] == f {
-                    held.push(i);
-                    w[i] = 0.0;
-                    // Zero weight alone would still let held-out states decide overlaps.
-                    active.clear(i);
-                }
-            }
-            sel.folds.push(Fold {
-                active,
-                weights: w,
-                held,
-            });
-        }
-        sel
-    }
-
-    /// The number of folds (0: too few examples to cross-validate).
-    pub fn folds(&self) -> usize {
-        self.folds.len()
-    }
-
-    /// The held-out log-likelihood of `alpha` with the default rule's examples priced
-    /// by `cost`, summed over the folds.
-    pub fn held_out(&mut self, alpha: f64, cost: DefaultCost) -> f64 {
-        let n = self.fits.ws.n();
-        self.fits.ws.params.default_cost = cost;
-        let mut total = 0.0;
-        for fold in &self.folds {
-            self.fits
-                .ws
-                .restart(fold.active.clone(), fold.weights.clone(), alpha);
-            let found = search::run(&mut self.fits, &mut self.explained, &self.params);
-            let mut covered = Bits::zeros(n);
-            for c in &found.rules {
-                covered.or_with(&c.cov);
-            }
-            let (default, _) = self.fits.ws.default_fit(&covered);
-            let held = &fold.held;
-            total += held_out_ll(
-                &mut self.fits.ws,
-                &found.rules,
-                default,
-                held,
-                &self.w_all,
-                self.action,
-            );
-        }
-        total
-    }
-
-    /// The rule set learned from all examples with `alpha` and `cost`.
-    pub fn learn(mut self, alpha: f64, cost: DefaultCost) -> LearnReport {
-        self.fits.ws.params.default_cost = cost;
-        self.fits
-            .ws
-            .restart(positive(&self.w_all), self.w_all, alpha);
-        search::learn(
-            &mut self.fits,
-            &mut self.explained,
-            self.action,
-            &self.params,
-        )
-    }
-}
-
-/// The weighted log-likelihood of the `held` examples under the candidates (unique
-/// coverage, else the default rule), each probability at least `p_min^2`.
-fn held_out_ll(
-    ws: &mut Workspace<'_>,
-    rules: &[Cand],
-    default: DefaultRule,
-    held: &[usize],
-    w: &[f64],
-    action: ActionId,
-) -> f64 {
-    let p_min = ws.params.p_min;
-    let covs: Vec<Bits> = rules
-        .iter()
-        .map(|c| ws.coverage_all(c.t, &c.context))
-        .collect();
-    let built: Vec<_> = rules.iter().map(|c| c.to_rule(action, ws.arity)).collect();
-    let mut ll = 0.0;
-    for &i in held {
-        if w[i] <= 0.0 {
-            continue;
-        }
-        let mut hit = None;
-        let mut count = 0;
-        for (j, cov) in covs.iter().enumerate() {
-            if cov.get(i) {
-                count += 1;
-                hit = Some(j);
-            }
-        }
-        let ex = ws.exs[i];
-        let lik = match (count, hit) {
-            (1, Some(j)) => {
-                let sub = ws.table(rules[j].t).sub(i);
-                built[j].likelihood(ex, sub, p_min, ws.params.semantics)
-            }
-            _ => default.likelihood(ex, p_min),
-        };
-        ll += w[i] * lik.max(p_min * p_min).ln();
-    }
-    ll
 }

@@ -33,7 +33,8 @@
 //! `params`; `types` (the shared `Cand`, `Fit`, `RuleKey`); `workspace` (binding tables
 //! and literal bits); `base` (the current rule set, for pricing edits); `outcomes`
 //! (induction, and the fits cached by coverage); `explain` (most specific rules and
-//! trimming); `search` (one function per operator); `auto` (alpha by cross-validation);
+//! trimming); `search` (one function per operator); `cv` (folds, held-out scores, the threads that
+//! score alphas); `auto` (alpha by cross-validation);
 //! `edits` beside them on `types`; this file on top.
 //!
 //! [`RuleSet`]: crate::rules::RuleSet
@@ -43,6 +44,7 @@
 mod auto;
 mod base;
 mod bits;
+mod cv;
 pub mod edits;
 mod explain;
 mod outcomes;
@@ -57,9 +59,10 @@ use super::rule::Rule;
 use super::score::ScoreParams;
 
 pub use auto::{
-    AlphaSearch, AlphaSelection, AutoReport, SharedAlpha, best_of, learn_rule_set_auto,
-    learn_rule_sets_auto, learn_weighted_sets_auto,
+    AlphaSearch, AutoReport, SharedAlpha, best_of, learn_rule_set_auto, learn_rule_sets_auto,
+    learn_weighted_sets_auto,
 };
+pub use cv::AlphaSelection;
 pub use params::{LearnParams, LearnReport, Operator};
 pub use types::lifted_change;
 
