@@ -421,7 +421,24 @@ fn add_refs(fits: &mut Fits<'_>, step: &mut Step<'_>, ri: usize, rule: &Cand, ma
 
 /// Drops context literals (other than `keep`) whose removal leaves the coverage `cov`
 /// unchanged, negative literals first, until none is redundant.
-fn simplify(fits: &mut Fits<'_>, t: usize, mut ctx: Vec<Lit>, cov: &Bits, keep: Lit) -> Vec<Lit> {
+fn simplify(fits: &mut Fits<'_>, t: usize, ctx: Vec<Lit>, cov: &Bits, keep: Lit) -> Vec<Lit> {
+    let key = (t, ctx, keep, cov.clone());
+    if let Some(known) = fits.ws.simplified.get(&key) {
+        return known.clone();
+    }
+    let simple = simplify_uncached(fits, t, key.1.clone(), cov, keep);
+    fits.ws.simplified.insert(key, simple.clone());
+    simple
+}
+
+/// [`simplify`], computed.
+fn simplify_uncached(
+    fits: &mut Fits<'_>,
+    t: usize,
+    mut ctx: Vec<Lit>,
+    cov: &Bits,
+    keep: Lit,
+) -> Vec<Lit> {
     loop {
         let mut order: Vec<usize> = (0..ctx.len()).filter(|&j| ctx[j] != keep).collect();
         order.sort_by_key(|&j| (ctx[j].positive(), ctx[j]));

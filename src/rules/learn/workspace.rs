@@ -6,7 +6,7 @@
 use std::cell::RefCell;
 use std::rc::Rc;
 
-use crate::logic::{ActionId, Example, Lit, ObjId, PredId, Symbols, resolve_reference};
+use crate::logic::{ActionId, Example, Lit, ObjId, PredId, State, Symbols, resolve_reference};
 use crate::rules::rule_set::DefaultRule;
 use crate::rules::score::ScoreParams;
 
@@ -22,9 +22,14 @@ pub(crate) struct Table {
     /// Examples where every reference picks out exactly one object (among `computed`).
     pub valid: Bits,
     computed: Bits,
+    /// Per before-state class ([`Workspace::class`]), an example of it whose row is
+    /// computed, or [`NO_ROW`]: the others of the class copy that row.
+    class_row: Vec<u32>,
     /// The table of all references but the last, and the last restriction.
     parent: Option<(usize, Vec<Lit>)>,
 }
+
+const NO_ROW: u32 = u32::MAX;
 
 impl Table {
     /// The objects the variables name in example `i` (meaningful where `valid`).
@@ -71,6 +76,12 @@ pub(crate) struct Workspace<'a> {
     pub params: ScoreParams,
     /// The examples without a change.
     pub void: Bits,
+    /// Each example's before-state class: examples with equal before-states, arguments
+    /// and objects bind every reference alike and agree on every literal before the
+    /// action, so tables and literal bits are computed once per class.
+    class: Vec<u32>,
+    /// The number of classes.
+    classes: usize,
     /// The examples rules are learned from (all but a held-out fold); binding tables
     /// and literal bits span every example, coverages only these.
     active: Bits,
@@ -80,6 +91,9 @@ pub(crate) struct Workspace<'a> {
     universes: FxMap<usize, Rc<Vec<Lit>>>,
     /// By table and literal (outcome induction asks through a shared borrow).
     after: RefCell<FxMap<(usize, Lit), AfterBits>>,
+    /// What the search's `simplify` made of a context, by table, context, kept literal
+    /// and coverage, for the active examples (cleared by [`Workspace::restart`]).
+    pub simplified: FxMap<(usize, Vec<Lit>, Lit, Bits), Vec<Lit>>,
     lifted: RefCell<Lifted>,
 }
 
@@ -122,8 +136,21 @@ impl<'a> Workspace<'a> {
             }
         }
         let active = positive(&w);
+        let mut index: FxMap<(&State, &[ObjId], &[ObjId]), u32> = FxMap::default();
+        let class: Vec<u32> = exs
+            .iter()
+            .map(|ex| {
+                let next = index.len() as u32;
+                *index
+                    .entry((&ex.before, &ex.args, &ex.objects))
+                    .or_insert(next)
+            })
+            .collect();
+        let classes = index.len();
         Workspace {
             active,
+            class,
+            classes,
             exs,
             w,
             arity,
@@ -135,6 +162,7 @@ impl<'a> Workspace<'a> {
             lit_bits: FxMap::default(),
             universes: FxMap::default(),
             after: RefCell::new(FxMap::default()),
+            simplified: FxMap::default(),
             lifted: RefCell::new(Lifted::default()),
         }
     }
@@ -151,6 +179,7 @@ impl<'a> Workspace<'a> {
     /// means the same weighted rows), as in cross-validation, where a held-out example
     /// has weight 0 only while inactive.
     pub fn restart(&mut self, active: Bits, w: Vec<f64>, alpha: f64) {
+        self.simplified.clear();
         self.active = active;
         self.w = w;
         self.params.alpha = alpha;
@@ -204,6 +233,7 @@ impl<'a> Workspace<'a> {
                     subs,
                     valid,
                     computed: Bits::ones(n),
+                    class_row: Vec::new(),
                     parent: None,
                 }
             }
@@ -215,6 +245,7 @@ impl<'a> Workspace<'a> {
                     subs: vec![ObjId(0); n * nvars],
                     valid: Bits::zeros(n),
                     computed: Bits::zeros(n),
+                    class_row: vec![NO_ROW; self.classes],
                     parent: Some((p, last.clone())),
                 }
             }
@@ -243,6 +274,19 @@ impl<'a> Workspace<'a> {
         let mut sub = Vec::with_capacity(nvars);
         for i in todo.iter() {
             child.computed.set(i);
+            let class = self.class[i] as usize;
+            let j = child.class_row[class];
+            if j != NO_ROW {
+                let j = j as usize;
+                if child.valid.get(j) {
+                    child
+                        .subs
+                        .copy_within(j * nvars..(j + 1) * nvars, i * nvars);
+                    child.valid.set(i);
+                }
+                continue;
+            }
+            child.class_row[class] = i as u32;
             if !parent.valid.get(i) {
                 continue;
             }
@@ -276,8 +320,14 @@ impl<'a> Workspace<'a> {
         } else {
             let table = &self.tables[t];
             let mut b = Bits::zeros(self.exs.len());
+            // Per class: unknown, false, true.
+            let mut known = vec![0u8; self.classes];
             for i in table.valid.iter() {
-                if lit.holds(&self.exs[i].before, table.sub(i)) {
+                let k = &mut known[self.class[i] as usize];
+                if *k == 0 {
+                    *k = 1 + u8::from(lit.holds(&self.exs[i].before, table.sub(i)));
+                }
+                if *k == 2 {
                     b.set(i);
                 }
             }

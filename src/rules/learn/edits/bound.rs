@@ -22,7 +22,7 @@ use std::sync::{Mutex, PoisonError};
 
 use crate::logic::Lit;
 
-use super::{Cover, CoverageEdit, CoverageKind, Indexed, Key, Pool, cover_of, mask_over, rule_key};
+use super::{Cover, CoverageEdit, CoverageKind, Indexed, Key, Pool, mask_over, rule_key};
 use super::{lifted_change, new_rule_outcomes};
 
 /// What an edit's cost depends on, of the added example.
@@ -97,8 +97,7 @@ impl Indexed<'_> {
         alpha: f64,
         limit: f64,
     ) -> Option<f64> {
-        let ex = &pool.examples[e];
-        let cover = cover_of(self.rule_set, ex);
+        let cover = self.coverages.cover(self.rule_set, e, pool);
         let floor = self.cheapest_bound(&cover, e, w, edits, pool, alpha);
         if floor >= limit + 1e-9 * limit.abs().max(1.0) {
             return None;

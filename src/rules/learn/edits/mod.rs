@@ -26,6 +26,7 @@
 //! Δ literals`, literals as [`RuleSet::literal_count`] counts them (CAPEL's PEN).
 
 use std::collections::{BTreeMap, HashMap};
+use std::sync::{Mutex, PoisonError};
 
 use crate::logic::{Example, Lit, ObjId, Semantics};
 use crate::rules::fit::{MAX_OUTCOMES, Pattern, fit_mixture, mixture_log_likelihood};
@@ -46,8 +47,8 @@ pub struct Pool<'a> {
     pub groups: &'a [usize],
 }
 
-/// Group per example: examples with equal before-states and arguments share a group
-/// (numbered in order of first appearance), so every rule covers them alike.
+/// Group per example: examples with equal before-states, arguments and objects share a
+/// group (numbered in order of first appearance), so every rule covers them alike.
 pub fn coverage_groups(examples: &[Example]) -> Vec<usize> {
     let mut index = HashMap::new();
     examples
@@ -55,7 +56,7 @@ pub fn coverage_groups(examples: &[Example]) -> Vec<usize> {
         .map(|ex| {
             let n = index.len();
             *index
-                .entry((ex.before.clone(), ex.args.clone()))
+                .entry((&ex.before, &ex.args, &ex.objects))
                 .or_insert(n)
         })
         .collect()
@@ -78,8 +79,8 @@ enum Cover {
 /// An example's pattern under a rule: which outcomes explain it, which are options.
 type Key = (u64, u64);
 
-fn cover_of(rs: &RuleSet, ex: &Example) -> Cover {
-    match rs.coverage(ex) {
+fn cover_of(rs: &RuleSet, ex: &Example, coverage: Coverage) -> Cover {
+    match coverage {
         Coverage::Rule { index, sub } => Cover::One {
             rule: index,
             mask: (
@@ -89,6 +90,30 @@ fn cover_of(rs: &RuleSet, ex: &Example) -> Cover {
             sub: sub.0,
         },
         Coverage::Default { ambiguous } => Cover::Default { ambiguous },
+    }
+}
+
+/// The rule set's coverage of each coverage group ([`coverage_groups`]) asked so far:
+/// every member of a group is covered alike.
+#[derive(Debug, Default)]
+struct Coverages(Mutex<HashMap<usize, Coverage>>);
+
+impl Coverages {
+    /// How `rs` covers experience `e` of `pool`, and which outcomes explain it.
+    fn cover(&self, rs: &RuleSet, e: usize, pool: Pool<'_>) -> Cover {
+        let ex = &pool.examples[e];
+        let group = pool.groups[e];
+        let known = self.lock().get(&group).cloned();
+        let coverage = known.unwrap_or_else(|| {
+            let c = rs.coverage(ex);
+            self.lock().insert(group, c.clone());
+            c
+        });
+        cover_of(rs, ex, coverage)
+    }
+
+    fn lock(&self) -> std::sync::MutexGuard<'_, HashMap<usize, Coverage>> {
+        self.0.lock().unwrap_or_else(PoisonError::into_inner)
     }
 }
 
@@ -176,6 +201,8 @@ pub struct Indexed<'a> {
     position: HashMap<usize, usize>,
     /// The ends of the chords that bound the additions' costs ([`bound`]).
     chords: bound::Chords,
+    /// The rule set's coverage by coverage group.
+    coverages: Coverages,
 }
 
 /// An edit that changes coverage, prepared for one coverage group of uncovered
@@ -283,11 +310,12 @@ impl<'a> Indexed<'a> {
             groups: BTreeMap::new(),
             position: HashMap::new(),
             chords: bound::Chords::default(),
+            coverages: Coverages::default(),
         };
         for (pos, &e) in members.iter().enumerate() {
             let ex = &pool.examples[e];
             let w = v.weights[pos];
-            let cover = cover_of(rule_set, ex);
+            let cover = v.coverages.cover(rule_set, e, pool);
             match &cover {
                 Cover::One { rule, sub, mask } => {
                     let st = &mut v.rules[*rule];
@@ -493,7 +521,7 @@ impl<'a> Indexed<'a> {
         alpha: f64,
     ) -> Vec<Priced<'e>> {
         self.priced(
-            cover_of(self.rule_set, &pool.examples[e]),
+            self.coverages.cover(self.rule_set, e, pool),
             e,
             w,
             edits,
