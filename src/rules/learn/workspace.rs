@@ -172,6 +172,12 @@ impl<'a> Workspace<'a> {
         self.exs.len()
     }
 
+    /// Example `i`'s before-state class (see [`Workspace::class`]'s field docs): examples
+    /// of one class agree on everything before the action under every table.
+    pub fn class_of(&self, i: usize) -> u32 {
+        self.class[i]
+    }
+
     /// Learn from the examples in `active` with weights `w` and penalty `alpha` next.
     /// Binding tables and literal bits are kept; so are the outcome fits cached on top
     /// ([`super::outcomes::Fits`]), which is right when every example either keeps its

@@ -145,7 +145,8 @@ fn induce_with(
     };
     let (rows, outcomes) = group_rows(covered, &distinct, &change_of);
     if params.semantics == Semantics::Changes {
-        return induce_changes(&rows, outcomes, params, memo);
+        let classes = source.map(|s| s.examples.iter().map(|&i| s.ws.class_of(i)).collect());
+        return induce_changes(&rows, classes, outcomes, params, memo);
     }
     let explainer = Explainer::new(source, &rows, outcomes.len());
     let masks = initial_masks(&rows, &outcomes, &explainer);
@@ -519,20 +520,30 @@ fn fit_of(
 /// outcome options are the changes whose literals are all false in its before-state.
 fn induce_changes(
     rows: &[Row<'_>],
+    before_classes: Option<Vec<u32>>,
     outcomes: Vec<Vec<Lit>>,
     params: &ScoreParams,
     memo: &mut MixtureMemo,
 ) -> Fit {
     let sem = params.semantics;
-    // Rows summed by (explaining outcome, options), in row order.
-    let mut classes: Vec<Pattern> = Vec::new();
-    for r in rows {
-        let mask = r.group.map_or(0, |g| 1u64 << g);
-        let applicable = outcomes
+    let options = |r: &Row<'_>| {
+        outcomes
             .iter()
             .enumerate()
             .filter(|(_, o)| sem.applicable(o, &r.ex.before, r.sub))
-            .fold(0u64, |m, (j, _)| m | 1 << j);
+            .fold(0u64, |m, (j, _)| m | 1 << j)
+    };
+    // A row's options depend on its before-state and substitution alone: once per
+    // before-state class of the workspace's examples.
+    let mut by_class: FxMap<u32, u64> = FxMap::default();
+    // Rows summed by (explaining outcome, options), in row order.
+    let mut classes: Vec<Pattern> = Vec::new();
+    for (k, r) in rows.iter().enumerate() {
+        let mask = r.group.map_or(0, |g| 1u64 << g);
+        let applicable = match &before_classes {
+            Some(c) => *by_class.entry(c[k]).or_insert_with(|| options(r)),
+            None => options(r),
+        };
         Pattern::accumulate(&mut classes, mask, applicable, r.weight);
     }
     let under = |active: u64| {
