@@ -1,13 +1,14 @@
 //! A clustering of experiences: assignment, centroids, one rule set per cluster, and the
 //! loss of Eq. 2 with its terms. The update step lives here.
 
+use std::collections::HashMap;
 use std::sync::Arc;
 
 use rayon::prelude::*;
 
 use crate::logic::Example;
-use crate::rules::RuleSet;
 use crate::rules::learn::{LearnParams, learn_rule_set};
+use crate::rules::{Coverage, RuleSet};
 
 use super::effect::EffCounts;
 use crate::direction::{V3, dot, normalise, sim_action};
@@ -119,14 +120,13 @@ impl Partition {
         let exs: Vec<&Example> = input.examples.iter().collect();
         let ws = vec![1.0; exs.len()];
         let t0 = learn_rule_set(&exs, &ws, input.action, input.symbols, learn).rule_set;
-        input
-            .examples
-            .iter()
-            .map(|ex| {
-                if ex.is_void() {
+        let mut t0 = Covered::new(&t0);
+        (0..input.examples.len())
+            .map(|e| {
+                if input.examples[e].is_void() {
                     0.0
                 } else {
-                    -t0.log_likelihood(ex, learn.p_min)
+                    -t0.log_likelihood(input, e, learn.p_min)
                 }
             })
             .collect()
@@ -222,12 +222,13 @@ impl Partition {
         let fitted: Vec<V3> = (0..self.k())
             .into_par_iter()
             .map(|c| {
+                let mut rs = Covered::new(&self.rule_sets[c]);
                 let factors: Vec<(V3, f64)> = members[c]
                     .iter()
                     .map(|&e| {
                         let ex = &input.examples[e];
-                        let gain = self.rule_sets[c].log_likelihood(ex, params.learn.p_min)
-                            + self.reference[e];
+                        let gain =
+                            rs.log_likelihood(input, e, params.learn.p_min) + self.reference[e];
                         let action = if ex.is_void() { 0.0 } else { 1.0 };
                         (input.directions[e], -(action + gain))
                     })
@@ -268,6 +269,7 @@ impl Partition {
             .map(|c| {
                 let mut l = Loss::default();
                 let mut eff = EffCounts::default();
+                let mut rs = Covered::new(&self.rule_sets[c]);
                 for &e in &members[c] {
                     let ex = &input.examples[e];
                     if !ex.is_void() {
@@ -275,8 +277,7 @@ impl Partition {
                     }
                     let w = self.weight(input, c, e);
                     if w > 0.0 {
-                        l.likelihood -=
-                            w * self.rule_sets[c].log_likelihood(ex, params.learn.p_min);
+                        l.likelihood -= w * rs.log_likelihood(input, e, params.learn.p_min);
                     }
                     if w < 1.0 {
                         l.likelihood += (1.0 - w) * self.reference[e];
@@ -299,5 +300,32 @@ impl Partition {
             total.add(&l);
         }
         total
+    }
+}
+
+/// A rule set's log-likelihood of the experiences, its coverage of each coverage group
+/// (equal before-states, arguments and objects: covered alike) computed once.
+struct Covered<'r> {
+    rule_set: &'r RuleSet,
+    by_group: HashMap<usize, Coverage>,
+}
+
+impl<'r> Covered<'r> {
+    fn new(rule_set: &'r RuleSet) -> Self {
+        Covered {
+            rule_set,
+            by_group: HashMap::new(),
+        }
+    }
+
+    /// [`RuleSet::log_likelihood`] of experience `e`.
+    fn log_likelihood(&mut self, input: &Input<'_>, e: usize, p_min: f64) -> f64 {
+        let ex = &input.examples[e];
+        let rs = self.rule_set;
+        let coverage = self
+            .by_group
+            .entry(input.groups[e])
+            .or_insert_with(|| rs.coverage(ex));
+        rs.likelihood_covered(ex, coverage, p_min).ln()
     }
 }

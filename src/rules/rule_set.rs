@@ -178,9 +178,16 @@ impl RuleSet {
 
     /// `P(s' | s, a)` under the covering rule (or the default rule).
     pub fn likelihood(&self, ex: &Example, p_min: f64) -> f64 {
-        match self.coverage(ex) {
+        self.likelihood_covered(ex, &self.coverage(ex), p_min)
+    }
+
+    /// [`RuleSet::likelihood`] of `ex`, whose [`RuleSet::coverage`] is `coverage` (it
+    /// depends on the before-state, arguments and objects alone: examples that share
+    /// them can share it).
+    pub fn likelihood_covered(&self, ex: &Example, coverage: &Coverage, p_min: f64) -> f64 {
+        match coverage {
             Coverage::Rule { index, sub } => {
-                self.rules[index].likelihood(ex, sub.objects(), p_min, self.semantics)
+                self.rules[*index].likelihood(ex, sub.objects(), p_min, self.semantics)
             }
             Coverage::Default { .. } => self.default.likelihood(ex, p_min),
         }

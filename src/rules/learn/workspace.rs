@@ -378,11 +378,17 @@ impl<'a> Workspace<'a> {
         let table = &self.tables[t];
         mask.and_with(&table.valid);
         let mut cov = Bits::zeros(n);
+        // Per class: unknown, false, true.
+        let mut known = vec![0u8; self.classes];
         for i in mask.iter() {
-            if rest
-                .iter()
-                .all(|l| l.holds(&self.exs[i].before, table.sub(i)))
-            {
+            let k = &mut known[self.class[i] as usize];
+            if *k == 0 {
+                let holds = rest
+                    .iter()
+                    .all(|l| l.holds(&self.exs[i].before, table.sub(i)));
+                *k = 1 + u8::from(holds);
+            }
+            if *k == 2 {
                 cov.set(i);
             }
         }
