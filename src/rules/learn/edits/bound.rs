@@ -17,12 +17,9 @@
 //! extent those points are the maxima. [`Indexed::cheapest_below`] therefore prunes
 //! only with a margin.
 
-use std::collections::HashMap;
-use std::sync::{Mutex, PoisonError};
-
 use crate::logic::Lit;
 
-use super::{Cover, CoverageEdit, CoverageKind, Indexed, Key, Pool, mask_over, rule_key};
+use super::{Cover, CoverageEdit, CoverageKind, Indexed, Key, Memo, Pool, mask_over, rule_key};
 use super::{lifted_change, new_rule_outcomes};
 
 /// What an edit's cost depends on, of the added example.
@@ -47,26 +44,17 @@ enum Chord {
     },
 }
 
-/// The costs at weight 0 and 1 of every [`Chord`] priced so far (shared by the threads
-/// that price; each value is a function of its key alone).
+/// The costs at weight 0 and 1 of every [`Chord`] priced so far.
 #[derive(Debug, Default)]
-pub(super) struct Chords(Mutex<HashMap<Chord, (f64, f64)>>);
+pub(super) struct Chords(Memo<Chord, (f64, f64)>);
 
 impl Chords {
     /// The ends of `key`'s chord, computed by `cost` (at 0 and 1) the first time.
     fn ends(&self, key: Chord, cost: impl Fn(f64) -> f64) -> (f64, f64) {
-        let known = self
-            .0
-            .lock()
-            .unwrap_or_else(PoisonError::into_inner)
-            .get(&key)
-            .copied();
+        let known = self.0.lock().get(&key).copied();
         known.unwrap_or_else(|| {
             let ends = (cost(0.0), cost(1.0));
-            self.0
-                .lock()
-                .unwrap_or_else(PoisonError::into_inner)
-                .insert(key, ends);
+            self.0.lock().insert(key, ends);
             ends
         })
     }

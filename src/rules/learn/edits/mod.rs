@@ -93,27 +93,44 @@ fn cover_of(rs: &RuleSet, ex: &Example, coverage: Coverage) -> Cover {
     }
 }
 
+/// A coverage edit's rule: the rule it replaces (none for a new one), its references
+/// and its context.
+type EditedRule = (Option<usize>, Vec<Vec<Lit>>, Vec<Lit>);
+
+/// Values remembered by key, shared by the threads that price (each value is a
+/// function of its key alone).
+#[derive(Debug)]
+struct Memo<K, V>(Mutex<HashMap<K, V>>);
+
+impl<K, V> Default for Memo<K, V> {
+    fn default() -> Self {
+        Memo(Mutex::new(HashMap::new()))
+    }
+}
+
+impl<K, V> Memo<K, V> {
+    fn lock(&self) -> std::sync::MutexGuard<'_, HashMap<K, V>> {
+        self.0.lock().unwrap_or_else(PoisonError::into_inner)
+    }
+}
+
 /// The rule set's coverage of each coverage group ([`coverage_groups`]) asked so far:
 /// every member of a group is covered alike.
 #[derive(Debug, Default)]
-struct Coverages(Mutex<HashMap<usize, Coverage>>);
+struct Coverages(Memo<usize, Coverage>);
 
 impl Coverages {
     /// How `rs` covers experience `e` of `pool`, and which outcomes explain it.
     fn cover(&self, rs: &RuleSet, e: usize, pool: Pool<'_>) -> Cover {
         let ex = &pool.examples[e];
         let group = pool.groups[e];
-        let known = self.lock().get(&group).cloned();
+        let known = self.0.lock().get(&group).cloned();
         let coverage = known.unwrap_or_else(|| {
             let c = rs.coverage(ex);
-            self.lock().insert(group, c.clone());
+            self.0.lock().insert(group, c.clone());
             c
         });
         cover_of(rs, ex, coverage)
-    }
-
-    fn lock(&self) -> std::sync::MutexGuard<'_, HashMap<usize, Coverage>> {
-        self.0.lock().unwrap_or_else(PoisonError::into_inner)
     }
 }
 
@@ -203,6 +220,9 @@ pub struct Indexed<'a> {
     chords: bound::Chords,
     /// The rule set's coverage by coverage group.
     coverages: Coverages,
+    /// What each coverage edit's rule does to the members, by the rule it replaces and
+    /// its references and context.
+    reaches: Memo<EditedRule, Reach>,
 }
 
 /// An edit that changes coverage, prepared for one coverage group of uncovered
@@ -311,6 +331,7 @@ impl<'a> Indexed<'a> {
             position: HashMap::new(),
             chords: bound::Chords::default(),
             coverages: Coverages::default(),
+            reaches: Memo::default(),
         };
         for (pos, &e) in members.iter().enumerate() {
             let ex = &pool.examples[e];
@@ -439,10 +460,26 @@ impl<'a> Indexed<'a> {
         pool: Pool<'_>,
     ) -> Option<Reach> {
         let sub_e = candidate.bind(rep)?;
-        let mut r = Reach {
-            sub: sub_e.0,
-            ..Reach::default()
-        };
+        // What the edit does to the members depends on the candidate alone: groups
+        // whose edits coincide (the same literals dropped, say) share it.
+        let key = (
+            replaces,
+            candidate.deictic.clone(),
+            candidate.context.clone(),
+        );
+        let known = self.reaches.lock().get(&key).cloned();
+        let mut r = known.unwrap_or_else(|| {
+            let r = self.members_reach(candidate, replaces, pool);
+            self.reaches.lock().insert(key, r.clone());
+            r
+        });
+        r.sub = sub_e.0;
+        Some(r)
+    }
+
+    /// [`Indexed::reach`] without the edited rule's substitution in the group.
+    fn members_reach(&self, candidate: &Rule, replaces: Option<usize>, pool: Pool<'_>) -> Reach {
+        let mut r = Reach::default();
         let mut joined: BTreeMap<(usize, Option<Vec<Lit>>), Entry> = BTreeMap::new();
         let mut losing: BTreeMap<usize, BTreeMap<Key, f64>> = BTreeMap::new();
         for (&group, positions) in &self.groups {
@@ -507,7 +544,7 @@ impl<'a> Indexed<'a> {
                 entry
             })
             .collect();
-        Some(r)
+        r
     }
 
     /// Every way to add experience `e` (not a member) with weight `w`, priced; the
