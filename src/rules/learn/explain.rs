@@ -6,7 +6,7 @@
 
 use std::rc::Rc;
 
-use crate::logic::{Example, Lit, ObjId, PredId, resolve_reference};
+use crate::logic::{Example, GroundAtom, Lit, ObjId, PredId, resolve_reference};
 
 use super::base::{Added, Base};
 use super::bits::Bits;
@@ -29,6 +29,10 @@ pub(crate) struct ExplainId {
 /// computed on demand and kept for every search on it.
 pub(crate) struct Explanations {
     ids: Vec<Option<ExplainId>>,
+    /// By before-state class ([`Workspace::class_of`]) and change (added, then removed
+    /// atoms): examples that agree on both have the same most specific rule and lifted
+    /// change.
+    by_class: FxMap<(u32, Vec<GroundAtom>, Vec<GroundAtom>), ExplainId>,
     change_index: FxMap<Option<Vec<Lit>>, usize>,
     rules: Vec<RuleKey>,
     rule_index: FxMap<RuleKey, usize>,
@@ -39,6 +43,7 @@ impl Explanations {
     pub fn new(n: usize) -> Self {
         Explanations {
             ids: vec![None; n],
+            by_class: FxMap::default(),
             change_index: FxMap::default(),
             rules: Vec::new(),
             rule_index: FxMap::default(),
@@ -51,7 +56,13 @@ impl Explanations {
         if let Some(id) = self.ids[i] {
             return id;
         }
-        let (key, sub) = most_specific(ws.exs[i], &ws.preds, max_refs);
+        let ex = ws.exs[i];
+        let alike = (ws.class_of(i), ex.added.clone(), ex.removed.clone());
+        if let Some(&id) = self.by_class.get(&alike) {
+            self.ids[i] = Some(id);
+            return id;
+        }
+        let (key, sub) = most_specific(ex, &ws.preds, max_refs);
         let next = self.rules.len();
         let rule = *self.rule_index.entry(key.clone()).or_insert(next);
         if rule == next {
@@ -64,6 +75,7 @@ impl Explanations {
             .or_insert(next);
         let id = ExplainId { rule, change };
         self.ids[i] = Some(id);
+        self.by_class.insert(alike, id);
         id
     }
 
