@@ -14,28 +14,35 @@ use super::bits::Bits;
 use super::types::{FxMap, lifted_change, positive, tuples};
 
 /// The substitutions of one list of deictic references in every example, computed on
-/// demand: a rule tried with one more reference only needs the examples it covers.
+/// demand: a rule tried with one more reference only needs the examples it covers. The
+/// examples of one before-state class bind alike, so a substitution is kept once per
+/// class.
 pub(crate) struct Table {
     /// The number of variables: the action's arguments and one per reference.
     pub nvars: usize,
+    /// Each example's before-state class ([`Workspace::class_of`]).
+    class: Rc<[u32]>,
+    /// Per class, the objects the variables name (meaningful where valid).
     subs: Vec<ObjId>,
+    /// Per class: [`UNBOUND`] not computed yet, [`INVALID`] or [`VALID`].
+    bound: Vec<u8>,
     /// Examples where every reference picks out exactly one object (among `computed`).
     pub valid: Bits,
     computed: Bits,
-    /// Per before-state class ([`Workspace::class`]), an example of it whose row is
-    /// computed, or [`NO_ROW`]: the others of the class copy that row.
-    class_row: Vec<u32>,
     /// The table of all references but the last, and the last restriction.
     parent: Option<(usize, Vec<Lit>)>,
 }
 
-const NO_ROW: u32 = u32::MAX;
+const UNBOUND: u8 = 0;
+const INVALID: u8 = 1;
+const VALID: u8 = 2;
 
 impl Table {
     /// The objects the variables name in example `i` (meaningful where `valid`).
     #[inline]
     pub fn sub(&self, i: usize) -> &[ObjId] {
-        &self.subs[i * self.nvars..(i + 1) * self.nvars]
+        let c = self.class[i] as usize;
+        &self.subs[c * self.nvars..(c + 1) * self.nvars]
     }
 }
 
@@ -79,7 +86,7 @@ pub(crate) struct Workspace<'a> {
     /// Each example's before-state class: examples with equal before-states, arguments
     /// and objects bind every reference alike and agree on every literal before the
     /// action, so tables and literal bits are computed once per class.
-    class: Vec<u32>,
+    class: Rc<[u32]>,
     /// The number of classes.
     classes: usize,
     /// The examples rules are learned from (all but a held-out fold); binding tables
@@ -137,7 +144,7 @@ impl<'a> Workspace<'a> {
         }
         let active = positive(&w);
         let mut index: FxMap<(&State, &[ObjId], &[ObjId]), u32> = FxMap::default();
-        let class: Vec<u32> = exs
+        let class: Rc<[u32]> = exs
             .iter()
             .map(|ex| {
                 let next = index.len() as u32;
@@ -222,24 +229,32 @@ impl<'a> Workspace<'a> {
             return t;
         }
         let n = self.n();
+        let classes = self.classes;
         let table = match refs.split_last() {
             None => {
                 let mut valid = Bits::zeros(n);
-                let mut subs = Vec::with_capacity(n * self.arity);
+                let mut subs = vec![ObjId(0); classes * self.arity];
+                let mut bound = vec![UNBOUND; classes];
                 for (i, ex) in self.exs.iter().enumerate() {
-                    if ex.args.len() == self.arity {
+                    let c = self.class[i] as usize;
+                    if bound[c] == UNBOUND {
+                        bound[c] = INVALID;
+                        if ex.args.len() == self.arity {
+                            bound[c] = VALID;
+                            subs[c * self.arity..(c + 1) * self.arity].copy_from_slice(&ex.args);
+                        }
+                    }
+                    if bound[c] == VALID {
                         valid.set(i);
-                        subs.extend_from_slice(&ex.args);
-                    } else {
-                        subs.extend(std::iter::repeat_n(ObjId(0), self.arity));
                     }
                 }
                 Table {
                     nvars: self.arity,
+                    class: self.class.clone(),
                     subs,
+                    bound,
                     valid,
                     computed: Bits::ones(n),
-                    class_row: Vec::new(),
                     parent: None,
                 }
             }
@@ -248,10 +263,11 @@ impl<'a> Workspace<'a> {
                 let nvars = self.tables[p].nvars + 1;
                 Table {
                     nvars,
-                    subs: vec![ObjId(0); n * nvars],
+                    class: self.class.clone(),
+                    subs: vec![ObjId(0); classes * nvars],
+                    bound: vec![UNBOUND; classes],
                     valid: Bits::zeros(n),
                     computed: Bits::zeros(n),
-                    class_row: vec![NO_ROW; self.classes],
                     parent: Some((p, last.clone())),
                 }
             }
@@ -280,27 +296,20 @@ impl<'a> Workspace<'a> {
         let mut sub = Vec::with_capacity(nvars);
         for i in todo.iter() {
             child.computed.set(i);
-            let class = self.class[i] as usize;
-            let j = child.class_row[class];
-            if j != NO_ROW {
-                let j = j as usize;
-                if child.valid.get(j) {
-                    child
-                        .subs
-                        .copy_within(j * nvars..(j + 1) * nvars, i * nvars);
-                    child.valid.set(i);
+            let c = self.class[i] as usize;
+            if child.bound[c] == UNBOUND {
+                child.bound[c] = INVALID;
+                if parent.valid.get(i) {
+                    sub.clear();
+                    sub.extend_from_slice(parent.sub(i));
+                    if let Some(o) = resolve_reference(&last, self.exs[i], &mut sub) {
+                        sub.push(o);
+                        child.subs[c * nvars..(c + 1) * nvars].copy_from_slice(&sub);
+                        child.bound[c] = VALID;
+                    }
                 }
-                continue;
             }
-            child.class_row[class] = i as u32;
-            if !parent.valid.get(i) {
-                continue;
-            }
-            sub.clear();
-            sub.extend_from_slice(parent.sub(i));
-            if let Some(o) = resolve_reference(&last, self.exs[i], &mut sub) {
-                sub.push(o);
-                child.subs[i * nvars..(i + 1) * nvars].copy_from_slice(&sub);
+            if child.bound[c] == VALID {
                 child.valid.set(i);
             }
         }
