@@ -34,7 +34,7 @@ use crate::rules::outcome::Outcome;
 use crate::rules::rule::Rule;
 use crate::rules::rule_set::{Coverage, DefaultRule, RuleSet};
 
-use super::types::lifted_change;
+use super::types::{FxMap, lifted_change};
 
 mod bound;
 
@@ -100,16 +100,16 @@ type EditedRule = (Option<usize>, Vec<Vec<Lit>>, Vec<Lit>);
 /// Values remembered by key, shared by the threads that price (each value is a
 /// function of its key alone).
 #[derive(Debug)]
-struct Memo<K, V>(Mutex<HashMap<K, V>>);
+struct Memo<K, V>(Mutex<FxMap<K, V>>);
 
 impl<K, V> Default for Memo<K, V> {
     fn default() -> Self {
-        Memo(Mutex::new(HashMap::new()))
+        Memo(Mutex::new(FxMap::default()))
     }
 }
 
 impl<K, V> Memo<K, V> {
-    fn lock(&self) -> std::sync::MutexGuard<'_, HashMap<K, V>> {
+    fn lock(&self) -> std::sync::MutexGuard<'_, FxMap<K, V>> {
         self.0.lock().unwrap_or_else(PoisonError::into_inner)
     }
 }
