@@ -4,6 +4,7 @@
 //! of its examples, so rules cover disjoint training examples.
 
 use std::collections::HashSet;
+use std::rc::Rc;
 
 use rand::SeedableRng;
 use rand::seq::SliceRandom;
@@ -18,7 +19,7 @@ use super::bits::Bits;
 use super::explain::{Explanations, drop_ref, trim, unused_refs, without_refs};
 use super::outcomes::Fits;
 use super::params::{LearnParams, LearnReport, Operator};
-use super::types::{Cand, RuleKey};
+use super::types::{Cand, FxMap, RuleKey};
 
 /// What the search found.
 pub(crate) struct Search {
@@ -83,11 +84,11 @@ struct Step<'r> {
 impl Step<'_> {
     /// Offers the edit that removes the rules `remove` and those `add` overlaps, and
     /// adds `add`: the best so far when it raises the score by more than the others.
-    fn consider(&mut self, op: Operator, remove: &[usize], add: Vec<Cand>) {
+    fn consider(&mut self, op: Operator, remove: &[usize], add: &[Cand]) {
         let added: Vec<&Cand> = add.iter().collect();
         let s = self.base.score_with(remove, &added);
         if s > self.score + 1e-9 && self.best.as_ref().is_none_or(|b| s > b.score + 1e-12) {
-            let keep = self.base.kept(remove, &add);
+            let keep = self.base.kept(remove, add);
             let mut kept: Vec<Cand> = self
                 .rules
                 .iter()
@@ -95,7 +96,7 @@ impl Step<'_> {
                 .filter(|(_, k)| **k)
                 .map(|(r, _)| r.clone())
                 .collect();
-            kept.extend(add);
+            kept.extend(add.iter().cloned());
             self.best = Some(Best {
                 score: s,
                 op,
@@ -118,6 +119,9 @@ pub(crate) fn run(
     let mut rules: Vec<Cand> = Vec::new();
     let mut score = score_of(&fits.ws, &[]);
     let mut trace = Vec::new();
+    // What the operators on one rule offer depends on the rule alone (the examples and
+    // alpha are fixed in a run); only the scores depend on the other rules.
+    let mut offered: FxMap<(RuleKey, Bits), Rc<Offers>> = FxMap::default();
     for _ in 0..params.max_steps {
         let mut step = Step {
             rules: &rules,
@@ -128,11 +132,13 @@ pub(crate) fn run(
         explaining.start_step(fits, explained, &rules);
         let mut more = explain_examples(fits, explained, &mut step, &mut explaining, params);
         for (ri, rule) in rules.iter().enumerate() {
-            drop_rules(&mut step, ri);
-            drop_lits(fits, &mut step, ri, rule);
-            drop_refs(fits, &mut step, ri, rule);
-            add_lits_and_split_on_lits(fits, &mut step, ri, rule);
-            add_refs(fits, &mut step, ri, rule, params.max_refs);
+            let offers = offered
+                .entry((rule.key(), rule.cov.clone()))
+                .or_insert_with(|| Rc::new(rule_offers(fits, rule, params.max_refs)))
+                .clone();
+            for (op, add) in offers.iter() {
+                step.consider(*op, &[ri], add);
+            }
         }
         // Nothing improves: explain the examples the budget left out, round by round.
         while step.best.is_none() && more {
@@ -267,7 +273,7 @@ fn explain_rule(
         Vec::new()
     };
     let full_cov = (!unused.is_empty()).then(|| c.cov.clone());
-    step.consider(Operator::ExplainExamples, &[], vec![c]);
+    step.consider(Operator::ExplainExamples, &[], std::slice::from_ref(&c));
     // Without the unused references: a competitor only when it covers other examples
     // (a reference that names an object wherever the rule applies costs nothing but a
     // literal, and AddLits may still need its variable).
@@ -277,23 +283,32 @@ fn explain_rule(
         && let Some(c) = trim(fits, smaller.refs, smaller.context, &step.base)
         && c.cov != full_cov
     {
-        step.consider(Operator::ExplainExamples, &[], vec![c]);
+        step.consider(Operator::ExplainExamples, &[], std::slice::from_ref(&c));
     }
 }
 
-/// DropRules: rule `ri` removed.
-fn drop_rules(step: &mut Step<'_>, ri: usize) {
-    step.consider(Operator::DropRules, &[ri], vec![]);
+/// What the operators on one rule offer, in the order they offer it: each edit
+/// removes the rule and adds the candidates.
+type Offers = Vec<(Operator, Vec<Cand>)>;
+
+/// DropRules, DropLits, DropRefs, AddLits, SplitOnLits and AddRefs on `rule`.
+fn rule_offers(fits: &mut Fits<'_>, rule: &Cand, max_refs: usize) -> Offers {
+    let mut out = vec![(Operator::DropRules, Vec::new())];
+    drop_lits(fits, &mut out, rule);
+    drop_refs(fits, &mut out, rule);
+    add_lits_and_split_on_lits(fits, &mut out, rule);
+    add_refs(fits, &mut out, rule, max_refs);
+    out
 }
 
-/// DropLits: rule `ri` without one context literal, then without one restriction
+/// DropLits: the rule without one context literal, then without one restriction
 /// literal (a reference keeps at least one).
-fn drop_lits(fits: &mut Fits<'_>, step: &mut Step<'_>, ri: usize, rule: &Cand) {
+fn drop_lits(fits: &mut Fits<'_>, out: &mut Offers, rule: &Cand) {
     for j in 0..rule.context.len() {
         let mut ctx = rule.context.clone();
         ctx.remove(j);
         if let Some(c) = fits.cand(rule.refs.clone(), ctx) {
-            step.consider(Operator::DropLits, &[ri], vec![c]);
+            out.push((Operator::DropLits, vec![c]));
         }
     }
     for r in 0..rule.refs.len() {
@@ -304,26 +319,26 @@ fn drop_lits(fits: &mut Fits<'_>, step: &mut Step<'_>, ri: usize, rule: &Cand) {
             let mut refs = rule.refs.clone();
             refs[r].remove(j);
             if let Some(c) = fits.cand(refs, rule.context.clone()) {
-                step.consider(Operator::DropLits, &[ri], vec![c]);
+                out.push((Operator::DropLits, vec![c]));
             }
         }
     }
 }
 
-/// DropRefs: rule `ri` without one reference and the literals that mention it.
-fn drop_refs(fits: &mut Fits<'_>, step: &mut Step<'_>, ri: usize, rule: &Cand) {
+/// DropRefs: the rule without one reference and the literals that mention it.
+fn drop_refs(fits: &mut Fits<'_>, out: &mut Offers, rule: &Cand) {
     for r in 0..rule.refs.len() {
         if let Some(key) = drop_ref(fits.ws.arity, &rule.refs, &rule.context, r)
             && let Some(c) = fits.cand(key.refs, key.context)
         {
-            step.consider(Operator::DropRefs, &[ri], vec![c]);
+            out.push((Operator::DropRefs, vec![c]));
         }
     }
 }
 
-/// AddLits and SplitOnLits over the atoms rule `ri` does not mention yet, atom by atom
+/// AddLits and SplitOnLits over the atoms the rule does not mention yet, atom by atom
 /// (the two share the coverages of an atom's two signs).
-fn add_lits_and_split_on_lits(fits: &mut Fits<'_>, step: &mut Step<'_>, ri: usize, rule: &Cand) {
+fn add_lits_and_split_on_lits(fits: &mut Fits<'_>, out: &mut Offers, rule: &Cand) {
     let universe = fits.ws.universe(rule.nvars(fits.ws.arity));
     for &atom in universe.iter() {
         let used = rule
@@ -345,7 +360,7 @@ fn add_lits_and_split_on_lits(fits: &mut Fits<'_>, step: &mut Step<'_>, ri: usiz
             } else {
                 atom.negated()
             };
-            add_lit_keeping_coverage(fits, step, ri, rule, lit);
+            add_lit_keeping_coverage(fits, out, rule, lit);
             continue;
         }
         let with = |lit: Lit| {
@@ -357,22 +372,17 @@ fn add_lits_and_split_on_lits(fits: &mut Fits<'_>, step: &mut Step<'_>, ri: usiz
         let pos = fits.cand_with_cov(rule.t, rule.refs.clone(), with(atom), pos_cov);
         let neg = fits.cand_with_cov(rule.t, rule.refs.clone(), with(atom.negated()), neg_cov);
         if let (Some(p), Some(n)) = (pos, neg) {
-            add_lits(step, ri, &p, &n);
-            split_on_lits(step, ri, p, n);
+            out.push((Operator::AddLits, vec![p.clone()]));
+            out.push((Operator::AddLits, vec![n.clone()]));
+            out.push((Operator::SplitOnLits, vec![p, n]));
         }
     }
 }
 
-/// AddLits where `lit` holds wherever rule `ri` applies: worth adding only when it
+/// AddLits where `lit` holds wherever the rule applies: worth adding only when it
 /// makes other literals redundant (e.g. `(knob ?x)` for `(not (plane ?x)) (not (handle
 /// ?x))`).
-fn add_lit_keeping_coverage(
-    fits: &mut Fits<'_>,
-    step: &mut Step<'_>,
-    ri: usize,
-    rule: &Cand,
-    lit: Lit,
-) {
+fn add_lit_keeping_coverage(fits: &mut Fits<'_>, out: &mut Offers, rule: &Cand, lit: Lit) {
     let mut ctx = rule.context.clone();
     ctx.push(lit);
     ctx.sort_unstable();
@@ -380,23 +390,12 @@ fn add_lit_keeping_coverage(
     if ctx.len() < rule.context.len()
         && let Some(c) = fits.cand_with_cov(rule.t, rule.refs.clone(), ctx, rule.cov.clone())
     {
-        step.consider(Operator::AddLits, &[ri], vec![c]);
+        out.push((Operator::AddLits, vec![c]));
     }
 }
 
-/// AddLits: rule `ri` with an atom (`pos`) or its negation (`neg`) added.
-fn add_lits(step: &mut Step<'_>, ri: usize, pos: &Cand, neg: &Cand) {
-    step.consider(Operator::AddLits, &[ri], vec![pos.clone()]);
-    step.consider(Operator::AddLits, &[ri], vec![neg.clone()]);
-}
-
-/// SplitOnLits: rule `ri` replaced by the two, with an atom and with its negation.
-fn split_on_lits(step: &mut Step<'_>, ri: usize, pos: Cand, neg: Cand) {
-    step.consider(Operator::SplitOnLits, &[ri], vec![pos, neg]);
-}
-
-/// AddRefs: rule `ri` with a new variable restricted by one positive literal.
-fn add_refs(fits: &mut Fits<'_>, step: &mut Step<'_>, ri: usize, rule: &Cand, max_refs: usize) {
+/// AddRefs: the rule with a new variable restricted by one positive literal.
+fn add_refs(fits: &mut Fits<'_>, out: &mut Offers, rule: &Cand, max_refs: usize) {
     if rule.refs.len() >= max_refs {
         return;
     }
@@ -414,7 +413,7 @@ fn add_refs(fits: &mut Fits<'_>, step: &mut Step<'_>, ri: usize, rule: &Cand, ma
         let mut cov = rule.cov.clone();
         cov.and_with(&fits.ws.table(t).valid);
         if let Some(c) = fits.cand_with_cov(t, refs, rule.context.clone(), cov) {
-            step.consider(Operator::AddRefs, &[ri], vec![c]);
+            out.push((Operator::AddRefs, vec![c]));
         }
     }
 }
