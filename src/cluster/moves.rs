@@ -98,6 +98,7 @@ impl<'a> View<'a> {
             params.learn.alpha,
             limit - fixed,
         )?;
+        // Summed in this order, as every price before the bound was.
         Some(best + (1.0 - w) * reference + deff)
     }
 }

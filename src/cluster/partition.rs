@@ -1,14 +1,14 @@
 //! A clustering of experiences: assignment, centroids, one rule set per cluster, and the
 //! loss of Eq. 2 with its terms. The update step lives here.
 
-use std::collections::HashMap;
 use std::sync::Arc;
 
 use rayon::prelude::*;
 
 use crate::logic::Example;
+use crate::rules::RuleSet;
+use crate::rules::learn::edits::GroupCoverages;
 use crate::rules::learn::{LearnParams, learn_rule_set};
-use crate::rules::{Coverage, RuleSet};
 
 use super::effect::EffCounts;
 use crate::direction::{V3, dot, normalise, sim_action};
@@ -120,7 +120,7 @@ impl Partition {
         let exs: Vec<&Example> = input.examples.iter().collect();
         let ws = vec![1.0; exs.len()];
         let t0 = learn_rule_set(&exs, &ws, input.action, input.symbols, learn).rule_set;
-        let mut t0 = Covered::new(&t0);
+        let t0 = Covered::new(&t0);
         (0..input.examples.len())
             .map(|e| {
                 if input.examples[e].is_void() {
@@ -222,7 +222,7 @@ impl Partition {
         let fitted: Vec<V3> = (0..self.k())
             .into_par_iter()
             .map(|c| {
-                let mut rs = Covered::new(&self.rule_sets[c]);
+                let rs = Covered::new(&self.rule_sets[c]);
                 let factors: Vec<(V3, f64)> = members[c]
                     .iter()
                     .map(|&e| {
@@ -269,7 +269,7 @@ impl Partition {
             .map(|c| {
                 let mut l = Loss::default();
                 let mut eff = EffCounts::default();
-                let mut rs = Covered::new(&self.rule_sets[c]);
+                let rs = Covered::new(&self.rule_sets[c]);
                 for &e in &members[c] {
                     let ex = &input.examples[e];
                     if !ex.is_void() {
@@ -307,25 +307,22 @@ impl Partition {
 /// (equal before-states, arguments and objects: covered alike) computed once.
 struct Covered<'r> {
     rule_set: &'r RuleSet,
-    by_group: HashMap<usize, Coverage>,
+    by_group: GroupCoverages,
 }
 
 impl<'r> Covered<'r> {
     fn new(rule_set: &'r RuleSet) -> Self {
         Covered {
             rule_set,
-            by_group: HashMap::new(),
+            by_group: GroupCoverages::default(),
         }
     }
 
     /// [`RuleSet::log_likelihood`] of experience `e`.
-    fn log_likelihood(&mut self, input: &Input<'_>, e: usize, p_min: f64) -> f64 {
-        let ex = &input.examples[e];
+    fn log_likelihood(&self, input: &Input<'_>, e: usize, p_min: f64) -> f64 {
         let rs = self.rule_set;
-        let coverage = self
-            .by_group
-            .entry(input.groups[e])
-            .or_insert_with(|| rs.coverage(ex));
-        rs.likelihood_covered(ex, coverage, p_min).ln()
+        let coverage = self.by_group.coverage(rs, e, input.pool());
+        rs.likelihood_covered(&input.examples[e], &coverage, p_min)
+            .ln()
     }
 }

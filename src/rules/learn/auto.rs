@@ -158,11 +158,10 @@ pub fn learn_weighted_sets_auto(
                             curve: &mut Vec<(f64, DefaultCost, f64)>| {
                 let mut fresh: Vec<(f64, DefaultCost)> = Vec::new();
                 for (a, c) in pairs {
-                    let known = |p: &(f64, DefaultCost)| p.0 == a && p.1 == c;
                     if a.is_finite()
                         && a >= 0.0
-                        && !curve.iter().any(|p| known(&(p.0, p.1)))
-                        && !fresh.iter().any(known)
+                        && !curve.iter().any(|p| p.0 == a && p.1 == c)
+                        && !fresh.contains(&(a, c))
                     {
                         fresh.push((a, c));
                     }

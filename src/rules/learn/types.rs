@@ -6,7 +6,7 @@ use std::collections::HashMap;
 use std::hash::{BuildHasherDefault, Hasher};
 use std::rc::Rc;
 
-use crate::logic::{ActionId, Example, Lit, ObjId};
+use crate::logic::{ActionId, Example, Lit, ObjId, State};
 use crate::rules::outcome::Outcome;
 use crate::rules::rule::Rule;
 
@@ -118,6 +118,22 @@ impl Cand {
             context: self.context.clone(),
         }
     }
+}
+
+/// Class per example: examples with equal before-states, arguments and objects share
+/// one (numbered in order of first appearance), and every rule binds and covers them
+/// alike.
+pub fn before_classes<'e>(examples: impl IntoIterator<Item = &'e Example>) -> Vec<usize> {
+    let mut index: FxMap<(&State, &[ObjId], &[ObjId]), usize> = FxMap::default();
+    examples
+        .into_iter()
+        .map(|ex| {
+            let next = index.len();
+            *index
+                .entry((&ex.before, &ex.args, &ex.objects))
+                .or_insert(next)
+        })
+        .collect()
 }
 
 /// The change of `ex` in terms of `sub`'s variables, sorted; `None` when it touches an

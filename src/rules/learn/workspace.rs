@@ -6,12 +6,12 @@
 use std::cell::RefCell;
 use std::rc::Rc;
 
-use crate::logic::{ActionId, Example, Lit, ObjId, PredId, State, Symbols, resolve_reference};
+use crate::logic::{ActionId, Example, Lit, ObjId, PredId, Symbols, resolve_reference};
 use crate::rules::rule_set::DefaultRule;
 use crate::rules::score::ScoreParams;
 
 use super::bits::Bits;
-use super::types::{FxMap, lifted_change, positive, tuples};
+use super::types::{FxMap, before_classes, lifted_change, positive, tuples};
 
 /// The substitutions of one list of deictic references in every example, computed on
 /// demand: a rule tried with one more reference only needs the examples it covers. The
@@ -143,17 +143,11 @@ impl<'a> Workspace<'a> {
             }
         }
         let active = positive(&w);
-        let mut index: FxMap<(&State, &[ObjId], &[ObjId]), u32> = FxMap::default();
-        let class: Rc<[u32]> = exs
-            .iter()
-            .map(|ex| {
-                let next = index.len() as u32;
-                *index
-                    .entry((&ex.before, &ex.args, &ex.objects))
-                    .or_insert(next)
-            })
+        let class: Rc<[u32]> = before_classes(exs.iter().copied())
+            .into_iter()
+            .map(|c| c as u32)
             .collect();
-        let classes = index.len();
+        let classes = class.iter().max().map_or(0, |&c| c as usize + 1);
         Workspace {
             active,
             class,
@@ -334,19 +328,9 @@ impl<'a> Workspace<'a> {
             b
         } else {
             let table = &self.tables[t];
-            let mut b = Bits::zeros(self.exs.len());
-            // Per class: unknown, false, true.
-            let mut known = vec![0u8; self.classes];
-            for i in table.valid.iter() {
-                let k = &mut known[self.class[i] as usize];
-                if *k == 0 {
-                    *k = 1 + u8::from(lit.holds(&self.exs[i].before, table.sub(i)));
-                }
-                if *k == 2 {
-                    b.set(i);
-                }
-            }
-            b
+            self.per_class(&table.valid, |i| {
+                lit.holds(&self.exs[i].before, table.sub(i))
+            })
         };
         let rc = Rc::new(bits);
         self.lit_bits.insert((t, lit), rc.clone());
@@ -386,22 +370,28 @@ impl<'a> Workspace<'a> {
         self.ensure(t, &mask);
         let table = &self.tables[t];
         mask.and_with(&table.valid);
-        let mut cov = Bits::zeros(n);
+        self.per_class(&mask, |i| {
+            rest.iter()
+                .all(|l| l.holds(&self.exs[i].before, table.sub(i)))
+        })
+    }
+
+    /// The examples of `among` for which `holds` (a test of the before-state under a
+    /// table's bindings, alike for one class) is true, asked once per class.
+    fn per_class(&self, among: &Bits, holds: impl Fn(usize) -> bool) -> Bits {
+        let mut out = Bits::zeros(self.n());
         // Per class: unknown, false, true.
         let mut known = vec![0u8; self.classes];
-        for i in mask.iter() {
+        for i in among.iter() {
             let k = &mut known[self.class[i] as usize];
             if *k == 0 {
-                let holds = rest
-                    .iter()
-                    .all(|l| l.holds(&self.exs[i].before, table.sub(i)));
-                *k = 1 + u8::from(holds);
+                *k = 1 + u8::from(holds(i));
             }
             if *k == 2 {
-                cov.set(i);
+                out.set(i);
             }
         }
-        cov
+        out
     }
 
     /// The default rule fitted to the examples outside `covered`, and its log-likelihood.

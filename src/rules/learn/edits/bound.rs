@@ -51,12 +51,7 @@ pub(super) struct Chords(Memo<Chord, (f64, f64)>);
 impl Chords {
     /// The ends of `key`'s chord, computed by `cost` (at 0 and 1) the first time.
     fn ends(&self, key: Chord, cost: impl Fn(f64) -> f64) -> (f64, f64) {
-        let known = self.0.lock().get(&key).copied();
-        known.unwrap_or_else(|| {
-            let ends = (cost(0.0), cost(1.0));
-            self.0.lock().insert(key, ends);
-            ends
-        })
+        self.0.get_or(key, || (cost(0.0), cost(1.0)))
     }
 }
 

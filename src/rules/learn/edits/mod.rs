@@ -20,9 +20,9 @@
 //!
 //! Edits that change coverage move the other members they reach: a member no rule
 //! covered joins the edited rule, a member another rule covered becomes doubly covered
-//! and falls to the default rule (unique coverage). Members with the same before-state
-//! and arguments (one coverage group, [`coverage_groups`]) are covered alike, so
-//! coverage is computed once per group and edit. Costs are `-Δ log-likelihood + alpha ·
+//! and falls to the default rule (unique coverage). Members with the same before-state,
+//! arguments and objects (one coverage group, [`coverage_groups`]) are covered alike,
+//! so coverage is computed once per group and edit. Costs are `-Δ log-likelihood + alpha ·
 //! Δ literals`, literals as [`RuleSet::literal_count`] counts them (CAPEL's PEN).
 
 use std::collections::{BTreeMap, HashMap};
@@ -34,7 +34,7 @@ use crate::rules::outcome::Outcome;
 use crate::rules::rule::Rule;
 use crate::rules::rule_set::{Coverage, DefaultRule, RuleSet};
 
-use super::types::{FxMap, lifted_change};
+use super::types::{FxMap, before_classes, lifted_change};
 
 mod bound;
 
@@ -50,16 +50,7 @@ pub struct Pool<'a> {
 /// Group per example: examples with equal before-states, arguments and objects share a
 /// group (numbered in order of first appearance), so every rule covers them alike.
 pub fn coverage_groups(examples: &[Example]) -> Vec<usize> {
-    let mut index = HashMap::new();
-    examples
-        .iter()
-        .map(|ex| {
-            let n = index.len();
-            *index
-                .entry((&ex.before, &ex.args, &ex.objects))
-                .or_insert(n)
-        })
-        .collect()
+    before_classes(examples)
 }
 
 /// How a member is covered by the rule set.
@@ -108,29 +99,39 @@ impl<K, V> Default for Memo<K, V> {
     }
 }
 
-impl<K, V> Memo<K, V> {
+impl<K: std::hash::Hash + Eq, V: Clone> Memo<K, V> {
+    /// The value of `key`, computed by `compute` the first time (outside the lock: two
+    /// threads may both compute it, to the same value).
+    fn get_or(&self, key: K, compute: impl FnOnce() -> V) -> V {
+        if let Some(v) = self.lock().get(&key) {
+            return v.clone();
+        }
+        let v = compute();
+        self.lock().insert(key, v.clone());
+        v
+    }
+
     fn lock(&self) -> std::sync::MutexGuard<'_, FxMap<K, V>> {
         self.0.lock().unwrap_or_else(PoisonError::into_inner)
     }
 }
 
-/// The rule set's coverage of each coverage group ([`coverage_groups`]) asked so far:
-/// every member of a group is covered alike.
+/// A rule set's coverage of each coverage group ([`coverage_groups`]) asked so far:
+/// every member of a group is covered alike. Shared by the threads that ask.
 #[derive(Debug, Default)]
-struct Coverages(Memo<usize, Coverage>);
+pub struct GroupCoverages(Memo<usize, Coverage>);
 
-impl Coverages {
+impl GroupCoverages {
+    /// [`RuleSet::coverage`] of experience `e` of `pool` by `rs` (the same `rs` at
+    /// every call).
+    pub fn coverage(&self, rs: &RuleSet, e: usize, pool: Pool<'_>) -> Coverage {
+        self.0
+            .get_or(pool.groups[e], || rs.coverage(&pool.examples[e]))
+    }
+
     /// How `rs` covers experience `e` of `pool`, and which outcomes explain it.
     fn cover(&self, rs: &RuleSet, e: usize, pool: Pool<'_>) -> Cover {
-        let ex = &pool.examples[e];
-        let group = pool.groups[e];
-        let known = self.0.lock().get(&group).cloned();
-        let coverage = known.unwrap_or_else(|| {
-            let c = rs.coverage(ex);
-            self.0.lock().insert(group, c.clone());
-            c
-        });
-        cover_of(rs, ex, coverage)
+        cover_of(rs, &pool.examples[e], self.coverage(rs, e, pool))
     }
 }
 
@@ -219,7 +220,7 @@ pub struct Indexed<'a> {
     /// The ends of the chords that bound the additions' costs ([`bound`]).
     chords: bound::Chords,
     /// The rule set's coverage by coverage group.
-    coverages: Coverages,
+    coverages: GroupCoverages,
     /// What each coverage edit's rule does to the members, by the rule it replaces and
     /// its references and context.
     reaches: Memo<EditedRule, Reach>,
@@ -330,7 +331,7 @@ impl<'a> Indexed<'a> {
             groups: BTreeMap::new(),
             position: HashMap::new(),
             chords: bound::Chords::default(),
-            coverages: Coverages::default(),
+            coverages: GroupCoverages::default(),
             reaches: Memo::default(),
         };
         for (pos, &e) in members.iter().enumerate() {
@@ -467,12 +468,9 @@ impl<'a> Indexed<'a> {
             candidate.deictic.clone(),
             candidate.context.clone(),
         );
-        let known = self.reaches.lock().get(&key).cloned();
-        let mut r = known.unwrap_or_else(|| {
-            let r = self.members_reach(candidate, replaces, pool);
-            self.reaches.lock().insert(key, r.clone());
-            r
-        });
+        let mut r = self
+            .reaches
+            .get_or(key, || self.members_reach(candidate, replaces, pool));
         r.sub = sub_e.0;
         Some(r)
     }
