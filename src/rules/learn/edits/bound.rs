@@ -17,6 +17,8 @@
 //! extent those points are the maxima. [`Indexed::cheapest_below`] therefore prunes
 //! only with a margin.
 
+use std::cell::OnceCell;
+
 use crate::logic::Lit;
 
 use super::{Cover, CoverageEdit, CoverageKind, Indexed, Key, Memo, Pool, mask_over, rule_key};
@@ -111,18 +113,18 @@ impl Indexed<'_> {
                     self.refit_cost(rule, mask, w)
                 });
                 let mut floor = chord(refit, w);
-                let st = &self.rules[rule];
-                if mask.0 == 0
-                    && st.outcomes < super::MAX_OUTCOMES
-                    && let Some(change) = lifted_change(ex, sub)
-                {
-                    let key = Chord::NewOutcome { rule, change, mask };
-                    let ends = self.chords.ends(key, |w| {
-                        self.new_outcome_base(rule, mask, sub, ex, pool)
-                            .map_or(f64::INFINITY, |(_, base)| {
-                                self.new_outcome_cost(rule, &base, mask, w)
-                            })
-                    });
+                if let Some(change) = self.new_outcome_change(rule, mask, sub, ex) {
+                    // Built on a miss only, once for both ends.
+                    let base = OnceCell::new();
+                    let base = || base.get_or_init(|| self.new_outcome_base(rule, &change, pool));
+                    let key = Chord::NewOutcome {
+                        rule,
+                        change: change.clone(),
+                        mask,
+                    };
+                    let ends = self
+                        .chords
+                        .ends(key, |w| self.new_outcome_cost(rule, base(), mask, w));
                     floor = floor.min(chord(ends, w));
                 }
                 floor

@@ -583,7 +583,8 @@ impl<'a> Indexed<'a> {
                     addition: Addition::Refit { rule },
                     cost: self.refit_cost(rule, mask, w),
                 });
-                if let Some((change, base)) = self.new_outcome_base(rule, mask, &sub, ex, pool) {
+                if let Some(change) = self.new_outcome_change(rule, mask, &sub, ex) {
+                    let base = self.new_outcome_base(rule, &change, pool);
                     out.push(Priced {
                         cost: self.new_outcome_cost(rule, &base, mask, w),
                         addition: Addition::NewOutcome { rule, change },
@@ -617,22 +618,26 @@ impl<'a> Indexed<'a> {
         -(refit_ll(&pats, st.outcomes, self.p_min) - st.ll)
     }
 
-    /// When no outcome of `rule` (under `sub`) explains `ex` and the rule has room for
-    /// one more: `ex`'s change, and the patterns of the rule's members with an outcome
-    /// for that change (what [`Indexed::new_outcome_cost`] adds `ex` to).
-    fn new_outcome_base(
+    /// `ex`'s change, when no outcome of `rule` (under `sub`, `mask` its pattern)
+    /// explains it and the rule has room for one more: the outcome
+    /// [`Addition::NewOutcome`] gives the rule.
+    fn new_outcome_change(
         &self,
         rule: usize,
         mask: Key,
         sub: &[ObjId],
         ex: &Example,
-        pool: Pool<'_>,
-    ) -> Option<(Vec<Lit>, BTreeMap<Key, f64>)> {
-        let st = &self.rules[rule];
-        if mask.0 != 0 || st.outcomes >= MAX_OUTCOMES {
+    ) -> Option<Vec<Lit>> {
+        if mask.0 != 0 || self.rules[rule].outcomes >= MAX_OUTCOMES {
             return None;
         }
-        let change = lifted_change(ex, sub)?;
+        lifted_change(ex, sub)
+    }
+
+    /// The patterns of `rule`'s members with an outcome for `change` (what
+    /// [`Indexed::new_outcome_cost`] adds an example to).
+    fn new_outcome_base(&self, rule: usize, change: &[Lit], pool: Pool<'_>) -> BTreeMap<Key, f64> {
+        let st = &self.rules[rule];
         let sem = self.rule_set.semantics;
         let bit = 1u64 << st.outcomes;
         let mut pats: BTreeMap<Key, f64> = BTreeMap::new();
@@ -641,12 +646,12 @@ impl<'a> Indexed<'a> {
             let m = with_outcome(
                 entry.mask,
                 bit,
-                sem.explains(&change, other, &entry.sub),
-                sem.applicable(&change, &other.before, &entry.sub),
+                sem.explains(change, other, &entry.sub),
+                sem.applicable(change, &other.before, &entry.sub),
             );
             *pats.entry(m).or_insert(0.0) += entry.weight;
         }
-        Some((change, pats))
+        pats
     }
 
     /// The cost of giving `rule` an outcome for the change of an example of pattern
