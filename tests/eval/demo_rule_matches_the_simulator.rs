@@ -18,7 +18,6 @@
 )]
 
 use std::path::PathBuf;
-use std::process::Command;
 
 use crate::support::sim as common;
 
@@ -36,16 +35,7 @@ fn the_demo_models_unblocking_rule_predicts_what_the_simulator_does() {
         .join("domains/furniture/snapshots/box-handle-demo.rules");
     // The kept file is the demo's model, byte for byte.
     let dir = tempfile::tempdir().unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_capel"))
-        .args(["demo", "-o"])
-        .arg(dir.path())
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    crate::support::capel_ok(&["demo", "-o", dir.path().to_str().unwrap()]);
     let printed = std::fs::read_to_string(dir.path().join("model.rules")).unwrap();
     assert_eq!(
         printed,
