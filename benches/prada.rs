@@ -19,6 +19,11 @@ use capel::plan::{Planner, PlannerKind, PradaParams, plan};
 use capel::syntax::{parse_domain, parse_formula, parse_model};
 use criterion::{Criterion, criterion_group, criterion_main};
 
+/// The allocator of the `capel` binary, so that the bench times what `capel plan` and
+/// the executor run.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 /// The hand-written box-handle model, its six actions doubled to twelve.
 fn model_text() -> String {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));

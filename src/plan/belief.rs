@@ -20,9 +20,72 @@ fn changed_to(ch: &[GLit], atom: usize, given: f64) -> f64 {
 }
 
 thread_local! {
-    /// [`Belief::applies`]' buffers: the instances' probabilities and the rules' sums.
+    /// [`Belief::applies`]' buffers: the instances' probabilities and the rules' chances
+    /// that no other rule applies.
     static SCRATCH: std::cell::RefCell<(Vec<f64>, Vec<f64>)> =
         const { std::cell::RefCell::new((Vec::new(), Vec::new())) };
+    /// [`Belief::step`]'s buffers: the applying instances' outcome probabilities, the
+    /// instances (index, probability, start of their outcomes, noise) and the atoms they
+    /// touch.
+    #[allow(clippy::type_complexity, reason = "three plain buffers")]
+    static STEP_SCRATCH: std::cell::RefCell<(Vec<f64>, Vec<(usize, f64, usize, f64)>, Vec<usize>)> =
+        const { std::cell::RefCell::new((Vec::new(), Vec::new(), Vec::new())) };
+    /// [`no_other_rule`]'s buffer: the rules that may apply, with `1 - p`.
+    static FACTORS: std::cell::RefCell<Vec<(usize, f64)>> =
+        const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// For each rule of `action` that some instance may apply by (`q`: the instances'
+/// [`Belief::instance_probability`]), the chance that no other rule applies, into
+/// `others`, indexed by rule: the product, in rule order, of `1 - p` over the other
+/// rules whose instances' sum `p` is not 0 (the rest are factors of exactly 1). Rules no
+/// instance applies by are left at 0.
+fn no_other_rule(action: &GroundAction, q: &[f64], others: &mut Vec<f64>) {
+    let rules = action.rules;
+    others.clear();
+    others.resize(rules, 0.0);
+    for (inst, &qi) in action.instances.iter().zip(q) {
+        others[inst.rule] = (others[inst.rule] + qi).min(1.0);
+    }
+    FACTORS.with(|factors| {
+        let mut factors = factors.borrow_mut();
+        factors.clear();
+        factors.extend(
+            others
+                .iter()
+                .enumerate()
+                .filter(|&(_, p)| *p != 0.0)
+                .map(|(r, p)| (r, 1.0 - p)),
+        );
+        // The left fold that skips factor k: the product of the factors before k, then
+        // the ones after it, one at a time.
+        let mut before = 1.0;
+        for (k, &(r, f)) in factors.iter().enumerate() {
+            others[r] = factors[k + 1..].iter().fold(before, |x, &(_, g)| x * g);
+            before *= f;
+        }
+    });
+}
+
+/// The probability that some rule of `action` applies, given its instances'
+/// [`Belief::instance_probability`] `q`: each instance's times the chance that no other
+/// rule applies, summed from +0.0 (`Iterator::sum` starts at -0.0, so an action with no
+/// instance that can apply weighs +0.0 like one whose instances all apply with 0).
+/// `others` is a buffer.
+pub(super) fn applies_given(action: &GroundAction, q: &[f64], others: &mut Vec<f64>) -> f64 {
+    no_other_rule(action, q, others);
+    action
+        .instances
+        .iter()
+        .zip(q)
+        .fold(0.0, |a, (inst, &qi)| {
+            a + if qi != 0.0 {
+                qi * others[inst.rule]
+            } else {
+                qi
+            }
+        })
+        .min(1.0)
 }
 
 /// The factored belief: the probability of each atom of the [`Grounding`](super::Grounding), by atom
@@ -41,7 +104,9 @@ impl Belief {
         lits.iter().map(|&l| self.p(l)).product()
     }
 
-    fn instance_probability(&self, inst: &Instance) -> f64 {
+    /// The probability that the instance's context and restrictions hold and no other
+    /// candidate satisfies a deictic restriction.
+    pub(super) fn instance_probability(&self, inst: &Instance) -> f64 {
         let mut q = self.all(&inst.pre);
         for ex in &inst.exclusive {
             if q == 0.0 {
@@ -54,48 +119,36 @@ impl Belief {
 
     /// Each instance's probability of being the rule that uniquely applies.
     pub fn unique_probabilities(&self, action: &GroundAction) -> Vec<f64> {
-        let mut q = Vec::new();
-        self.unique_into(action, &mut q, &mut Vec::new());
+        let mut q: Vec<f64> = action
+            .instances
+            .iter()
+            .map(|i| self.instance_probability(i))
+            .collect();
+        let mut others = Vec::new();
+        no_other_rule(action, &q, &mut others);
+        for (inst, qi) in action.instances.iter().zip(q.iter_mut()) {
+            if *qi != 0.0 {
+                *qi *= others[inst.rule];
+            }
+        }
         q
     }
 
-    /// [`Belief::unique_probabilities`] into `q`, with `per_rule` as a buffer for the
-    /// rules' sums.
-    fn unique_into(&self, action: &GroundAction, q: &mut Vec<f64>, per_rule: &mut Vec<f64>) {
-        q.clear();
-        q.extend(
-            action
-                .instances
-                .iter()
-                .map(|i| self.instance_probability(i)),
-        );
-        per_rule.clear();
-        per_rule.resize(action.rules, 0.0);
-        for (inst, &qi) in action.instances.iter().zip(q.iter()) {
-            per_rule[inst.rule] = (per_rule[inst.rule] + qi).min(1.0);
-        }
-        for (inst, qi) in action.instances.iter().zip(q.iter_mut()) {
-            let others: f64 = per_rule
-                .iter()
-                .enumerate()
-                .filter(|(r, _)| *r != inst.rule)
-                .map(|(_, p)| 1.0 - p)
-                .product();
-            *qi *= others;
-        }
-    }
-
     /// The probability that some rule of the action applies (PRADA's sampling weight).
-    /// Sums from +0.0 (`Iterator::sum` starts at -0.0), so an action with no instance
-    /// that can apply weighs +0.0 like one whose instances all apply with 0. The unique
-    /// probabilities go into buffers kept per thread: PRADA weighs actions after every
-    /// sampled step.
+    /// The instances' probabilities go into a buffer kept per thread: PRADA weighs
+    /// actions after every sampled step.
     pub fn applies(&self, action: &GroundAction) -> f64 {
         SCRATCH.with(|scratch| {
             let mut scratch = scratch.borrow_mut();
-            let (q, per_rule) = &mut *scratch;
-            self.unique_into(action, q, per_rule);
-            q.iter().fold(0.0, |a, b| a + b).min(1.0)
+            let (q, others) = &mut *scratch;
+            q.clear();
+            q.extend(
+                action
+                    .instances
+                    .iter()
+                    .map(|i| self.instance_probability(i)),
+            );
+            applies_given(action, q, others)
         })
     }
 
@@ -141,53 +194,66 @@ impl Belief {
         if total <= 0.0 {
             return next;
         }
-        // Atoms some instance reads or writes; every other atom keeps its marginal.
-        let mut touched: Vec<usize> = Vec::new();
-        for (inst, &ui) in action.instances.iter().zip(&u) {
-            if ui <= 0.0 {
-                continue;
-            }
-            touched.extend(inst.pre.iter().map(|l| l.0));
-            for (_, ch) in &inst.outcomes {
-                touched.extend(ch.iter().map(|l| l.0));
-            }
-        }
-        touched.sort_unstable();
-        touched.dedup();
-        for &atom in &touched {
-            let prior = self.0.get(atom).copied().unwrap_or(0.0);
-            let mut p = (1.0 - total) * prior;
-            for (inst, &ui) in action.instances.iter().zip(&u) {
+        STEP_SCRATCH.with(|scratch| {
+            let mut scratch = scratch.borrow_mut();
+            let (probs, applying, touched) = &mut *scratch;
+            // The instances that may apply (index, probability), each with its outcomes'
+            // probabilities (from `probs[start..]`) and noise's: under change semantics,
+            // the options given the instance's context.
+            probs.clear();
+            applying.clear();
+            for (i, (inst, &ui)) in action.instances.iter().zip(&u).enumerate() {
                 if ui <= 0.0 {
                     continue;
                 }
-                let given = self.given(inst, atom);
-                let after = match inst.renormalise {
+                let start = probs.len();
+                let noise = match inst.renormalise {
                     false => {
-                        let mut after = inst.noise * given;
-                        for (po, ch) in &inst.outcomes {
-                            after += po * changed_to(ch, atom, given);
-                        }
-                        // Outcomes that do not sum to one (rounding) leave the rest unchanged.
-                        let mass: f64 =
-                            inst.noise + inst.outcomes.iter().map(|(p, _)| p).sum::<f64>();
-                        after + (1.0 - mass).max(0.0) * given
+                        probs.extend(inst.outcomes.iter().map(|(p, _)| *p));
+                        inst.noise
                     }
                     true => {
                         let (options, noise) = self.options(inst);
-                        let mut after = noise * given;
-                        for (q, (_, ch)) in options.iter().zip(&inst.outcomes) {
-                            after += q * changed_to(ch, atom, given);
-                        }
-                        after
+                        probs.extend(options);
+                        noise
                     }
                 };
-                p += ui * after;
+                applying.push((i, ui, start, noise));
             }
-            if let Some(slot) = next.0.get_mut(atom) {
-                *slot = p.clamp(0.0, 1.0);
+            // Atoms some instance reads or writes; every other atom keeps its marginal.
+            touched.clear();
+            for &(i, ..) in applying.iter() {
+                let inst = &action.instances[i];
+                touched.extend(inst.pre.iter().map(|l| l.0));
+                for (_, ch) in &inst.outcomes {
+                    touched.extend(ch.iter().map(|l| l.0));
+                }
             }
-        }
+            touched.sort_unstable();
+            touched.dedup();
+            for &atom in touched.iter() {
+                let prior = self.0.get(atom).copied().unwrap_or(0.0);
+                let mut p = (1.0 - total) * prior;
+                for &(i, ui, start, noise) in applying.iter() {
+                    let inst = &action.instances[i];
+                    let given = self.given(inst, atom);
+                    let mut after = noise * given;
+                    for (q, (_, ch)) in probs[start..].iter().zip(&inst.outcomes) {
+                        after += q * changed_to(ch, atom, given);
+                    }
+                    if !inst.renormalise {
+                        // Outcomes that do not sum to one (rounding) leave the rest unchanged.
+                        let mass: f64 =
+                            inst.noise + inst.outcomes.iter().map(|(p, _)| p).sum::<f64>();
+                        after += (1.0 - mass).max(0.0) * given;
+                    }
+                    p += ui * after;
+                }
+                if let Some(slot) = next.0.get_mut(atom) {
+                    *slot = p.clamp(0.0, 1.0);
+                }
+            }
+        });
         next
     }
 }

@@ -197,10 +197,10 @@ impl Grounding {
                 *slot = true;
             }
         }
-        let never = |atom: usize| {
-            !can_become_true.get(atom).copied().unwrap_or(false)
-                && start.get(atom).copied().unwrap_or(0.0) == 0.0
-        };
+        let never: Vec<bool> = (0..self.atoms.len())
+            .map(|atom| !can_become_true[atom] && start.get(atom).copied().unwrap_or(0.0) == 0.0)
+            .collect();
+        let never = |atom: usize| never.get(atom).copied().unwrap_or(true);
         // `None` when a literal can never hold; otherwise the literals that can fail.
         let keep = |lits: &[GLit]| -> Option<Vec<GLit>> {
             if lits.iter().any(|&(atom, positive)| positive && never(atom)) {

@@ -11,6 +11,7 @@ mod prada;
 mod relevance;
 mod task;
 mod value;
+mod weigh;
 
 pub use belief::Belief;
 pub use exact::{Goal, expectimax, first_action_value, successors};

@@ -12,6 +12,7 @@ use super::belief::Belief;
 use super::ground::{GLit, Grounding};
 use super::relevance::{Budget, bounded, relevant};
 use super::value::{Plan, Step, evaluate, goal_probability};
+use super::weigh::{Compiled, Stale, Weighed};
 
 /// How a decision is searched for (`--planner`).
 #[derive(
@@ -147,44 +148,47 @@ fn sample(
     let mut allowed = vec![false; n];
     actions.iter().for_each(|&a| allowed[a] = true);
     let mut rng = ChaCha8Rng::seed_from_u64(params.seed);
-    // The first step's weights are the same for every sample; after a step only the
-    // actions that read an atom whose marginal changed are weighed again, and the
-    // belief and weights after a short prefix (shared by many samples) are kept.
-    let first: Vec<f64> = g
-        .actions
-        .iter()
-        .zip(&allowed)
-        .map(|(a, &ok)| if ok { start.applies(a) } else { 0.0 })
-        .collect();
-    let readers = readers(g, start.0.len(), &allowed);
-    let mut dirty = vec![false; n];
-    let mut memo: HashMap<Vec<usize>, (Belief, Vec<f64>)> = HashMap::new();
+    // The first step's weights are the same for every sample; after a step only what
+    // reads an atom whose marginal changed is weighed again (`weigh`), and the belief and
+    // weights after a short prefix (shared by many samples) are kept.
+    let compiled = Compiled::new(g, start.0.len(), &allowed);
+    let mut nodes = vec![(start.clone(), Weighed::new(g, &compiled, start))];
+    let mut memo: HashMap<Vec<usize>, usize> = HashMap::new();
+    let mut cur = nodes[0].1.clone();
+    let mut stale = Stale::new(&compiled);
     for _ in 0..params.samples.max(1) {
         let mut b = start.clone();
-        let mut weights = first.clone();
+        // The weights of `b`: a kept node's, or `cur`'s when `None`.
+        let mut at = Some(0);
         let mut value = 0.0;
         let mut weight = 1.0;
         let mut steps: Vec<Step> = Vec::with_capacity(params.horizon);
         let mut prefix: Vec<usize> = Vec::with_capacity(params.horizon);
         for t in 0..params.horizon {
-            let a = draw(&weights, actions, &mut rng);
+            let weights = match at {
+                Some(k) => &nodes[k].1.weights,
+                None => &cur.weights,
+            };
+            let a = draw(weights, actions, &mut rng);
             let applies = weights[a];
             prefix.push(a);
             let last = t + 1 == params.horizon;
-            let remembered = (prefix.len() <= MEMO_DEPTH && !last)
-                .then(|| memo.get(&prefix).cloned())
-                .flatten();
-            let next = match remembered {
-                Some((next, w)) => {
-                    weights = w;
-                    next
+            let kept = prefix.len() <= MEMO_DEPTH && !last;
+            let next = match kept.then(|| memo.get(&prefix).copied()).flatten() {
+                Some(k) => {
+                    at = Some(k);
+                    nodes[k].0.clone()
                 }
                 None => {
                     let next = b.step(&g.actions[a]);
                     if !last {
-                        reweigh(g, &readers, &b, &next, &mut weights, &mut dirty);
-                        if prefix.len() <= MEMO_DEPTH {
-                            memo.insert(prefix.clone(), (next.clone(), weights.clone()));
+                        if let Some(k) = at.take() {
+                            cur.copy_from(&nodes[k].1);
+                        }
+                        cur.reweigh(g, &compiled, &b, &next, &mut stale);
+                        if kept {
+                            memo.insert(prefix.clone(), nodes.len());
+                            nodes.push((next.clone(), cur.clone()));
                         }
                     }
                     next
@@ -227,51 +231,6 @@ fn sample(
 
 /// Prefixes of at most this many actions keep their belief and weights.
 const MEMO_DEPTH: usize = 2;
-
-/// The weights after the belief moved from `before` to `after`: the actions that read
-/// an atom whose marginal changed are weighed again.
-fn reweigh(
-    g: &Grounding,
-    readers: &[Vec<usize>],
-    before: &Belief,
-    after: &Belief,
-    weights: &mut [f64],
-    dirty: &mut [bool],
-) {
-    for (atom, (x, y)) in before.0.iter().zip(&after.0).enumerate() {
-        if x.to_bits() != y.to_bits() {
-            readers[atom].iter().for_each(|&r| dirty[r] = true);
-        }
-    }
-    for (r, d) in dirty.iter_mut().enumerate() {
-        if *d {
-            weights[r] = after.applies(&g.actions[r]);
-            *d = false;
-        }
-    }
-}
-
-/// For every atom (below `atoms`), the `allowed` ground actions whose probability of
-/// applying reads it: in a rule instance's context, restrictions or exclusivity tests.
-fn readers(g: &Grounding, atoms: usize, allowed: &[bool]) -> Vec<Vec<usize>> {
-    let mut out: Vec<Vec<usize>> = vec![Vec::new(); atoms];
-    for (i, action) in g.actions.iter().enumerate() {
-        if !allowed[i] {
-            continue;
-        }
-        for inst in &action.instances {
-            let lits = inst.pre.iter().chain(inst.exclusive.iter().flatten());
-            for &(atom, _) in lits {
-                if let Some(list) = out.get_mut(atom)
-                    && list.last() != Some(&i)
-                {
-                    list.push(i);
-                }
-            }
-        }
-    }
-    out
-}
 
 /// A-PRADA: repeatedly drop the action whose removal lowers the value least, while the
 /// value does not fall.
