@@ -17,6 +17,7 @@ pub mod execute;
 pub mod expect;
 pub mod experience;
 pub mod format;
+mod fx;
 pub mod io;
 pub mod libprada;
 pub mod load;

@@ -1,8 +1,7 @@
 //! Grounding: a model's rule sets over a scenario's objects become ground actions
 //! `ck(o)`, each with its rule instances (one per binding of the deictic variables).
 
-use std::collections::HashMap;
-
+use crate::fx::FxMap;
 use crate::logic::{GroundAtom, Lit, ObjId, Semantics};
 use crate::rules::RuleSet;
 
@@ -46,7 +45,7 @@ pub struct GroundAction {
 pub struct Grounding {
     /// The ground atoms the actions mention, by atom index.
     pub atoms: Vec<GroundAtom>,
-    index: HashMap<GroundAtom, usize>,
+    index: FxMap<GroundAtom, usize>,
     /// The ground actions, by rule set, then object.
     pub actions: Vec<GroundAction>,
 }

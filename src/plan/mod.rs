@@ -13,6 +13,25 @@ mod task;
 mod value;
 mod weigh;
 
+/// For the planner's unit tests: a shipped model fixture planned over a shipped scene.
+#[cfg(test)]
+#[allow(
+    clippy::unwrap_used,
+    reason = "test code: a failure should stop the run"
+)]
+fn fixture_planner(
+    fixture: &str,
+    scenario: &str,
+) -> (Planner, crate::sim::Scene, crate::syntax::ast::Scenario) {
+    let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let (model, domain) = crate::load::load_model(&root.join(fixture), None).unwrap();
+    let path = root.join(format!("domains/furniture/{scenario}.scenario"));
+    let (scenario, _, _) = crate::load::load_scenario(&path, None).unwrap();
+    let scene = crate::sim::Scene::load(&scenario, &path).unwrap();
+    let planner = crate::execute::planner_for(&model, &domain, &scene).unwrap();
+    (planner, scene, scenario)
+}
+
 pub use belief::Belief;
 pub use exact::{Goal, expectimax, first_action_value, successors};
 pub use ground::{GLit, GroundAction, Grounding, Instance};

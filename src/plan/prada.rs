@@ -140,6 +140,24 @@ fn sample(
     params: &PradaParams,
     actions: &[usize],
 ) -> Plan {
+    sample_keeping(g, start, goal, params, actions, KEPT_VALUES)
+}
+
+/// Kept beliefs keep their lists' and instances' probabilities while at most this many
+/// such values are kept in all (64 MiB); beyond, only their weights, and a sample that
+/// goes on from one weighs it afresh (the same bits, more work). The learned kitchen
+/// model keeps at most about 1.7 million (573 beliefs of 2,976 values).
+const KEPT_VALUES: usize = 8 << 20;
+
+/// [`sample`], keeping at most `budget` probabilities of lists and instances.
+fn sample_keeping(
+    g: &Grounding,
+    start: &Belief,
+    goal: &[GLit],
+    params: &PradaParams,
+    actions: &[usize],
+    budget: usize,
+) -> Plan {
     let n = g.actions.len();
     let mut best = Plan {
         steps: Vec::new(),
@@ -155,6 +173,7 @@ fn sample(
     let mut nodes = vec![(start.clone(), Weighed::new(g, &compiled, start))];
     let mut memo: HashMap<Vec<usize>, usize> = HashMap::new();
     let mut cur = nodes[0].1.clone();
+    let mut kept_values = 0;
     let mut stale = Stale::new(&compiled);
     for _ in 0..params.samples.max(1) {
         let mut b = start.clone();
@@ -183,12 +202,23 @@ fn sample(
                     let next = b.step(&g.actions[a]);
                     if !last {
                         if let Some(k) = at.take() {
-                            cur.copy_from(&nodes[k].1);
+                            let (belief, weighed) = &nodes[k];
+                            match weighed.is_whole() {
+                                true => cur.copy_from(weighed),
+                                false => cur = Weighed::new(g, &compiled, belief),
+                            }
                         }
                         cur.reweigh(g, &compiled, &b, &next, &mut stale);
                         if kept {
                             memo.insert(prefix.clone(), nodes.len());
-                            nodes.push((next.clone(), cur.clone()));
+                            let whole = kept_values + cur.values() <= budget;
+                            kept_values += if whole { cur.values() } else { 0 };
+                            let node = if whole {
+                                cur.clone()
+                            } else {
+                                cur.weights_only()
+                            };
+                            nodes.push((next.clone(), node));
                         }
                     }
                     next
@@ -280,4 +310,56 @@ fn draw(weights: &[f64], actions: &[usize], rng: &mut ChaCha8Rng) -> usize {
         x -= w;
     }
     weights.iter().rposition(|&w| w > 0.0).unwrap_or(0)
+}
+
+#[cfg(test)]
+#[allow(
+    clippy::unwrap_used,
+    reason = "test code: a failure should stop the run"
+)]
+mod tests {
+    use super::*;
+
+    /// The kept beliefs' budget changes the work, never the plan: with no budget (every
+    /// sample that goes on from a kept belief weighs it afresh) PRADA returns the plan
+    /// of the default budget, bit for bit, from every task of two scenes.
+    #[test]
+    fn the_kept_beliefs_budget_leaves_plans_alone() {
+        let mut plans = 0;
+        for (fixture, scenario) in [
+            ("benches/fixtures/latches-learned-k9.rules", "latches"),
+            ("tests/fixtures/rules/kitchen-hand.rules", "kitchen"),
+        ] {
+            let (mut planner, scene, scenario) = crate::plan::fixture_planner(fixture, scenario);
+            for task in &scenario.tasks {
+                let world = scene
+                    .world(scene.config_index(&task.from.node).unwrap())
+                    .unwrap();
+                let state = planner
+                    .state(&crate::sim::relational_state(&world))
+                    .unwrap();
+                let start = planner.belief(&state);
+                let (goal, _) = planner.goal(&task.goal).unwrap();
+                let live = planner.grounding.live(&start.0);
+                let all: Vec<usize> = (0..live.actions.len()).collect();
+                let params = PradaParams {
+                    samples: 200,
+                    seed: 3,
+                    ..PradaParams::default()
+                };
+                let whole = sample_keeping(&live, &start, &goal, &params, &all, KEPT_VALUES);
+                let none = sample_keeping(&live, &start, &goal, &params, &all, 0);
+                assert_eq!(whole.steps.len(), none.steps.len());
+                for (x, y) in whole.steps.iter().zip(&none.steps) {
+                    assert_eq!(x.action, y.action);
+                    assert_eq!(x.applies.to_bits(), y.applies.to_bits());
+                    assert_eq!(x.goal.to_bits(), y.goal.to_bits());
+                }
+                assert_eq!(whole.value.to_bits(), none.value.to_bits());
+                plans += usize::from(!whole.steps.is_empty());
+            }
+        }
+        // Some of the compared plans do something.
+        assert!(plans > 0);
+    }
 }

@@ -119,6 +119,8 @@ impl Compiled {
 /// every instance's, and every action's weight (0 for an action not allowed).
 #[derive(Clone)]
 pub(super) struct Weighed {
+    /// False when it holds the weights alone ([`Weighed::weights_only`]).
+    whole: bool,
     lists: Vec<f64>,
     instances: Vec<f64>,
     /// The actions' weights, by ground action.
@@ -154,6 +156,7 @@ impl Weighed {
         let lists: Vec<f64> = c.lists.iter().map(|l| b.all(l)).collect();
         let instances: Vec<f64> = (0..c.instances()).map(|i| c.instance(&lists, i)).collect();
         let mut w = Weighed {
+            whole: true,
             lists,
             instances,
             weights: vec![0.0; g.actions.len()],
@@ -172,7 +175,27 @@ impl Weighed {
         }
     }
 
-    /// Becomes a copy of `other` (no allocation).
+    /// Whether it holds the lists' and instances' probabilities, not only the weights.
+    pub(super) fn is_whole(&self) -> bool {
+        self.whole
+    }
+
+    /// How many probabilities of lists and instances it holds.
+    pub(super) fn values(&self) -> usize {
+        self.lists.len() + self.instances.len()
+    }
+
+    /// The weights alone.
+    pub(super) fn weights_only(&self) -> Weighed {
+        Weighed {
+            whole: false,
+            lists: Vec::new(),
+            instances: Vec::new(),
+            weights: self.weights.clone(),
+        }
+    }
+
+    /// Becomes a copy of `other` (no allocation), which [`Weighed::is_whole`].
     pub(super) fn copy_from(&mut self, other: &Weighed) {
         self.lists.copy_from_slice(&other.lists);
         self.instances.copy_from_slice(&other.instances);
@@ -230,8 +253,6 @@ impl Weighed {
     reason = "test code: a failure should stop the run"
 )]
 mod tests {
-    use std::path::PathBuf;
-
     use rand::{Rng, SeedableRng};
 
     use super::*;
@@ -242,18 +263,13 @@ mod tests {
     /// on the full grounding and on the live one PRADA samples over.
     #[test]
     fn reweighing_gives_the_bits_of_weighing_afresh() {
-        let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
         let mut shared_lists = 0;
         for (fixture, scenario) in [
             ("benches/fixtures/latches-learned-k9.rules", "latches"),
             ("benches/fixtures/kitchen-learned-k12.rules", "kitchen"),
             ("tests/fixtures/rules/kitchen-hand.rules", "kitchen"),
         ] {
-            let (model, domain) = crate::load::load_model(&root.join(fixture), None).unwrap();
-            let path = root.join(format!("domains/furniture/{scenario}.scenario"));
-            let (scenario, _, _) = crate::load::load_scenario(&path, None).unwrap();
-            let scene = crate::sim::Scene::load(&scenario, &path).unwrap();
-            let mut planner = crate::execute::planner_for(&model, &domain, &scene).unwrap();
+            let (mut planner, scene, _) = crate::plan::fixture_planner(fixture, scenario);
             let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
             for config in 0..scene.configs.len() {
                 let world = scene.world(config).unwrap();

@@ -2,8 +2,6 @@
 //! outcomes ([`Fit`]), a candidate rule ([`Cand`]), the hash map of the caches, and the
 //! lifting of an example's change and of variable tuples.
 
-use std::collections::HashMap;
-use std::hash::{BuildHasherDefault, Hasher};
 use std::rc::Rc;
 
 use crate::logic::{ActionId, Example, Lit, ObjId, State};
@@ -12,35 +10,7 @@ use crate::rules::rule::Rule;
 
 use super::bits::Bits;
 
-/// The Fx hash (rustc's): the caches are keyed by integers and bit sets built here, so
-/// SipHash's flooding resistance buys nothing and costs a tenth of the run time.
-#[derive(Default)]
-pub(crate) struct FxHasher(u64);
-
-impl Hasher for FxHasher {
-    fn write(&mut self, bytes: &[u8]) {
-        for chunk in bytes.chunks(8) {
-            let mut word = [0u8; 8];
-            word[..chunk.len()].copy_from_slice(chunk);
-            self.write_u64(u64::from_le_bytes(word));
-        }
-    }
-
-    fn write_u64(&mut self, x: u64) {
-        self.0 = (self.0.rotate_left(5) ^ x).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
-    }
-
-    fn write_usize(&mut self, x: usize) {
-        self.write_u64(x as u64);
-    }
-
-    fn finish(&self) -> u64 {
-        self.0
-    }
-}
-
-/// A hash map with the [`FxHasher`].
-pub(crate) type FxMap<K, V> = HashMap<K, V, BuildHasherDefault<FxHasher>>;
+pub(crate) use crate::fx::FxMap;
 
 /// A rule's deictic restrictions and context: what tells rules of one action apart.
 #[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
