@@ -3,10 +3,10 @@
 //! the sequence of highest discounted expected reward; A-PRADA then drops the actions
 //! that do not add to it.
 
-use std::collections::HashMap;
-
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+
+use crate::fx::FxMap;
 
 use super::belief::Belief;
 use super::ground::{GLit, Grounding};
@@ -171,7 +171,7 @@ fn sample_keeping(
     // weights after a short prefix (shared by many samples) are kept.
     let compiled = Compiled::new(g, start.0.len(), &allowed);
     let mut nodes = vec![(start.clone(), Weighed::new(g, &compiled, start))];
-    let mut memo: HashMap<Vec<usize>, usize> = HashMap::new();
+    let mut memo: FxMap<Vec<usize>, usize> = FxMap::default();
     let mut cur = nodes[0].1.clone();
     let mut kept_values = 0;
     let mut stale = Stale::new(&compiled);

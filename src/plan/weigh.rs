@@ -11,7 +11,7 @@
 //! their actions. Each value is computed by the same arithmetic in the same order as
 //! [`Belief::applies`] does afresh, so the weights are bit-identical to it.
 
-use std::collections::HashMap;
+use crate::fx::FxMap;
 
 use super::belief::{Belief, applies_given};
 use super::ground::{GLit, Grounding};
@@ -48,7 +48,7 @@ impl Compiled {
             tests: Vec::new(),
             offsets: Vec::with_capacity(g.actions.len() + 1),
         };
-        let mut ids: HashMap<&[GLit], usize> = HashMap::new();
+        let mut ids: FxMap<&[GLit], usize> = FxMap::default();
         for (a, ground) in g.actions.iter().enumerate() {
             c.offsets.push(c.action.len());
             if !allowed[a] {
@@ -73,7 +73,7 @@ impl Compiled {
     /// The id of `lits` (added when new), with instance `i` among its users.
     fn list<'g>(
         &mut self,
-        ids: &mut HashMap<&'g [GLit], usize>,
+        ids: &mut FxMap<&'g [GLit], usize>,
         lits: &'g [GLit],
         i: usize,
     ) -> usize {
