@@ -7,9 +7,10 @@
 //! the learned kitchen model's 16,762 exclusivity tests are 61 distinct lists. So the
 //! weights are compiled once per decision into distinct lists, the instances that use
 //! them and the actions those belong to. After a step only the lists that read an atom
-//! whose marginal changed are evaluated again, then the instances that use them, then
-//! their actions. Each value is computed by the same arithmetic in the same order as
-//! [`Belief::applies`] does afresh, so the weights are bit-identical to it.
+//! whose marginal changed are evaluated again, then the instances that use a list whose
+//! value changed, then the actions of the instances whose probability changed. Each
+//! value is computed by the same arithmetic in the same order as [`Belief::applies`]
+//! does afresh, so the weights are bit-identical to it.
 
 use crate::fx::FxMap;
 
@@ -203,7 +204,8 @@ impl Weighed {
     }
 
     /// From `before`'s weights to `after`'s: the lists that read an atom whose marginal
-    /// changed, then the instances that use them, then their actions.
+    /// changed, then the instances that use a list whose value changed, then the actions
+    /// of the instances whose probability changed.
     pub(super) fn reweigh(
         &mut self,
         g: &Grounding,
@@ -222,9 +224,14 @@ impl Weighed {
                 }
             }
         }
+        // A value whose bits did not change leaves what uses it as it was.
         for &l in &stale.stale_lists {
             stale.lists[l] = false;
-            self.lists[l] = after.all(&c.lists[l]);
+            let value = after.all(&c.lists[l]);
+            if value.to_bits() == self.lists[l].to_bits() {
+                continue;
+            }
+            self.lists[l] = value;
             for &i in &c.users[l] {
                 if !std::mem::replace(&mut stale.instances[i], true) {
                     stale.stale_instances.push(i);
@@ -234,8 +241,11 @@ impl Weighed {
         stale.stale_lists.clear();
         for &i in &stale.stale_instances {
             stale.instances[i] = false;
-            self.instances[i] = c.instance(&self.lists, i);
-            stale.actions[c.action[i]] = true;
+            let q = c.instance(&self.lists, i);
+            if q.to_bits() != self.instances[i].to_bits() {
+                self.instances[i] = q;
+                stale.actions[c.action[i]] = true;
+            }
         }
         stale.stale_instances.clear();
         for a in 0..stale.actions.len() {
