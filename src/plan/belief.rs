@@ -25,14 +25,27 @@ thread_local! {
     static SCRATCH: std::cell::RefCell<(Vec<f64>, Vec<f64>)> =
         const { std::cell::RefCell::new((Vec::new(), Vec::new())) };
     /// [`Belief::step`]'s buffers: the applying instances' outcome probabilities, the
-    /// instances (index, probability, start of their outcomes, noise) and the atoms they
-    /// touch.
-    #[allow(clippy::type_complexity, reason = "three plain buffers")]
-    static STEP_SCRATCH: std::cell::RefCell<(Vec<f64>, Vec<(usize, f64, usize, f64)>, Vec<usize>)> =
+    /// instances and the atoms they touch.
+    static STEP_SCRATCH: std::cell::RefCell<(Vec<f64>, Vec<Applying>, Vec<usize>)> =
         const { std::cell::RefCell::new((Vec::new(), Vec::new(), Vec::new())) };
     /// [`no_other_rule`]'s buffer: the rules that may apply, with `1 - p`.
     static FACTORS: std::cell::RefCell<Vec<(usize, f64)>> =
         const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// An instance that may apply, as [`Belief::step`] moves the belief through it.
+struct Applying {
+    /// Its index in the action.
+    index: usize,
+    /// Its probability of being the rule that uniquely applies.
+    unique: f64,
+    /// Where its outcomes' probabilities start in the step's buffer.
+    start: usize,
+    /// Noise's probability.
+    noise: f64,
+    /// Without change semantics, the mass its outcomes and noise leave unassigned
+    /// (rounding), which leaves the state as it is.
+    rest: f64,
 }
 
 /// For each rule of `action` that some instance may apply by (`q`: the instances'
@@ -197,33 +210,41 @@ impl Belief {
         STEP_SCRATCH.with(|scratch| {
             let mut scratch = scratch.borrow_mut();
             let (probs, applying, touched) = &mut *scratch;
-            // The instances that may apply (index, probability), each with its outcomes'
-            // probabilities (from `probs[start..]`) and noise's: under change semantics,
-            // the options given the instance's context.
+            // The instances that may apply, each with its outcomes' probabilities (from
+            // `probs[start..]`) and noise's: under change semantics, the options given the
+            // instance's context.
             probs.clear();
             applying.clear();
-            for (i, (inst, &ui)) in action.instances.iter().zip(&u).enumerate() {
-                if ui <= 0.0 {
+            for (index, (inst, &unique)) in action.instances.iter().zip(&u).enumerate() {
+                if unique <= 0.0 {
                     continue;
                 }
                 let start = probs.len();
-                let noise = match inst.renormalise {
+                let (noise, rest) = match inst.renormalise {
                     false => {
                         probs.extend(inst.outcomes.iter().map(|(p, _)| *p));
-                        inst.noise
+                        let mass: f64 =
+                            inst.noise + inst.outcomes.iter().map(|(p, _)| p).sum::<f64>();
+                        (inst.noise, (1.0 - mass).max(0.0))
                     }
                     true => {
                         let (options, noise) = self.options(inst);
                         probs.extend(options);
-                        noise
+                        (noise, 0.0)
                     }
                 };
-                applying.push((i, ui, start, noise));
+                applying.push(Applying {
+                    index,
+                    unique,
+                    start,
+                    noise,
+                    rest,
+                });
             }
             // Atoms some instance reads or writes; every other atom keeps its marginal.
             touched.clear();
-            for &(i, ..) in applying.iter() {
-                let inst = &action.instances[i];
+            for a in applying.iter() {
+                let inst = &action.instances[a.index];
                 touched.extend(inst.pre.iter().map(|l| l.0));
                 for (_, ch) in &inst.outcomes {
                     touched.extend(ch.iter().map(|l| l.0));
@@ -234,20 +255,18 @@ impl Belief {
             for &atom in touched.iter() {
                 let prior = self.0.get(atom).copied().unwrap_or(0.0);
                 let mut p = (1.0 - total) * prior;
-                for &(i, ui, start, noise) in applying.iter() {
-                    let inst = &action.instances[i];
+                for a in applying.iter() {
+                    let inst = &action.instances[a.index];
                     let given = self.given(inst, atom);
-                    let mut after = noise * given;
-                    for (q, (_, ch)) in probs[start..].iter().zip(&inst.outcomes) {
+                    let mut after = a.noise * given;
+                    for (q, (_, ch)) in probs[a.start..].iter().zip(&inst.outcomes) {
                         after += q * changed_to(ch, atom, given);
                     }
                     if !inst.renormalise {
                         // Outcomes that do not sum to one (rounding) leave the rest unchanged.
-                        let mass: f64 =
-                            inst.noise + inst.outcomes.iter().map(|(p, _)| p).sum::<f64>();
-                        after += (1.0 - mass).max(0.0) * given;
+                        after += a.rest * given;
                     }
-                    p += ui * after;
+                    p += a.unique * after;
                 }
                 if let Some(slot) = next.0.get_mut(atom) {
                     *slot = p.clamp(0.0, 1.0);
