@@ -6,6 +6,8 @@ use std::path::Path;
 use std::fs::File;
 use std::io::{BufRead, BufReader, Read};
 
+use rayon::prelude::*;
+
 use crate::io::{is_std, write_atomic};
 use crate::syntax::{Diagnostics, Problem, Source, Span, is_name, line_source, source};
 
@@ -24,12 +26,17 @@ impl Line {
     /// Line `number` of a file, `raw` with its line ending, starting at byte `start`:
     /// the line and its text without the ending, or `None` for a blank line.
     fn of(number: usize, start: usize, raw: &str) -> Option<(Line, &str)> {
-        let body = raw.trim_end_matches(['\n', '\r']);
+        let body = Line::body(raw);
         let line = Line {
             number,
             span: Span::new(start, start + body.len()),
         };
         (!body.trim().is_empty()).then_some((line, body))
+    }
+
+    /// A line's text without its line break.
+    fn body(raw: &str) -> &str {
+        raw.trim_end_matches(['\n', '\r'])
     }
 }
 
@@ -48,46 +55,44 @@ pub fn parse_experiences(
         let Some((line, body)) = Line::of(i + 1, start, raw) else {
             continue;
         };
-        if let Some(e) = parse_line(body, &line, path, &src, &mut diags) {
-            out.push((e, line));
+        match parse_line(body, &line, path) {
+            Ok(e) => out.push((e, line)),
+            Err(problems) => {
+                for (kind, p) in problems {
+                    diags.push(kind, p.in_source(&src));
+                }
+            }
         }
     }
     diags.finish().into_result((out, src))
 }
 
-/// One line's experience, or its problems (in `src`) added to `diags`.
-fn parse_line(
-    body: &str,
-    line: &Line,
-    path: &str,
-    src: &Source,
-    diags: &mut LineProblems,
-) -> Option<Experience> {
+/// One line's experience, or its problems, each with its kind ([`LineProblems::push`]).
+fn parse_line(body: &str, line: &Line, path: &str) -> Result<Experience, Vec<(String, Problem)>> {
     match serde_json::from_str::<Experience>(body) {
         Ok(e) => {
             let problems = validate(&e, body, line, path);
-            let ok = problems.is_empty();
-            for p in problems {
-                diags.push(p.code.to_string(), p.in_source(src));
+            if problems.is_empty() {
+                Ok(e)
+            } else {
+                Err(problems
+                    .into_iter()
+                    .map(|p| (p.code.to_string(), p))
+                    .collect())
             }
-            ok.then_some(e)
         }
-        Err(e) => {
-            diags.push(
-                json_error_kind(&e),
-                Problem::error(
-                    "capel::experience::json",
-                    format!("{path}:{}: not an experience: {e}", line.number),
-                    json_error_span(line, body, &e),
-                )
-                .label("here")
-                .help(
-                    "each line is one JSON object with `object`, `direction` ([x, y, z]), `before` and `after` (lists of atoms such as \"(jointClosed o3)\")",
-                )
-                .in_source(src),
-            );
-            None
-        }
+        Err(e) => Err(vec![(
+            json_error_kind(&e),
+            Problem::error(
+                "capel::experience::json",
+                format!("{path}:{}: not an experience: {e}", line.number),
+                json_error_span(line, body, &e),
+            )
+            .label("here")
+            .help(
+                "each line is one JSON object with `object`, `direction` ([x, y, z]), `before` and `after` (lists of atoms such as \"(jointClosed o3)\")",
+            ),
+        )]),
     }
 }
 
@@ -99,9 +104,16 @@ pub const MAX_LINE: u64 = 64 << 20;
 /// repeat them.
 pub const MAX_PROBLEMS: usize = 100;
 
-/// Reads experiences from `path` (`-`: standard input) as a stream, a line at a time, so
-/// that the file's text is never held whole: memory grows with what `keep` keeps. `keep`
-/// takes each valid experience with its line and returns the problems it finds in it,
+/// Lines read and parsed together by [`stream_experiences`], and the text after which a
+/// batch ends: a few MiB in memory at a time.
+const BATCH: usize = 2048;
+const BATCH_BYTES: usize = 8 << 20;
+
+/// Reads experiences from `path` (`-`: standard input) as a stream, in batches of 2,048
+/// lines or 8 MiB of text parsed on the pool's threads, so that the
+/// file's text is never held whole: memory grows with what `keep` keeps. `keep` is
+/// called in file order, as reading a line at a time would; it takes each valid
+/// experience with its line and returns the problems it finds in it,
 /// each with its kind (what it says without the line number, by which repeated
 /// problems are grouped) and its span in the file ([`Line::span`]). Every bad line is
 /// reported, each problem shown in a source of its own line; without problems, the
@@ -132,53 +144,82 @@ pub fn stream_experiences(
         ))
     };
     let mut diags = LineProblems::default();
-    let (mut buf, mut offset, mut number, mut read) = (Vec::new(), 0, 0, 0);
+    let (mut offset, mut number, mut read) = (0, 0, 0);
+    let mut batch: Vec<(Line, String)> = Vec::with_capacity(BATCH);
     loop {
-        buf.clear();
-        let n = (&mut reader)
-            .take(MAX_LINE + 1)
-            .read_until(b'\n', &mut buf)
-            .map_err(cannot_read)?;
-        if n == 0 {
-            break;
-        }
-        let start = offset;
-        offset += n;
-        number += 1;
-        if n as u64 > MAX_LINE {
-            return Err(fail(
-                "capel::io::too-large",
-                format!(
-                    "{name}:{number}: the line is longer than {} MiB",
-                    MAX_LINE >> 20
-                ),
-                "each line holds one experience; check that this is a JSON Lines file",
-            ));
-        }
-        let Ok(raw) = std::str::from_utf8(&buf) else {
-            return Err(fail(
-                "capel::io",
-                format!("{name}:{number}: the line is not UTF-8 text"),
-                "capel's files are UTF-8 text",
-            ));
-        };
-        let Some((line, body)) = Line::of(number, start, raw) else {
-            continue;
-        };
-        let src = line_source(&name, number, start, body);
-        let Some(e) = parse_line(body, &line, &name, &src, &mut diags) else {
-            if diags.shown() >= MAX_PROBLEMS {
-                diags.stopped_at(number);
+        // A batch of lines is read, parsed on the pool's threads, and then taken in
+        // file order, so that what is kept and reported is what a line at a time gives.
+        // A line that cannot be read ends the batch; it is reported only if the lines
+        // before it leave reading going.
+        batch.clear();
+        let (mut fatal, mut bytes) = (None, 0);
+        while batch.len() < BATCH && bytes < BATCH_BYTES {
+            let mut buf = Vec::new();
+            let n = match (&mut reader).take(MAX_LINE + 1).read_until(b'\n', &mut buf) {
+                Ok(n) => n,
+                Err(e) => {
+                    fatal = Some(cannot_read(e));
+                    break;
+                }
+            };
+            if n == 0 {
                 break;
             }
-            continue;
-        };
-        read += 1;
-        for (kind, p) in keep(e, &line) {
-            diags.push(kind, p.in_source(&src));
+            let start = offset;
+            offset += n;
+            number += 1;
+            bytes += n;
+            if n as u64 > MAX_LINE {
+                fatal = Some(fail(
+                    "capel::io::too-large",
+                    format!(
+                        "{name}:{number}: the line is longer than {} MiB",
+                        MAX_LINE >> 20
+                    ),
+                    "each line holds one experience; check that this is a JSON Lines file",
+                ));
+                break;
+            }
+            let Ok(raw) = String::from_utf8(buf) else {
+                fatal = Some(fail(
+                    "capel::io",
+                    format!("{name}:{number}: the line is not UTF-8 text"),
+                    "capel's files are UTF-8 text",
+                ));
+                break;
+            };
+            if let Some((line, _)) = Line::of(number, start, &raw) {
+                batch.push((line, raw));
+            }
         }
-        if diags.shown() >= MAX_PROBLEMS {
-            diags.stopped_at(number);
+        let parsed: Vec<Result<Experience, Vec<(String, Problem)>>> = batch
+            .par_iter()
+            .map(|(line, raw)| parse_line(Line::body(raw), line, &name))
+            .collect();
+        for ((line, raw), result) in batch.iter().zip(parsed) {
+            let src = || line_source(&name, line.number, line.span.start, Line::body(raw));
+            let problems = match result {
+                Ok(e) => {
+                    read += 1;
+                    keep(e, line)
+                }
+                Err(problems) => problems,
+            };
+            if !problems.is_empty() {
+                let src = src();
+                for (kind, p) in problems {
+                    diags.push(kind, p.in_source(&src));
+                }
+            }
+            if diags.shown() >= MAX_PROBLEMS {
+                diags.stopped_at(line.number);
+                return diags.finish().into_result(read);
+            }
+        }
+        if let Some(fatal) = fatal {
+            return Err(fatal);
+        }
+        if batch.len() < BATCH && bytes < BATCH_BYTES {
             break;
         }
     }
@@ -452,6 +493,119 @@ mod tests {
             "at the last line: {:?}",
             last.span
         );
+    }
+
+    /// A file in the temporary directory, removed when dropped.
+    struct TempFile(std::path::PathBuf);
+
+    impl TempFile {
+        fn new(name: &str, bytes: &[u8]) -> Self {
+            let path = std::env::temp_dir().join(format!("capel-{}-{name}", std::process::id()));
+            std::fs::write(&path, bytes).unwrap();
+            TempFile(path)
+        }
+    }
+
+    impl Drop for TempFile {
+        fn drop(&mut self) {
+            let _ = std::fs::remove_file(&self.0);
+        }
+    }
+
+    const GOOD: &str =
+        "{\"object\":\"o1\",\"direction\":[1,0,0],\"before\":[\"(a o1)\"],\"after\":[]}";
+
+    /// `(message, span)` of every problem.
+    fn problems(d: &Diagnostics) -> Vec<(String, Span)> {
+        d.problems
+            .iter()
+            .map(|p| (p.message.clone(), p.span))
+            .collect()
+    }
+
+    #[test]
+    fn batches_report_what_a_line_at_a_time_reports() {
+        // Bad lines on both sides of the first batch boundaries, blank lines, and one
+        // deep in the file; the stream must report what the whole text's parse does.
+        let bad = [
+            3,
+            BATCH - 1,
+            BATCH,
+            BATCH + 1,
+            BATCH + 2,
+            2 * BATCH + 7,
+            4500,
+        ];
+        let lines: Vec<String> = (1..=5000)
+            .map(|n| match n {
+                _ if n % 2 == 0 && n == BATCH + 2 => String::new(),
+                _ if bad.contains(&n) && n % 2 == 0 => "not json".to_string(),
+                _ if bad.contains(&n) => "{\"object\":\"o1\"}".to_string(),
+                _ if n % 97 == 0 => "   ".to_string(),
+                _ => GOOD.to_string(),
+            })
+            .collect();
+        let text = lines.join("\n") + "\n";
+        let whole = parse_experiences(&text, "data.jsonl").unwrap_err();
+        let file = TempFile::new("batches.jsonl", text.as_bytes());
+        let mut kept = Vec::new();
+        let streamed = stream_experiences(&file.0, |_, line| {
+            kept.push(line.number);
+            Vec::new()
+        })
+        .unwrap_err();
+        assert_eq!(problems(&streamed).len(), problems(&whole).len());
+        for (s, w) in problems(&streamed).iter().zip(problems(&whole)) {
+            assert_eq!(
+                s.0.replace(&file.0.display().to_string(), "data.jsonl"),
+                w.0
+            );
+            assert_eq!(s.1, w.1);
+        }
+        let blank = lines.iter().filter(|l| l.trim().is_empty()).count();
+        assert_eq!(kept.len(), 5000 - blank - (bad.len() - 1));
+        assert!(kept.windows(2).all(|w| w[0] < w[1]), "kept in file order");
+    }
+
+    #[test]
+    fn reading_stops_at_the_problem_limit_before_a_later_unreadable_line() {
+        // Every experience brings a problem of its own kind, so reading stops at line
+        // MAX_PROBLEMS; a line that is not UTF-8 after it, in the same batch or a later
+        // one, is never reached, and one before it is reported alone.
+        let keep_all_bad = |_: Experience, line: &Line| {
+            vec![(
+                format!("kind {}", line.number),
+                Problem::error("test", format!("line {}", line.number), line.span),
+            )]
+        };
+        for (at, reached) in [(MAX_PROBLEMS + 50, false), (BATCH + 9, false), (50, true)] {
+            let mut bytes = Vec::new();
+            for n in 1..=BATCH + 20 {
+                if n == at {
+                    bytes.extend_from_slice(b"\xff\xfe\n");
+                } else {
+                    bytes.extend_from_slice(GOOD.as_bytes());
+                    bytes.push(b'\n');
+                }
+            }
+            let file = TempFile::new(&format!("limit-{at}.jsonl"), &bytes);
+            let d = stream_experiences(&file.0, keep_all_bad).unwrap_err();
+            if reached {
+                assert_eq!(d.problems.len(), 1);
+                assert!(d.problems[0].message.contains(":50: the line is not UTF-8"));
+            } else {
+                assert_eq!(d.problems[0].message, "line 1");
+                assert!(
+                    d.problems.iter().all(|p| !p.message.contains("UTF-8")),
+                    "the unreadable line at {at} is past the stop"
+                );
+                let last = &d.problems[d.problems.len() - 1].message;
+                assert!(
+                    last.starts_with(&format!("stopped reading after line {MAX_PROBLEMS}:")),
+                    "{last}"
+                );
+            }
+        }
     }
 
     #[test]
