@@ -2,7 +2,12 @@
 //! order (most experiences first, ties by centroid), each with its centroid, experience
 //! count and rule set.
 
+use std::collections::HashMap;
+
+use rayon::prelude::*;
+
 use crate::logic::Semantics;
+use crate::rules::Coverage;
 use crate::syntax::ast::{Comments, Ident, LearnedAction, Model, ModelHeader};
 use crate::syntax::{Loc, Real, Spanned};
 
@@ -42,8 +47,8 @@ pub fn to_model(
     let members = c.partition.members();
     let trained = super::algorithm::final_assignment(c, input, params);
     let examples: Vec<&crate::logic::Example> = input.examples.iter().collect();
-    let mut actions = Vec::with_capacity(c.partition.k());
-    for (i, &k) in canonical_order(c).iter().enumerate() {
+    let order = canonical_order(c);
+    let action = |(i, &k): (usize, &usize)| {
         let action_name = format!("c{}", i + 1);
         let rs = &c.partition.rule_sets[k];
         // The support counts the experiences the rule set was learned from (positive
@@ -57,11 +62,25 @@ pub fn to_model(
                 }
             })
             .collect();
-        let support = rs.support(&examples, &weights);
+        // Equal before-states, arguments and objects are covered alike: once per group.
+        let mut by_group: HashMap<usize, Coverage> = HashMap::new();
+        let mut coverage = |i: usize| {
+            by_group
+                .entry(input.groups[i])
+                .or_insert_with(|| rs.coverage(examples[i]))
+                .clone()
+        };
+        let support = rs.support_covered(&examples, &weights, &mut coverage);
         let smoothed;
         let rs = if params.prior > 0.0 {
             let mut s = rs.clone();
-            s.refit_with_prior(&examples, &weights, params.learn.p_min, params.prior);
+            s.refit_with_prior_covered(
+                &examples,
+                &weights,
+                coverage,
+                params.learn.p_min,
+                params.prior,
+            );
             smoothed = s;
             &smoothed
         } else {
@@ -77,8 +96,9 @@ pub fn to_model(
         let d = c.partition.centroids[k];
         la.direction = Some(Spanned::unspanned([Real(d[0]), Real(d[1]), Real(d[2])]));
         la.experiences = Some(Spanned::unspanned(members[k].len() as u64));
-        actions.push(la);
-    }
+        la
+    };
+    let actions: Vec<LearnedAction> = order.par_iter().enumerate().map(action).collect();
     let real = |x: f64| Some(Spanned::unspanned(Real(x)));
     let int = |x: u64| Some(Spanned::unspanned(x));
     let word = |s: &str| Some(Spanned::unspanned(s.to_string()));

@@ -7,13 +7,14 @@
 //! share of a non-void `e` the cluster's weight leaves to the action-blind model
 //! ([`Partition::reference`]), plus `beta` times the change of EFF, which is exact (see
 //! [`super::effect`]). The coverage-changing edits are prepared once per (coverage
-//! group, cluster).
+//! group, cluster), and the chords of the bound that prunes clusters once per (distinct
+//! experience, cluster) ([`Bound`]).
 
 use std::collections::{BTreeMap, HashMap};
 
 use rayon::prelude::*;
 
-use crate::rules::learn::edits::{CoverageEdit, Indexed, Pool};
+use crate::rules::learn::edits::{Bound, CoverageEdit, Indexed, Pool};
 use crate::rules::learn::explain_example;
 
 use super::effect::EffCounts;
@@ -24,6 +25,8 @@ use super::setup::{Input, Params};
 pub(super) struct View<'a> {
     indexed: Indexed<'a>,
     eff: EffCounts,
+    /// The lower bound of adding each row ([`View::bound_rows`]).
+    bounds: Vec<Bound>,
 }
 
 impl<'a> View<'a> {
@@ -42,7 +45,26 @@ impl<'a> View<'a> {
                 eff.add(class);
             }
         }
-        View { indexed, eff }
+        View {
+            indexed,
+            eff,
+            bounds: Vec::new(),
+        }
+    }
+
+    /// Prices the lower bound of adding each row's first experience (with its group's
+    /// coverage edits from `cache`), which is the bound of every experience of the row:
+    /// equal experiences differ only in their weight, at which the bound is read.
+    fn bound_rows(&mut self, k: usize, cache: &EditCache, input: &Input<'_>, alpha: f64) {
+        let pool = input.pool();
+        self.bounds = input
+            .row_reps
+            .iter()
+            .map(|&e| {
+                self.indexed
+                    .bound(e, cache.edits(input.groups[e], k), pool, alpha)
+            })
+            .collect();
     }
 
     /// ΔL_effect of removing member `e`, whose weight here is `w` and whose
@@ -90,9 +112,10 @@ impl<'a> View<'a> {
                 - self.eff.value(params.eff));
         let fixed = (1.0 - w) * reference + deff;
         let edits = cache.edits(input.groups[e], k);
-        let best = self.indexed.cheapest_below(
+        let best = self.indexed.cheapest_below_bound(
             e,
             w,
+            &self.bounds[input.rows[e]],
             edits,
             input.pool(),
             params.learn.alpha,
@@ -169,11 +192,16 @@ pub(super) fn assignment_step(
     with_action: bool,
 ) -> Vec<Move> {
     let members = part.members();
-    let views: Vec<View<'_>> = (0..part.k())
+    let mut views: Vec<View<'_>> = (0..part.k())
+        .into_par_iter()
         .map(|c| View::new(part, c, &members[c], input, params.learn.p_min))
         .collect();
     let cache = EditCache::build(&views, input, &params.learn);
-    (0..input.examples.len())
+    views
+        .par_iter_mut()
+        .enumerate()
+        .for_each(|(k, view)| view.bound_rows(k, &cache, input, params.learn.alpha));
+    let moves = (0..input.examples.len())
         .into_par_iter()
         .map(|e| {
             let l = part.assign[e];
@@ -218,7 +246,14 @@ pub(super) fn assignment_step(
         .into_iter()
         .flatten()
         .collect::<Vec<Move>>()
-        .tap_sort()
+        .tap_sort();
+    // The edits and views are many small allocations: freed on the pool's threads,
+    // not one by one on the caller's.
+    rayon::join(
+        || cache.edits.into_par_iter().for_each(drop),
+        || views.into_par_iter().for_each(drop),
+    );
+    moves
 }
 
 trait TapSort {

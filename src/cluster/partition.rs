@@ -8,7 +8,7 @@ use rayon::prelude::*;
 use crate::logic::Example;
 use crate::rules::RuleSet;
 use crate::rules::learn::edits::GroupCoverages;
-use crate::rules::learn::{LearnParams, learn_rule_set};
+use crate::rules::learn::{LearnParams, learn_rule_set_ids};
 
 use super::effect::EffCounts;
 use crate::direction::{V3, dot, normalise, sim_action};
@@ -119,7 +119,8 @@ impl Partition {
     pub fn reference_costs(input: &Input<'_>, learn: &LearnParams) -> Arc<[f64]> {
         let exs: Vec<&Example> = input.examples.iter().collect();
         let ws = vec![1.0; exs.len()];
-        let t0 = learn_rule_set(&exs, &ws, input.action, input.symbols, learn).rule_set;
+        let t0 =
+            learn_rule_set_ids(&exs, &input.rows, &ws, input.action, input.symbols, learn).rule_set;
         let t0 = Covered::new(&t0);
         (0..input.examples.len())
             .map(|e| {
@@ -192,8 +193,10 @@ impl Partition {
                 }
                 let from = &inputs[c];
                 let exs: Vec<&Example> = from.members.iter().map(|&e| &input.examples[e]).collect();
+                let ids: Vec<usize> = from.members.iter().map(|&e| input.rows[e]).collect();
                 let ws: Vec<f64> = from.weights.iter().map(|&w| f64::from_bits(w)).collect();
-                learn_rule_set(&exs, &ws, input.action, input.symbols, &from.params).rule_set
+                learn_rule_set_ids(&exs, &ids, &ws, input.action, input.symbols, &from.params)
+                    .rule_set
             })
             .collect();
         self.rule_sets = sets;
@@ -266,6 +269,7 @@ impl Partition {
     pub fn cluster_losses(&self, input: &Input<'_>, params: &Params) -> Vec<Loss> {
         let members = self.members();
         (0..self.k())
+            .into_par_iter()
             .map(|c| {
                 let mut l = Loss::default();
                 let mut eff = EffCounts::default();

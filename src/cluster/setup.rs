@@ -165,6 +165,11 @@ pub struct Input<'a> {
     pub(super) classes: Vec<Option<EffectClass>>,
     /// Coverage group per example: equal before-states and arguments share a group.
     pub(super) groups: Vec<usize>,
+    /// Row per example: equal examples (after-states too) share a row
+    /// ([`crate::rules::learn::edits::distinct_rows`]).
+    pub(super) rows: Vec<usize>,
+    /// The first example of each row.
+    pub(super) row_reps: Vec<usize>,
 }
 
 impl Input<'_> {
@@ -188,6 +193,13 @@ impl<'a> Input<'a> {
     ) -> Self {
         let classes = examples.iter().map(|ex| effect_class(ex, types)).collect();
         let groups = crate::rules::learn::edits::coverage_groups(examples);
+        let rows = crate::rules::learn::edits::distinct_rows(examples);
+        let mut row_reps = Vec::new();
+        for (e, &r) in rows.iter().enumerate() {
+            if r == row_reps.len() {
+                row_reps.push(e);
+            }
+        }
         Input {
             examples,
             directions,
@@ -195,6 +207,8 @@ impl<'a> Input<'a> {
             action,
             classes,
             groups,
+            rows,
+            row_reps,
         }
     }
 }

@@ -201,6 +201,17 @@ impl RuleSet {
     /// The support of every outcome on `examples` with positive `weights` (examples of
     /// other actions skipped): how many experiences each explains.
     pub fn support(&self, examples: &[&Example], weights: &[f64]) -> Support {
+        self.support_covered(examples, weights, |i| self.coverage(examples[i]))
+    }
+
+    /// [`RuleSet::support`] with `coverage(i)` the [`RuleSet::coverage`] of
+    /// `examples[i]`, asked only for the examples counted.
+    pub fn support_covered(
+        &self,
+        examples: &[&Example],
+        weights: &[f64],
+        mut coverage: impl FnMut(usize) -> Coverage,
+    ) -> Support {
         let mut out = Support {
             rules: self
                 .rules
@@ -209,11 +220,11 @@ impl RuleSet {
                 .collect(),
             default: [0; 2],
         };
-        for (ex, &w) in examples.iter().zip(weights) {
+        for (i, (ex, &w)) in examples.iter().zip(weights).enumerate() {
             if ex.action != self.action || w <= 0.0 {
                 continue;
             }
-            match self.coverage(ex) {
+            match coverage(i) {
                 Coverage::Rule { index, sub } => {
                     let rule = &self.rules[index];
                     let counts = &mut out.rules[index];
@@ -302,14 +313,42 @@ impl RuleSet {
         p_min: f64,
         prior: f64,
     ) {
+        let coverages: Vec<Option<Coverage>> = examples
+            .iter()
+            .map(|ex| (ex.action == self.action).then(|| self.coverage(ex)))
+            .collect();
+        self.refit_with_prior_covered(
+            examples,
+            weights,
+            |i| {
+                coverages[i]
+                    .clone()
+                    .unwrap_or(Coverage::Default { ambiguous: false })
+            },
+            p_min,
+            prior,
+        );
+    }
+
+    /// [`RuleSet::refit_with_prior`] with `coverage(i)` the [`RuleSet::coverage`] of
+    /// `examples[i]` (of this rule set's rules; the probabilities do not matter), asked
+    /// only for the examples of its action.
+    pub fn refit_with_prior_covered(
+        &mut self,
+        examples: &[&Example],
+        weights: &[f64],
+        mut coverage: impl FnMut(usize) -> Coverage,
+        p_min: f64,
+        prior: f64,
+    ) {
         let mut covered: Vec<Vec<(&Example, Substitution, f64)>> =
             vec![Vec::new(); self.rules.len()];
         let (mut void, mut changed) = (0.0, 0.0);
-        for (ex, &w) in examples.iter().zip(weights) {
+        for (i, (ex, &w)) in examples.iter().zip(weights).enumerate() {
             if ex.action != self.action {
                 continue;
             }
-            match self.coverage(ex) {
+            match coverage(i) {
                 Coverage::Rule { index, sub } => covered[index].push((ex, sub, w)),
                 Coverage::Default { .. } if ex.is_void() => void += w,
                 Coverage::Default { .. } => changed += w,

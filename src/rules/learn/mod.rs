@@ -76,8 +76,45 @@ pub fn learn_rule_set(
     symbols: &Symbols,
     params: &LearnParams,
 ) -> LearnReport {
-    let ws =
-        workspace::Workspace::of_action(examples, weights, action, symbols, params.score_params());
+    learn_merged(examples, None, weights, action, symbols, params)
+}
+
+/// [`learn_rule_set`] with each example's distinct-example number given: `ids[i]` for
+/// `examples[i]`, equal for equal examples (before-state, arguments and after-state) and
+/// only for them, as [`edits::distinct_rows`] numbers them. The same rule set, without
+/// comparing states.
+pub fn learn_rule_set_ids(
+    examples: &[&Example],
+    ids: &[usize],
+    weights: &[f64],
+    action: ActionId,
+    symbols: &Symbols,
+    params: &LearnParams,
+) -> LearnReport {
+    learn_merged(examples, Some(ids), weights, action, symbols, params)
+}
+
+fn learn_merged(
+    examples: &[&Example],
+    ids: Option<&[usize]>,
+    weights: &[f64],
+    action: ActionId,
+    symbols: &Symbols,
+    params: &LearnParams,
+) -> LearnReport {
+    let ws = workspace::Workspace::of_action_merged(
+        examples,
+        ids,
+        weights,
+        action,
+        symbols,
+        params.score_params(),
+    );
+    learn_on(ws, action, params)
+}
+
+/// The search on a built workspace.
+fn learn_on(ws: workspace::Workspace<'_>, action: ActionId, params: &LearnParams) -> LearnReport {
     let mut explained = explain::Explanations::new(ws.n());
     search::learn(&mut outcomes::Fits::new(ws), &mut explained, action, params)
 }
@@ -114,4 +151,115 @@ pub fn explain_example(ex: &Example, symbols: &Symbols, params: &LearnParams) ->
         );
     }
     rule
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(
+        clippy::unwrap_used,
+        reason = "test code: a failure should stop the run"
+    )]
+
+    use std::collections::BTreeSet;
+    use std::path::Path;
+
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    use super::*;
+    use crate::logic::Semantics;
+    use crate::rules::RuleSet;
+
+    fn push_world() -> (Symbols, Vec<Example>) {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/push");
+        let path = root.join("push.capel");
+        let text = std::fs::read_to_string(&path).unwrap();
+        let domain = crate::syntax::parse_domain(&text, &path.display().to_string()).unwrap();
+        let mut symbols = Symbols::from_domain(&domain).unwrap();
+        let data =
+            crate::experience::read_examples(&root.join("train100.jsonl"), &mut symbols).unwrap();
+        (symbols, data.examples)
+    }
+
+    /// The search on a workspace of one row per example.
+    fn learn_per_example(
+        examples: &[&Example],
+        weights: &[f64],
+        action: ActionId,
+        symbols: &Symbols,
+        params: &LearnParams,
+    ) -> LearnReport {
+        let ws = workspace::Workspace::of_action(
+            examples,
+            weights,
+            action,
+            symbols,
+            params.score_params(),
+        );
+        learn_on(ws, action, params)
+    }
+
+    /// The same rules, references, contexts and outcomes, the probabilities within
+    /// rounding.
+    fn assert_same(merged: &RuleSet, examples: &RuleSet) {
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-9;
+        assert_eq!(merged.rules.len(), examples.rules.len());
+        for (m, e) in merged.rules.iter().zip(&examples.rules) {
+            assert_eq!((&m.deictic, &m.context), (&e.deictic, &e.context));
+            assert_eq!(m.outcomes.len(), e.outcomes.len());
+            for (a, b) in m.outcomes.iter().zip(&e.outcomes) {
+                assert_eq!(a.changes, b.changes);
+                assert!(close(a.probability, b.probability), "{a:?} against {b:?}");
+            }
+            assert!(close(m.noise, e.noise));
+        }
+        assert!(close(merged.default.no_change, examples.default.no_change));
+        assert!(close(merged.default.noise, examples.default.noise));
+    }
+
+    /// Equal examples merged into one row of their summed weight learn the model that
+    /// one row per example learns, up to the rounding of the sums: every experience of
+    /// the push world three times, at weights 1 and at random weights (a fifth of them
+    /// 0), under both coverage semantics and two search seeds.
+    #[test]
+    fn merged_rows_learn_what_one_row_per_example_learns() {
+        let (symbols, examples) = push_world();
+        let tripled: Vec<&Example> = examples.iter().chain(&examples).chain(&examples).collect();
+        let actions: BTreeSet<ActionId> = examples.iter().map(|e| e.action).collect();
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        let random: Vec<f64> = tripled
+            .iter()
+            .map(|_| {
+                if rng.random::<f64>() < 0.2 {
+                    0.0
+                } else {
+                    rng.random()
+                }
+            })
+            .collect();
+        let mut rules = 0;
+        for weights in [vec![1.0; tripled.len()], random] {
+            for semantics in [Semantics::Pasula, Semantics::Changes] {
+                for seed in 0..2 {
+                    let params = LearnParams {
+                        seed,
+                        semantics,
+                        ..LearnParams::default()
+                    };
+                    for &action in &actions {
+                        let merged = learn_rule_set(&tripled, &weights, action, &symbols, &params);
+                        let each = learn_per_example(&tripled, &weights, action, &symbols, &params);
+                        assert_same(&merged.rule_set, &each.rule_set);
+                        assert_eq!(
+                            merged.trace.iter().map(|t| t.0).collect::<Vec<_>>(),
+                            each.trace.iter().map(|t| t.0).collect::<Vec<_>>()
+                        );
+                        rules += merged.rule_set.rules.len();
+                    }
+                }
+            }
+        }
+        // The comparison is of learned rules, not of default rules alone.
+        assert!(rules >= 16, "{rules} rules learned");
+    }
 }

@@ -20,6 +20,7 @@ use super::explain::{Explanations, drop_ref, trim, unused_refs, without_refs};
 use super::outcomes::Fits;
 use super::params::{LearnParams, LearnReport, Operator};
 use super::types::{Cand, FxMap, RuleKey};
+use super::workspace::NO_ROW;
 
 /// What the search found.
 pub(crate) struct Search {
@@ -113,8 +114,15 @@ pub(crate) fn run(
     explained: &mut Explanations,
     params: &LearnParams,
 ) -> Search {
-    let mut order: Vec<usize> = (0..fits.ws.n()).collect();
+    // A shuffle of the examples, read as rows (equal examples merged share one).
+    let mut order: Vec<usize> = (0..fits.ws.rows.len()).collect();
     order.shuffle(&mut ChaCha8Rng::seed_from_u64(params.seed));
+    let order: Vec<usize> = order
+        .into_iter()
+        .map(|e| fits.ws.rows[e])
+        .filter(|&r| r != NO_ROW)
+        .map(|r| r as usize)
+        .collect();
     let mut explaining = Explaining::new(order);
     let mut rules: Vec<Cand> = Vec::new();
     let mut score = score_of(&fits.ws, &[]);

@@ -6,7 +6,7 @@
 use std::cell::RefCell;
 use std::rc::Rc;
 
-use crate::logic::{ActionId, Example, Lit, ObjId, PredId, Symbols, resolve_reference};
+use crate::logic::{ActionId, Example, Lit, ObjId, PredId, State, Symbols, resolve_reference};
 use crate::rules::rule_set::DefaultRule;
 use crate::rules::score::ScoreParams;
 
@@ -102,7 +102,15 @@ pub(crate) struct Workspace<'a> {
     /// and coverage, for the active examples (cleared by [`Workspace::restart`]).
     pub simplified: FxMap<(usize, Vec<Lit>, Lit, Bits), Vec<Lit>>,
     lifted: RefCell<Lifted>,
+    /// The row of each example the workspace was made from, in their order, or
+    /// [`NO_ROW`] for one of weight 0 (which takes no part): the identity unless equal
+    /// examples were merged ([`Workspace::of_action_merged`]). The search's order of
+    /// ExplainExamples is a shuffle of the examples, read through this.
+    pub rows: Vec<u32>,
 }
+
+/// [`Workspace::rows`] of an example that takes no part.
+pub(crate) const NO_ROW: u32 = u32::MAX;
 
 impl<'a> Workspace<'a> {
     /// The workspace of `action`'s examples among `examples` (those of its arity), with
@@ -125,6 +133,55 @@ impl<'a> Workspace<'a> {
         }
         let preds: Vec<_> = symbols.predicates().collect();
         Workspace::new(exs, w, arity, preds, params)
+    }
+
+    /// [`Workspace::of_action`] with equal examples (before-state, arguments and
+    /// after-state alike) as one row of their summed weight, in the order of their first
+    /// appearance. The likelihood, the coverages and the default rule are sums over the
+    /// examples, so rows give the same score up to the rounding of those sums, for a
+    /// fraction of the work: a cluster of a thousand experiences has a few hundred
+    /// distinct ones. [`Workspace::rows`] keeps each example's row, so the search visits
+    /// rows in the order it would visit the examples. `ids`, when given, number the
+    /// examples so that equal ones, and only they, share a number (as
+    /// [`super::edits::distinct_rows`] does); else equal examples are found by their
+    /// states. Not for cross-validation, whose folds split rows.
+    pub fn of_action_merged(
+        examples: &[&'a Example],
+        ids: Option<&[usize]>,
+        weights: &[f64],
+        action: ActionId,
+        symbols: &Symbols,
+        params: ScoreParams,
+    ) -> Self {
+        let arity = symbols.action_arity(action);
+        let mut exs: Vec<&'a Example> = Vec::new();
+        let mut w: Vec<f64> = Vec::new();
+        let mut rows = Vec::new();
+        let mut by_id: FxMap<usize, u32> = FxMap::default();
+        let mut by_value: FxMap<(&State, &State, &[ObjId]), u32> = FxMap::default();
+        for (i, ex) in examples.iter().enumerate() {
+            if ex.action != action || ex.args.len() != arity {
+                continue;
+            }
+            let weight = weights.get(i).copied().unwrap_or(1.0).max(0.0);
+            let fresh = || {
+                exs.push(*ex);
+                w.push(0.0);
+                (exs.len() - 1) as u32
+            };
+            let row = match ids {
+                Some(ids) => *by_id.entry(ids[i]).or_insert_with(fresh),
+                None => *by_value
+                    .entry((&ex.before, &ex.after, &ex.args))
+                    .or_insert_with(fresh),
+            };
+            w[row as usize] += weight;
+            rows.push(if weight > 0.0 { row } else { NO_ROW });
+        }
+        let preds: Vec<_> = symbols.predicates().collect();
+        let mut ws = Workspace::new(exs, w, arity, preds, params);
+        ws.rows = rows;
+        ws
     }
 
     /// The workspace of `exs` with weights `w`, all active.
@@ -165,6 +222,7 @@ impl<'a> Workspace<'a> {
             after: RefCell::new(FxMap::default()),
             simplified: FxMap::default(),
             lifted: RefCell::new(Lifted::default()),
+            rows: (0..n as u32).collect(),
         }
     }
 

@@ -68,6 +68,30 @@ fn chord((c0, c1): (f64, f64), w: f64) -> f64 {
     }
 }
 
+/// What [`Indexed::cheapest_below`]'s lower bound reads of an added experience, for
+/// every weight at once: the ends of each chord, in the order the bound takes their
+/// minimum. Equal experiences (before-state, arguments and after-state alike) have one
+/// bound in a cluster, so CAPEL's assignment step computes it once per distinct
+/// experience and reads it at each one's weight.
+#[derive(Clone, Debug)]
+pub enum Bound {
+    /// Covered by the default rule: its price, then (unless several rules cover the
+    /// experience) each coverage edit's chord.
+    Default {
+        /// Several rules cover the experience: the default rule's price is the bound.
+        ambiguous: bool,
+        /// The coverage edits' chords.
+        edits: Vec<(f64, f64)>,
+    },
+    /// Covered by one rule: the chord of its refit, and of a new outcome when there is one.
+    One {
+        /// The refit's chord.
+        refit: (f64, f64),
+        /// The new outcome's chord.
+        new_outcome: Option<(f64, f64)>,
+    },
+}
+
 impl Indexed<'_> {
     /// The cost of the cheapest of [`Indexed::additions`] of experience `e` (not a
     /// member) at weight `w` in `[0, 1]`, or `None` when its lower bound shows it costs
@@ -82,11 +106,31 @@ impl Indexed<'_> {
         alpha: f64,
         limit: f64,
     ) -> Option<f64> {
-        let cover = self.coverages.cover(self.rule_set, e, pool);
-        let floor = self.cheapest_bound(&cover, e, w, edits, pool, alpha);
+        let bound = self.bound(e, edits, pool, alpha);
+        self.cheapest_below_bound(e, w, &bound, edits, pool, alpha, limit)
+    }
+
+    /// [`Indexed::cheapest_below`] with the bound of `e` (or of an experience equal to
+    /// it) given: `bound` is [`Indexed::bound`]`(e, edits, pool, alpha)`.
+    #[allow(
+        clippy::too_many_arguments,
+        reason = "cheapest_below's arguments and the bound it computes"
+    )]
+    pub fn cheapest_below_bound(
+        &self,
+        e: usize,
+        w: f64,
+        bound: &Bound,
+        edits: &[CoverageEdit],
+        pool: Pool<'_>,
+        alpha: f64,
+        limit: f64,
+    ) -> Option<f64> {
+        let floor = self.floor(bound, &pool.examples[e], w);
         if floor >= limit + 1e-9 * limit.abs().max(1.0) {
             return None;
         }
+        let cover = self.coverages.cover(self.rule_set, e, pool);
         let cheapest = self
             .priced(cover, e, w, edits, pool, alpha)
             .iter()
@@ -95,16 +139,45 @@ impl Indexed<'_> {
         Some(cheapest)
     }
 
-    /// A lower bound on every addition's cost of `e` at `w`, `cover` its coverage.
-    fn cheapest_bound(
+    /// The chords of every addition of experience `e` (not a member), `edits` the
+    /// coverage edits of its group.
+    pub fn bound(&self, e: usize, edits: &[CoverageEdit], pool: Pool<'_>, alpha: f64) -> Bound {
+        let cover = self.coverages.cover(self.rule_set, e, pool);
+        self.chords_of(&cover, e, edits, pool, alpha)
+    }
+
+    /// A lower bound on every addition's cost of `ex` at `w` from its `bound`.
+    fn floor(&self, bound: &Bound, ex: &crate::logic::Example, w: f64) -> f64 {
+        match bound {
+            Bound::One { refit, new_outcome } => {
+                let floor = chord(*refit, w);
+                match new_outcome {
+                    Some(ends) => floor.min(chord(*ends, w)),
+                    None => floor,
+                }
+            }
+            Bound::Default { ambiguous, edits } => {
+                let mut floor = self.default_cost(ex, w);
+                if *ambiguous {
+                    return floor;
+                }
+                for &ends in edits {
+                    floor = floor.min(chord(ends, w));
+                }
+                floor
+            }
+        }
+    }
+
+    /// The chords of every addition of `e`, `cover` its coverage.
+    fn chords_of(
         &self,
         cover: &Cover,
         e: usize,
-        w: f64,
         edits: &[CoverageEdit],
         pool: Pool<'_>,
         alpha: f64,
-    ) -> f64 {
+    ) -> Bound {
         let ex = &pool.examples[e];
         match cover {
             Cover::One { rule, sub, mask } => {
@@ -112,8 +185,7 @@ impl Indexed<'_> {
                 let refit = self.chords.ends(Chord::Refit { rule, mask }, |w| {
                     self.refit_cost(rule, mask, w)
                 });
-                let mut floor = chord(refit, w);
-                if let Some(change) = self.new_outcome_change(rule, mask, sub, ex) {
+                let new_outcome = self.new_outcome_change(rule, mask, sub, ex).map(|change| {
                     // Built on a miss only, once for both ends.
                     let base = OnceCell::new();
                     let base = || base.get_or_init(|| self.new_outcome_base(rule, &change, pool));
@@ -122,20 +194,21 @@ impl Indexed<'_> {
                         change: change.clone(),
                         mask,
                     };
-                    let ends = self
-                        .chords
-                        .ends(key, |w| self.new_outcome_cost(rule, base(), mask, w));
-                    floor = floor.min(chord(ends, w));
-                }
-                floor
+                    self.chords
+                        .ends(key, |w| self.new_outcome_cost(rule, base(), mask, w))
+                });
+                Bound::One { refit, new_outcome }
             }
             Cover::Default { ambiguous } => {
-                let mut floor = self.default_cost(ex, w);
                 if *ambiguous {
-                    return floor;
+                    return Bound::Default {
+                        ambiguous: true,
+                        edits: Vec::new(),
+                    };
                 }
                 let group = pool.groups[e];
                 let sem = self.rule_set.semantics;
+                let mut chords = Vec::with_capacity(edits.len());
                 for (i, edit) in edits.iter().enumerate() {
                     let reach = &edit.reach;
                     let (change, mask) = match &edit.kind {
@@ -155,12 +228,15 @@ impl Indexed<'_> {
                         change,
                         mask,
                     };
-                    let ends = self
-                        .chords
-                        .ends(key, |w| self.coverage_cost(edit, ex, w, pool, alpha));
-                    floor = floor.min(chord(ends, w));
+                    chords.push(
+                        self.chords
+                            .ends(key, |w| self.coverage_cost(edit, ex, w, pool, alpha)),
+                    );
                 }
-                floor
+                Bound::Default {
+                    ambiguous: false,
+                    edits: chords,
+                }
             }
         }
     }

@@ -26,9 +26,9 @@
 //! Δ literals`, literals as [`RuleSet::literal_count`] counts them (CAPEL's PEN).
 
 use std::collections::{BTreeMap, HashMap};
-use std::sync::{Mutex, PoisonError};
+use std::sync::{Arc, Mutex, PoisonError};
 
-use crate::logic::{Example, Lit, ObjId, Semantics};
+use crate::logic::{Example, Lit, ObjId, Semantics, State};
 use crate::rules::fit::{MAX_OUTCOMES, Pattern, fit_mixture, mixture_log_likelihood};
 use crate::rules::outcome::Outcome;
 use crate::rules::rule::Rule;
@@ -37,6 +37,8 @@ use crate::rules::rule_set::{Coverage, DefaultRule, RuleSet};
 use super::types::{FxMap, before_classes, lifted_change};
 
 mod bound;
+
+pub use bound::Bound;
 
 /// Experiences and their coverage groups ([`coverage_groups`]).
 #[derive(Clone, Copy)]
@@ -51,6 +53,22 @@ pub struct Pool<'a> {
 /// group (numbered in order of first appearance), so every rule covers them alike.
 pub fn coverage_groups(examples: &[Example]) -> Vec<usize> {
     before_classes(examples)
+}
+
+/// Row per example: equal examples (before-state, arguments and after-state alike) share
+/// a row, numbered in order of first appearance. Every edit prices them alike at equal
+/// weight, and every rule set explains them alike.
+pub fn distinct_rows(examples: &[Example]) -> Vec<usize> {
+    let mut index: FxMap<(&State, &State, &[ObjId]), usize> = FxMap::default();
+    examples
+        .iter()
+        .map(|ex| {
+            let next = index.len();
+            *index
+                .entry((&ex.before, &ex.after, &ex.args))
+                .or_insert(next)
+        })
+        .collect()
 }
 
 /// How a member is covered by the rule set.
@@ -223,7 +241,7 @@ pub struct Indexed<'a> {
     coverages: GroupCoverages,
     /// What each coverage edit's rule does to the members, by the rule it replaces and
     /// its references and context.
-    reaches: Memo<EditedRule, Reach>,
+    reaches: Memo<EditedRule, Arc<MembersReach>>,
 }
 
 /// An edit that changes coverage, prepared for one coverage group of uncovered
@@ -254,9 +272,20 @@ pub enum CoverageKind {
     },
 }
 
-/// What a coverage edit does to the other members.
-#[derive(Clone, Debug, Default)]
+/// What a coverage edit does to the other members, and how its rule binds the added
+/// experience's group.
+#[derive(Clone, Debug)]
 struct Reach {
+    /// What the edit does to the members, shared by every group whose edit's rule is
+    /// the same ([`Indexed::reach`]).
+    members: Arc<MembersReach>,
+    /// The substitution under which the edited rule covers the group.
+    sub: Vec<ObjId>,
+}
+
+/// What a coverage edit's rule does to a cluster's members.
+#[derive(Debug, Default)]
+struct MembersReach {
     /// Members that join the edited rule (no rule covered them), by group and change,
     /// with their masks: over `outcomes` for a new rule, over the rule's own outcomes
     /// when literals are dropped.
@@ -268,8 +297,6 @@ struct Reach {
     default_in: (f64, f64),
     /// Log-likelihood change of the rules that lose members (refit without them).
     displaced_ll: f64,
-    /// The substitution under which the edited rule covers the group.
-    sub: Vec<ObjId>,
 }
 
 /// One way to add an experience, with its cost.
@@ -468,16 +495,23 @@ impl<'a> Indexed<'a> {
             candidate.deictic.clone(),
             candidate.context.clone(),
         );
-        let mut r = self
-            .reaches
-            .get_or(key, || self.members_reach(candidate, replaces, pool));
-        r.sub = sub_e.0;
-        Some(r)
+        let members = self.reaches.get_or(key, || {
+            Arc::new(self.members_reach(candidate, replaces, pool))
+        });
+        Some(Reach {
+            members,
+            sub: sub_e.0,
+        })
     }
 
     /// [`Indexed::reach`] without the edited rule's substitution in the group.
-    fn members_reach(&self, candidate: &Rule, replaces: Option<usize>, pool: Pool<'_>) -> Reach {
-        let mut r = Reach::default();
+    fn members_reach(
+        &self,
+        candidate: &Rule,
+        replaces: Option<usize>,
+        pool: Pool<'_>,
+    ) -> MembersReach {
+        let mut r = MembersReach::default();
         let mut joined: BTreeMap<(usize, Option<Vec<Lit>>), Entry> = BTreeMap::new();
         let mut losing: BTreeMap<usize, BTreeMap<Key, f64>> = BTreeMap::new();
         for (&group, positions) in &self.groups {
@@ -690,8 +724,8 @@ impl<'a> Indexed<'a> {
         let p_min = self.p_min;
         let d0 = default_ll(self.void, self.changed, p_min);
         let reach = &edit.reach;
-        let v = self.void - reach.default_out.0 + reach.default_in.0;
-        let c = self.changed - reach.default_out.1 + reach.default_in.1;
+        let v = self.void - reach.members.default_out.0 + reach.members.default_in.0;
+        let c = self.changed - reach.members.default_out.1 + reach.members.default_in.1;
         let dd = default_ll(v, c, p_min) - d0;
         let (rule_ll, lits) = match &edit.kind {
             CoverageKind::NewRule { rule } => (
@@ -705,7 +739,7 @@ impl<'a> Indexed<'a> {
             } => {
                 let st = &self.rules[*replaces];
                 let mut pats = st.patterns.clone();
-                for entry in &reach.joined {
+                for entry in &reach.members.joined {
                     *pats.entry(entry.mask).or_insert(0.0) += entry.weight;
                 }
                 *pats
@@ -717,21 +751,25 @@ impl<'a> Indexed<'a> {
                 )
             }
         };
-        -(rule_ll + dd + reach.displaced_ll) + alpha * lits
+        -(rule_ll + dd + reach.members.displaced_ll) + alpha * lits
     }
 
     /// The log-likelihood of a new rule on the members it takes and `ex` (weight `w`),
     /// with one outcome per distinct change (`ex`'s last when it is new), refitted.
     fn new_rule_ll(&self, reach: &Reach, ex: &Example, w: f64, pool: Pool<'_>) -> f64 {
         let outcomes = new_rule_outcomes(reach, ex);
-        let extra = outcomes.len() > reach.outcomes.len() && reach.outcomes.len() < MAX_OUTCOMES;
-        let bit = 1u64 << reach.outcomes.len().min(MAX_OUTCOMES - 1);
+        let extra = outcomes.len() > reach.members.outcomes.len()
+            && reach.members.outcomes.len() < MAX_OUTCOMES;
+        let bit = 1u64 << reach.members.outcomes.len().min(MAX_OUTCOMES - 1);
         let sem = self.rule_set.semantics;
         let mut pats: BTreeMap<Key, f64> = BTreeMap::new();
-        for entry in &reach.joined {
+        for entry in &reach.members.joined {
             let mut m = entry.mask;
             if extra {
-                let (new, other) = (&outcomes[reach.outcomes.len()], &pool.examples[entry.rep]);
+                let (new, other) = (
+                    &outcomes[reach.members.outcomes.len()],
+                    &pool.examples[entry.rep],
+                );
                 m = with_outcome(
                     m,
                     bit,
@@ -788,9 +826,9 @@ fn rule_key(rule: &Rule, ex: &Example, sub: &[ObjId], sem: Semantics) -> Key {
 
 /// A new rule's outcomes: the joined members' distinct changes, then `ex`'s when new.
 fn new_rule_outcomes(reach: &Reach, ex: &Example) -> Vec<Vec<Lit>> {
-    let mut outs = reach.outcomes.clone();
+    let mut outs = reach.members.outcomes.clone();
     if let Some(c) = lifted_change(ex, &reach.sub)
-        && reach.outcomes.binary_search(&c).is_err()
+        && reach.members.outcomes.binary_search(&c).is_err()
     {
         outs.push(c);
     }
