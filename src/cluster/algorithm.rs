@@ -44,6 +44,7 @@ pub fn run(input: &Input<'_>, params: &Params, strategy: Strategy) -> Clustering
         rule_sets: Vec::new(),
         weighting: Weighting::Action,
         learned_from: Vec::new(),
+        earlier: Vec::new(),
         reference: Partition::reference_costs(input, &params.learn),
     };
     assign_by_action(&mut part, input);

@@ -74,6 +74,11 @@ pub struct Partition {
     /// the clusters whose members, weights or settings changed (the learner is a
     /// deterministic function of them); `None` for a set from elsewhere.
     pub learned_from: Vec<Option<LearnedFrom>>,
+    /// Each cluster's rule set learned before its current one, with what it was learned
+    /// from. The joint phase learns a cluster at its members' mean and again at its
+    /// fitted centroid, so a cluster whose members stay asks for the one before the
+    /// current one first in the next update.
+    pub earlier: Vec<Option<(LearnedFrom, RuleSet)>>,
     /// `1{Δe != ∅} (-log p(T_0 |= e))` per experience: a non-void experience's cost under
     /// the action-blind model `T_0`, the rule set learned from every experience with
     /// weight 1 (CAPEL with K = 1: what is known of `push(o)` without its direction); 0
@@ -185,11 +190,20 @@ impl Partition {
             self.rule_sets.len() == k
                 && self.learned_from.get(c).and_then(Option::as_ref) == Some(&inputs[c])
         };
+        let earlier = |c: usize| {
+            self.earlier
+                .get(c)
+                .and_then(Option::as_ref)
+                .filter(|(from, _)| *from == inputs[c])
+        };
         let sets: Vec<RuleSet> = (0..k)
             .into_par_iter()
             .map(|c| {
                 if current(c) {
                     return self.rule_sets[c].clone();
+                }
+                if let Some((_, rule_set)) = earlier(c) {
+                    return rule_set.clone();
                 }
                 let from = &inputs[c];
                 let exs: Vec<&Example> = from.members.iter().map(|&e| &input.examples[e]).collect();
@@ -199,7 +213,21 @@ impl Partition {
                     .rule_set
             })
             .collect();
-        self.rule_sets = sets;
+        // A replaced rule set becomes the earlier one; an unchanged cluster keeps both.
+        let replaced = std::mem::replace(&mut self.rule_sets, sets);
+        let learned_from = std::mem::take(&mut self.learned_from);
+        let mut earlier = std::mem::take(&mut self.earlier);
+        earlier.resize(k, None);
+        if replaced.len() == k {
+            for (c, (rule_set, from)) in replaced.into_iter().zip(learned_from).enumerate() {
+                if let Some(from) = from
+                    && from != inputs[c]
+                {
+                    earlier[c] = Some((from, rule_set));
+                }
+            }
+        }
+        self.earlier = earlier;
         self.learned_from = inputs.into_iter().map(Some).collect();
     }
 
