@@ -358,3 +358,68 @@ impl<'r> Covered<'r> {
             .ln()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    #![allow(
+        clippy::unwrap_used,
+        reason = "test code: a failure should stop the run"
+    )]
+
+    use super::*;
+    use crate::logic::Symbols;
+
+    /// The push world's `push` experiences, each with a direction of its own.
+    fn push_world() -> (Symbols, Vec<Example>, Vec<V3>) {
+        let (symbols, all) = crate::rules::learn::tests::push_world();
+        let push = symbols.action("push").unwrap();
+        let examples: Vec<Example> = all.into_iter().filter(|ex| ex.action == push).collect();
+        let directions = (0..examples.len())
+            .map(|i| {
+                let t = i as f64;
+                normalise([t.cos(), t.sin(), 0.3]).unwrap()
+            })
+            .collect();
+        (symbols, examples, directions)
+    }
+
+    /// An update step that finds a cluster's input among its earlier ones answers with
+    /// the rule set that input learned, and keeps the one it replaced: the joint phase's
+    /// alternation of centroids (A, B, A, B) gets each from memory after the first two.
+    #[test]
+    fn an_earlier_rule_set_is_the_one_its_input_learned() {
+        let (symbols, examples, directions) = push_world();
+        let push = examples[0].action;
+        let input = Input::new(&examples, &directions, &symbols, push, &[]);
+        let params = Params {
+            k: 2,
+            ..Params::default()
+        };
+        let a = vec![[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]];
+        let b = vec![[-1.0, 0.0, 0.0], [0.0, -1.0, 0.0]];
+        let mut part = Partition {
+            assign: (0..examples.len()).map(|e| e % 2).collect(),
+            centroids: a.clone(),
+            rule_sets: Vec::new(),
+            weighting: Weighting::Action,
+            learned_from: Vec::new(),
+            earlier: Vec::new(),
+            reference: Partition::reference_costs(&input, &params.learn),
+        };
+        let mut learn_at = |centroids: &[V3]| {
+            part.centroids = centroids.to_vec();
+            part.update_rule_sets(&input, &params);
+            (part.rule_sets.clone(), part.earlier.clone())
+        };
+        let (at_a, _) = learn_at(&a);
+        let (at_b, earlier) = learn_at(&b);
+        assert_ne!(at_a, at_b, "the two inputs must learn different rule sets");
+        assert!(earlier.iter().all(Option::is_some));
+        let (again_a, earlier) = learn_at(&a);
+        assert_eq!(again_a, at_a);
+        let kept: Vec<&RuleSet> = earlier.iter().map(|e| &e.as_ref().unwrap().1).collect();
+        assert_eq!(kept, at_b.iter().collect::<Vec<_>>());
+        let (again_b, _) = learn_at(&b);
+        assert_eq!(again_b, at_b);
+    }
+}

@@ -154,7 +154,7 @@ pub fn explain_example(ex: &Example, symbols: &Symbols, params: &LearnParams) ->
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     #![allow(
         clippy::unwrap_used,
         reason = "test code: a failure should stop the run"
@@ -170,7 +170,8 @@ mod tests {
     use crate::logic::Semantics;
     use crate::rules::RuleSet;
 
-    fn push_world() -> (Symbols, Vec<Example>) {
+    /// The push world's 100 training experiences with their symbols.
+    pub(crate) fn push_world() -> (Symbols, Vec<Example>) {
         let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/push");
         let path = root.join("push.capel");
         let text = std::fs::read_to_string(&path).unwrap();
