@@ -4,7 +4,7 @@
 
 use std::rc::Rc;
 
-use crate::logic::{ActionId, Example, Lit, ObjId, State};
+use crate::logic::{ActionId, Example, Lit, ObjId};
 use crate::rules::outcome::Outcome;
 use crate::rules::rule::Rule;
 
@@ -94,14 +94,27 @@ impl Cand {
 /// one (numbered in order of first appearance), and every rule binds and covers them
 /// alike.
 pub fn before_classes<'e>(examples: impl IntoIterator<Item = &'e Example>) -> Vec<usize> {
-    let mut index: FxMap<(&State, &[ObjId], &[ObjId]), usize> = FxMap::default();
-    examples
+    first_appearance(examples, |ex| (&ex.before, &ex.args, &ex.objects))
+}
+
+/// Examples with equal before-state, arguments and after-state share a number, in order
+/// of first appearance: equal examples, which every rule set explains alike.
+pub fn distinct_examples<'e>(examples: impl IntoIterator<Item = &'e Example>) -> Vec<usize> {
+    first_appearance(examples, |ex| (&ex.before, &ex.after, &ex.args))
+}
+
+/// A number per item: items of equal `key` share one, numbered in order of first
+/// appearance.
+fn first_appearance<T, K: std::hash::Hash + Eq>(
+    items: impl IntoIterator<Item = T>,
+    key: impl Fn(T) -> K,
+) -> Vec<usize> {
+    let mut index: FxMap<K, usize> = FxMap::default();
+    items
         .into_iter()
-        .map(|ex| {
+        .map(|item| {
             let next = index.len();
-            *index
-                .entry((&ex.before, &ex.args, &ex.objects))
-                .or_insert(next)
+            *index.entry(key(item)).or_insert(next)
         })
         .collect()
 }

@@ -6,7 +6,7 @@
 use std::cell::RefCell;
 use std::rc::Rc;
 
-use crate::logic::{ActionId, Example, Lit, ObjId, PredId, State, Symbols, resolve_reference};
+use crate::logic::{ActionId, Example, Lit, ObjId, PredId, Symbols, resolve_reference};
 use crate::rules::rule_set::DefaultRule;
 use crate::rules::score::ScoreParams;
 
@@ -143,8 +143,8 @@ impl<'a> Workspace<'a> {
     /// distinct ones. [`Workspace::rows`] keeps each example's row, so the search visits
     /// rows in the order it would visit the examples. `ids`, when given, number the
     /// examples so that equal ones, and only they, share a number (as
-    /// [`super::edits::distinct_rows`] does); else equal examples are found by their
-    /// states. Not for cross-validation, whose folds split rows.
+    /// [`super::edits::distinct_rows`] does); else they are numbered here. Not for
+    /// cross-validation, whose folds split rows.
     pub fn of_action_merged(
         examples: &[&'a Example],
         ids: Option<&[usize]>,
@@ -157,8 +157,15 @@ impl<'a> Workspace<'a> {
         let mut exs: Vec<&'a Example> = Vec::new();
         let mut w: Vec<f64> = Vec::new();
         let mut rows = Vec::new();
+        let found;
+        let ids = match ids {
+            Some(ids) => ids,
+            None => {
+                found = super::types::distinct_examples(examples.iter().copied());
+                &found
+            }
+        };
         let mut by_id: FxMap<usize, u32> = FxMap::default();
-        let mut by_value: FxMap<(&State, &State, &[ObjId]), u32> = FxMap::default();
         for (i, ex) in examples.iter().enumerate() {
             if ex.action != action || ex.args.len() != arity {
                 continue;
@@ -169,12 +176,7 @@ impl<'a> Workspace<'a> {
                 w.push(0.0);
                 (exs.len() - 1) as u32
             };
-            let row = match ids {
-                Some(ids) => *by_id.entry(ids[i]).or_insert_with(fresh),
-                None => *by_value
-                    .entry((&ex.before, &ex.after, &ex.args))
-                    .or_insert_with(fresh),
-            };
+            let row = *by_id.entry(ids[i]).or_insert_with(fresh);
             w[row as usize] += weight;
             rows.push(if weight > 0.0 { row } else { NO_ROW });
         }

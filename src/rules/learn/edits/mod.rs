@@ -28,13 +28,13 @@
 use std::collections::{BTreeMap, HashMap};
 use std::sync::{Arc, Mutex, PoisonError};
 
-use crate::logic::{Example, Lit, ObjId, Semantics, State};
+use crate::logic::{Example, Lit, ObjId, Semantics};
 use crate::rules::fit::{MAX_OUTCOMES, Pattern, fit_mixture, mixture_log_likelihood};
 use crate::rules::outcome::Outcome;
 use crate::rules::rule::Rule;
 use crate::rules::rule_set::{Coverage, DefaultRule, RuleSet};
 
-use super::types::{FxMap, before_classes, lifted_change};
+use super::types::{FxMap, before_classes, distinct_examples, lifted_change};
 
 mod bound;
 
@@ -59,16 +59,7 @@ pub fn coverage_groups(examples: &[Example]) -> Vec<usize> {
 /// a row, numbered in order of first appearance. Every edit prices them alike at equal
 /// weight, and every rule set explains them alike.
 pub fn distinct_rows(examples: &[Example]) -> Vec<usize> {
-    let mut index: FxMap<(&State, &State, &[ObjId]), usize> = FxMap::default();
-    examples
-        .iter()
-        .map(|ex| {
-            let next = index.len();
-            *index
-                .entry((&ex.before, &ex.after, &ex.args))
-                .or_insert(next)
-        })
-        .collect()
+    distinct_examples(examples)
 }
 
 /// How a member is covered by the rule set.
